@@ -1,0 +1,21 @@
+//! # airis-energy: rotary-wing UAV propulsion
+//!
+//! The propulsion power of a rotary-wing UAV (Zeng, Xu and Zhang, 2019, with a
+//! vertical term; EPPO paper Eq. 6), its slot energy, and the optimal speeds.
+//! Powers are in watts, speeds in m/s, energies in joules. It knows nothing of
+//! channels or learning.
+//!
+//! ```
+//! use airis_energy::{PropulsionConfig, PropulsionModel};
+//! let uav = PropulsionModel::new(PropulsionConfig::default())?;
+//! let hover = uav.hover_power_w();
+//! let cruise = uav.power_w(10.0, 0.0)?;
+//! assert!(cruise < hover); // forward flight is cheaper than hover
+//! # Ok::<(), airis_energy::EnergyError>(())
+//! ```
+
+pub mod error;
+pub mod rotary_wing;
+
+pub use error::EnergyError;
+pub use rotary_wing::{PropulsionConfig, PropulsionModel, SEARCH_MAX_SPEED_M_S};

@@ -1,0 +1,47 @@
+//! # airis-geom: the city and its line of sight
+//!
+//! City geometry for urban mmWave studies: a street grid of axis-aligned buildings,
+//! an exact and fast line-of-sight (blockage) query, and users that walk on the
+//! roads. It knows nothing of channels or learning, and other research code can use
+//! it on its own.
+//!
+//! ## Conventions
+//! Cartesian frame in metres, z up, the city's lower-left ground corner at the
+//! origin (see `docs/conventions.md` in the repository). A link is blocked when the
+//! open segment between its end points meets a closed building box.
+//!
+//! ## Example
+//! ```
+//! use airis_geom::{City, CityConfig, Point3};
+//! let city = City::generate(&CityConfig::default())?;
+//! assert_eq!(city.buildings().len(), 72);
+//! let su = Point3::new(-200.0, 0.0, 25.0);
+//! let uav = Point3::new(300.0, 200.0, 100.0);
+//! let user = Point3::new(305.0, 205.0, 0.0);
+//! // The query is symmetric in its end points.
+//! assert_eq!(city.los().is_blocked(&su, &uav), city.los().is_blocked(&uav, &su));
+//! // A user right below the UAV on a road sees it.
+//! assert!(!city.los().is_blocked(&user, &Point3::new(305.0, 205.0, 100.0)));
+//! # Ok::<(), airis_geom::GeomError>(())
+//! ```
+//!
+//! ## Modules
+//! - [`math`]: type aliases.
+//! - [`building`]: the box and its slab test.
+//! - [`city`]: config, generation, loading and validation.
+//! - [`los`]: the grid-accelerated query.
+//! - [`roads`]: the street graph and user mobility.
+
+pub mod building;
+pub mod city;
+pub mod error;
+pub mod los;
+pub mod math;
+pub mod roads;
+
+pub use building::Building;
+pub use city::{BuildingsFile, City, CityConfig};
+pub use error::GeomError;
+pub use los::{Hit, LineOfSight};
+pub use math::{Point2, Point3, Real, Vector2, Vector3};
+pub use roads::{Heading, RoadNetwork, Walker};

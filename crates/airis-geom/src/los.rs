@@ -1,0 +1,263 @@
+//! Exact segment-versus-box line of sight, accelerated by a uniform 2-D grid.
+//!
+//! Implementation details:
+//! 1. A link is blocked when the **open** segment between its end points meets a
+//!    **closed** building box (model.md): walls, roofs and edges all block, and an
+//!    end point that merely touches a wall is not enough on its own only if the
+//!    segment leaves at once — the slab test decides.
+//! 2. Buildings are binned into a uniform grid over their ground footprint, with a
+//!    cell side of `sqrt(area / n)` (about one building per cell). A building is
+//!    inserted into every cell its footprint, grown by 1 micrometre, overlaps, so
+//!    that rounding in the traversal cannot skip it.
+//! 3. A query clips the segment to the grid, then walks the cells it crosses in
+//!    order (Amanatides and Woo 1987). A cell whose tallest roof lies below the
+//!    segment's lowest point over that cell is skipped without testing its boxes.
+//! 4. Each candidate box gets an exact slab test. The cost grows with the number
+//!    of cells crossed, not with the number of buildings.
+//! 5. [`LineOfSight::is_blocked`] orders its end points canonically before the
+//!    walk, so it is exactly symmetric, bit for bit.
+
+use crate::building::Building;
+use crate::math::{Point3, Real};
+
+/// Where a segment first meets a building.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hit {
+    /// Index of the building in [`LineOfSight::buildings`].
+    pub building: usize,
+    /// Segment parameter of the first contact, in [0, 1) (0 = the start point).
+    pub t: Real,
+    /// The contact point, in metres.
+    pub point: Point3,
+}
+
+/// The line-of-sight index: the buildings and a uniform grid over them.
+///
+/// ```
+/// use airis_geom::{Building, LineOfSight, Point3};
+/// let b = Building::new(Point3::new(10.0, -5.0, 0.0), Point3::new(20.0, 5.0, 30.0)).unwrap();
+/// let los = LineOfSight::new(vec![b]);
+/// let user = Point3::new(0.0, 0.0, 0.0);
+/// let uav = Point3::new(40.0, 0.0, 20.0);
+/// let hit = los.first_hit(&user, &uav).unwrap();
+/// assert_eq!(hit.building, 0);
+/// assert_eq!(hit.t, 0.25);
+/// assert!(!los.is_blocked(&Point3::new(0.0, 0.0, 40.0), &uav.map(|c| c + 20.0)));
+/// ```
+#[derive(Debug, Clone)]
+pub struct LineOfSight {
+    buildings: Vec<Building>,
+    origin: [Real; 2],
+    cell: Real,
+    inv_cell: Real,
+    nx: usize,
+    ny: usize,
+    /// CSR offsets: the buildings of cell `c` are `items[start[c]..start[c + 1]]`.
+    start: Vec<u32>,
+    items: Vec<u32>,
+    /// Tallest roof per cell, in metres (`-inf` for an empty cell).
+    top: Vec<Real>,
+    max_height: Real,
+}
+
+const INSERT_MARGIN: Real = 1e-6;
+
+impl LineOfSight {
+    /// Indexes `buildings` (which must be valid boxes; [`crate::City`] checks them).
+    pub fn new(buildings: Vec<Building>) -> Self {
+        let n = buildings.len();
+        if n == 0 {
+            return Self {
+                buildings,
+                origin: [0.0; 2],
+                cell: 1.0,
+                inv_cell: 1.0,
+                nx: 0,
+                ny: 0,
+                start: vec![0],
+                items: Vec::new(),
+                top: Vec::new(),
+                max_height: Real::NEG_INFINITY,
+            };
+        }
+        let (mut x0, mut y0, mut x1, mut y1) = (Real::INFINITY, Real::INFINITY, Real::NEG_INFINITY, Real::NEG_INFINITY);
+        let mut max_height = Real::NEG_INFINITY;
+        for b in &buildings {
+            x0 = x0.min(b.min.x);
+            y0 = y0.min(b.min.y);
+            x1 = x1.max(b.max.x);
+            y1 = y1.max(b.max.y);
+            max_height = max_height.max(b.max.z);
+        }
+        let (w, h) = ((x1 - x0).max(1e-3), (y1 - y0).max(1e-3));
+        let cell = (w * h / n as Real).sqrt().max(1e-3);
+        let nx = ((w / cell).ceil() as usize).max(1);
+        let ny = ((h / cell).ceil() as usize).max(1);
+        let inv_cell = 1.0 / cell;
+        let clampi = |v: Real, n: usize| (v.floor().max(0.0) as usize).min(n - 1);
+        let span = |b: &Building| {
+            (
+                clampi((b.min.x - INSERT_MARGIN - x0) * inv_cell, nx),
+                clampi((b.max.x + INSERT_MARGIN - x0) * inv_cell, nx),
+                clampi((b.min.y - INSERT_MARGIN - y0) * inv_cell, ny),
+                clampi((b.max.y + INSERT_MARGIN - y0) * inv_cell, ny),
+            )
+        };
+        let mut count = vec![0u32; nx * ny];
+        let mut top = vec![Real::NEG_INFINITY; nx * ny];
+        for b in &buildings {
+            let (i0, i1, j0, j1) = span(b);
+            for i in i0..=i1 {
+                for j in j0..=j1 {
+                    count[j * nx + i] += 1;
+                    top[j * nx + i] = top[j * nx + i].max(b.max.z);
+                }
+            }
+        }
+        let mut start = vec![0u32; nx * ny + 1];
+        for c in 0..nx * ny {
+            start[c + 1] = start[c] + count[c];
+        }
+        let mut fill = start.clone();
+        let mut items = vec![0u32; start[nx * ny] as usize];
+        for (k, b) in buildings.iter().enumerate() {
+            let (i0, i1, j0, j1) = span(b);
+            for i in i0..=i1 {
+                for j in j0..=j1 {
+                    let c = j * nx + i;
+                    items[fill[c] as usize] = k as u32;
+                    fill[c] += 1;
+                }
+            }
+        }
+        Self { buildings, origin: [x0, y0], cell, inv_cell, nx, ny, start, items, top, max_height }
+    }
+
+    /// The indexed buildings.
+    pub fn buildings(&self) -> &[Building] {
+        &self.buildings
+    }
+
+    /// The grid's cell side, in metres, and its size in cells `(nx, ny)`.
+    pub fn grid(&self) -> (Real, usize, usize) {
+        (self.cell, self.nx, self.ny)
+    }
+
+    /// Whether any building blocks the open segment between `a` and `b`.
+    /// Exactly symmetric: `is_blocked(a, b) == is_blocked(b, a)`.
+    #[inline]
+    pub fn is_blocked(&self, a: &Point3, b: &Point3) -> bool {
+        let (p, q) = if (a.x, a.y, a.z) <= (b.x, b.y, b.z) { (a, b) } else { (b, a) };
+        self.walk(p, q, true).is_some()
+    }
+
+    /// The first building the segment from `a` to `b` meets, seen from `a`.
+    pub fn first_hit(&self, a: &Point3, b: &Point3) -> Option<Hit> {
+        self.walk(a, b, false).map(|(building, t)| Hit { building, t, point: a + (b - a) * t })
+    }
+
+    /// Reference answer: tests every building, with no index. For tests and benches.
+    pub fn is_blocked_brute_force(&self, a: &Point3, b: &Point3) -> bool {
+        self.buildings.iter().any(|bd| bd.blocks(a, b))
+    }
+
+    /// Reference answer for [`LineOfSight::first_hit`], with no index.
+    pub fn first_hit_brute_force(&self, a: &Point3, b: &Point3) -> Option<Hit> {
+        let mut best: Option<(usize, Real)> = None;
+        for (k, bd) in self.buildings.iter().enumerate() {
+            if let Some(t) = bd.segment_hit(a, b) {
+                if best.is_none_or(|(_, bt)| t < bt) {
+                    best = Some((k, t));
+                }
+            }
+        }
+        best.map(|(building, t)| Hit { building, t, point: a + (b - a) * t })
+    }
+
+    /// Walks the grid cells crossed by the segment. With `any`, returns at the
+    /// first blocking box; otherwise returns the box with the smallest entry `t`.
+    fn walk(&self, a: &Point3, b: &Point3, any: bool) -> Option<(usize, Real)> {
+        if self.nx == 0 || a.z.min(b.z) > self.max_height {
+            return None;
+        }
+        let d = b - a;
+        // Clip the segment's ground track to the grid rectangle.
+        let (gx0, gy0) = (self.origin[0], self.origin[1]);
+        let (gx1, gy1) = (gx0 + self.cell * self.nx as Real, gy0 + self.cell * self.ny as Real);
+        let (mut ts, mut te) = (0.0 as Real, 1.0 as Real);
+        for (o, dd, lo, hi) in [(a.x, d.x, gx0, gx1), (a.y, d.y, gy0, gy1)] {
+            if dd == 0.0 {
+                if o < lo || o > hi {
+                    return None;
+                }
+            } else {
+                let (mut t0, mut t1) = ((lo - o) / dd, (hi - o) / dd);
+                if t0 > t1 {
+                    std::mem::swap(&mut t0, &mut t1);
+                }
+                ts = ts.max(t0);
+                te = te.min(t1);
+            }
+        }
+        if ts > te {
+            return None;
+        }
+        let tm = 0.5 * (ts + te);
+        let cell_of = |v: Real, o: Real, n: usize| (((v - o) * self.inv_cell).floor().max(0.0) as usize).min(n - 1);
+        // Start in the cell of the clipped start point (midpoint guard for grazing starts).
+        let ps = a + d * ts;
+        let mut ix = cell_of(if ts == te { (a + d * tm).x } else { ps.x }, gx0, self.nx) as isize;
+        let mut iy = cell_of(if ts == te { (a + d * tm).y } else { ps.y }, gy0, self.ny) as isize;
+        let axis = |dd: Real, o: Real, g0: Real, i: isize| -> (isize, Real, Real) {
+            if dd > 0.0 {
+                (1, (g0 + (i + 1) as Real * self.cell - o) / dd, self.cell / dd)
+            } else if dd < 0.0 {
+                (-1, (g0 + i as Real * self.cell - o) / dd, -self.cell / dd)
+            } else {
+                (0, Real::INFINITY, Real::INFINITY)
+            }
+        };
+        let (sx, mut tmx, dtx) = axis(d.x, a.x, gx0, ix);
+        let (sy, mut tmy, dty) = axis(d.y, a.y, gy0, iy);
+        let mut t_in = ts;
+        let mut best: Option<(usize, Real)> = None;
+        loop {
+            let t_out = tmx.min(tmy).min(te);
+            let c = iy as usize * self.nx + ix as usize;
+            let z_lo = (a.z + d.z * t_in).min(a.z + d.z * t_out) - 1e-9;
+            if z_lo <= self.top[c] {
+                for &k in &self.items[self.start[c] as usize..self.start[c + 1] as usize] {
+                    let k = k as usize;
+                    if let Some(t) = self.buildings[k].segment_hit(a, b) {
+                        if any {
+                            return Some((k, t));
+                        }
+                        if best.is_none_or(|(bk, bt)| t < bt || (t == bt && k < bk)) {
+                            best = Some((k, t));
+                        }
+                    }
+                }
+            }
+            // Everything nearer than this cell's exit has been seen.
+            if let Some((_, bt)) = best {
+                if bt <= t_out {
+                    return best;
+                }
+            }
+            if t_out >= te {
+                return best;
+            }
+            if tmx <= tmy {
+                ix += sx;
+                tmx += dtx;
+            } else {
+                iy += sy;
+                tmy += dty;
+            }
+            if ix < 0 || iy < 0 || ix as usize >= self.nx || iy as usize >= self.ny {
+                return best;
+            }
+            t_in = t_out;
+        }
+    }
+}
