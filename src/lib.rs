@@ -4,7 +4,9 @@
 //! the whole stack. Each crate is also usable on its own:
 //!
 //! - [`geom`] (airis-geom): the city, exact line-of-sight blockage, user mobility.
+//! - [`channel`] (airis-channel): mmWave links, IRS steering, phase control, rate.
 //! - [`energy`] (airis-energy): rotary-wing propulsion power and energy.
+//! - [`env`](mod@env) (airis-env): the Gymnasium-shaped env trait, the UAV-IRS MDP, Pendulum-v1.
 //!
 //! ```
 //! use airis::geom::{City, CityConfig};
@@ -12,5 +14,7 @@
 //! assert_eq!(city.buildings().len(), 72);
 //! ```
 
+pub use airis_channel as channel;
 pub use airis_energy as energy;
+pub use airis_env as env;
 pub use airis_geom as geom;

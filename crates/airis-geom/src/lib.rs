@@ -26,11 +26,11 @@
 //! ```
 //!
 //! ## Modules
-//! - [`math`]: type aliases.
-//! - [`building`]: the box and its slab test.
-//! - [`city`]: config, generation, loading and validation.
-//! - [`los`]: the grid-accelerated query.
-//! - [`roads`]: the street graph and user mobility.
+//! - [`math`] — type aliases.
+//! - [`building`] — the box and its slab test.
+//! - [`city`] — config, generation, loading and validation.
+//! - [`los`] — the grid-accelerated query.
+//! - [`roads`] — the street graph and user mobility.
 
 pub mod building;
 pub mod city;

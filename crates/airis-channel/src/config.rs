@@ -1,0 +1,128 @@
+//! The channel config: carrier, array, path loss, fading, power, noise and bandwidth.
+
+use crate::error::ChannelError;
+use crate::units::{SPEED_OF_LIGHT_M_S, dbm_to_w};
+use serde::{Deserialize, Serialize};
+
+/// How the small-scale fading is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Fading {
+    /// Rician: LoS plus a fresh i.i.d. CN(0, 1) NLoS part per element per slot.
+    #[default]
+    Rician,
+    /// Deterministic: the LoS part only, at full amplitude (no NLoS draw). For
+    /// tests, traces and studies that need a noise-free channel.
+    LosOnly,
+}
+
+/// Channel parameters. Defaults follow model.md.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ChannelConfig {
+    /// Carrier frequency f, in Hz (default 28e9).
+    pub carrier_hz: f64,
+    /// IRS element spacing l, in wavelengths (default 0.5).
+    pub spacing_wavelengths: f64,
+    /// IRS rows M_r, along z (default 10).
+    pub rows: usize,
+    /// IRS columns M_c, along y (default 10).
+    pub cols: usize,
+    /// Path loss at the reference distance beta(D), in dB (default 30).
+    pub pathloss_ref_db: f64,
+    /// Reference distance D, in metres (default 1).
+    pub ref_distance_m: f64,
+    /// Path-loss exponent n, dimensionless (default 2.2).
+    pub pathloss_exponent: f64,
+    /// Rician factor k, linear (default 10).
+    pub rician_k: f64,
+    /// Transmit power of the SU P, in watts (default 15).
+    pub tx_power_w: f64,
+    /// Noise power spectral density sigma^2, in dBm/Hz (default -174).
+    pub noise_psd_dbm_hz: f64,
+    /// Bandwidth B, in Hz (default 2e6).
+    pub bandwidth_hz: f64,
+    /// Small-scale fading model (default Rician).
+    pub fading: Fading,
+}
+
+impl Default for ChannelConfig {
+    fn default() -> Self {
+        Self {
+            carrier_hz: 28e9,
+            spacing_wavelengths: 0.5,
+            rows: 10,
+            cols: 10,
+            pathloss_ref_db: 30.0,
+            ref_distance_m: 1.0,
+            pathloss_exponent: 2.2,
+            rician_k: 10.0,
+            tx_power_w: 15.0,
+            noise_psd_dbm_hz: -174.0,
+            bandwidth_hz: 2e6,
+            fading: Fading::Rician,
+        }
+    }
+}
+
+impl ChannelConfig {
+    /// Number of IRS elements M = M_r M_c.
+    pub fn elements(&self) -> usize {
+        self.rows * self.cols
+    }
+
+    /// Wavelength lambda = c / f, in metres.
+    pub fn wavelength_m(&self) -> f64 {
+        SPEED_OF_LIGHT_M_S / self.carrier_hz
+    }
+
+    /// Noise power B sigma^2, in watts.
+    pub fn noise_w(&self) -> f64 {
+        dbm_to_w(self.noise_psd_dbm_hz) * self.bandwidth_hz
+    }
+
+    /// Checks every field; returns the first problem found.
+    pub fn validate(&self) -> Result<(), ChannelError> {
+        let pos = |field, value: f64| {
+            if value.is_finite() && value > 0.0 {
+                Ok(())
+            } else {
+                Err(ChannelError::InvalidValue { field, value, allowed: "finite and > 0" })
+            }
+        };
+        pos("carrier_hz", self.carrier_hz)?;
+        pos("spacing_wavelengths", self.spacing_wavelengths)?;
+        if self.rows == 0 || self.rows > 4096 {
+            return Err(ChannelError::InvalidValue { field: "rows", value: self.rows as f64, allowed: "in 1..=4096" });
+        }
+        if self.cols == 0 || self.cols > 4096 {
+            return Err(ChannelError::InvalidValue { field: "cols", value: self.cols as f64, allowed: "in 1..=4096" });
+        }
+        if !self.pathloss_ref_db.is_finite() {
+            return Err(ChannelError::InvalidValue {
+                field: "pathloss_ref_db",
+                value: self.pathloss_ref_db,
+                allowed: "finite",
+            });
+        }
+        pos("ref_distance_m", self.ref_distance_m)?;
+        pos("pathloss_exponent", self.pathloss_exponent)?;
+        if !(self.rician_k.is_finite() && self.rician_k >= 0.0) {
+            return Err(ChannelError::InvalidValue {
+                field: "rician_k",
+                value: self.rician_k,
+                allowed: "finite and >= 0",
+            });
+        }
+        pos("tx_power_w", self.tx_power_w)?;
+        if !(self.noise_psd_dbm_hz.is_finite() && self.noise_psd_dbm_hz < 30.0) {
+            return Err(ChannelError::InvalidValue {
+                field: "noise_psd_dbm_hz",
+                value: self.noise_psd_dbm_hz,
+                allowed: "finite and < 30 dBm/Hz",
+            });
+        }
+        pos("bandwidth_hz", self.bandwidth_hz)?;
+        Ok(())
+    }
+}

@@ -1,0 +1,209 @@
+//! Property and unit tests of the channel model.
+
+use airis_channel::{
+    ChannelConfig, ChannelError, ChannelModel, Fading, Link, PhaseControl, PhaseShifts, cascaded_gain, pathloss_db,
+    wrap_phase,
+};
+use airis_geom::{Point3, Vector3};
+use num_complex::Complex64;
+use proptest::prelude::*;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use std::f64::consts::PI;
+
+fn model(rows: usize, cols: usize, fading: Fading) -> ChannelModel {
+    ChannelModel::new(ChannelConfig { rows, cols, fading, ..ChannelConfig::default() }).unwrap()
+}
+
+fn point() -> impl Strategy<Value = Point3> {
+    (-300.0f64..900.0, -300.0f64..900.0, 0.0f64..150.0).prop_map(|(x, y, z)| Point3::new(x, y, z))
+}
+
+fn links(m: &ChannelModel, irs: &Point3, su: &Point3, user: &Point3, seed: u64) -> (Link, Link) {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let (mut g, mut h) = (m.link(), m.link());
+    m.update_link(&mut g, irs, su, &mut rng);
+    m.update_link(&mut h, irs, user, &mut rng);
+    (g, h)
+}
+
+proptest! {
+    #[test]
+    fn every_steering_entry_has_modulus_one(rows in 1usize..33, cols in 1usize..33, ux in -1.0f64..1.0, uy in -1.0f64..1.0, uz in -1.0f64..1.0) {
+        let v = Vector3::new(ux, uy, uz);
+        prop_assume!(v.norm() > 1e-3);
+        let m = model(rows, cols, Fading::LosOnly);
+        let mut a = vec![Complex64::new(0.0, 0.0); rows * cols];
+        m.upa().steering(&v.normalize(), &mut a);
+        for c in &a {
+            prop_assert!((c.norm() - 1.0).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn steering_phase_matches_the_closed_form(rows in 1usize..20, cols in 1usize..20, theta in 0.0f64..PI, phi in -PI..PI) {
+        let u = Vector3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos());
+        let m = model(rows, cols, Fading::LosOnly);
+        let mut a = vec![Complex64::new(0.0, 0.0); rows * cols];
+        m.upa().steering(&u, &mut a);
+        for (i, c) in a.iter().enumerate() {
+            let (mr, mc) = ((i / cols) as f64, (i % cols) as f64);
+            let want = Complex64::from_polar(1.0, 2.0 * PI * 0.5 * (mc * u.y + mr * u.z));
+            prop_assert!((c - want).norm() < 1e-10);
+        }
+    }
+
+    #[test]
+    fn geometric_control_reaches_m_a_si_a_ie_the_m_squared_gain(rows in 1usize..16, cols in 1usize..16, irs in point(), su in point(), user in point()) {
+        let m = model(rows, cols, Fading::LosOnly);
+        let (g, h) = links(&m, &irs, &su, &user, 0);
+        let mut th = m.phases();
+        th.set_geometric(&g, &h, cols);
+        let c = cascaded_gain(g.los(), th.unit(), h.los());
+        let mm = (rows * cols) as f64;
+        prop_assert!((c.norm() - mm).abs() < 1e-9 * mm);
+        let full = cascaded_gain(g.channel(), th.unit(), h.channel());
+        prop_assert!((full.norm() - mm * g.amplitude() * h.amplitude()).abs() < 1e-9 * full.norm());
+        // The stored angles agree with the stored exponentials.
+        for (w, u) in th.angles().iter().zip(th.unit()) {
+            prop_assert!((Complex64::from_polar(1.0, *w) - u).norm() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn csi_optimal_phases_beat_or_equal_any_other_phases(irs in point(), su in point(), user in point(), seed in any::<u64>(), other in prop::collection::vec(-PI..PI, 64)) {
+        let m = model(8, 8, Fading::Rician);
+        let (g, h) = links(&m, &irs, &su, &user, seed);
+        let mut best = m.phases();
+        best.set_csi_optimal(&g, &h);
+        let top = m.snr(&g, &best, &h);
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut th = m.phases();
+        th.set_angles(&other).unwrap();
+        prop_assert!(m.snr(&g, &th, &h) <= top * (1.0 + 1e-12));
+        for c in [PhaseControl::Geometric, PhaseControl::Random, PhaseControl::Zero] {
+            th.apply(c, &g, &h, 8, &mut rng);
+            prop_assert!(m.snr(&g, &th, &h) <= top * (1.0 + 1e-12), "{:?}", c);
+        }
+    }
+
+    #[test]
+    fn under_aligned_phases_rate_rises_with_power_and_with_m(irs in point(), su in point(), user in point(), p in 0.01f64..100.0, n in 1usize..12) {
+        let rate = |rows: usize, p: f64| {
+            let m = ChannelModel::new(ChannelConfig { rows, cols: 4, tx_power_w: p, fading: Fading::LosOnly, ..Default::default() }).unwrap();
+            let (g, h) = links(&m, &irs, &su, &user, 0);
+            let mut th = m.phases();
+            th.set_geometric(&g, &h, 4);
+            m.rate_bps(&g, &th, &h, false)
+        };
+        prop_assert!(rate(n, p * 1.5) > rate(n, p));
+        prop_assert!(rate(n + 1, p) > rate(n, p));
+    }
+
+    #[test]
+    fn phases_wrap_into_minus_pi_to_pi(x in -1e6f64..1e6) {
+        let w = wrap_phase(x);
+        prop_assert!((-PI..PI).contains(&w));
+        prop_assert!(((x - w) / (2.0 * PI)).fract().abs() < 1e-6 || (1.0 - ((x - w) / (2.0 * PI)).fract().abs()) < 1e-6);
+    }
+
+    #[test]
+    fn path_loss_matches_the_db_formula(d in 1.0f64..1e4, beta in 0.0f64..60.0, n in 1.5f64..4.0) {
+        let cfg = ChannelConfig { pathloss_ref_db: beta, pathloss_exponent: n, ..Default::default() };
+        prop_assert!((pathloss_db(&cfg, d) - (beta + 10.0 * n * d.log10())).abs() < 1e-9);
+        let a = airis_channel::pathloss_amplitude(&cfg, d);
+        prop_assert!((-20.0 * a.log10() - pathloss_db(&cfg, d)).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn paper_geometry_gives_28_5_db_and_18_9_mbit_s_with_m_100() {
+    let m = model(10, 10, Fading::LosOnly);
+    let su = Point3::new(-200.0, 0.0, 25.0);
+    let irs = Point3::new(305.0, 205.0, 100.0);
+    let user = Point3::new(305.0, 205.0, 0.0);
+    let (g, h) = links(&m, &irs, &su, &user, 0);
+    assert!((g.distance_m() - 550.16).abs() < 0.01);
+    assert_eq!(h.distance_m(), 100.0);
+    let mut th = m.phases();
+    th.set_geometric(&g, &h, 10);
+    let snr_db = 10.0 * m.snr(&g, &th, &h).log10();
+    let rate = m.rate_bps(&g, &th, &h, false) / 1e6;
+    // P = 15 W, B sigma^2 = -111 dBm, Psi = 90.29 + 74 dB, M^2 = 40 dB.
+    assert!((snr_db - 28.46).abs() < 0.02, "snr {snr_db} dB");
+    assert!((rate - 18.92).abs() < 0.02, "rate {rate} Mbit/s");
+    assert_eq!(m.rate_bps(&g, &th, &h, true), 0.0);
+}
+
+#[test]
+fn rician_draws_are_reproducible_and_have_unit_nlos_power() {
+    let m = model(32, 32, Fading::Rician);
+    let (su, irs, user) = (Point3::new(0.0, 0.0, 0.0), Point3::new(100.0, 0.0, 0.0), Point3::new(100.0, 0.0, 50.0));
+    let (g1, _) = links(&m, &irs, &su, &user, 7);
+    let (g2, _) = links(&m, &irs, &su, &user, 7);
+    assert_eq!(g1.channel(), g2.channel());
+    // E|g_i - a sqrt(k/(1+k)) g_los,i|^2 = a^2 / (1 + k).
+    let a = g1.amplitude();
+    let w = a * (10.0f64 / 11.0).sqrt();
+    let p: f64 = g1.channel().iter().zip(g1.los()).map(|(f, l)| (f - l * w).norm_sqr()).sum::<f64>() / 1024.0;
+    let want = a * a / 11.0;
+    assert!((p / want - 1.0).abs() < 0.1, "nlos power ratio {}", p / want);
+}
+
+#[test]
+fn tdma_gives_each_user_its_own_aligned_rate_and_zero_when_blocked() {
+    let m = model(10, 10, Fading::LosOnly);
+    let su = Point3::new(-200.0, 0.0, 25.0);
+    let irs = Point3::new(305.0, 205.0, 100.0);
+    let mut rng = ChaCha8Rng::seed_from_u64(0);
+    let mut g = m.link();
+    m.update_link(&mut g, &irs, &su, &mut rng);
+    let users: Vec<Link> =
+        [Point3::new(305.0, 205.0, 0.0), Point3::new(305.0, 405.0, 0.0), Point3::new(305.0, 105.0, 0.0)]
+            .iter()
+            .map(|p| {
+                let mut h = m.link();
+                m.update_link(&mut h, &irs, p, &mut rng);
+                h
+            })
+            .collect();
+    let mut phases = vec![m.phases(); 3];
+    let mut rates = [0.0; 3];
+    m.tdma_rates(&g, &users, false, &[false, true, false], PhaseControl::Geometric, &mut phases, &mut rng, &mut rates)
+        .unwrap();
+    assert_eq!(rates[1], 0.0);
+    assert!(rates[0] > rates[2] && rates[2] > 0.0, "{rates:?}");
+    assert!(matches!(
+        m.tdma_rates(&g, &users, false, &[false], PhaseControl::Zero, &mut phases, &mut rng, &mut rates),
+        Err(ChannelError::Length { field: "user_blocked", .. })
+    ));
+}
+
+#[test]
+fn bad_configs_and_phases_get_typed_errors() {
+    let bad = |c: ChannelConfig| ChannelModel::new(c).unwrap_err();
+    let d = ChannelConfig::default;
+    assert!(matches!(
+        bad(ChannelConfig { carrier_hz: 0.0, ..d() }),
+        ChannelError::InvalidValue { field: "carrier_hz", .. }
+    ));
+    assert!(matches!(bad(ChannelConfig { rows: 0, ..d() }), ChannelError::InvalidValue { field: "rows", .. }));
+    assert!(matches!(
+        bad(ChannelConfig { rician_k: -1.0, ..d() }),
+        ChannelError::InvalidValue { field: "rician_k", .. }
+    ));
+    assert!(matches!(
+        bad(ChannelConfig { bandwidth_hz: f64::NAN, ..d() }),
+        ChannelError::InvalidValue { field: "bandwidth_hz", .. }
+    ));
+    assert!(matches!(
+        bad(ChannelConfig { noise_psd_dbm_hz: f64::INFINITY, ..d() }),
+        ChannelError::InvalidValue { field: "noise_psd_dbm_hz", .. }
+    ));
+    let mut p = PhaseShifts::zeros(4);
+    assert!(matches!(p.set_angles(&[0.0; 3]), Err(ChannelError::Length { field: "phases", got: 3, expected: 4 })));
+    assert!(matches!(
+        p.set_angles(&[0.0, f64::NAN, 0.0, 0.0]),
+        Err(ChannelError::InvalidValue { field: "phases", .. })
+    ));
+}

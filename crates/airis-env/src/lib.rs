@@ -1,0 +1,47 @@
+//! # airis-env: Gymnasium-shaped environments
+//!
+//! A Gymnasium-shaped [`Env`] trait with Box spaces, a vectorised env, wrappers and
+//! an env checker; the UAV-IRS MDP of the EPPO paper ([`UavIrsEnv`], 1 to 8 users,
+//! with phase control or learned phases); and an exact port of Pendulum-v1 as the
+//! standard sanity task. It knows nothing of neural networks.
+//!
+//! ## Example
+//! ```
+//! use airis_env::{Env, UavIrsConfig, UavIrsEnv, check_env};
+//! let mut env = UavIrsEnv::new(UavIrsConfig::multi_user(3)?)?;
+//! check_env(&mut env, 0, 400).unwrap();
+//! let (obs, _) = env.reset(Some(42));
+//! assert_eq!(obs.len(), 3 + 2 * 3);
+//! let s = env.step(&[1.0, 0.0, 0.0])?;
+//! assert_eq!(s.info.rates_mbps.len(), 3);
+//! assert!(s.reward.is_finite());
+//! # Ok::<(), airis_env::EnvError>(())
+//! ```
+//!
+//! ## Modules
+//! - [`env`](mod@env) — the trait, [`Step`] and [`StepInfo`].
+//! - [`space`] — [`BoxSpace`].
+//! - [`vector`] — [`VecEnv`].
+//! - [`check`] — [`check_env`].
+//! - [`wrappers`] — time limit, normalisation, action rescale, episode statistics.
+//! - [`pendulum`] — Pendulum-v1.
+//! - [`uav_irs`] — the paper's MDP, its config and Jain fairness.
+
+pub mod check;
+pub mod env;
+pub mod error;
+pub mod pendulum;
+pub mod space;
+pub mod uav_irs;
+pub mod vector;
+pub mod wrappers;
+
+pub use check::{CheckError, CheckReport, check_env};
+pub use env::{Env, NoInfo, Step, StepInfo};
+pub use error::EnvError;
+pub use pendulum::Pendulum;
+pub use space::BoxSpace;
+pub use uav_irs::config::{DEFAULT_USER_STARTS_M, MAX_USERS, PhaseMode, UavIrsConfig};
+pub use uav_irs::env::{UavIrsEnv, UavIrsInfo};
+pub use uav_irs::fairness::jain_index;
+pub use vector::{EpisodeAccumulator, EpisodeRecord, VecEnv};

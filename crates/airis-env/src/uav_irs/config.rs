@@ -1,0 +1,194 @@
+//! The UAV-IRS scenario config: serde, from TOML or JSON, validated once.
+
+use crate::error::EnvError;
+use airis_channel::{ChannelConfig, PhaseControl};
+use airis_energy::PropulsionConfig;
+use airis_geom::CityConfig;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// Where the IRS phases come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum PhaseMode {
+    /// Phase control: the env sets the phases by `phase_control` (geometric by
+    /// default); the action is the 3-D displacement.
+    #[default]
+    Control,
+    /// Learned phases: the action is `3 + M`-dimensional; entries `3..` map to
+    /// `omega_i = pi a_i`.
+    Learned,
+}
+
+/// The default user starts, in metres on the ground: the paper's three
+/// ((305, 205), (305, 405), (305, 105)), then our choices for users 4 to 8.
+pub const DEFAULT_USER_STARTS_M: [[f64; 2]; 8] = [
+    [305.0, 205.0],
+    [305.0, 405.0],
+    [305.0, 105.0],
+    [105.0, 305.0],
+    [505.0, 305.0],
+    [105.0, 105.0],
+    [505.0, 505.0],
+    [205.0, 505.0],
+];
+
+/// Most users a scenario may have.
+pub const MAX_USERS: usize = 8;
+
+/// A UAV-IRS scenario. Defaults: the paper's single-user scenario (model.md).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct UavIrsConfig {
+    /// The city: area, flight box, roads and building draw.
+    pub city: CityConfig,
+    /// Optional buildings JSON file that replaces the drawn buildings.
+    pub buildings_file: Option<PathBuf>,
+    /// The channel.
+    pub channel: ChannelConfig,
+    /// The propulsion model.
+    pub energy: PropulsionConfig,
+    /// Source user position (x, y, z), in metres (default (-200, 0, 25)).
+    pub source_m: [f64; 3],
+    /// Ground users' start positions (x, y), in metres, on road centre lines
+    /// (default one user at (305, 205)). 1 to 8 users.
+    pub users_m: Vec<[f64; 2]>,
+    /// Users' walking speed, in m/s (default 2).
+    pub user_speed_m_s: f64,
+    /// Largest UAV displacement per slot D_max, in metres (default 30).
+    pub max_displacement_m: f64,
+    /// Slot length t_d, in seconds (default 1).
+    pub slot_s: f64,
+    /// Episode length T, in slots, then truncation (default 300).
+    pub horizon: usize,
+    /// Out-of-bounds penalty p_o, in reward units (default 0.04).
+    pub penalty: f64,
+    /// Phase source (default control).
+    pub phase_mode: PhaseMode,
+    /// Strategy in control mode (default geometric; also csi_optimal, random, zero).
+    pub phase_control: PhaseControl,
+    /// Append the time fraction t / T to the observation (default false).
+    pub time_in_obs: bool,
+}
+
+impl Default for UavIrsConfig {
+    fn default() -> Self {
+        Self {
+            city: CityConfig::default(),
+            buildings_file: None,
+            channel: ChannelConfig::default(),
+            energy: PropulsionConfig::default(),
+            source_m: [-200.0, 0.0, 25.0],
+            users_m: vec![DEFAULT_USER_STARTS_M[0]],
+            user_speed_m_s: 2.0,
+            max_displacement_m: 30.0,
+            slot_s: 1.0,
+            horizon: 300,
+            penalty: 0.04,
+            phase_mode: PhaseMode::Control,
+            phase_control: PhaseControl::Geometric,
+            time_in_obs: false,
+        }
+    }
+}
+
+fn cfg_err(field: impl Into<String>, reason: impl Into<String>) -> EnvError {
+    EnvError::Config { field: field.into(), reason: reason.into() }
+}
+
+impl UavIrsConfig {
+    /// The paper's single-user scenario.
+    pub fn single_user() -> Self {
+        Self::default()
+    }
+
+    /// `n` users (1 to 8) at the default starts.
+    pub fn multi_user(n: usize) -> Result<Self, EnvError> {
+        if n == 0 || n > MAX_USERS {
+            return Err(cfg_err("users_m", format!("{n} users requested: must be 1 to {MAX_USERS}")));
+        }
+        Ok(Self { users_m: DEFAULT_USER_STARTS_M[..n].to_vec(), ..Self::default() })
+    }
+
+    /// Parses a TOML document.
+    pub fn from_toml_str(s: &str) -> Result<Self, EnvError> {
+        let c: Self = toml::from_str(s).map_err(|e| EnvError::File { path: "<toml>".into(), reason: e.to_string() })?;
+        c.validate()?;
+        Ok(c)
+    }
+
+    /// Parses a JSON document.
+    pub fn from_json_str(s: &str) -> Result<Self, EnvError> {
+        let c: Self =
+            serde_json::from_str(s).map_err(|e| EnvError::File { path: "<json>".into(), reason: e.to_string() })?;
+        c.validate()?;
+        Ok(c)
+    }
+
+    /// Reads a `.toml` or `.json` file (by extension; anything else is read as TOML).
+    pub fn from_file(path: impl AsRef<Path>) -> Result<Self, EnvError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| EnvError::File { path: path.display().to_string(), reason: e.to_string() })?;
+        let r = if path.extension().is_some_and(|e| e == "json") {
+            Self::from_json_str(&text)
+        } else {
+            Self::from_toml_str(&text)
+        };
+        r.map_err(|e| match e {
+            EnvError::File { reason, .. } => EnvError::File { path: path.display().to_string(), reason },
+            other => other,
+        })
+    }
+
+    /// The config as TOML.
+    pub fn to_toml(&self) -> String {
+        toml::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// Checks the fields this struct owns and those of its parts (city, channel,
+    /// energy). Users must start on a road centre line inside the area.
+    pub fn validate(&self) -> Result<(), EnvError> {
+        self.city.validate()?;
+        self.channel.validate()?;
+        self.energy.validate()?;
+        if self.source_m.iter().any(|v| !v.is_finite()) {
+            return Err(cfg_err("source_m", "every coordinate must be finite"));
+        }
+        if self.users_m.is_empty() || self.users_m.len() > MAX_USERS {
+            return Err(cfg_err("users_m", format!("{} users: must be 1 to {MAX_USERS}", self.users_m.len())));
+        }
+        for (i, u) in self.users_m.iter().enumerate() {
+            if u.iter().any(|v| !v.is_finite()) {
+                return Err(cfg_err(format!("users_m[{i}]"), "coordinates must be finite"));
+            }
+            if u[0] < 0.0 || u[0] > self.city.size_x_m || u[1] < 0.0 || u[1] > self.city.size_y_m {
+                return Err(cfg_err(
+                    format!("users_m[{i}]"),
+                    format!(
+                        "({}, {}) lies outside the area [0, {}] x [0, {}]",
+                        u[0], u[1], self.city.size_x_m, self.city.size_y_m
+                    ),
+                ));
+            }
+        }
+        let pos = |field: &str, v: f64| {
+            if v.is_finite() && v > 0.0 { Ok(()) } else { Err(cfg_err(field, format!("{v}: must be finite and > 0"))) }
+        };
+        pos("max_displacement_m", self.max_displacement_m)?;
+        pos("slot_s", self.slot_s)?;
+        if !(self.user_speed_m_s.is_finite() && self.user_speed_m_s >= 0.0) {
+            return Err(cfg_err("user_speed_m_s", format!("{}: must be finite and >= 0", self.user_speed_m_s)));
+        }
+        if !(self.penalty.is_finite() && self.penalty >= 0.0) {
+            return Err(cfg_err("penalty", format!("{}: must be finite and >= 0", self.penalty)));
+        }
+        if self.horizon == 0 {
+            return Err(cfg_err("horizon", "0: must be at least 1 slot"));
+        }
+        if self.phase_mode == PhaseMode::Control && self.phase_control == PhaseControl::External {
+            return Err(cfg_err("phase_control", "external needs phase_mode = \"learned\""));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,387 @@
+//! The paper's MDP: one UAV carrying an IRS serves 1 to 8 walking users.
+//!
+//! Implementation details (model.md, "Decision process"):
+//! 1. Observation: UAV (x, y, z), then each user's (x, y), each scaled to [-1, 1]
+//!    by the flight-box bounds; then `t / T` if `time_in_obs`. Users' z (always 0)
+//!    is left out.
+//! 2. Action: `a in [-1, 1]^3` (control mode) or `[-1, 1]^(3+M)` (learned mode).
+//!    Entries outside [-1, 1] are clipped. The displacement is `D_max a_{0..3}`,
+//!    scaled to norm `D_max` when `||a_{0..3}|| > 1` (paper C1). Learned phases are
+//!    `omega_i = pi a_{3+i}`. NaN or infinite entries are an error.
+//! 3. A move that leaves the flight box is clipped to it and counts as a violation.
+//!    Energy is charged for the displacement actually flown (Eq. E2).
+//! 4. Users then walk `v_u t_d` metres along the roads.
+//! 5. Line of sight on both hops (SU-UAV and UAV-user) from airis-geom. A blocked
+//!    hop gives rate 0; its fading is then not drawn (the RNG stream depends on
+//!    blockage, deterministically).
+//! 6. TDMA rates with the phases set per served user (control) or the learned
+//!    phases for everyone.
+//! 7. Reward `r_t = xi_t sum_u R_{u,t} / E_t - p_o 1[violation]` in Mbit/s per joule
+//!    (model.md Eq. M1), `xi_t` Jain's index; the rate term is 0 when no user has
+//!    an unblocked link.
+//! 8. The episode truncates after T slots and never terminates.
+//! 9. Reset: the UAV starts uniformly in the flight box, users at their starts with
+//!    random headings, all from the episode RNG (`ChaCha8Rng`), which also draws the
+//!    fading and the users' turns. The city has its own seed and stays fixed.
+
+use super::config::{PhaseMode, UavIrsConfig};
+use super::fairness::jain_index;
+use crate::env::{Env, Step, StepInfo};
+use crate::error::{EnvError, check_action};
+use crate::space::BoxSpace;
+use airis_channel::{ChannelModel, Link, PhaseControl, PhaseShifts};
+use airis_energy::PropulsionModel;
+use airis_geom::{City, Point2, Point3, Walker};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+
+/// What one step of [`UavIrsEnv`] reports.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct UavIrsInfo {
+    /// Slot index after this step (0 after reset).
+    pub t: usize,
+    /// Each user's rate, in Mbit/s.
+    pub rates_mbps: Vec<f64>,
+    /// Whether each user's UAV-user hop is clear.
+    pub user_los: Vec<bool>,
+    /// Whether the SU-UAV hop is clear.
+    pub source_los: bool,
+    /// Propulsion energy of the slot, in joules.
+    pub energy_j: f64,
+    /// Whether the move was clipped at the flight box.
+    pub violation: bool,
+    /// Jain's index over the users' rates.
+    pub fairness: f64,
+    /// The reward's rate term `xi sum R / E`, in Mbit/s per joule.
+    pub rate_term: f64,
+    /// UAV position, in metres.
+    pub uav_m: [f64; 3],
+    /// Users' positions, in metres (z = 0).
+    pub users_m: Vec<[f64; 3]>,
+    /// The IRS phases used for each user, in radians.
+    pub phases: Vec<PhaseShifts>,
+}
+
+impl StepInfo for UavIrsInfo {
+    fn scalar_names(&self) -> Vec<String> {
+        let mut v: Vec<String> = ["rate_sum_mbps", "energy_j", "violation", "fairness", "source_los"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        v.extend((0..self.rates_mbps.len()).map(|u| format!("rate_u{u}_mbps")));
+        v
+    }
+
+    fn scalars(&self, out: &mut [f64]) {
+        out[0] = self.rates_mbps.iter().sum();
+        out[1] = self.energy_j;
+        out[2] = self.violation as u8 as f64;
+        out[3] = self.fairness;
+        out[4] = self.source_los as u8 as f64;
+        for (o, r) in out[5..].iter_mut().zip(&self.rates_mbps) {
+            *o = *r;
+        }
+    }
+}
+
+/// The UAV-IRS environment.
+///
+/// ```
+/// use airis_env::{Env, UavIrsConfig, UavIrsEnv};
+/// let mut env = UavIrsEnv::new(UavIrsConfig::single_user())?;
+/// let (obs, _) = env.reset(Some(0));
+/// assert_eq!(obs.len(), 5);
+/// let s = env.step(&[0.0, 0.0, 0.0])?; // hover
+/// assert!((s.info.energy_j - 288.06).abs() < 1e-9);
+/// # Ok::<(), airis_env::EnvError>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct UavIrsEnv {
+    cfg: UavIrsConfig,
+    city: City,
+    channel: ChannelModel,
+    energy: PropulsionModel,
+    source: Point3,
+    box_lo: Point3,
+    box_hi: Point3,
+    obs_space: BoxSpace,
+    act_space: BoxSpace,
+    rng: ChaCha8Rng,
+    uav: Point3,
+    walkers: Vec<Walker>,
+    g: Link,
+    h: Vec<Link>,
+    user_blocked: Vec<bool>,
+    rates_bps: Vec<f64>,
+    obs: Vec<f64>,
+    info: UavIrsInfo,
+    t: usize,
+    needs_reset: bool,
+}
+
+impl UavIrsEnv {
+    /// Validates `cfg`, builds (or loads) the city and the models.
+    pub fn new(cfg: UavIrsConfig) -> Result<Self, EnvError> {
+        cfg.validate()?;
+        let city = match &cfg.buildings_file {
+            Some(p) => City::from_json_file(&cfg.city, p)?,
+            None => City::generate(&cfg.city)?,
+        };
+        for (i, u) in cfg.users_m.iter().enumerate() {
+            if !city.roads().is_on_road(&Point2::new(u[0], u[1])) {
+                return Err(EnvError::Config {
+                    field: format!("users_m[{i}]"),
+                    reason: format!("({}, {}) is not on a road centre line", u[0], u[1]),
+                });
+            }
+        }
+        let channel = ChannelModel::new(cfg.channel)?;
+        let energy = PropulsionModel::new(cfg.energy)?;
+        let (box_lo, box_hi) = city.flight_box();
+        let n = cfg.users_m.len();
+        let m = channel.elements();
+        let obs_dim = 3 + 2 * n + cfg.time_in_obs as usize;
+        let act_dim = 3 + if cfg.phase_mode == PhaseMode::Learned { m } else { 0 };
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let walkers = cfg
+            .users_m
+            .iter()
+            .map(|u| city.roads().spawn(Point2::new(u[0], u[1]), &mut rng))
+            .collect::<Result<Vec<_>, _>>()?;
+        let info = UavIrsInfo {
+            t: 0,
+            rates_mbps: vec![0.0; n],
+            user_los: vec![false; n],
+            source_los: false,
+            energy_j: 0.0,
+            violation: false,
+            fairness: 0.0,
+            rate_term: 0.0,
+            uav_m: [0.0; 3],
+            users_m: vec![[0.0; 3]; n],
+            phases: vec![channel.phases(); n],
+        };
+        Ok(Self {
+            source: Point3::from(cfg.source_m),
+            obs_space: BoxSpace::uniform(obs_dim, -1.0, 1.0),
+            act_space: BoxSpace::uniform(act_dim, -1.0, 1.0),
+            rng,
+            uav: box_lo,
+            walkers,
+            g: channel.link(),
+            h: vec![channel.link(); n],
+            user_blocked: vec![true; n],
+            rates_bps: vec![0.0; n],
+            obs: vec![0.0; obs_dim],
+            info,
+            t: 0,
+            needs_reset: true,
+            box_lo,
+            box_hi,
+            cfg,
+            city,
+            channel,
+            energy,
+        })
+    }
+
+    /// The scenario config.
+    pub fn config(&self) -> &UavIrsConfig {
+        &self.cfg
+    }
+
+    /// The city.
+    pub fn city(&self) -> &City {
+        &self.city
+    }
+
+    /// The channel model.
+    pub fn channel(&self) -> &ChannelModel {
+        &self.channel
+    }
+
+    /// The propulsion model.
+    pub fn energy(&self) -> &PropulsionModel {
+        &self.energy
+    }
+
+    /// Number of users.
+    pub fn users(&self) -> usize {
+        self.walkers.len()
+    }
+
+    /// The UAV position, in metres.
+    pub fn uav(&self) -> Point3 {
+        self.uav
+    }
+
+    /// The last info.
+    pub fn info(&self) -> &UavIrsInfo {
+        &self.info
+    }
+
+    /// Puts the UAV at `p` (clipped to the flight box), for hand-built scenarios
+    /// and tests; returns the new observation.
+    pub fn set_uav(&mut self, p: Point3) -> &[f64] {
+        self.uav = Point3::new(
+            p.x.clamp(self.box_lo.x, self.box_hi.x),
+            p.y.clamp(self.box_lo.y, self.box_hi.y),
+            p.z.clamp(self.box_lo.z, self.box_hi.z),
+        );
+        self.write_obs();
+        &self.obs
+    }
+
+    fn scale(v: f64, lo: f64, hi: f64) -> f64 {
+        if hi > lo { 2.0 * (v - lo) / (hi - lo) - 1.0 } else { 0.0 }
+    }
+
+    fn write_obs(&mut self) {
+        let (lo, hi) = (self.box_lo, self.box_hi);
+        self.obs[0] = Self::scale(self.uav.x, lo.x, hi.x);
+        self.obs[1] = Self::scale(self.uav.y, lo.y, hi.y);
+        self.obs[2] = Self::scale(self.uav.z, lo.z, hi.z);
+        for (k, w) in self.walkers.iter().enumerate() {
+            self.obs[3 + 2 * k] = Self::scale(w.position.x, lo.x, hi.x);
+            self.obs[4 + 2 * k] = Self::scale(w.position.y, lo.y, hi.y);
+        }
+        if self.cfg.time_in_obs {
+            let last = self.obs.len() - 1;
+            self.obs[last] = self.t as f64 / self.cfg.horizon as f64;
+        }
+        self.info.t = self.t;
+        self.info.uav_m = [self.uav.x, self.uav.y, self.uav.z];
+        for (p, w) in self.info.users_m.iter_mut().zip(&self.walkers) {
+            *p = [w.position.x, w.position.y, 0.0];
+        }
+    }
+}
+
+impl Env for UavIrsEnv {
+    type Info = UavIrsInfo;
+
+    fn observation_space(&self) -> &BoxSpace {
+        &self.obs_space
+    }
+
+    fn action_space(&self) -> &BoxSpace {
+        &self.act_space
+    }
+
+    fn reset(&mut self, seed: Option<u64>) -> (&[f64], &UavIrsInfo) {
+        if let Some(s) = seed {
+            self.rng = ChaCha8Rng::seed_from_u64(s);
+        }
+        let (lo, hi) = (self.box_lo, self.box_hi);
+        self.uav = Point3::new(
+            self.rng.random_range(lo.x..=hi.x),
+            self.rng.random_range(lo.y..=hi.y),
+            self.rng.random_range(lo.z..=hi.z),
+        );
+        for (w, u) in self.walkers.iter_mut().zip(&self.cfg.users_m) {
+            // The starts were checked in `new`, so spawn cannot fail here.
+            if let Ok(nw) = self.city.roads().spawn(Point2::new(u[0], u[1]), &mut self.rng) {
+                *w = nw;
+            }
+        }
+        self.t = 0;
+        self.needs_reset = false;
+        self.info.rates_mbps.fill(0.0);
+        self.info.user_los.fill(false);
+        self.info.source_los = false;
+        self.info.energy_j = 0.0;
+        self.info.violation = false;
+        self.info.fairness = 0.0;
+        self.info.rate_term = 0.0;
+        for p in &mut self.info.phases {
+            p.set_zero();
+        }
+        self.write_obs();
+        (&self.obs, &self.info)
+    }
+
+    fn step(&mut self, action: &[f64]) -> Result<Step<'_, UavIrsInfo>, EnvError> {
+        check_action(action, self.act_space.dim())?;
+        if self.needs_reset {
+            return Err(EnvError::NeedsReset(if self.t == 0 { "before the first reset" } else { "after truncation" }));
+        }
+        let cfg = &self.cfg;
+        // 1. Move the UAV (C1), clip to the box.
+        let mut a = [action[0].clamp(-1.0, 1.0), action[1].clamp(-1.0, 1.0), action[2].clamp(-1.0, 1.0)];
+        let norm = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+        if norm > 1.0 {
+            a.iter_mut().for_each(|v| *v /= norm);
+        }
+        let d = cfg.max_displacement_m;
+        let want = Point3::new(self.uav.x + d * a[0], self.uav.y + d * a[1], self.uav.z + d * a[2]);
+        let (lo, hi) = (self.box_lo, self.box_hi);
+        let new = Point3::new(want.x.clamp(lo.x, hi.x), want.y.clamp(lo.y, hi.y), want.z.clamp(lo.z, hi.z));
+        let violation = new != want;
+        let flown = new - self.uav;
+        self.uav = new;
+        let v_h = (flown.x * flown.x + flown.y * flown.y).sqrt() / cfg.slot_s;
+        let v_v = flown.z.abs() / cfg.slot_s;
+        let energy_j = self.energy.power_unchecked(v_h, v_v) * cfg.slot_s;
+        // 2. Users walk.
+        let walk = cfg.user_speed_m_s * cfg.slot_s;
+        for w in &mut self.walkers {
+            self.city.roads().advance(w, walk, &mut self.rng);
+        }
+        // 3. Line of sight on both hops.
+        let los = self.city.los();
+        let source_blocked = los.is_blocked(&self.source, &self.uav);
+        for (b, w) in self.user_blocked.iter_mut().zip(&self.walkers) {
+            *b = los.is_blocked(&Point3::new(w.position.x, w.position.y, 0.0), &self.uav);
+        }
+        // 4. Channel and TDMA rates.
+        let any_link = !source_blocked && self.user_blocked.iter().any(|b| !b);
+        if any_link {
+            self.channel.update_link(&mut self.g, &self.uav, &self.source, &mut self.rng);
+        }
+        let control = match cfg.phase_mode {
+            PhaseMode::Control => cfg.phase_control,
+            PhaseMode::Learned => {
+                let pi = std::f64::consts::PI;
+                // Entries are finite (checked above) and clipped to [-1, 1].
+                let (first, rest) = self.info.phases.split_at_mut(1);
+                first[0].set_angles_iter(action[3..].iter().map(|v| pi * v.clamp(-1.0, 1.0)));
+                for p in rest {
+                    p.clone_from(&first[0]);
+                }
+                PhaseControl::External
+            }
+        };
+        for (k, w) in self.walkers.iter().enumerate() {
+            if any_link && !self.user_blocked[k] {
+                let user = Point3::new(w.position.x, w.position.y, 0.0);
+                self.channel.update_link(&mut self.h[k], &self.uav, &user, &mut self.rng);
+                self.info.phases[k].apply(control, &self.g, &self.h[k], self.channel.upa().cols, &mut self.rng);
+                self.rates_bps[k] = self.channel.rate_bps(&self.g, &self.info.phases[k], &self.h[k], false);
+            } else {
+                self.rates_bps[k] = 0.0;
+            }
+        }
+        // 5. Reward (M1).
+        for (r, b) in self.info.rates_mbps.iter_mut().zip(&self.rates_bps) {
+            *r = b / 1e6;
+        }
+        let fairness = jain_index(&self.info.rates_mbps);
+        let rate_sum: f64 = self.info.rates_mbps.iter().sum();
+        let rate_term = if any_link { fairness * rate_sum / energy_j } else { 0.0 };
+        let reward = rate_term - if violation { cfg.penalty } else { 0.0 };
+        self.t += 1;
+        let truncated = self.t >= cfg.horizon;
+        self.needs_reset = truncated;
+        for (l, b) in self.info.user_los.iter_mut().zip(&self.user_blocked) {
+            *l = !b;
+        }
+        self.info.source_los = !source_blocked;
+        self.info.energy_j = energy_j;
+        self.info.violation = violation;
+        self.info.fairness = fairness;
+        self.info.rate_term = rate_term;
+        self.write_obs();
+        Ok(Step { obs: &self.obs, reward, terminated: false, truncated, info: &self.info })
+    }
+}

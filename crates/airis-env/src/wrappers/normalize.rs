@@ -1,0 +1,125 @@
+use crate::env::{Env, Step};
+use crate::error::EnvError;
+use crate::space::BoxSpace;
+use serde::{Deserialize, Serialize};
+
+/// Running mean and variance (Chan et al.'s parallel update, as Gymnasium's
+/// `RunningMeanStd`), saveable with serde.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunningMeanStd {
+    /// Per-dimension mean.
+    pub mean: Vec<f64>,
+    /// Per-dimension (population) variance.
+    pub var: Vec<f64>,
+    /// Number of samples seen (starts at 1e-4, as Gymnasium).
+    pub count: f64,
+}
+
+impl RunningMeanStd {
+    /// Mean 0, variance 1, count 1e-4.
+    pub fn new(dim: usize) -> Self {
+        Self { mean: vec![0.0; dim], var: vec![1.0; dim], count: 1e-4 }
+    }
+
+    /// Adds one sample.
+    pub fn update(&mut self, x: &[f64]) {
+        let total = self.count + 1.0;
+        for ((m, v), &xi) in self.mean.iter_mut().zip(self.var.iter_mut()).zip(x) {
+            let delta = xi - *m;
+            let new_mean = *m + delta / total;
+            let m2 = *v * self.count + delta * delta * self.count / total;
+            *m = new_mean;
+            *v = m2 / total;
+        }
+        self.count = total;
+    }
+
+    /// Writes `clip((x - mean) / sqrt(var + eps), -clip, clip)` into `out`.
+    pub fn normalize(&self, x: &[f64], eps: f64, clip: f64, out: &mut [f64]) {
+        for (o, ((xi, m), v)) in out.iter_mut().zip(x.iter().zip(&self.mean).zip(&self.var)) {
+            *o = ((xi - m) / (v + eps).sqrt()).clamp(-clip, clip);
+        }
+    }
+}
+
+/// Normalises observations by a running mean and variance (Gymnasium's
+/// `NormalizeObservation`, with clipping to `[-clip, clip]`). Updating can be
+/// frozen for evaluation; the statistics can be saved and restored.
+#[derive(Debug, Clone)]
+pub struct NormalizeObservation<E> {
+    env: E,
+    stats: RunningMeanStd,
+    /// Whether to update the statistics on each observation.
+    pub training: bool,
+    /// Added to the variance (default 1e-8).
+    pub epsilon: f64,
+    /// Clip bound of normalised values (default 10).
+    pub clip: f64,
+    buf: Vec<f64>,
+    space: BoxSpace,
+}
+
+impl<E: Env> NormalizeObservation<E> {
+    /// Wraps `env` with fresh statistics.
+    pub fn new(env: E) -> Self {
+        let dim = env.observation_space().dim();
+        let clip = 10.0;
+        Self {
+            env,
+            stats: RunningMeanStd::new(dim),
+            training: true,
+            epsilon: 1e-8,
+            clip,
+            buf: vec![0.0; dim],
+            space: BoxSpace::uniform(dim, -clip, clip),
+        }
+    }
+
+    /// The statistics, to save.
+    pub fn stats(&self) -> &RunningMeanStd {
+        &self.stats
+    }
+
+    /// Restores saved statistics (their dimension must match).
+    pub fn set_stats(&mut self, stats: RunningMeanStd) -> Result<(), EnvError> {
+        if stats.mean.len() != self.buf.len() || stats.var.len() != self.buf.len() {
+            return Err(EnvError::Config {
+                field: "stats".into(),
+                reason: format!("dimension {} does not match the observation's {}", stats.mean.len(), self.buf.len()),
+            });
+        }
+        self.stats = stats;
+        Ok(())
+    }
+
+    fn process(stats: &mut RunningMeanStd, training: bool, eps: f64, clip: f64, obs: &[f64], buf: &mut [f64]) {
+        if training {
+            stats.update(obs);
+        }
+        stats.normalize(obs, eps, clip, buf);
+    }
+}
+
+impl<E: Env> Env for NormalizeObservation<E> {
+    type Info = E::Info;
+
+    fn observation_space(&self) -> &BoxSpace {
+        &self.space
+    }
+
+    fn action_space(&self) -> &BoxSpace {
+        self.env.action_space()
+    }
+
+    fn reset(&mut self, seed: Option<u64>) -> (&[f64], &E::Info) {
+        let (obs, info) = self.env.reset(seed);
+        Self::process(&mut self.stats, self.training, self.epsilon, self.clip, obs, &mut self.buf);
+        (&self.buf, info)
+    }
+
+    fn step(&mut self, action: &[f64]) -> Result<Step<'_, E::Info>, EnvError> {
+        let s = self.env.step(action)?;
+        Self::process(&mut self.stats, self.training, self.epsilon, self.clip, s.obs, &mut self.buf);
+        Ok(Step { obs: &self.buf, reward: s.reward, terminated: s.terminated, truncated: s.truncated, info: s.info })
+    }
+}

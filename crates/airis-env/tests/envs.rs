@@ -1,0 +1,355 @@
+//! Tests of the UAV-IRS env, Pendulum-v1, the vectorised env and the wrappers.
+
+use airis_channel::Fading;
+use airis_env::wrappers::{EpisodeStatistics, NormalizeObservation, RescaleAction, TimeLimit};
+use airis_env::{Env, EnvError, Pendulum, PhaseMode, UavIrsConfig, UavIrsEnv, VecEnv, check_env, jain_index};
+use airis_geom::{Point3, RoadNetwork};
+use proptest::prelude::*;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+fn los_only(mut cfg: UavIrsConfig) -> UavIrsConfig {
+    cfg.channel.fading = Fading::LosOnly;
+    cfg
+}
+
+/// A UAV position near the first user's start with line of sight on both hops.
+fn clear_spot(env: &UavIrsEnv) -> Point3 {
+    let su = Point3::from(env.config().source_m);
+    let [ux, uy] = env.config().users_m[0];
+    let user = Point3::new(ux, uy, 0.0);
+    for dz in [100.0, 110.0, 90.0, 119.0, 81.0] {
+        for dx in (-60..=60).step_by(5) {
+            for dy in (-60..=60).step_by(5) {
+                let p = Point3::new(ux + dx as f64, uy + dy as f64, dz);
+                if !env.city().los().is_blocked(&su, &p) && !env.city().los().is_blocked(&user, &p) {
+                    return p;
+                }
+            }
+        }
+    }
+    panic!("no clear spot near the user in this city");
+}
+
+#[test]
+fn check_env_passes_on_every_env() {
+    check_env(&mut Pendulum::new(), 0, 450).unwrap();
+    check_env(&mut UavIrsEnv::new(UavIrsConfig::single_user()).unwrap(), 1, 700).unwrap();
+    check_env(&mut UavIrsEnv::new(UavIrsConfig::multi_user(5).unwrap()).unwrap(), 2, 400).unwrap();
+    let learned = UavIrsConfig { phase_mode: PhaseMode::Learned, ..UavIrsConfig::multi_user(2).unwrap() };
+    check_env(&mut UavIrsEnv::new(learned).unwrap(), 3, 400).unwrap();
+    // Running statistics carry over between episodes by design; check with them frozen.
+    let mut norm = NormalizeObservation::new(Pendulum::new());
+    norm.reset(Some(9));
+    for _ in 0..50 {
+        norm.step(&[0.3]).unwrap();
+    }
+    norm.training = false;
+    check_env(&mut norm, 4, 300).unwrap();
+    check_env(&mut RescaleAction::new(TimeLimit::new(Pendulum::new(), 50), -1.0, 1.0).unwrap(), 5, 300).unwrap();
+}
+
+#[test]
+fn reward_equals_the_hand_computed_value_for_a_fixed_los_geometry() {
+    // Deterministic LoS mode; the UAV hovers right above the user's start.
+    let mut env =
+        UavIrsEnv::new(los_only(UavIrsConfig { user_speed_m_s: 0.0, ..UavIrsConfig::single_user() })).unwrap();
+    env.reset(Some(0));
+    let p = clear_spot(&env);
+    env.set_uav(p);
+    let s = env.step(&[0.0, 0.0, 0.0]).unwrap();
+    assert!(s.info.source_los && s.info.user_los[0], "this geometry must be LoS on both hops");
+    // By hand: Psi(d) = 30 + 22 log10(d), gain M a_SI a_IE with M = 100.
+    let d_si = (p - Point3::new(-200.0, 0.0, 25.0)).norm();
+    let d_ie = (p - Point3::new(305.0, 205.0, 0.0)).norm();
+    let pl = |d: f64| 30.0 + 22.0 * d.log10();
+    let gain = 100.0 * 10f64.powf(-pl(d_si) / 20.0) * 10f64.powf(-pl(d_ie) / 20.0);
+    let noise = 10f64.powf((-174.0 - 30.0) / 10.0) * 2e6;
+    let rate_mbps = 2.0 * (1.0 + 15.0 * gain * gain / noise).log2();
+    let hover = 199.4 + 88.66;
+    assert!((s.info.rates_mbps[0] - rate_mbps).abs() < 1e-9);
+    assert!((s.info.energy_j - hover).abs() < 1e-9);
+    assert!((s.reward - rate_mbps / hover).abs() < 1e-12, "{} vs {}", s.reward, rate_mbps / hover);
+    assert!(!s.info.violation);
+}
+
+#[test]
+fn penalty_applies_exactly_when_the_uav_would_leave_the_box() {
+    let mut env =
+        UavIrsEnv::new(los_only(UavIrsConfig { user_speed_m_s: 0.0, ..UavIrsConfig::single_user() })).unwrap();
+    env.reset(Some(0));
+    // 10 m below Z_max: a 10 m climb stays inside, a 10.5 m climb leaves.
+    let p = clear_spot(&env);
+    env.set_uav(Point3::new(p.x, p.y, 110.0));
+    let s = env.step(&[0.0, 0.0, 10.0 / 30.0]).unwrap();
+    assert!(!s.info.violation);
+    let inside = s.info.rate_term;
+    assert_eq!(s.reward, inside);
+    env.set_uav(Point3::new(p.x, p.y, 110.0));
+    let s = env.step(&[0.0, 0.0, 10.5 / 30.0]).unwrap();
+    assert!(s.info.violation);
+    assert_eq!(s.info.uav_m[2], 120.0, "clipped to Z_max");
+    assert!((s.reward - (s.info.rate_term - 0.04)).abs() < 1e-15);
+    // Energy is charged for the 10 m actually flown, not the 10.5 asked for.
+    assert!((s.info.energy_j - env.energy().power_w(0.0, 10.0).unwrap()).abs() < 1e-9);
+}
+
+#[test]
+fn nlos_everywhere_gives_zero_rate_term_but_the_penalty_stays() {
+    // Put the SU inside a building: every SU link is blocked.
+    let mut env0 = UavIrsEnv::new(UavIrsConfig::single_user()).unwrap();
+    let b = env0.city().buildings()[0];
+    let inside = [(b.min.x + b.max.x) / 2.0, (b.min.y + b.max.y) / 2.0, b.max.z / 2.0];
+    let mut env = UavIrsEnv::new(UavIrsConfig { source_m: inside, ..UavIrsConfig::single_user() }).unwrap();
+    env.reset(Some(0));
+    env.set_uav(Point3::new(300.0, 300.0, 119.0));
+    let s = env.step(&[0.0, 0.0, 1.0]).unwrap();
+    assert!(!s.info.source_los);
+    assert_eq!(s.info.rate_term, 0.0);
+    assert_eq!(s.info.fairness, 0.0);
+    assert_eq!(s.reward, -0.04);
+    env0.reset(Some(0));
+}
+
+#[test]
+fn jain_index_edge_cases() {
+    assert_eq!(jain_index(&[0.0, 0.0, 0.0]), 0.0);
+    assert_eq!(jain_index(&[]), 0.0);
+    assert_eq!(jain_index(&[7.5]), 1.0);
+    assert!((jain_index(&[1.0, 1.0, 1.0]) - 1.0).abs() < 1e-15);
+    assert!((jain_index(&[1.0, 0.0, 0.0]) - 1.0 / 3.0).abs() < 1e-15);
+}
+
+fn episode(env: &mut UavIrsEnv, seed: u64) -> Vec<(Vec<f64>, f64)> {
+    env.reset(Some(seed));
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut out = Vec::new();
+    loop {
+        let a = env.action_space().sample(&mut rng);
+        let s = env.step(&a).unwrap();
+        out.push((s.obs.to_vec(), s.reward));
+        if s.truncated {
+            return out;
+        }
+    }
+}
+
+#[test]
+fn equal_seeds_reproduce_an_episode_and_other_seeds_differ() {
+    let mut a = UavIrsEnv::new(UavIrsConfig::multi_user(3).unwrap()).unwrap();
+    let mut b = UavIrsEnv::new(UavIrsConfig::multi_user(3).unwrap()).unwrap();
+    let (ea, eb) = (episode(&mut a, 11), episode(&mut b, 11));
+    assert_eq!(ea.len(), 300);
+    assert!(ea == eb);
+    assert!(episode(&mut a, 12) != ea);
+}
+
+#[test]
+fn episodes_truncate_at_t_and_step_after_truncation_is_an_error() {
+    let mut env = UavIrsEnv::new(UavIrsConfig { horizon: 5, ..UavIrsConfig::single_user() }).unwrap();
+    assert!(matches!(env.step(&[0.0; 3]), Err(EnvError::NeedsReset(_))));
+    env.reset(Some(0));
+    for t in 1..=5 {
+        let s = env.step(&[0.1, 0.0, 0.0]).unwrap();
+        assert!(!s.terminated);
+        assert_eq!(s.truncated, t == 5);
+    }
+    assert!(matches!(env.step(&[0.0; 3]), Err(EnvError::NeedsReset(_))));
+}
+
+#[test]
+fn bad_actions_get_errors_and_never_reach_the_state() {
+    let mut env = UavIrsEnv::new(UavIrsConfig::single_user()).unwrap();
+    env.reset(Some(0));
+    let before = env.uav();
+    assert!(matches!(env.step(&[0.0; 2]), Err(EnvError::ActionLength { got: 2, expected: 3 })));
+    assert!(matches!(env.step(&[0.0, f64::NAN, 0.0]), Err(EnvError::NonFiniteAction { index: 1, .. })));
+    assert!(matches!(env.step(&[f64::INFINITY, 0.0, 0.0]), Err(EnvError::NonFiniteAction { index: 0, .. })));
+    assert_eq!(env.uav(), before);
+    // Out-of-range entries are clipped, documented: the move stays within D_max.
+    let s = env.step(&[5.0, 5.0, 0.0]).unwrap();
+    let moved = ((s.info.uav_m[0] - before.x).powi(2) + (s.info.uav_m[1] - before.y).powi(2)).sqrt();
+    assert!(moved <= 30.0 + 1e-9);
+}
+
+#[test]
+fn scenario_configs_reject_bad_values_with_the_field_named() {
+    let field_of = |r: Result<UavIrsEnv, EnvError>| match r {
+        Err(EnvError::Config { field, .. }) => field,
+        Err(e) => format!("other: {e}"),
+        Ok(_) => "accepted".into(),
+    };
+    let d = UavIrsConfig::single_user;
+    assert_eq!(field_of(UavIrsEnv::new(UavIrsConfig { users_m: vec![[700.0, 205.0]], ..d() })), "users_m[0]");
+    assert_eq!(field_of(UavIrsEnv::new(UavIrsConfig { users_m: vec![[300.0, 250.0]], ..d() })), "users_m[0]");
+    assert_eq!(field_of(UavIrsEnv::new(UavIrsConfig { users_m: vec![], ..d() })), "users_m");
+    assert_eq!(field_of(UavIrsEnv::new(UavIrsConfig { horizon: 0, ..d() })), "horizon");
+    assert_eq!(field_of(UavIrsEnv::new(UavIrsConfig { max_displacement_m: f64::NAN, ..d() })), "max_displacement_m");
+    assert_eq!(field_of(UavIrsEnv::new(UavIrsConfig { source_m: [f64::NAN, 0.0, 0.0], ..d() })), "source_m");
+    let mut c = d();
+    c.city.z_min_m = 130.0;
+    assert!(matches!(UavIrsEnv::new(c), Err(EnvError::Geom(_))));
+    let mut c = d();
+    c.channel.rows = 0;
+    assert!(matches!(UavIrsEnv::new(c), Err(EnvError::Channel(_))));
+    assert!(matches!(UavIrsConfig::from_toml_str("horizon = 10\nbogus = 1\n"), Err(EnvError::File { .. })));
+    assert!(matches!(UavIrsConfig::from_toml_str("horizon = \"ten\""), Err(EnvError::File { .. })));
+    assert!(matches!(UavIrsConfig::from_json_str("{\"horizon\": 3"), Err(EnvError::File { .. })));
+    assert!(matches!(UavIrsConfig::from_json_str(""), Err(EnvError::File { .. })));
+    assert!(matches!(UavIrsConfig::multi_user(9), Err(EnvError::Config { .. })));
+}
+
+#[test]
+fn configs_round_trip_through_toml_and_json_files() {
+    let dir = std::env::temp_dir().join(format!("airis-env-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let c = UavIrsConfig { horizon: 123, phase_mode: PhaseMode::Learned, ..UavIrsConfig::multi_user(4).unwrap() };
+    std::fs::write(dir.join("s.toml"), c.to_toml()).unwrap();
+    std::fs::write(dir.join("s.json"), serde_json::to_string(&c).unwrap()).unwrap();
+    assert_eq!(UavIrsConfig::from_file(dir.join("s.toml")).unwrap(), c);
+    assert_eq!(UavIrsConfig::from_file(dir.join("s.json")).unwrap(), c);
+    assert!(matches!(UavIrsConfig::from_file(dir.join("missing.toml")), Err(EnvError::File { .. })));
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn learned_phase_mode_has_3_plus_m_actions_and_uses_them() {
+    let cfg =
+        los_only(UavIrsConfig { phase_mode: PhaseMode::Learned, user_speed_m_s: 0.0, ..UavIrsConfig::single_user() });
+    let mut env = UavIrsEnv::new(cfg).unwrap();
+    assert_eq!(env.action_space().dim(), 103);
+    env.reset(Some(0));
+    let p = clear_spot(&env);
+    env.set_uav(p);
+    let mut a = vec![0.0; 103];
+    a[3..].iter_mut().enumerate().for_each(|(i, v)| *v = (i as f64 / 50.0) - 1.0);
+    let s = env.step(&a).unwrap();
+    for (i, w) in s.info.phases[0].angles().iter().enumerate() {
+        let want = airis_channel::wrap_phase(std::f64::consts::PI * ((i as f64 / 50.0) - 1.0));
+        assert!((w - want).abs() < 1e-12);
+    }
+    // Random learned phases do much worse than geometric control here.
+    let r_learned = s.info.rates_mbps[0];
+    let mut ctl =
+        UavIrsEnv::new(los_only(UavIrsConfig { user_speed_m_s: 0.0, ..UavIrsConfig::single_user() })).unwrap();
+    ctl.reset(Some(0));
+    ctl.set_uav(p);
+    assert!(ctl.step(&[0.0; 3]).unwrap().info.rates_mbps[0] > 3.0 * r_learned);
+}
+
+#[test]
+fn vec_env_auto_resets_and_keeps_the_final_observation() {
+    let mut v = VecEnv::new(
+        (0..3).map(|_| UavIrsEnv::new(UavIrsConfig { horizon: 4, ..UavIrsConfig::single_user() }).unwrap()).collect(),
+    )
+    .unwrap();
+    v.reset(7);
+    for t in 1..=4 {
+        v.step(&[0.2; 9]).unwrap();
+        assert!(v.truncated().iter().all(|&x| x == (t == 4)));
+    }
+    let eps = v.drain_episodes();
+    assert_eq!(eps.len(), 3);
+    assert!(eps.iter().all(|e| e.length == 4));
+    assert_eq!(v.metric_names()[0], "rate_sum_mbps");
+    assert_ne!(v.obs(), v.final_obs(), "obs is after the auto-reset, final_obs before it");
+    assert!(matches!(v.step(&[0.0; 8]), Err(EnvError::ActionLength { got: 8, expected: 9 })));
+}
+
+#[test]
+fn normalize_observation_stats_save_and_restore() {
+    let mut env = NormalizeObservation::new(Pendulum::new());
+    env.reset(Some(0));
+    for _ in 0..100 {
+        env.step(&[1.0]).unwrap();
+    }
+    let saved = env.stats().clone();
+    assert!(saved.count > 100.0);
+    let json = serde_json::to_string(&saved).unwrap();
+    let mut fresh = NormalizeObservation::new(Pendulum::new());
+    fresh.set_stats(serde_json::from_str(&json).unwrap()).unwrap();
+    assert_eq!(fresh.stats(), &saved);
+    assert!(fresh.set_stats(airis_env::wrappers::RunningMeanStd::new(2)).is_err());
+}
+
+#[test]
+fn episode_statistics_records_return_and_length() {
+    let mut env = EpisodeStatistics::new(TimeLimit::new(Pendulum::new(), 10));
+    env.reset(Some(0));
+    let mut ret = 0.0;
+    for _ in 0..10 {
+        ret += env.step(&[0.0]).unwrap().reward;
+    }
+    assert_eq!(env.last_episode(), Some((ret, 10)));
+}
+
+/// Gymnasium 1.x Pendulum-v1 from theta = 1.0, theta_dot = -0.5 with actions
+/// 0.5, -2.5 (clipped to -2), 1.0: the reference numbers were produced by
+/// `tests/data/pendulum_reference.py`; they are stored in `pendulum_trace.json`.
+#[test]
+fn pendulum_matches_gymnasium_trace_from_a_set_state() {
+    let text = include_str!("data/pendulum_trace.json");
+    let trace: Vec<serde_json::Value> = serde_json::from_str(text).unwrap();
+    let mut env = Pendulum::new();
+    env.reset(Some(0));
+    let th0 = trace[0]["theta"].as_f64().unwrap();
+    let thd0 = trace[0]["theta_dot"].as_f64().unwrap();
+    env.set_state(th0, thd0);
+    for row in &trace[1..] {
+        let a = row["action"].as_f64().unwrap();
+        let s = env.step(&[a]).unwrap();
+        let obs: Vec<f64> = row["obs"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+        let r = row["reward"].as_f64().unwrap();
+        for (x, y) in s.obs.iter().zip(&obs) {
+            assert!((x - y).abs() < 1e-6, "obs {:?} vs {:?}", s.obs, obs); // Gymnasium returns float32
+        }
+        assert!((s.reward - r).abs() < 1e-9, "reward {} vs {}", s.reward, r);
+    }
+}
+
+#[test]
+fn pendulum_reset_distribution_and_200_step_limit() {
+    let mut env = Pendulum::new();
+    for seed in 0..200 {
+        env.reset(Some(seed));
+        let (th, thd) = env.state();
+        assert!((-std::f64::consts::PI..=std::f64::consts::PI).contains(&th) && (-1.0..=1.0).contains(&thd));
+    }
+    env.reset(Some(0));
+    let mut n = 0;
+    loop {
+        n += 1;
+        if env.step(&[0.0]).unwrap().truncated {
+            break;
+        }
+    }
+    assert_eq!(n, 200);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+    #[test]
+    fn uav_and_users_stay_in_bounds_under_random_actions(seed in any::<u64>(), users in 1usize..6, scale in 0.5f64..4.0) {
+        let cfg = UavIrsConfig { horizon: 150, ..UavIrsConfig::multi_user(users).unwrap() };
+        let roads = RoadNetwork::new(&cfg.city).unwrap();
+        let mut env = UavIrsEnv::new(cfg).unwrap();
+        let space = env.observation_space().clone();
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        for ep in 0..3 {
+            env.reset(Some(seed.wrapping_add(ep)));
+            loop {
+                let mut a = env.action_space().sample(&mut rng);
+                a.iter_mut().for_each(|v| *v *= scale);
+                let s = env.step(&a).unwrap();
+                prop_assert!(space.contains(s.obs));
+                let [x, y, z] = s.info.uav_m;
+                prop_assert!((0.0..=620.0).contains(&x) && (0.0..=620.0).contains(&y) && (80.0..=120.0).contains(&z));
+                for u in &s.info.users_m {
+                    prop_assert!(roads.is_on_road(&airis_geom::Point2::new(u[0], u[1])));
+                }
+                prop_assert!(s.reward.is_finite());
+                if s.truncated { break; }
+            }
+        }
+    }
+}
