@@ -1,0 +1,57 @@
+//! Benchmark: PPO on Pendulum-v1 with rl-zoo's settings (4 envs, 1024 steps per env
+//! per rollout, 10 epochs, minibatch 64, 64x64 MLP), printing env steps per second
+//! and the final deterministic evaluation return over 10 episodes.
+//!
+//! Run: `cargo run --release -p airis-rl --example ppo_pendulum -- [--steps N] [--seed S] [--device flex|ndarray] [--actor mlp|lstm|gru|mogrifier]`
+
+use airis_env::Pendulum;
+use airis_rl::{ActorKind, BackendKind, NoCallback, PpoConfig, Trainer};
+use std::time::Instant;
+
+fn arg(name: &str) -> Option<String> {
+    let args: Vec<String> = std::env::args().collect();
+    args.iter().position(|a| a == name).and_then(|i| args.get(i + 1).cloned())
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let mut cfg = PpoConfig::pendulum();
+    if let Some(s) = arg("--steps") {
+        cfg.total_steps = s.parse().map_err(|e| format!("--steps {s}: {e}"))?;
+    }
+    if let Some(s) = arg("--seed") {
+        cfg.seed = s.parse().map_err(|e| format!("--seed {s}: {e}"))?;
+    }
+    if let Some(s) = arg("--device") {
+        cfg.backend = BackendKind::parse(&s)?;
+    }
+    if let Some(s) = arg("--actor") {
+        cfg.actor = match s.as_str() {
+            "mlp" => ActorKind::Mlp,
+            "lstm" => ActorKind::Lstm,
+            "gru" => ActorKind::Gru,
+            "mogrifier" => ActorKind::Mogrifier,
+            other => return Err(format!("--actor {other}: expected mlp, lstm, gru or mogrifier").into()),
+        };
+    }
+    let envs = (0..cfg.n_envs).map(|_| Pendulum::new()).collect();
+    let t0 = Instant::now();
+    let mut trainer = Trainer::new(envs, cfg.clone())?;
+    trainer.run(&mut NoCallback)?;
+    let wall = t0.elapsed().as_secs_f64();
+    let mut agent = trainer.agent();
+    let eval = agent.evaluate(&mut Pendulum::new(), 10, 10_000)?;
+    let mean = eval.iter().sum::<f64>() / eval.len() as f64;
+    let last: Vec<f64> = trainer.log.episodes.iter().rev().take(20).map(|e| e.ret).collect();
+    println!(
+        "ppo pendulum: actor {:?} backend {:?} seed {} steps {} wall {:.2} s => {:.0} env steps/s; train return (last 20 eps) {:.1}; eval mean (10 eps, deterministic) {:.1}",
+        cfg.actor,
+        cfg.backend,
+        cfg.seed,
+        trainer.steps(),
+        wall,
+        trainer.steps() as f64 / wall,
+        last.iter().sum::<f64>() / last.len().max(1) as f64,
+        mean
+    );
+    Ok(())
+}

@@ -1,0 +1,36 @@
+//! # airis-rl: deep RL on burn
+//!
+//! PPO with MLP or recurrent (LSTM, GRU, Mogrifier LSTM) actors, NECSA episodic
+//! reward revision, and EPPO as their composition, on burn 0.22. It knows the
+//! environment only through [`airis_env::Env`].
+//!
+//! The backend is chosen in one place, [`device::BackendKind`] in the config:
+//! burn's `flex` CPU backend by default, burn-ndarray with the `ndarray` feature.
+//!
+//! ```no_run
+//! use airis_env::Pendulum;
+//! use airis_rl::{PpoConfig, train, NoCallback};
+//! let cfg = PpoConfig::pendulum();
+//! let envs = (0..cfg.n_envs).map(|_| Pendulum::new()).collect();
+//! let (mut agent, log) = train(envs, cfg, &mut NoCallback).unwrap();
+//! let returns = agent.evaluate(&mut Pendulum::new(), 10, 1000).unwrap();
+//! println!("{} episodes, eval mean {}", log.episodes.len(), returns.iter().sum::<f64>() / 10.0);
+//! ```
+
+pub mod checkpoint;
+pub mod device;
+pub mod error;
+pub mod gae;
+pub mod necsa;
+pub mod nn;
+pub mod normalize;
+pub mod policy;
+pub mod ppo;
+pub mod train;
+
+pub use device::BackendKind;
+pub use error::RlError;
+pub use necsa::{Necsa, NecsaConfig};
+pub use policy::{ActorCritic, ActorKind};
+pub use ppo::{PpoConfig, PpoLearner, UpdateStats};
+pub use train::{Agent, Callback, Control, EpisodeLog, NoCallback, TrainLog, Trainer, train};

@@ -1,0 +1,311 @@
+//! NECSA: episodic reward revision by state abstraction (Li et al., ICLR 2023).
+//!
+//! Implementation details (design card "NECSA"; differences from the official
+//! Tianshou-based code are marked *):
+//! 1. Abstraction: the vector `[obs, action]` is optionally projected to `proj_dim`
+//!    dimensions by a seeded Gaussian matrix (entries N(0, 1/proj_dim)), then each
+//!    dimension is clipped to `[low, high]` and cut into `grid_num` equal cells. The
+//!    cell indices form one integer abstract state (mixed radix; hashed when the
+//!    radix product overflows 64 bits).
+//! 2. A pattern is `step` consecutive abstract states ending at step t; its key is a
+//!    64-bit hash of the states (integer keys, not the official code's strings*).
+//! 3. The episodic table maps each pattern to the mean undiscounted return of the
+//!    episodes that visited it (each episode counts once per pattern).
+//! 4. Score `(mean - lo) / (hi - lo)` in [0, 1], where `[lo, hi]` are the smallest
+//!    and largest episode returns seen so far: the bounds adapt to the returns,
+//!    unlike the official fixed start of [0, 1000]*, which leaves this env's returns
+//!    (tens per episode) scored near 0. With `hi == lo` every score is 0.5.
+//! 5. At episode end the table is first updated with the episode's return, then each
+//!    reward is revised: `r_hat_t = r_t + w (score(pattern_t) - mean score)`, where
+//!    the mean score is over all table entries (a baseline, kept in O(1) from the
+//!    running sum of entry means). Steps `t < step - 1` (no full pattern yet) keep
+//!    their reward*.
+//! 6. The table holds at most `max_patterns` entries. When full, the least recently
+//!    visited tenth is evicted (ties broken by key), so memory stays bounded at
+//!    about `max_patterns * 40` bytes.
+//! 7. For PPO, rewards are revised per finished episode before GAE; an episode still
+//!    running at the end of a rollout keeps its raw rewards (*: the official code is
+//!    off-policy and revises replayed episodes).
+
+use crate::error::{RlError, cfg_err};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
+
+/// NECSA parameters. Defaults follow the official code where it applies.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct NecsaConfig {
+    /// Cells per dimension (default 5).
+    pub grid_num: usize,
+    /// States per pattern (default 3).
+    pub step: usize,
+    /// Revision weight w (default 0.2 = 10 x the official epsilon 0.02).
+    pub weight: f64,
+    /// Project `[obs, action]` to this many dimensions first (default none).
+    pub proj_dim: Option<usize>,
+    /// Lower clip bound of each (projected) dimension (default -1).
+    pub low: f64,
+    /// Upper clip bound (default 1).
+    pub high: f64,
+    /// Table capacity in patterns (default 1,000,000).
+    pub max_patterns: usize,
+    /// Seed of the projection matrix (default 0).
+    pub seed: u64,
+}
+
+impl Default for NecsaConfig {
+    fn default() -> Self {
+        Self { grid_num: 5, step: 3, weight: 0.2, proj_dim: None, low: -1.0, high: 1.0, max_patterns: 1_000_000, seed: 0 }
+    }
+}
+
+impl NecsaConfig {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<(), RlError> {
+        if self.grid_num < 1 {
+            return Err(cfg_err("necsa.grid_num", "must be at least 1"));
+        }
+        if self.step < 1 {
+            return Err(cfg_err("necsa.step", "must be at least 1"));
+        }
+        if !self.weight.is_finite() {
+            return Err(cfg_err("necsa.weight", "must be finite"));
+        }
+        if !(self.low.is_finite() && self.high.is_finite() && self.low < self.high) {
+            return Err(cfg_err("necsa.low/high", format!("[{}, {}]: must be finite with low < high", self.low, self.high)));
+        }
+        if self.max_patterns < 10 {
+            return Err(cfg_err("necsa.max_patterns", "must be at least 10"));
+        }
+        if self.proj_dim == Some(0) {
+            return Err(cfg_err("necsa.proj_dim", "0: must be at least 1, or absent"));
+        }
+        Ok(())
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+struct Entry {
+    sum: f64,
+    count: u32,
+    last: u64,
+}
+
+/// The NECSA module: abstraction, episodic table and reward revision.
+///
+/// ```
+/// use airis_rl::necsa::{Necsa, NecsaConfig};
+/// let mut n = Necsa::new(NecsaConfig { step: 1, ..Default::default() }, 1, 1).unwrap();
+/// // Episode A (return 2) visits state 0; episode B (return 0) visits state 1.
+/// let mut ra = vec![2.0];
+/// n.revise_episode(&[-0.9], &[-0.9], &mut ra);
+/// let mut rb = vec![0.0];
+/// n.revise_episode(&[0.9], &[0.9], &mut rb);
+/// assert_eq!(n.score_of_state(&[-0.9], &[-0.9]), Some(1.0));
+/// assert_eq!(n.score_of_state(&[0.9], &[0.9]), Some(0.0));
+/// ```
+#[derive(Debug, Clone)]
+pub struct Necsa {
+    cfg: NecsaConfig,
+    obs_dim: usize,
+    in_dim: usize,
+    proj: Option<Vec<f64>>,
+    table: HashMap<u64, Entry>,
+    means_sum: f64,
+    lo: f64,
+    hi: f64,
+    episodes: u64,
+    scratch: Vec<f64>,
+    states: Vec<u64>,
+}
+
+fn mix(mut h: u64, v: u64) -> u64 {
+    h ^= v.wrapping_add(0x9e37_79b9_7f4a_7c15).wrapping_add(h << 6).wrapping_add(h >> 2);
+    h = (h ^ (h >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    h = (h ^ (h >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    h ^ (h >> 31)
+}
+
+impl Necsa {
+    /// A module for observations of `obs_dim` and actions of `act_dim`.
+    pub fn new(cfg: NecsaConfig, obs_dim: usize, act_dim: usize) -> Result<Self, RlError> {
+        cfg.validate()?;
+        let in_dim = obs_dim + act_dim;
+        let proj = cfg.proj_dim.map(|k| {
+            let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
+            let s = 1.0 / (k as f64).sqrt();
+            (0..k * in_dim).map(|_| s * <StandardNormal as Distribution<f64>>::sample(&StandardNormal, &mut rng)).collect()
+        });
+        let d = cfg.proj_dim.unwrap_or(in_dim);
+        Ok(Self {
+            cfg,
+            obs_dim,
+            in_dim,
+            proj,
+            table: HashMap::new(),
+            means_sum: 0.0,
+            lo: f64::INFINITY,
+            hi: f64::NEG_INFINITY,
+            episodes: 0,
+            scratch: vec![0.0; d],
+            states: Vec::new(),
+        })
+    }
+
+    /// The config.
+    pub fn config(&self) -> &NecsaConfig {
+        &self.cfg
+    }
+
+    /// Patterns in the table.
+    pub fn len(&self) -> usize {
+        self.table.len()
+    }
+
+    /// Whether the table is empty.
+    pub fn is_empty(&self) -> bool {
+        self.table.is_empty()
+    }
+
+    /// The abstract state of one `(obs, action)` pair.
+    pub fn abstract_state(&mut self, obs: &[f32], action: &[f32]) -> u64 {
+        let x = obs.iter().chain(action).map(|v| *v as f64);
+        match &self.proj {
+            Some(p) => {
+                let xs: Vec<f64> = x.collect();
+                for (k, s) in self.scratch.iter_mut().enumerate() {
+                    *s = p[k * self.in_dim..(k + 1) * self.in_dim].iter().zip(&xs).map(|(a, b)| a * b).sum();
+                }
+            }
+            None => {
+                for (s, v) in self.scratch.iter_mut().zip(x) {
+                    *s = v;
+                }
+            }
+        }
+        let g = self.cfg.grid_num as u64;
+        let (lo, hi) = (self.cfg.low, self.cfg.high);
+        let mut id: u64 = 0;
+        let mut overflow = false;
+        let mut hash: u64 = 0x5151;
+        for &s in &self.scratch {
+            let f = ((s.clamp(lo, hi) - lo) / (hi - lo) * g as f64).floor() as u64;
+            let cell = f.min(g - 1);
+            match id.checked_mul(g).and_then(|v| v.checked_add(cell)) {
+                Some(v) if !overflow => id = v,
+                _ => overflow = true,
+            }
+            hash = mix(hash, cell);
+        }
+        if overflow { hash | (1 << 63) } else { id }
+    }
+
+    /// The 64-bit key of a pattern of abstract states.
+    pub fn pattern_key(states: &[u64]) -> u64 {
+        states.iter().fold(0x1234_5678, |h, s| mix(h, *s))
+    }
+
+    fn score(&self, e: &Entry) -> f64 {
+        let mean = e.sum / e.count as f64;
+        if self.hi > self.lo { ((mean - self.lo) / (self.hi - self.lo)).clamp(0.0, 1.0) } else { 0.5 }
+    }
+
+    /// The mean score over the table (0.5 when empty).
+    pub fn mean_score(&self) -> f64 {
+        if self.table.is_empty() {
+            return 0.5;
+        }
+        let m = self.means_sum / self.table.len() as f64;
+        if self.hi > self.lo { ((m - self.lo) / (self.hi - self.lo)).clamp(0.0, 1.0) } else { 0.5 }
+    }
+
+    /// The score of the one-state pattern `(obs, action)` (for `step = 1` tables).
+    pub fn score_of_state(&mut self, obs: &[f32], action: &[f32]) -> Option<f64> {
+        let s = self.abstract_state(obs, action);
+        let key = Self::pattern_key(&[s]);
+        self.table.get(&key).map(|e| self.score(e))
+    }
+
+    /// The table entry of a pattern key: `(mean return, visits)`.
+    pub fn entry(&self, key: u64) -> Option<(f64, u32)> {
+        self.table.get(&key).map(|e| (e.sum / e.count as f64, e.count))
+    }
+
+    /// The pattern keys of an episode (`obs` `[T * O]`, `actions` `[T * A]`), one
+    /// per step from `step - 1` on.
+    pub fn episode_patterns(&mut self, obs: &[f32], actions: &[f32]) -> Vec<u64> {
+        let (od, ad) = (self.obs_dim, self.in_dim - self.obs_dim);
+        let n = if od > 0 { obs.len() / od } else { actions.len() / ad.max(1) };
+        self.states.clear();
+        for t in 0..n {
+            let s = self.abstract_state(&obs[t * od..(t + 1) * od], &actions[t * ad..(t + 1) * ad]);
+            self.states.push(s);
+        }
+        let k = self.cfg.step;
+        (0..n).filter(|&t| t + 1 >= k).map(|t| Self::pattern_key(&self.states[t + 1 - k..=t])).collect()
+    }
+
+    /// Updates the table with one finished episode (`obs` `[T * O]`, `actions`
+    /// `[T * A]`, raw `rewards` `[T]`), then revises `rewards` in place.
+    pub fn revise_episode(&mut self, obs: &[f32], actions: &[f32], rewards: &mut [f32]) {
+        let ret: f64 = rewards.iter().map(|r| *r as f64).sum();
+        self.episodes += 1;
+        self.lo = self.lo.min(ret);
+        self.hi = self.hi.max(ret);
+        let keys = self.episode_patterns(obs, actions);
+        let mut seen = std::collections::HashSet::with_capacity(keys.len());
+        for &key in &keys {
+            if !seen.insert(key) {
+                continue;
+            }
+            let ep = self.episodes;
+            match self.table.get_mut(&key) {
+                Some(e) => {
+                    let old = e.sum / e.count as f64;
+                    e.sum += ret;
+                    e.count += 1;
+                    e.last = ep;
+                    self.means_sum += e.sum / e.count as f64 - old;
+                }
+                None => {
+                    self.table.insert(key, Entry { sum: ret, count: 1, last: ep });
+                    self.means_sum += ret;
+                }
+            }
+        }
+        if self.table.len() > self.cfg.max_patterns {
+            self.evict();
+        }
+        if self.cfg.weight == 0.0 {
+            return;
+        }
+        let mean = self.mean_score();
+        let offset = self.cfg.step - 1;
+        for (i, key) in keys.iter().enumerate() {
+            if let Some(e) = self.table.get(key) {
+                let sc = self.score(e);
+                rewards[i + offset] += (self.cfg.weight * (sc - mean)) as f32;
+            }
+        }
+    }
+
+    fn evict(&mut self) {
+        let target = self.cfg.max_patterns - self.cfg.max_patterns / 10;
+        let mut v: Vec<(u64, u64)> = self.table.iter().map(|(k, e)| (e.last, *k)).collect();
+        v.sort_unstable();
+        let n_remove = self.table.len() - target;
+        for &(_, k) in &v[..n_remove] {
+            if let Some(e) = self.table.remove(&k) {
+                self.means_sum -= e.sum / e.count as f64;
+            }
+        }
+    }
+
+    /// The adaptive return bounds `(lo, hi)` seen so far.
+    pub fn bounds(&self) -> (f64, f64) {
+        (self.lo, self.hi)
+    }
+}

@@ -1,0 +1,7 @@
+//! Network building blocks: the MLP body and the recurrent cells.
+
+pub mod mlp;
+pub mod recurrent;
+
+pub use mlp::Mlp;
+pub use recurrent::{GruCell, LstmCell, MogMatrix, MogrifierLstm, Rnn, RnnState};

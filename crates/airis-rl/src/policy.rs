@@ -1,0 +1,213 @@
+//! The actor-critic: MLP or recurrent Gaussian actor, MLP critic.
+//!
+//! Implementation details:
+//! 1. Actor: `obs -> tanh MLP -> [recurrent cell] -> Linear -> mean`. Log-std is a
+//!    state-independent parameter (CleanRL, SB3) or, when `state_dependent_std`,
+//!    a second head output clamped to `[-20, 2]`.
+//! 2. Critic: `obs -> tanh MLP -> Linear -> V`, always feed-forward.
+//! 3. Gaussian log-probability `-0.5 sum ((a - mu) / sigma)^2 - sum log sigma - (A/2) ln 2 pi`
+//!    and entropy `sum log sigma + (A/2) ln(2 pi e)`, written by hand (burn has no
+//!    distributions module) and tested against the scalar formula.
+
+use crate::nn::{GruCell, LstmCell, Mlp, MogrifierLstm, Rnn, RnnState};
+use burn::module::{Module, Param};
+use burn::nn::{Linear, LinearConfig};
+use burn::tensor::{Device, Tensor};
+use serde::{Deserialize, Serialize};
+
+/// `ln(2 pi)`.
+pub const LN_2PI: f64 = 1.837_877_066_409_345_3;
+
+/// The actor's body.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ActorKind {
+    /// Feed-forward.
+    #[default]
+    Mlp,
+    /// MLP, then an LSTM cell.
+    Lstm,
+    /// MLP, then a GRU cell.
+    Gru,
+    /// MLP, then a Mogrifier LSTM cell.
+    Mogrifier,
+}
+
+/// Sizes of the actor-critic.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PolicySpec {
+    /// Observation width.
+    pub obs_dim: usize,
+    /// Action width.
+    pub act_dim: usize,
+    /// Hidden widths of the MLP bodies (actor and critic).
+    pub hidden: Vec<usize>,
+    /// Actor body.
+    pub actor: ActorKind,
+    /// Recurrent hidden size.
+    pub rnn_hidden: usize,
+    /// Mogrifier rounds.
+    pub mogrifier_rounds: usize,
+    /// Mogrifier rank (None = full).
+    pub mogrifier_rank: Option<usize>,
+    /// Initial log-std.
+    pub log_std_init: f64,
+    /// State-dependent log-std head.
+    pub state_dependent_std: bool,
+}
+
+/// The actor-critic module.
+#[derive(Module, Debug)]
+pub struct ActorCritic {
+    /// Actor MLP body.
+    pub pre: Mlp,
+    /// Optional recurrent cell.
+    pub rnn: Option<Rnn>,
+    /// Mean head (and log-std head when state-dependent: `2 A` outputs).
+    pub head: Linear,
+    /// State-independent log-std, `[A]`.
+    pub log_std: Param<Tensor<1>>,
+    /// Critic MLP body.
+    pub critic: Mlp,
+    /// Critic output.
+    pub value_head: Linear,
+}
+
+impl ActorCritic {
+    /// Builds the module on `device` (seed the device first for a reproducible init).
+    pub fn new(spec: &PolicySpec, device: &Device) -> Self {
+        let pre_hidden: Vec<usize> = match spec.actor {
+            ActorKind::Mlp => spec.hidden.clone(),
+            _ => spec.hidden.iter().take(1).copied().collect(),
+        };
+        let pre = Mlp::new(spec.obs_dim, &pre_hidden, device);
+        let d = pre.output_dim(spec.obs_dim);
+        let rnn = match spec.actor {
+            ActorKind::Mlp => None,
+            ActorKind::Lstm => Some(Rnn::Lstm(LstmCell::new(d, spec.rnn_hidden, device))),
+            ActorKind::Gru => Some(Rnn::Gru(GruCell::new(d, spec.rnn_hidden, device))),
+            ActorKind::Mogrifier => Some(Rnn::Mogrifier(MogrifierLstm::new(
+                d,
+                spec.rnn_hidden,
+                spec.mogrifier_rounds,
+                spec.mogrifier_rank,
+                device,
+            ))),
+        };
+        let head_in = if rnn.is_some() { spec.rnn_hidden } else { d };
+        let outs = if spec.state_dependent_std { 2 * spec.act_dim } else { spec.act_dim };
+        let head = LinearConfig::new(head_in, outs).init(device);
+        // Scale the mean head down (CleanRL's 0.01 gain): near-zero initial means.
+        let head = Linear {
+            // detach + require_grad: the scaled tensors must be graph leaves.
+            weight: head.weight.map(|w| w.mul_scalar(0.01).detach().require_grad()),
+            bias: head.bias.map(|b| b.map(|t| t.mul_scalar(0.0).detach().require_grad())),
+            ..head
+        };
+        let log_std = Param::from_tensor(Tensor::<1>::full([spec.act_dim], spec.log_std_init, device));
+        let critic = Mlp::new(spec.obs_dim, &spec.hidden, device);
+        let value_head = LinearConfig::new(critic.output_dim(spec.obs_dim), 1).init(device);
+        Self { pre, rnn, head, log_std, critic, value_head }
+    }
+
+    /// Whether the actor is recurrent.
+    pub fn is_recurrent(&self) -> bool {
+        self.rnn.is_some()
+    }
+
+    /// Recurrent hidden size (0 for an MLP actor).
+    pub fn rnn_hidden(&self) -> usize {
+        self.rnn.as_ref().map(|r| r.hidden_size()).unwrap_or(0)
+    }
+
+    /// Splits head output into `(mean, log_std)`, both `[B, A]`.
+    fn split_head(&self, out: Tensor<2>, act_dim: usize) -> (Tensor<2>, Tensor<2>) {
+        let [b, w] = out.dims();
+        if w == 2 * act_dim {
+            let mean = out.clone().narrow(1, 0, act_dim);
+            let ls = out.narrow(1, act_dim, act_dim).clamp(-20.0, 2.0);
+            (mean, ls)
+        } else {
+            let ls = self.log_std.val().unsqueeze::<2>().expand([b, act_dim]);
+            (out, ls)
+        }
+    }
+
+    /// Action width.
+    pub fn act_dim(&self) -> usize {
+        self.log_std.dims()[0]
+    }
+
+    /// Feed-forward actor: `obs [B, O] -> (mean, log_std) [B, A]`.
+    pub fn actor(&self, obs: Tensor<2>) -> (Tensor<2>, Tensor<2>) {
+        let z = self.pre.forward(obs);
+        self.split_head(self.head.forward(z), self.act_dim())
+    }
+
+    /// One recurrent actor step (an MLP actor ignores the state and returns it).
+    pub fn actor_step(&self, obs: Tensor<2>, state: RnnState) -> (Tensor<2>, Tensor<2>, RnnState) {
+        let z = self.pre.forward(obs);
+        match &self.rnn {
+            Some(rnn) => {
+                let s = rnn.step(z, state);
+                let (m, ls) = self.split_head(self.head.forward(s.h.clone()), self.act_dim());
+                (m, ls, s)
+            }
+            None => {
+                let (m, ls) = self.split_head(self.head.forward(z), self.act_dim());
+                (m, ls, state)
+            }
+        }
+    }
+
+    /// Recurrent actor over sequences: `obs` is `[L * B, O]` time-major (row
+    /// `t * B + b`), `keep` is `[L * B, 1]` with 0 where a new episode starts at that
+    /// step (the state is zeroed before it). Returns `(mean, log_std)`, `[L * B, A]`.
+    pub fn actor_seq(&self, obs: Tensor<2>, keep: Tensor<2>, state0: RnnState, seq_len: usize) -> (Tensor<2>, Tensor<2>) {
+        let Some(rnn) = &self.rnn else {
+            return self.actor(obs);
+        };
+        let [lb, _] = obs.dims();
+        let b = lb / seq_len;
+        let z = self.pre.forward(obs);
+        let mut s = state0;
+        let mut hs = Vec::with_capacity(seq_len);
+        for t in 0..seq_len {
+            let k = keep.clone().narrow(0, t * b, b);
+            s = RnnState { h: s.h * k.clone(), c: s.c * k };
+            s = rnn.step(z.clone().narrow(0, t * b, b), s);
+            hs.push(s.h.clone());
+        }
+        let h = Tensor::cat(hs, 0);
+        self.split_head(self.head.forward(h), self.act_dim())
+    }
+
+    /// Critic: `obs [B, O] -> V [B, 1]`.
+    pub fn value(&self, obs: Tensor<2>) -> Tensor<2> {
+        self.value_head.forward(self.critic.forward(obs))
+    }
+}
+
+/// Gaussian log-density of `actions` under `(mean, log_std)`, summed over the action
+/// dimension: `[B, A] -> [B, 1]`.
+pub fn gaussian_log_prob(actions: Tensor<2>, mean: Tensor<2>, log_std: Tensor<2>) -> Tensor<2> {
+    let a = mean.dims()[1] as f64;
+    let z = (actions - mean) / log_std.clone().exp();
+    (z.square().mul_scalar(-0.5) - log_std).sum_dim(1).sub_scalar(0.5 * a * LN_2PI)
+}
+
+/// Gaussian entropy summed over the action dimension: `[B, A] -> [B, 1]`.
+pub fn gaussian_entropy(log_std: Tensor<2>) -> Tensor<2> {
+    let a = log_std.dims()[1] as f64;
+    log_std.sum_dim(1).add_scalar(0.5 * a * (LN_2PI + 1.0))
+}
+
+/// Scalar Gaussian log-density, for rollouts on the CPU and for tests.
+pub fn gaussian_log_prob_scalar(a: &[f32], mean: &[f32], log_std: &[f32]) -> f64 {
+    let mut s = 0.0;
+    for ((x, m), l) in a.iter().zip(mean).zip(log_std) {
+        let z = (*x as f64 - *m as f64) / (*l as f64).exp();
+        s += -0.5 * z * z - *l as f64 - 0.5 * LN_2PI;
+    }
+    s
+}

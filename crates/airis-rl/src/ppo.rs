@@ -1,0 +1,513 @@
+//! PPO (Schulman et al. 2017), as CleanRL's `ppo_continuous_action` and, for
+//! recurrent actors, sb3-contrib's `RecurrentPPO`.
+//!
+//! Implementation details (numbered as CleanRL's list):
+//! 1. Vectorised envs (`n_envs`), rollouts of `n_steps` per env.
+//! 2. Gaussian policy; actions are sampled unbounded and **clipped** to the action
+//!    space when sent to the env; the unclipped sample is stored for the log-prob.
+//! 3. GAE (`gamma`, `gae_lambda`), see [`crate::gae`]. A truncated step adds
+//!    `gamma V(s_final)` to its reward (SB3), so truncation bootstraps and
+//!    termination does not.
+//! 4. `epochs` passes over the rollout in shuffled minibatches of `minibatch_size`.
+//! 5. Advantage normalisation per minibatch (`norm_adv`).
+//! 6. Clipped surrogate `pg_loss = mean(max(-A r, -A clip(r, 1 - eps, 1 + eps)))`.
+//! 7. Value loss `0.5 mean((V - R)^2)`, optionally clipped around the old values.
+//! 8. Entropy bonus `ent_coef`; total `pg_loss - ent_coef H + vf_coef v_loss`.
+//! 9. Adam (epsilon set explicitly: burn's default is 1e-5, PyTorch's 1e-8) with a
+//!    **global** gradient-norm clip `max_grad_norm` over all parameters (burn's own
+//!    clip is per tensor).
+//! 10. Linear learning-rate annealing to 0 (`anneal_lr`).
+//! 11. Optional observation and reward normalisation (running statistics).
+//! 12. Rollouts run on the inner (no-autodiff) device through `model.valid()`, one
+//!     batched forward per vector step; the graph is built only for updates.
+//! 13. Recurrent actors: rollouts carry `(h, c)` through the episode, store it per
+//!     step, and reset it at episode boundaries; training runs on chunks of
+//!     `seq_len` steps per env, starting from the stored state, with the state
+//!     zeroed inside a chunk where an episode starts. Minibatches hold
+//!     `minibatch_size / seq_len` chunks.
+
+use crate::device::BackendKind;
+use crate::error::{RlError, cfg_err};
+use crate::necsa::NecsaConfig;
+use crate::nn::RnnState;
+use crate::policy::{ActorCritic, ActorKind, PolicySpec, gaussian_entropy, gaussian_log_prob};
+use burn::module::{Module, ModuleVisitor, Param};
+use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
+use burn::tensor::{Device, Tensor, TensorData};
+use serde::{Deserialize, Serialize};
+
+/// PPO hyperparameters. Defaults follow CleanRL's `ppo_continuous_action`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PpoConfig {
+    /// Compute backend (default flex).
+    pub backend: BackendKind,
+    /// Seed of everything: network init, sampling, env resets (default 1).
+    pub seed: u64,
+    /// Total env steps (default 1e6).
+    pub total_steps: usize,
+    /// Parallel envs (default 1).
+    pub n_envs: usize,
+    /// Steps per env per rollout (default 2048).
+    pub n_steps: usize,
+    /// Discount (default 0.99).
+    pub gamma: f64,
+    /// GAE lambda (default 0.95).
+    pub gae_lambda: f64,
+    /// Adam learning rate (default 3e-4).
+    pub learning_rate: f64,
+    /// Anneal the learning rate linearly to 0 (default true).
+    pub anneal_lr: bool,
+    /// Adam epsilon (default 1e-8, PyTorch's; burn's own default is 1e-5).
+    pub adam_eps: f64,
+    /// Epochs per rollout (default 10).
+    pub epochs: usize,
+    /// Minibatch size in samples (default 64).
+    pub minibatch_size: usize,
+    /// Surrogate clip epsilon (default 0.2; the paper's table lists 0.02, see docs/model.md).
+    pub clip_coef: f64,
+    /// Clip the value loss around the old values (default false).
+    pub clip_vloss: bool,
+    /// Entropy coefficient (default 0).
+    pub ent_coef: f64,
+    /// Value-loss coefficient (default 0.5).
+    pub vf_coef: f64,
+    /// Global gradient-norm clip (default 0.5).
+    pub max_grad_norm: f64,
+    /// Normalise advantages per minibatch (default true).
+    pub norm_adv: bool,
+    /// Normalise observations by running statistics (default false).
+    pub norm_obs: bool,
+    /// Scale rewards by the running std of the discounted return (default false).
+    pub norm_reward: bool,
+    /// Hidden widths of actor and critic (default [64, 64]).
+    pub hidden: Vec<usize>,
+    /// Actor body (default MLP).
+    pub actor: ActorKind,
+    /// Recurrent hidden size (default 64).
+    pub rnn_hidden: usize,
+    /// Training chunk length for recurrent actors (default 16).
+    pub seq_len: usize,
+    /// Mogrifier rounds (default 5).
+    pub mogrifier_rounds: usize,
+    /// Mogrifier rank; None = full rank (default).
+    pub mogrifier_rank: Option<usize>,
+    /// Initial log-std (default 0).
+    pub log_std_init: f64,
+    /// State-dependent log-std head (default false).
+    pub state_dependent_std: bool,
+    /// NECSA episodic reward revision (default off).
+    pub necsa: Option<NecsaConfig>,
+}
+
+impl Default for PpoConfig {
+    fn default() -> Self {
+        Self {
+            backend: BackendKind::Flex,
+            seed: 1,
+            total_steps: 1_000_000,
+            n_envs: 1,
+            n_steps: 2048,
+            gamma: 0.99,
+            gae_lambda: 0.95,
+            learning_rate: 3e-4,
+            anneal_lr: true,
+            adam_eps: 1e-8,
+            epochs: 10,
+            minibatch_size: 64,
+            clip_coef: 0.2,
+            clip_vloss: false,
+            ent_coef: 0.0,
+            vf_coef: 0.5,
+            max_grad_norm: 0.5,
+            norm_adv: true,
+            norm_obs: false,
+            norm_reward: false,
+            hidden: vec![64, 64],
+            actor: ActorKind::Mlp,
+            rnn_hidden: 64,
+            seq_len: 16,
+            mogrifier_rounds: 5,
+            mogrifier_rank: None,
+            log_std_init: 0.0,
+            state_dependent_std: false,
+            necsa: None,
+        }
+    }
+}
+
+impl PpoConfig {
+    /// rl-zoo's Pendulum-v1 settings (without gSDE): 4 envs, 1024 steps, gamma 0.9,
+    /// lr 1e-3, 10 epochs, minibatch 64, 64x64, 100k steps.
+    pub fn pendulum() -> Self {
+        Self {
+            total_steps: 100_000,
+            n_envs: 4,
+            n_steps: 1024,
+            gamma: 0.9,
+            learning_rate: 1e-3,
+            ..Self::default()
+        }
+    }
+
+    /// Checks every field; returns the first problem.
+    pub fn validate(&self) -> Result<(), RlError> {
+        let pos = |f: &str, v: f64| {
+            if v.is_finite() && v > 0.0 { Ok(()) } else { Err(cfg_err(f, format!("{v}: must be finite and > 0"))) }
+        };
+        let unit = |f: &str, v: f64| {
+            if (0.0..=1.0).contains(&v) { Ok(()) } else { Err(cfg_err(f, format!("{v}: must be in [0, 1]"))) }
+        };
+        let nonneg = |f: &str, v: f64| {
+            if v.is_finite() && v >= 0.0 { Ok(()) } else { Err(cfg_err(f, format!("{v}: must be finite and >= 0"))) }
+        };
+        for (f, v) in [("total_steps", self.total_steps), ("n_envs", self.n_envs), ("n_steps", self.n_steps)] {
+            if v == 0 {
+                return Err(cfg_err(f, "0: must be at least 1"));
+            }
+        }
+        for (f, v) in [("epochs", self.epochs), ("minibatch_size", self.minibatch_size), ("rnn_hidden", self.rnn_hidden)] {
+            if v == 0 {
+                return Err(cfg_err(f, "0: must be at least 1"));
+            }
+        }
+        unit("gamma", self.gamma)?;
+        unit("gae_lambda", self.gae_lambda)?;
+        pos("learning_rate", self.learning_rate)?;
+        pos("adam_eps", self.adam_eps)?;
+        pos("clip_coef", self.clip_coef)?;
+        nonneg("ent_coef", self.ent_coef)?;
+        nonneg("vf_coef", self.vf_coef)?;
+        pos("max_grad_norm", self.max_grad_norm)?;
+        if !self.log_std_init.is_finite() {
+            return Err(cfg_err("log_std_init", "must be finite"));
+        }
+        if self.hidden.is_empty() || self.hidden.contains(&0) {
+            return Err(cfg_err("hidden", format!("{:?}: needs at least one layer, each of width >= 1", self.hidden)));
+        }
+        let batch = self.n_envs * self.n_steps;
+        if self.minibatch_size > batch {
+            return Err(cfg_err("minibatch_size", format!("{} exceeds the rollout size n_envs * n_steps = {batch}", self.minibatch_size)));
+        }
+        if self.actor != ActorKind::Mlp {
+            if self.seq_len == 0 || self.n_steps % self.seq_len != 0 {
+                return Err(cfg_err("seq_len", format!("{}: must divide n_steps = {}", self.seq_len, self.n_steps)));
+            }
+            if self.minibatch_size < self.seq_len {
+                return Err(cfg_err("minibatch_size", "must be at least seq_len for a recurrent actor"));
+            }
+        }
+        if self.mogrifier_rank == Some(0) {
+            return Err(cfg_err("mogrifier_rank", "0: must be at least 1, or absent for full rank"));
+        }
+        if let Some(n) = &self.necsa {
+            n.validate()?;
+        }
+        Ok(())
+    }
+
+    /// The network sizes for an env of these dimensions.
+    pub fn policy_spec(&self, obs_dim: usize, act_dim: usize) -> PolicySpec {
+        PolicySpec {
+            obs_dim,
+            act_dim,
+            hidden: self.hidden.clone(),
+            actor: self.actor,
+            rnn_hidden: self.rnn_hidden,
+            mogrifier_rounds: self.mogrifier_rounds,
+            mogrifier_rank: self.mogrifier_rank,
+            log_std_init: self.log_std_init,
+            state_dependent_std: self.state_dependent_std,
+        }
+    }
+}
+
+/// A rollout of `n_steps x n_envs` samples, step-major, on the CPU.
+#[derive(Debug, Clone, Default)]
+pub struct Rollout {
+    /// Observation width.
+    pub obs_dim: usize,
+    /// Action width.
+    pub act_dim: usize,
+    /// Recurrent hidden width (0 = none).
+    pub hidden: usize,
+    /// Envs.
+    pub n_envs: usize,
+    /// Normalised observations `[T * N * O]`.
+    pub obs: Vec<f32>,
+    /// Unclipped actions `[T * N * A]`.
+    pub actions: Vec<f32>,
+    /// Log-probabilities at rollout time.
+    pub logp: Vec<f32>,
+    /// Rewards (scaled, truncation-bootstrapped, NECSA-revised).
+    pub rewards: Vec<f32>,
+    /// Whether the episode ended at this step.
+    pub dones: Vec<bool>,
+    /// Whether this step started an episode (its state was zeroed).
+    pub starts: Vec<bool>,
+    /// Values at rollout time.
+    pub values: Vec<f32>,
+    /// Recurrent `h` before the step `[T * N * H]`.
+    pub h: Vec<f32>,
+    /// Recurrent `c` before the step.
+    pub c: Vec<f32>,
+    /// GAE advantages.
+    pub advantages: Vec<f32>,
+    /// Return targets.
+    pub returns: Vec<f32>,
+}
+
+impl Rollout {
+    /// Clears for a new rollout, keeping capacity.
+    pub fn clear(&mut self) {
+        for v in [&mut self.obs, &mut self.actions, &mut self.logp, &mut self.rewards, &mut self.values, &mut self.h, &mut self.c, &mut self.advantages, &mut self.returns] {
+            v.clear();
+        }
+        self.dones.clear();
+        self.starts.clear();
+    }
+
+    /// Samples stored.
+    pub fn len(&self) -> usize {
+        self.logp.len()
+    }
+
+    /// Whether empty.
+    pub fn is_empty(&self) -> bool {
+        self.logp.is_empty()
+    }
+}
+
+/// Per-update training statistics (CleanRL's names).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct UpdateStats {
+    /// Update index.
+    pub update: usize,
+    /// Env steps so far.
+    pub steps: usize,
+    /// Learning rate used.
+    pub learning_rate: f64,
+    /// Policy-gradient loss (last epoch mean).
+    pub pg_loss: f64,
+    /// Value loss.
+    pub v_loss: f64,
+    /// Entropy.
+    pub entropy: f64,
+    /// Approximate KL (`mean((r - 1) - ln r)`).
+    pub approx_kl: f64,
+    /// Fraction of clipped ratios.
+    pub clip_frac: f64,
+}
+
+/// Global gradient norm over all parameters of a module.
+struct GradNormVisitor<'a> {
+    grads: &'a GradientsParams,
+    sq: Option<Tensor<1>>,
+}
+
+impl ModuleVisitor for GradNormVisitor<'_> {
+    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+        if let Some(g) = self.grads.get::<D>(param.id) {
+            let s = g.square().sum();
+            self.sq = Some(match self.sq.take() {
+                Some(acc) => acc + s,
+                None => s,
+            });
+        }
+    }
+}
+
+/// Scales every gradient of a module by a factor.
+struct GradScaleVisitor<'a> {
+    grads: &'a mut GradientsParams,
+    factor: f64,
+}
+
+impl ModuleVisitor for GradScaleVisitor<'_> {
+    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+        if let Some(g) = self.grads.remove::<D>(param.id) {
+            self.grads.register(param.id, g.mul_scalar(self.factor));
+        }
+    }
+}
+
+/// Clips the global norm of `grads` to `max_norm`; returns the norm before clipping.
+pub fn clip_global_grad_norm<M: Module>(module: &M, grads: &mut GradientsParams, max_norm: f64) -> f64 {
+    let mut v = GradNormVisitor { grads, sq: None };
+    module.visit(&mut v);
+    let norm = match v.sq {
+        Some(t) => (t.into_scalar::<f32>() as f64).sqrt(),
+        None => 0.0,
+    };
+    if norm > max_norm {
+        let mut s = GradScaleVisitor { grads, factor: max_norm / (norm + 1e-6) };
+        module.visit(&mut s);
+    }
+    norm
+}
+
+/// PPO's clipped surrogate loss (to minimise):
+/// `mean(max(-A r, -A clip(r, 1 - eps, 1 + eps)))`, over `[B, 1]` ratios and advantages.
+pub fn clipped_surrogate(ratio: Tensor<2>, adv: Tensor<2>, clip: f64) -> Tensor<1> {
+    let pg1 = adv.clone().neg() * ratio.clone();
+    let pg2 = adv.neg() * ratio.clamp(1.0 - clip, 1.0 + clip);
+    pg1.max_pair(pg2).mean()
+}
+
+/// Builds a `[rows, cols]` tensor from f32 data.
+pub fn tensor2(data: Vec<f32>, rows: usize, cols: usize, device: &Device) -> Tensor<2> {
+    Tensor::from_data(TensorData::new(data, [rows, cols]), device)
+}
+
+/// Reads a tensor into a Vec<f32>.
+pub fn to_vec(t: Tensor<2>) -> Vec<f32> {
+    t.into_data().try_to_vec::<f32>().unwrap_or_default()
+}
+
+/// The learner: model, optimiser and hyperparameters.
+pub struct PpoLearner {
+    /// Hyperparameters.
+    pub cfg: PpoConfig,
+    /// The model, on the training (autodiff) device.
+    pub model: ActorCritic,
+    /// Adam state.
+    pub optim: ModuleOptimizer,
+    /// Training device.
+    pub device: Device,
+}
+
+impl std::fmt::Debug for PpoLearner {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PpoLearner").field("cfg", &self.cfg).finish_non_exhaustive()
+    }
+}
+
+impl PpoLearner {
+    /// A fresh learner for the given env dimensions, initialised from `cfg.seed`.
+    pub fn new(cfg: PpoConfig, obs_dim: usize, act_dim: usize) -> Result<Self, RlError> {
+        cfg.validate()?;
+        let device = cfg.backend.train_device()?;
+        device.seed(cfg.seed);
+        let model = ActorCritic::new(&cfg.policy_spec(obs_dim, act_dim), &device);
+        let optim = Self::make_optim(&cfg);
+        Ok(Self { cfg, model, optim, device })
+    }
+
+    pub(crate) fn make_optim(cfg: &PpoConfig) -> ModuleOptimizer {
+        AdamConfig::new().with_epsilon(cfg.adam_eps as f32).init()
+    }
+
+    /// One PPO update over `ro` (advantages and returns filled); `order` is the
+    /// shuffled sample (or chunk) order per epoch, drawn by the caller.
+    pub fn update(&mut self, ro: &Rollout, lr: f64, orders: &[Vec<usize>], update: usize) -> Result<UpdateStats, RlError> {
+        let cfg = self.cfg.clone();
+        let (od, ad, hd, n) = (ro.obs_dim, ro.act_dim, ro.hidden, ro.n_envs);
+        let recurrent = hd > 0;
+        let seq = if recurrent { cfg.seq_len } else { 1 };
+        let per_mb = (cfg.minibatch_size / seq).max(1);
+        let mut stats = UpdateStats { update, learning_rate: lr, ..Default::default() };
+        let (mut cnt, mut pg_s, mut v_s, mut ent_s, mut kl_s, mut cf_s) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        let t_len = ro.len() / n;
+        for (epoch, order) in orders.iter().enumerate() {
+            for mb in order.chunks(per_mb) {
+                // Gather the minibatch, time-major for recurrent chunks.
+                let rows = mb.len() * seq;
+                let mut obs = Vec::with_capacity(rows * od);
+                let mut act = Vec::with_capacity(rows * ad);
+                let (mut logp, mut adv, mut ret, mut val, mut keep) =
+                    (Vec::with_capacity(rows), Vec::with_capacity(rows), Vec::with_capacity(rows), Vec::with_capacity(rows), Vec::with_capacity(rows));
+                let (mut h0, mut c0) = (Vec::new(), Vec::new());
+                let index = |t: usize, k: usize| -> usize {
+                    if recurrent {
+                        // chunk id k -> env e, chunk start s
+                        let chunks_per_env = t_len / seq;
+                        let e = mb[k] / chunks_per_env;
+                        let s = (mb[k] % chunks_per_env) * seq;
+                        (s + t) * n + e
+                    } else {
+                        mb[k]
+                    }
+                };
+                for t in 0..seq {
+                    for k in 0..mb.len() {
+                        let i = index(t, k);
+                        obs.extend_from_slice(&ro.obs[i * od..(i + 1) * od]);
+                        act.extend_from_slice(&ro.actions[i * ad..(i + 1) * ad]);
+                        logp.push(ro.logp[i]);
+                        adv.push(ro.advantages[i]);
+                        ret.push(ro.returns[i]);
+                        val.push(ro.values[i]);
+                        keep.push(if ro.starts[i] { 0.0 } else { 1.0 });
+                        if recurrent && t == 0 {
+                            h0.extend_from_slice(&ro.h[i * hd..(i + 1) * hd]);
+                            c0.extend_from_slice(&ro.c[i * hd..(i + 1) * hd]);
+                        }
+                    }
+                }
+                if cfg.norm_adv && rows > 1 {
+                    let m = adv.iter().sum::<f32>() / rows as f32;
+                    let sd = (adv.iter().map(|a| (a - m).powi(2)).sum::<f32>() / (rows as f32 - 1.0)).sqrt();
+                    adv.iter_mut().for_each(|a| *a = (*a - m) / (sd + 1e-8));
+                }
+                let d = &self.device;
+                let obs_t = tensor2(obs, rows, od, d);
+                let act_t = tensor2(act, rows, ad, d);
+                let old_logp = tensor2(logp, rows, 1, d);
+                let adv_t = tensor2(adv, rows, 1, d);
+                let ret_t = tensor2(ret, rows, 1, d);
+                let (mean, log_std) = if recurrent {
+                    let state = RnnState { h: tensor2(h0, mb.len(), hd, d), c: tensor2(c0, mb.len(), hd, d) };
+                    self.model.actor_seq(obs_t.clone(), tensor2(keep, rows, 1, d), state, seq)
+                } else {
+                    self.model.actor(obs_t.clone())
+                };
+                let new_logp = gaussian_log_prob(act_t, mean, log_std.clone());
+                let log_ratio = new_logp - old_logp;
+                let ratio = log_ratio.clone().exp();
+                let pg_loss = clipped_surrogate(ratio, adv_t, cfg.clip_coef);
+                let v = self.model.value(obs_t);
+                let v_loss = if cfg.clip_vloss {
+                    let old_v = tensor2(val, rows, 1, d);
+                    let v_clip = old_v.clone() + (v.clone() - old_v).clamp(-cfg.clip_coef, cfg.clip_coef);
+                    let a = (v - ret_t.clone()).square();
+                    let b = (v_clip - ret_t).square();
+                    a.max_pair(b).mean().mul_scalar(0.5)
+                } else {
+                    (v - ret_t).square().mean().mul_scalar(0.5)
+                };
+                let entropy = gaussian_entropy(log_std).mean();
+                let loss = pg_loss.clone() - entropy.clone().mul_scalar(cfg.ent_coef) + v_loss.clone().mul_scalar(cfg.vf_coef);
+                let grads = loss.backward();
+                let mut grads = GradientsParams::from_grads(grads, &self.model);
+                clip_global_grad_norm(&self.model, &mut grads, cfg.max_grad_norm);
+                // Module clones share their tensors (reference-counted handles).
+                self.model = self.optim.step(lr, self.model.clone(), grads);
+                if epoch + 1 == orders.len() {
+                    let lr_v: Vec<f32> = to_vec(log_ratio.detach());
+                    let pg: f32 = pg_loss.into_scalar();
+                    let vl: f32 = v_loss.into_scalar();
+                    let en: f32 = entropy.into_scalar();
+                    if !(pg.is_finite() && vl.is_finite()) {
+                        return Err(RlError::NonFinite { what: "loss", update });
+                    }
+                    let kl = lr_v.iter().map(|l| ((*l as f64).exp() - 1.0) - *l as f64).sum::<f64>() / lr_v.len() as f64;
+                    let cf = lr_v.iter().filter(|l| ((**l as f64).exp() - 1.0).abs() > cfg.clip_coef).count() as f64 / lr_v.len() as f64;
+                    pg_s += pg as f64;
+                    v_s += vl as f64;
+                    ent_s += en as f64;
+                    kl_s += kl;
+                    cf_s += cf;
+                    cnt += 1.0;
+                }
+            }
+        }
+        if cnt > 0.0 {
+            stats.pg_loss = pg_s / cnt;
+            stats.v_loss = v_s / cnt;
+            stats.entropy = ent_s / cnt;
+            stats.approx_kl = kl_s / cnt;
+            stats.clip_frac = cf_s / cnt;
+        }
+        Ok(stats)
+    }
+}

@@ -1,0 +1,412 @@
+//! The training loop, callbacks, evaluation and the per-episode log.
+//!
+//! [`Trainer`] owns the vectorised env, the learner, the normalisers, NECSA and
+//! the RNG; [`train`] runs it to the step budget. Randomness: one `ChaCha8Rng`
+//! seeded from the config's seed draws every action sample and minibatch order;
+//! burn's device seed fixes the network init; copy `i` of the env is reset with
+//! `seed + i`. The same seed therefore gives the same training curve on the same
+//! machine (a test says so).
+
+use crate::error::RlError;
+use crate::necsa::Necsa;
+use crate::normalize::{ObsNormalizer, RewardScaler};
+use crate::nn::RnnState;
+use crate::policy::ActorCritic;
+use crate::ppo::{PpoConfig, PpoLearner, Rollout, UpdateStats, tensor2, to_vec};
+use airis_env::{BoxSpace, Env, EnvError, VecEnv};
+use burn::module::Module;
+use burn::tensor::Device;
+use rand::SeedableRng;
+use rand::seq::SliceRandom;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+use serde::{Deserialize, Serialize};
+
+/// Whether training goes on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Control {
+    /// Keep training.
+    Continue,
+    /// Stop after this call (early stopping).
+    Stop,
+}
+
+/// Hooks for progress and early stopping. Every method has a default.
+pub trait Callback {
+    /// After each finished episode.
+    fn on_episode(&mut self, _episode: &EpisodeLog, _metric_names: &[String]) -> Control {
+        Control::Continue
+    }
+    /// After each update.
+    fn on_update(&mut self, _stats: &UpdateStats) -> Control {
+        Control::Continue
+    }
+}
+
+/// No callbacks.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NoCallback;
+impl Callback for NoCallback {}
+
+/// One finished training episode.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EpisodeLog {
+    /// Episode number (0-based, in finishing order).
+    pub episode: usize,
+    /// Env steps done when it finished.
+    pub steps: usize,
+    /// Which env copy ran it.
+    pub env_index: usize,
+    /// Undiscounted env return (before any scaling or NECSA revision).
+    pub ret: f64,
+    /// Length in steps.
+    pub length: usize,
+    /// Per-step means of the env's info scalars (see [`TrainLog::metric_names`]).
+    pub metrics: Vec<f64>,
+}
+
+/// Everything a training run logged.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct TrainLog {
+    /// Names of [`EpisodeLog::metrics`].
+    pub metric_names: Vec<String>,
+    /// Episodes in finishing order.
+    pub episodes: Vec<EpisodeLog>,
+    /// Update statistics.
+    pub updates: Vec<UpdateStats>,
+}
+
+/// A trained policy for inference: graph-free model plus frozen normaliser.
+#[derive(Debug, Clone)]
+pub struct Agent {
+    /// The model on the inference device.
+    pub model: ActorCritic,
+    /// Frozen observation normaliser.
+    pub obs_norm: ObsNormalizer,
+    /// The action space actions are clipped to.
+    pub action_space: BoxSpace,
+    device: Device,
+}
+
+impl Agent {
+    /// Builds an agent from a model and its normaliser.
+    pub fn new(model: ActorCritic, obs_norm: ObsNormalizer, action_space: BoxSpace) -> Self {
+        let device = model.devices().first().cloned().unwrap_or_else(Device::flex);
+        Self { model: model.valid(), obs_norm, action_space, device }
+    }
+
+    /// Runs `episodes` episodes with the deterministic (mean) policy, resetting with
+    /// `seed + k`; returns each episode's return.
+    pub fn evaluate<E: Env>(&mut self, env: &mut E, episodes: usize, seed: u64) -> Result<Vec<f64>, EnvError> {
+        let od = env.observation_space().dim();
+        let hd = self.model.rnn_hidden();
+        let mut returns = Vec::with_capacity(episodes);
+        let mut x = vec![0.0f32; od];
+        let mut act = vec![0.0f64; self.action_space.dim()];
+        for k in 0..episodes {
+            let (obs, _) = env.reset(Some(seed.wrapping_add(k as u64)));
+            let mut obs = obs.to_vec();
+            let mut state = RnnState::zeros(1, hd.max(1), &self.device);
+            let mut ret = 0.0;
+            loop {
+                self.obs_norm.apply(&obs, false, &mut x);
+                let (mean, _, s) = self.model.actor_step(tensor2(x.clone(), 1, od, &self.device), state);
+                state = s;
+                for (a, m) in act.iter_mut().zip(to_vec(mean)) {
+                    *a = m as f64;
+                }
+                self.action_space.clip(&mut act);
+                let st = env.step(&act)?;
+                ret += st.reward;
+                if st.done() {
+                    break;
+                }
+                obs.copy_from_slice(st.obs);
+            }
+            returns.push(ret);
+        }
+        Ok(returns)
+    }
+}
+
+/// Per-env buffers of the running episode, for NECSA.
+#[derive(Debug, Clone, Default)]
+struct EpisodeTrace {
+    obs: Vec<f32>,
+    actions: Vec<f32>,
+    rewards: Vec<f32>,
+    /// Rollout indices of this episode's steps in the current rollout (the earlier
+    /// steps belong to rollouts already trained on).
+    idx: Vec<usize>,
+}
+
+/// The PPO training loop over a vectorised env.
+pub struct Trainer<E: Env> {
+    /// The learner (model, optimiser, config).
+    pub learner: PpoLearner,
+    venv: VecEnv<E>,
+    obs_norm: ObsNormalizer,
+    rew: RewardScaler,
+    necsa: Option<Necsa>,
+    traces: Vec<EpisodeTrace>,
+    rng: ChaCha8Rng,
+    ro: Rollout,
+    /// The log so far.
+    pub log: TrainLog,
+    steps: usize,
+    update: usize,
+    h: Vec<f32>,
+    c: Vec<f32>,
+    starts: Vec<bool>,
+    infer_device: Device,
+}
+
+impl<E: Env> std::fmt::Debug for Trainer<E> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Trainer").field("steps", &self.steps).field("update", &self.update).finish_non_exhaustive()
+    }
+}
+
+impl<E: Env> Trainer<E> {
+    /// Builds the trainer over `envs` (`cfg.n_envs` copies) and resets them.
+    pub fn new(envs: Vec<E>, cfg: PpoConfig) -> Result<Self, RlError> {
+        cfg.validate()?;
+        if envs.len() != cfg.n_envs {
+            return Err(crate::error::cfg_err("n_envs", format!("{} envs given, config says {}", envs.len(), cfg.n_envs)));
+        }
+        let mut venv = VecEnv::new(envs)?;
+        let (od, ad) = (venv.observation_space().dim(), venv.action_space().dim());
+        let learner = PpoLearner::new(cfg.clone(), od, ad)?;
+        let infer_device = cfg.backend.device()?;
+        venv.reset(cfg.seed);
+        let n = cfg.n_envs;
+        let hd = learner.model.rnn_hidden();
+        let necsa = cfg.necsa.clone().map(|c| Necsa::new(c, od, ad)).transpose()?;
+        let log = TrainLog { metric_names: venv.metric_names().to_vec(), ..Default::default() };
+        Ok(Self {
+            obs_norm: ObsNormalizer::new(od, cfg.norm_obs),
+            rew: RewardScaler::new(n, cfg.gamma, cfg.norm_reward),
+            necsa,
+            traces: vec![EpisodeTrace::default(); n],
+            rng: ChaCha8Rng::seed_from_u64(cfg.seed ^ 0xA1_15),
+            ro: Rollout { obs_dim: od, act_dim: ad, hidden: hd, n_envs: n, ..Default::default() },
+            log,
+            steps: 0,
+            update: 0,
+            h: vec![0.0; n * hd],
+            c: vec![0.0; n * hd],
+            starts: vec![true; n],
+            infer_device,
+            venv,
+            learner,
+        })
+    }
+
+    /// Env steps done.
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// Updates done.
+    pub fn updates(&self) -> usize {
+        self.update
+    }
+
+    /// Total updates in the budget.
+    pub fn total_updates(&self) -> usize {
+        let c = &self.learner.cfg;
+        c.total_steps.div_ceil(c.n_envs * c.n_steps)
+    }
+
+    /// The current policy as an inference agent.
+    pub fn agent(&self) -> Agent {
+        Agent::new(self.learner.model.valid(), self.obs_norm.clone(), self.venv.action_space().clone())
+    }
+
+    /// The env copies.
+    pub fn envs(&self) -> &[E] {
+        self.venv.envs()
+    }
+
+    /// Runs updates until the budget is spent or a callback stops; returns whether
+    /// the budget was reached.
+    pub fn run(&mut self, cb: &mut dyn Callback) -> Result<bool, RlError> {
+        while self.update < self.total_updates() {
+            if self.rollout_and_update(cb)? == Control::Stop {
+                return Ok(false);
+            }
+        }
+        Ok(true)
+    }
+
+    /// Collects one rollout and runs one PPO update.
+    pub fn rollout_and_update(&mut self, cb: &mut dyn Callback) -> Result<Control, RlError> {
+        let mut control = self.collect(cb)?;
+        let cfg = self.learner.cfg.clone();
+        let frac = if cfg.anneal_lr { 1.0 - self.update as f64 / self.total_updates() as f64 } else { 1.0 };
+        let lr = cfg.learning_rate * frac;
+        let seq = if self.ro.hidden > 0 { cfg.seq_len } else { 1 };
+        let units = self.ro.len() / seq;
+        let orders: Vec<Vec<usize>> = (0..cfg.epochs)
+            .map(|_| {
+                let mut o: Vec<usize> = (0..units).collect();
+                o.shuffle(&mut self.rng);
+                o
+            })
+            .collect();
+        let mut stats = self.learner.update(&self.ro, lr, &orders, self.update)?;
+        self.update += 1;
+        stats.steps = self.steps;
+        if cb.on_update(&stats) == Control::Stop {
+            control = Control::Stop;
+        }
+        self.log.updates.push(stats);
+        Ok(control)
+    }
+
+    fn collect(&mut self, cb: &mut dyn Callback) -> Result<Control, RlError> {
+        let cfg = self.learner.cfg.clone();
+        let (od, ad, hd, n) = (self.ro.obs_dim, self.ro.act_dim, self.ro.hidden, self.ro.n_envs);
+        let model = self.learner.model.valid();
+        let dev = self.infer_device.clone();
+        let space = self.venv.action_space().clone();
+        let gamma = cfg.gamma as f32;
+        self.ro.clear();
+        for t in &mut self.traces {
+            t.idx.clear();
+        }
+        let mut x = vec![0.0f32; n * od];
+        let mut xf = vec![0.0f32; od];
+        let mut actions = vec![0.0f64; n * ad];
+        let mut control = Control::Continue;
+        for _ in 0..cfg.n_steps {
+            self.obs_norm.apply(self.venv.obs(), true, &mut x);
+            let base = self.ro.len();
+            self.ro.obs.extend_from_slice(&x);
+            self.ro.starts.extend_from_slice(&self.starts);
+            let obs_t = tensor2(x.clone(), n, od, &dev);
+            let (mean, log_std) = if hd > 0 {
+                for e in 0..n {
+                    if self.starts[e] {
+                        self.h[e * hd..(e + 1) * hd].fill(0.0);
+                        self.c[e * hd..(e + 1) * hd].fill(0.0);
+                    }
+                }
+                self.ro.h.extend_from_slice(&self.h);
+                self.ro.c.extend_from_slice(&self.c);
+                let s = RnnState { h: tensor2(self.h.clone(), n, hd, &dev), c: tensor2(self.c.clone(), n, hd, &dev) };
+                let (m, ls, s) = model.actor_step(obs_t.clone(), s);
+                self.h = to_vec(s.h);
+                self.c = to_vec(s.c);
+                (m, ls)
+            } else {
+                model.actor(obs_t.clone())
+            };
+            let values = to_vec(model.value(obs_t));
+            let (mean, log_std) = (to_vec(mean), to_vec(log_std));
+            for i in 0..n * ad {
+                let eps: f64 = StandardNormal.sample(&mut self.rng);
+                let a = mean[i] as f64 + (log_std[i] as f64).exp() * eps;
+                if !a.is_finite() {
+                    return Err(RlError::NonFinite { what: "action", update: self.update });
+                }
+                self.ro.actions.push(a as f32);
+                actions[i] = a;
+            }
+            for e in 0..n {
+                let r = e * ad..(e + 1) * ad;
+                self.ro.logp.push(crate::policy::gaussian_log_prob_scalar(&self.ro.actions[base * ad + r.start..base * ad + r.end], &mean[r.clone()], &log_std[r.clone()]) as f32);
+                space.clip(&mut actions[r]);
+            }
+            self.ro.values.extend_from_slice(&values);
+            self.venv.step(&actions)?;
+            self.steps += n;
+            // Truncated copies bootstrap from V(s_final).
+            let mut boot = vec![0.0f32; n];
+            let trunc: Vec<usize> = (0..n).filter(|&e| self.venv.truncated()[e] && !self.venv.terminated()[e]).collect();
+            if !trunc.is_empty() {
+                let mut xs = Vec::with_capacity(trunc.len() * od);
+                for &e in &trunc {
+                    self.obs_norm.apply(&self.venv.final_obs()[e * od..(e + 1) * od], false, &mut xf);
+                    xs.extend_from_slice(&xf);
+                }
+                let v = to_vec(model.value(tensor2(xs, trunc.len(), od, &dev)));
+                for (k, &e) in trunc.iter().enumerate() {
+                    boot[e] = gamma * v[k];
+                }
+            }
+            for e in 0..n {
+                let raw = self.venv.rewards()[e];
+                let done = self.venv.terminated()[e] || self.venv.truncated()[e];
+                let scaled = self.rew.scale(e, raw, done) as f32 + boot[e];
+                self.ro.rewards.push(scaled);
+                self.ro.dones.push(done);
+                self.starts[e] = done;
+                if self.necsa.is_some() {
+                    let tr = &mut self.traces[e];
+                    tr.obs.extend_from_slice(&x[e * od..(e + 1) * od]);
+                    tr.actions.extend(actions[e * ad..(e + 1) * ad].iter().map(|v| *v as f32));
+                    tr.rewards.push(raw as f32);
+                    tr.idx.push(base + e);
+                }
+                if done && let Some(necsa) = &mut self.necsa {
+                    let tr = &mut self.traces[e];
+                    let mut revised = tr.rewards.clone();
+                    necsa.revise_episode(&tr.obs, &tr.actions, &mut revised);
+                    let offset = tr.rewards.len() - tr.idx.len();
+                    for (k, &i) in tr.idx.iter().enumerate() {
+                        self.ro.rewards[i] += revised[offset + k] - tr.rewards[offset + k];
+                    }
+                    tr.obs.clear();
+                    tr.actions.clear();
+                    tr.rewards.clear();
+                    tr.idx.clear();
+                }
+            }
+            for rec in self.venv.drain_episodes() {
+                let ep = EpisodeLog {
+                    episode: self.log.episodes.len(),
+                    steps: self.steps,
+                    env_index: rec.env_index,
+                    ret: rec.ret,
+                    length: rec.length,
+                    metrics: rec.metric_means,
+                };
+                if cb.on_episode(&ep, &self.log.metric_names) == Control::Stop {
+                    control = Control::Stop;
+                }
+                self.log.episodes.push(ep);
+            }
+        }
+        // Bootstrap value of the last observation, then GAE.
+        self.obs_norm.apply(self.venv.obs(), false, &mut x);
+        let last = if hd > 0 {
+            to_vec(model.value(tensor2(x.clone(), n, od, &dev)))
+        } else {
+            to_vec(model.value(tensor2(x.clone(), n, od, &dev)))
+        };
+        let len = self.ro.len();
+        self.ro.advantages.resize(len, 0.0);
+        self.ro.returns.resize(len, 0.0);
+        crate::gae::gae(
+            &self.ro.rewards,
+            &self.ro.values,
+            &self.ro.dones,
+            &last,
+            n,
+            gamma,
+            cfg.gae_lambda as f32,
+            &mut self.ro.advantages,
+            &mut self.ro.returns,
+        );
+        Ok(control)
+    }
+}
+
+/// Trains PPO (or any config of it: recurrent, NECSA, EPPO) on `envs` to the
+/// config's step budget; returns the agent and the log.
+pub fn train<E: Env>(envs: Vec<E>, cfg: PpoConfig, cb: &mut dyn Callback) -> Result<(Agent, TrainLog), RlError> {
+    let mut t = Trainer::new(envs, cfg)?;
+    t.run(cb)?;
+    Ok((t.agent(), t.log))
+}

@@ -1,0 +1,123 @@
+//! Learning and reproducibility tests. They assert learning results; CI runs these
+//! short budgets, and `examples/ppo_pendulum.rs` runs the full ones.
+
+use airis_env::{Env, Pendulum};
+use airis_rl::checkpoint;
+use airis_rl::ppo::Rollout;
+use airis_rl::{ActorKind, NoCallback, PpoConfig, Trainer};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+fn random_return(episodes: u64) -> f64 {
+    let mut env = Pendulum::new();
+    let mut rng = ChaCha8Rng::seed_from_u64(99);
+    let mut total = 0.0;
+    for k in 0..episodes {
+        env.reset(Some(10_000 + k));
+        loop {
+            let a = env.action_space().sample(&mut rng);
+            let s = env.step(&a).unwrap();
+            total += s.reward;
+            if s.truncated {
+                break;
+            }
+        }
+    }
+    total / episodes as f64
+}
+
+fn trainer(cfg: PpoConfig) -> Trainer<Pendulum> {
+    Trainer::new((0..cfg.n_envs).map(|_| Pendulum::new()).collect(), cfg).unwrap()
+}
+
+#[test]
+fn ppo_learns_pendulum_on_a_short_budget() {
+    let cfg = PpoConfig { total_steps: 40_960, ..PpoConfig::pendulum() };
+    let mut t = trainer(cfg);
+    t.run(&mut NoCallback).unwrap();
+    let eval = t.agent().evaluate(&mut Pendulum::new(), 10, 10_000).unwrap();
+    let mean = eval.iter().sum::<f64>() / 10.0;
+    let random = random_return(10);
+    println!("ppo 40k: eval {mean:.1}, random {random:.1}");
+    // Random play scores about -1200; a policy that swings up and balances beats -600.
+    assert!(mean > -600.0, "eval mean {mean} (random {random})");
+}
+
+#[test]
+fn recurrent_ppo_clearly_beats_a_random_policy_on_pendulum() {
+    for actor in [ActorKind::Mogrifier] {
+        let cfg = PpoConfig { total_steps: 24_576, actor, n_steps: 1024, seq_len: 16, ..PpoConfig::pendulum() };
+        let mut t = trainer(cfg);
+        t.run(&mut NoCallback).unwrap();
+        let eval = t.agent().evaluate(&mut Pendulum::new(), 10, 10_000).unwrap();
+        let mean = eval.iter().sum::<f64>() / 10.0;
+        let random = random_return(10);
+        println!("{actor:?} 24k: eval {mean:.1}, random {random:.1}");
+        assert!(mean > random + 300.0, "{actor:?}: eval mean {mean} vs random {random}");
+    }
+}
+
+#[test]
+fn same_seed_gives_the_same_training_curve() {
+    let cfg = PpoConfig { total_steps: 8192, n_steps: 512, ..PpoConfig::pendulum() };
+    let mut a = trainer(cfg.clone());
+    let mut b = trainer(cfg.clone());
+    a.run(&mut NoCallback).unwrap();
+    b.run(&mut NoCallback).unwrap();
+    assert!(!a.log.episodes.is_empty());
+    assert_eq!(a.log, b.log);
+    let mut c = trainer(PpoConfig { seed: 2, ..cfg });
+    c.run(&mut NoCallback).unwrap();
+    assert_ne!(a.log.episodes, c.log.episodes);
+}
+
+fn synthetic_rollout(od: usize, ad: usize, n: usize, t: usize) -> Rollout {
+    let len = n * t;
+    let f = |k: usize, s: f32| (0..k).map(|i| ((i as f32) * s).sin()).collect::<Vec<f32>>();
+    Rollout {
+        obs_dim: od,
+        act_dim: ad,
+        hidden: 0,
+        n_envs: n,
+        obs: f(len * od, 0.37),
+        actions: f(len * ad, 0.91),
+        logp: f(len, 0.13).iter().map(|v| v - 2.0).collect(),
+        rewards: f(len, 0.05),
+        dones: vec![false; len],
+        starts: vec![false; len],
+        values: f(len, 0.07),
+        h: vec![],
+        c: vec![],
+        advantages: f(len, 0.29),
+        returns: f(len, 0.17),
+    }
+}
+
+#[test]
+fn save_load_and_continue_yields_the_same_next_update() {
+    let cfg = PpoConfig { n_envs: 2, n_steps: 64, minibatch_size: 32, epochs: 2, ..PpoConfig::pendulum() };
+    let mut learner = airis_rl::PpoLearner::new(cfg.clone(), 3, 1).unwrap();
+    let ro = synthetic_rollout(3, 1, 2, 64);
+    let orders: Vec<Vec<usize>> = (0..2).map(|e| (0..128).map(|i| (i * 37 + e * 11) % 128).collect()).collect();
+    learner.update(&ro, 1e-3, &orders, 0).unwrap();
+    let dir = std::env::temp_dir().join(format!("airis-rl-ckpt-{}", std::process::id()));
+    checkpoint::save(&dir, &learner, 3, 1, serde_json::json!({"note": "test"})).unwrap();
+    let (mut loaded, state) = checkpoint::load(&dir, Some(&cfg)).unwrap();
+    assert_eq!(state.extra["note"], "test");
+    let a = learner.update(&ro, 1e-3, &orders, 1).unwrap();
+    let b = loaded.update(&ro, 1e-3, &orders, 1).unwrap();
+    assert_eq!(a, b, "the next update differs after a save and load");
+    // A checkpoint from another config is refused, naming the cause.
+    let other = PpoConfig { learning_rate: 5e-4, ..cfg };
+    let e = checkpoint::load(&dir, Some(&other)).unwrap_err().to_string();
+    assert!(e.contains("another config"), "{e}");
+    // A corrupted payload is detected by the checksum.
+    let p = dir.join("optim.bpk");
+    let mut bytes = std::fs::read(&p).unwrap();
+    let k = bytes.len() / 2;
+    bytes[k] ^= 0xff;
+    std::fs::write(&p, bytes).unwrap();
+    let e = checkpoint::load(&dir, None).unwrap_err().to_string();
+    assert!(e.contains("checksum"), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -1,0 +1,188 @@
+//! Unit tests: GAE, the clipped objective, the Gaussian log-probability, the
+//! Mogrifier gates at init, and NECSA's table and revision.
+
+use airis_rl::gae::gae;
+use airis_rl::necsa::{Necsa, NecsaConfig};
+use airis_rl::nn::{LstmCell, MogrifierLstm, RnnState};
+use airis_rl::policy::{gaussian_entropy, gaussian_log_prob, gaussian_log_prob_scalar};
+use airis_rl::ppo::{clipped_surrogate, tensor2, to_vec};
+use burn::tensor::Device;
+
+fn dev() -> Device {
+    Device::flex()
+}
+
+#[test]
+fn gae_matches_a_hand_computed_case_with_an_episode_end() {
+    // One env, 3 steps, episode ends after step 1; gamma 0.9, lambda 0.8.
+    let r = [1.0f32, 2.0, 3.0];
+    let v = [0.5f32, 1.0, 1.5];
+    let d = [false, true, false];
+    let (mut a, mut ret) = (vec![0.0; 3], vec![0.0; 3]);
+    gae(&r, &v, &d, &[2.0], 1, 0.9, 0.8, &mut a, &mut ret);
+    // t = 2: delta = 3 + 0.9 * 2 - 1.5 = 3.3; A2 = 3.3
+    // t = 1: done -> delta = 2 - 1 = 1; A1 = 1
+    // t = 0: delta = 1 + 0.9 * 1.0 - 0.5 = 1.4; A0 = 1.4 + 0.72 * 1 = 2.12
+    let want = [2.12f32, 1.0, 3.3];
+    for (x, y) in a.iter().zip(want) {
+        assert!((x - y).abs() < 1e-6, "{a:?}");
+    }
+    for i in 0..3 {
+        assert!((ret[i] - (a[i] + v[i])).abs() < 1e-6);
+    }
+}
+
+#[test]
+fn gae_handles_interleaved_envs() {
+    // Two envs, step-major; env 1's rewards are env 0's doubled.
+    let r = [1.0f32, 2.0, 1.0, 2.0];
+    let v = [0.0f32; 4];
+    let (mut a, mut ret) = (vec![0.0; 4], vec![0.0; 4]);
+    gae(&r, &v, &[false; 4], &[0.0, 0.0], 2, 1.0, 1.0, &mut a, &mut ret);
+    assert_eq!(a, vec![2.0, 4.0, 1.0, 2.0]);
+}
+
+#[test]
+fn clipped_objective_clips_the_ratio_on_the_side_the_advantage_favours() {
+    let d = dev();
+    let ratio = tensor2(vec![1.5, 0.5, 1.5, 0.5, 1.0], 5, 1, &d);
+    let adv = tensor2(vec![1.0, 1.0, -1.0, -1.0, 2.0], 5, 1, &d);
+    let loss: f32 = clipped_surrogate(ratio, adv, 0.2).into_scalar();
+    // per sample: max(-A r, -A clip(r)):
+    // (1.5, +1): max(-1.5, -1.2) = -1.2 ; (0.5, +1): max(-0.5, -0.8) = -0.5
+    // (1.5, -1): max(1.5, 1.2) = 1.5    ; (0.5, -1): max(0.5, 0.8) = 0.8 ; (1, 2): -2
+    let want = (-1.2 - 0.5 + 1.5 + 0.8 - 2.0) / 5.0;
+    assert!((loss - want).abs() < 1e-6, "{loss} vs {want}");
+}
+
+#[test]
+fn gaussian_log_prob_and_entropy_match_the_scalar_formula() {
+    let d = dev();
+    let a = vec![0.3f32, -1.2, 2.0, 0.0];
+    let m = vec![0.0f32, -1.0, 1.0, 0.5];
+    let ls = vec![0.0f32, -0.5, 0.7, 0.1];
+    let lp = to_vec(gaussian_log_prob(tensor2(a.clone(), 2, 2, &d), tensor2(m.clone(), 2, 2, &d), tensor2(ls.clone(), 2, 2, &d)));
+    for row in 0..2 {
+        let r = row * 2..row * 2 + 2;
+        let want = gaussian_log_prob_scalar(&a[r.clone()], &m[r.clone()], &ls[r.clone()]);
+        // Independent check: N(x; mu, s) = exp(-(x-mu)^2 / 2 s^2) / (s sqrt(2 pi)).
+        let mut p = 1.0f64;
+        for k in r.clone() {
+            let s = (ls[k] as f64).exp();
+            p *= (-(a[k] as f64 - m[k] as f64).powi(2) / (2.0 * s * s)).exp() / (s * (2.0 * std::f64::consts::PI).sqrt());
+        }
+        assert!((want - p.ln()).abs() < 1e-9);
+        assert!((lp[row] as f64 - want).abs() < 1e-5, "{} vs {want}", lp[row]);
+    }
+    let h = to_vec(gaussian_entropy(tensor2(ls.clone(), 2, 2, &d)));
+    let want0 = (0.0 - 0.5) + (1.0 + (2.0 * std::f64::consts::PI).ln());
+    assert!((h[0] as f64 - want0).abs() < 1e-5);
+}
+
+#[test]
+fn mogrifier_with_zero_gate_weights_equals_an_lstm_step_with_the_same_weights() {
+    let d = dev();
+    d.seed(3);
+    let mog = MogrifierLstm::new_zero_gates(5, 7, 5, None, &d);
+    let lstm: &LstmCell = &mog.lstm;
+    let x = tensor2((0..10).map(|i| (i as f32 * 0.37).sin()).collect(), 2, 5, &d);
+    let h = tensor2((0..14).map(|i| (i as f32 * 0.11).cos()).collect(), 2, 7, &d);
+    let c = tensor2((0..14).map(|i| (i as f32 * 0.23).sin()).collect(), 2, 7, &d);
+    // 2 sigma(0) = 1 in every round.
+    let (xm, hm) = mog.mogrify(x.clone(), h.clone());
+    assert_eq!(to_vec(xm), to_vec(x.clone()));
+    assert_eq!(to_vec(hm), to_vec(h.clone()));
+    let a = mog.step(x.clone(), RnnState { h: h.clone(), c: c.clone() });
+    let b = lstm.step(x, RnnState { h, c });
+    assert_eq!(to_vec(a.h), to_vec(b.h));
+    assert_eq!(to_vec(a.c), to_vec(b.c));
+    // Low rank too.
+    let low = MogrifierLstm::new_zero_gates(5, 7, 4, Some(2), &d);
+    assert_eq!(low.rounds(), 4);
+}
+
+#[test]
+fn mogrifier_rounds_alternate_q_and_r() {
+    let d = dev();
+    let m = MogrifierLstm::new(4, 6, 5, None, &d);
+    assert_eq!((m.q.len(), m.r.len()), (3, 2));
+    assert_eq!(m.q[0].a.weight.dims(), [6, 4]); // Q: hidden -> input
+    assert_eq!(m.r[0].a.weight.dims(), [4, 6]); // R: input -> hidden
+}
+
+fn necsa(step: usize, weight: f64) -> Necsa {
+    Necsa::new(NecsaConfig { grid_num: 2, step, weight, ..Default::default() }, 1, 1).unwrap()
+}
+
+#[test]
+fn necsa_table_and_revised_rewards_equal_hand_computed_values() {
+    // 1-D obs and action, grid 2 on [-1, 1]: v < 0 -> cell 0, v >= 0 -> cell 1;
+    // abstract state = 2 * cell(obs) + cell(action). Patterns of 2 states.
+    let mut n = necsa(2, 1.0);
+    let lo = -0.5f32;
+    let hi = 0.5f32;
+    // Episode A: states s(lo,lo)=0, s(hi,hi)=3, s(lo,lo)=0; rewards 1, 2, 3 (return 6).
+    let mut ra = vec![1.0f32, 2.0, 3.0];
+    n.revise_episode(&[lo, hi, lo], &[lo, hi, lo], &mut ra);
+    let p03 = Necsa::pattern_key(&[0, 3]);
+    let p30 = Necsa::pattern_key(&[3, 0]);
+    assert_eq!(n.entry(p03), Some((6.0, 1)));
+    assert_eq!(n.entry(p30), Some((6.0, 1)));
+    // One return seen: lo == hi, every score 0.5, mean 0.5: no revision.
+    assert_eq!(ra, vec![1.0, 2.0, 3.0]);
+    // Episode B: states 0, 3, 3; rewards 0, 0, 0 (return 0).
+    let mut rb = vec![0.0f32; 3];
+    n.revise_episode(&[lo, hi, hi], &[lo, hi, hi], &mut rb);
+    let p33 = Necsa::pattern_key(&[3, 3]);
+    assert_eq!(n.entry(p03), Some((3.0, 2)));
+    assert_eq!(n.entry(p33), Some((0.0, 1)));
+    // Bounds [0, 6]: scores p03 = 0.5, p30 = 1, p33 = 0; mean score = (0.5 + 1 + 0) / 3 = 0.5.
+    assert!((n.mean_score() - 0.5).abs() < 1e-12);
+    // Step 0 has no full pattern; step 1 is p03 (0.5 - 0.5 = 0); step 2 is p33 (0 - 0.5).
+    assert_eq!(rb, vec![0.0, 0.0, -0.5]);
+}
+
+#[test]
+fn necsa_with_zero_weight_is_the_identity() {
+    let mut n = necsa(3, 0.0);
+    for k in 0..20 {
+        let obs: Vec<f32> = (0..50).map(|i| ((i * 7 + k) as f32).sin()).collect();
+        let act: Vec<f32> = (0..50).map(|i| ((i * 3 + k) as f32).cos()).collect();
+        let r0: Vec<f32> = (0..50).map(|i| (i + k) as f32 * 0.1).collect();
+        let mut r = r0.clone();
+        n.revise_episode(&obs, &act, &mut r);
+        assert_eq!(r, r0);
+    }
+}
+
+#[test]
+fn necsa_scores_lie_in_0_1_and_memory_stays_under_the_cap() {
+    let cfg = NecsaConfig { grid_num: 7, step: 3, weight: 1.0, max_patterns: 500, ..Default::default() };
+    let mut n = Necsa::new(cfg, 3, 2).unwrap();
+    for k in 0..200u32 {
+        let obs: Vec<f32> = (0..60 * 3).map(|i| ((i as u32 * 13 + k * 7) as f32 * 0.7).sin()).collect();
+        let act: Vec<f32> = (0..60 * 2).map(|i| ((i as u32 * 5 + k * 3) as f32 * 0.3).cos()).collect();
+        let r0: Vec<f32> = (0..60).map(|i| ((i as u32 + k) % 11) as f32).collect();
+        let mut r = r0.clone();
+        n.revise_episode(&obs, &act, &mut r);
+        assert!(n.len() <= 500, "table grew to {}", n.len());
+        let ms = n.mean_score();
+        assert!((0.0..=1.0).contains(&ms));
+        for (a, b) in r.iter().zip(&r0) {
+            // |score - mean| <= 1, so each revision is within w.
+            assert!((a - b).abs() <= 1.0 + 1e-6);
+        }
+    }
+}
+
+#[test]
+fn necsa_projection_is_seeded_and_bad_configs_are_rejected() {
+    let cfg = NecsaConfig { proj_dim: Some(2), seed: 4, ..Default::default() };
+    let mut a = Necsa::new(cfg.clone(), 10, 3).unwrap();
+    let mut b = Necsa::new(cfg, 10, 3).unwrap();
+    let o = [0.1f32; 10];
+    assert_eq!(a.abstract_state(&o, &[0.2; 3]), b.abstract_state(&o, &[0.2; 3]));
+    assert!(Necsa::new(NecsaConfig { grid_num: 0, ..Default::default() }, 1, 1).is_err());
+    assert!(Necsa::new(NecsaConfig { low: 1.0, high: -1.0, ..Default::default() }, 1, 1).is_err());
+    assert!(Necsa::new(NecsaConfig { weight: f64::NAN, ..Default::default() }, 1, 1).is_err());
+}
