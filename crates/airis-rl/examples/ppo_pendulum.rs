@@ -38,6 +38,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut trainer = Trainer::new(envs, cfg.clone())?;
     trainer.run(&mut NoCallback)?;
     let wall = t0.elapsed().as_secs_f64();
+    let ro: f64 = trainer.log.updates.iter().map(|u| u.rollout_s).sum();
+    let up: f64 = trainer.log.updates.iter().map(|u| u.update_s).sum();
+    println!("time in rollouts {ro:.2} s, in updates {up:.2} s");
     let mut agent = trainer.agent();
     let eval = agent.evaluate(&mut Pendulum::new(), 10, 10_000)?;
     let mean = eval.iter().sum::<f64>() / eval.len() as f64;

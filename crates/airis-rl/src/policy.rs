@@ -11,7 +11,9 @@
 
 use crate::nn::{GruCell, LstmCell, Mlp, MogrifierLstm, Rnn, RnnState};
 use burn::module::{Module, Param};
-use burn::nn::{Linear, LinearConfig};
+use burn::nn::Linear;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 use burn::tensor::{Device, Tensor};
 use serde::{Deserialize, Serialize};
 
@@ -74,39 +76,35 @@ pub struct ActorCritic {
 }
 
 impl ActorCritic {
-    /// Builds the module on `device` (seed the device first for a reproducible init).
-    pub fn new(spec: &PolicySpec, device: &Device) -> Self {
+    /// Builds the module on `device`, with every weight drawn from `seed`.
+    pub fn new(spec: &PolicySpec, seed: u64, device: &Device) -> Self {
+        let rng = &mut ChaCha8Rng::seed_from_u64(seed);
         let pre_hidden: Vec<usize> = match spec.actor {
             ActorKind::Mlp => spec.hidden.clone(),
             _ => spec.hidden.iter().take(1).copied().collect(),
         };
-        let pre = Mlp::new(spec.obs_dim, &pre_hidden, device);
+        let pre = Mlp::new(spec.obs_dim, &pre_hidden, rng, device);
         let d = pre.output_dim(spec.obs_dim);
         let rnn = match spec.actor {
             ActorKind::Mlp => None,
-            ActorKind::Lstm => Some(Rnn::Lstm(LstmCell::new(d, spec.rnn_hidden, device))),
-            ActorKind::Gru => Some(Rnn::Gru(GruCell::new(d, spec.rnn_hidden, device))),
+            ActorKind::Lstm => Some(Rnn::Lstm(LstmCell::new(d, spec.rnn_hidden, rng, device))),
+            ActorKind::Gru => Some(Rnn::Gru(GruCell::new(d, spec.rnn_hidden, rng, device))),
             ActorKind::Mogrifier => Some(Rnn::Mogrifier(MogrifierLstm::new(
                 d,
                 spec.rnn_hidden,
                 spec.mogrifier_rounds,
                 spec.mogrifier_rank,
+                rng,
                 device,
             ))),
         };
         let head_in = if rnn.is_some() { spec.rnn_hidden } else { d };
         let outs = if spec.state_dependent_std { 2 * spec.act_dim } else { spec.act_dim };
-        let head = LinearConfig::new(head_in, outs).init(device);
-        // Scale the mean head down (CleanRL's 0.01 gain): near-zero initial means.
-        let head = Linear {
-            // detach + require_grad: the scaled tensors must be graph leaves.
-            weight: head.weight.map(|w| w.mul_scalar(0.01).detach().require_grad()),
-            bias: head.bias.map(|b| b.map(|t| t.mul_scalar(0.0).detach().require_grad())),
-            ..head
-        };
+        // The mean head is scaled down (CleanRL's 0.01 gain): near-zero initial means.
+        let head = crate::nn::init::linear(rng, head_in, outs, true, 0.01, device);
         let log_std = Param::from_tensor(Tensor::<1>::full([spec.act_dim], spec.log_std_init, device));
-        let critic = Mlp::new(spec.obs_dim, &spec.hidden, device);
-        let value_head = LinearConfig::new(critic.output_dim(spec.obs_dim), 1).init(device);
+        let critic = Mlp::new(spec.obs_dim, &spec.hidden, rng, device);
+        let value_head = crate::nn::init::linear(rng, critic.output_dim(spec.obs_dim), 1, true, 1.0, device);
         Self { pre, rnn, head, log_std, critic, value_head }
     }
 

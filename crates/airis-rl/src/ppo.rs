@@ -297,6 +297,10 @@ pub struct UpdateStats {
     pub approx_kl: f64,
     /// Fraction of clipped ratios.
     pub clip_frac: f64,
+    /// Wall time of the rollout, in seconds.
+    pub rollout_s: f64,
+    /// Wall time of the update, in seconds.
+    pub update_s: f64,
 }
 
 /// Global gradient norm over all parameters of a module.
@@ -387,8 +391,7 @@ impl PpoLearner {
     pub fn new(cfg: PpoConfig, obs_dim: usize, act_dim: usize) -> Result<Self, RlError> {
         cfg.validate()?;
         let device = cfg.backend.train_device()?;
-        device.seed(cfg.seed);
-        let model = ActorCritic::new(&cfg.policy_spec(obs_dim, act_dim), &device);
+        let model = ActorCritic::new(&cfg.policy_spec(obs_dim, act_dim), cfg.seed, &device);
         let optim = Self::make_optim(&cfg);
         Ok(Self { cfg, model, optim, device })
     }

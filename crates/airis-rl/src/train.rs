@@ -241,7 +241,9 @@ impl<E: Env> Trainer<E> {
 
     /// Collects one rollout and runs one PPO update.
     pub fn rollout_and_update(&mut self, cb: &mut dyn Callback) -> Result<Control, RlError> {
+        let t0 = std::time::Instant::now();
         let mut control = self.collect(cb)?;
+        let rollout_s = t0.elapsed().as_secs_f64();
         let cfg = self.learner.cfg.clone();
         let frac = if cfg.anneal_lr { 1.0 - self.update as f64 / self.total_updates() as f64 } else { 1.0 };
         let lr = cfg.learning_rate * frac;
@@ -254,7 +256,10 @@ impl<E: Env> Trainer<E> {
                 o
             })
             .collect();
+        let t1 = std::time::Instant::now();
         let mut stats = self.learner.update(&self.ro, lr, &orders, self.update)?;
+        stats.rollout_s = rollout_s;
+        stats.update_s = t1.elapsed().as_secs_f64();
         self.update += 1;
         stats.steps = self.steps;
         if cb.on_update(&stats) == Control::Stop {

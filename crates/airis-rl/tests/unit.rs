@@ -82,8 +82,7 @@ fn gaussian_log_prob_and_entropy_match_the_scalar_formula() {
 #[test]
 fn mogrifier_with_zero_gate_weights_equals_an_lstm_step_with_the_same_weights() {
     let d = dev();
-    d.seed(3);
-    let mog = MogrifierLstm::new_zero_gates(5, 7, 5, None, &d);
+    let mog = MogrifierLstm::new_zero_gates(5, 7, 5, None, 3, &d);
     let lstm: &LstmCell = &mog.lstm;
     let x = tensor2((0..10).map(|i| (i as f32 * 0.37).sin()).collect(), 2, 5, &d);
     let h = tensor2((0..14).map(|i| (i as f32 * 0.11).cos()).collect(), 2, 7, &d);
@@ -97,14 +96,14 @@ fn mogrifier_with_zero_gate_weights_equals_an_lstm_step_with_the_same_weights() 
     assert_eq!(to_vec(a.h), to_vec(b.h));
     assert_eq!(to_vec(a.c), to_vec(b.c));
     // Low rank too.
-    let low = MogrifierLstm::new_zero_gates(5, 7, 4, Some(2), &d);
+    let low = MogrifierLstm::new_zero_gates(5, 7, 4, Some(2), 3, &d);
     assert_eq!(low.rounds(), 4);
 }
 
 #[test]
 fn mogrifier_rounds_alternate_q_and_r() {
     let d = dev();
-    let m = MogrifierLstm::new(4, 6, 5, None, &d);
+    let m = MogrifierLstm::new(4, 6, 5, None, &mut rand::SeedableRng::seed_from_u64(1), &d);
     assert_eq!((m.q.len(), m.r.len()), (3, 2));
     assert_eq!(m.q[0].a.weight.dims(), [6, 4]); // Q: hidden -> input
     assert_eq!(m.r[0].a.weight.dims(), [4, 6]); // R: input -> hidden

@@ -1,11 +1,12 @@
 //! A tanh MLP body.
 
 use burn::module::Module;
-use burn::nn::{Linear, LinearConfig};
+use burn::nn::Linear;
+use rand_chacha::ChaCha8Rng;
 use burn::tensor::{Device, Tensor, activation::tanh};
 
 /// Hidden layers, each `Linear` followed by `tanh` (CleanRL's PPO body).
-/// Weights use burn's default init (Kaiming uniform, as PyTorch's `nn.Linear`).
+/// Weights use PyTorch's `nn.Linear` default init, drawn from a seeded RNG.
 ///
 /// # Shapes
 /// `forward`: `[batch, input] -> [batch, hidden.last()]` (the input itself if no layer).
@@ -17,11 +18,11 @@ pub struct Mlp {
 
 impl Mlp {
     /// `input -> hidden[0] -> ... -> hidden[k-1]`, tanh after each.
-    pub fn new(input: usize, hidden: &[usize], device: &Device) -> Self {
+    pub fn new(input: usize, hidden: &[usize], rng: &mut ChaCha8Rng, device: &Device) -> Self {
         let mut layers = Vec::with_capacity(hidden.len());
         let mut d = input;
         for &h in hidden {
-            layers.push(LinearConfig::new(d, h).init(device));
+            layers.push(super::init::linear(rng, d, h, true, 1.0, device));
             d = h;
         }
         Self { layers }

@@ -18,7 +18,10 @@
 //! 5. GRU carries `c` untouched, so every cell has the same state shape.
 
 use burn::module::Module;
-use burn::nn::{Initializer, Linear, LinearConfig};
+use super::init::linear;
+use burn::nn::Linear;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 use burn::tensor::activation::{sigmoid, tanh};
 use burn::tensor::{Device, Tensor};
 
@@ -49,10 +52,10 @@ pub struct LstmCell {
 
 impl LstmCell {
     /// A cell of `input -> hidden`.
-    pub fn new(input: usize, hidden: usize, device: &Device) -> Self {
+    pub fn new(input: usize, hidden: usize, rng: &mut ChaCha8Rng, device: &Device) -> Self {
         Self {
-            input: LinearConfig::new(input, 4 * hidden).init(device),
-            hidden: LinearConfig::new(hidden, 4 * hidden).with_bias(false).init(device),
+            input: linear(rng, input, 4 * hidden, true, 1.0, device),
+            hidden: linear(rng, hidden, 4 * hidden, false, 1.0, device),
         }
     }
 
@@ -87,10 +90,10 @@ pub struct GruCell {
 
 impl GruCell {
     /// A cell of `input -> hidden`.
-    pub fn new(input: usize, hidden: usize, device: &Device) -> Self {
+    pub fn new(input: usize, hidden: usize, rng: &mut ChaCha8Rng, device: &Device) -> Self {
         Self {
-            input: LinearConfig::new(input, 3 * hidden).init(device),
-            hidden: LinearConfig::new(hidden, 3 * hidden).init(device),
+            input: linear(rng, input, 3 * hidden, true, 1.0, device),
+            hidden: linear(rng, hidden, 3 * hidden, true, 1.0, device),
         }
     }
 
@@ -123,17 +126,12 @@ pub struct MogMatrix {
 }
 
 impl MogMatrix {
-    fn new(from: usize, to: usize, rank: Option<usize>, init: Option<Initializer>, device: &Device) -> Self {
-        let lin = |i, o, bias| {
-            let c = LinearConfig::new(i, o).with_bias(bias);
-            match &init {
-                Some(ini) => c.with_initializer(ini.clone()).init(device),
-                None => c.init(device),
-            }
-        };
+    fn new(from: usize, to: usize, rank: Option<usize>, scale: f32, rng: &mut ChaCha8Rng, device: &Device) -> Self {
         match rank {
-            Some(k) => Self { a: lin(from, k, false), b: Some(lin(k, to, true)) },
-            None => Self { a: lin(from, to, true), b: None },
+            Some(k) => {
+                Self { a: linear(rng, from, k, false, scale, device), b: Some(linear(rng, k, to, true, scale, device)) }
+            }
+            None => Self { a: linear(rng, from, to, true, scale, device), b: None },
         }
     }
 
@@ -159,14 +157,21 @@ pub struct MogrifierLstm {
 
 impl MogrifierLstm {
     /// A cell with `rounds` gating rounds, full rank (`rank = None`) or rank k.
-    pub fn new(input: usize, hidden: usize, rounds: usize, rank: Option<usize>, device: &Device) -> Self {
-        Self::build(input, hidden, rounds, rank, None, device)
+    pub fn new(
+        input: usize,
+        hidden: usize,
+        rounds: usize,
+        rank: Option<usize>,
+        rng: &mut ChaCha8Rng,
+        device: &Device,
+    ) -> Self {
+        Self::build(input, hidden, rounds, rank, 1.0, rng, device)
     }
 
     /// As [`MogrifierLstm::new`], with every gating matrix and bias zero: the cell
     /// then behaves exactly as its inner LSTM.
-    pub fn new_zero_gates(input: usize, hidden: usize, rounds: usize, rank: Option<usize>, device: &Device) -> Self {
-        Self::build(input, hidden, rounds, rank, Some(Initializer::Zeros), device)
+    pub fn new_zero_gates(input: usize, hidden: usize, rounds: usize, rank: Option<usize>, seed: u64, device: &Device) -> Self {
+        Self::build(input, hidden, rounds, rank, 0.0, &mut ChaCha8Rng::seed_from_u64(seed), device)
     }
 
     fn build(
@@ -174,15 +179,16 @@ impl MogrifierLstm {
         hidden: usize,
         rounds: usize,
         rank: Option<usize>,
-        init: Option<Initializer>,
+        scale: f32,
+        rng: &mut ChaCha8Rng,
         device: &Device,
     ) -> Self {
         let n_q = rounds.div_ceil(2);
         let n_r = rounds / 2;
         Self {
-            lstm: LstmCell::new(input, hidden, device),
-            q: (0..n_q).map(|_| MogMatrix::new(hidden, input, rank, init.clone(), device)).collect(),
-            r: (0..n_r).map(|_| MogMatrix::new(input, hidden, rank, init.clone(), device)).collect(),
+            lstm: LstmCell::new(input, hidden, rng, device),
+            q: (0..n_q).map(|_| MogMatrix::new(hidden, input, rank, scale, rng, device)).collect(),
+            r: (0..n_r).map(|_| MogMatrix::new(input, hidden, rank, scale, rng, device)).collect(),
         }
     }
 
