@@ -303,20 +303,17 @@ pub struct UpdateStats {
     pub update_s: f64,
 }
 
-/// Global gradient norm over all parameters of a module.
+/// Collects every gradient of a module, flattened, for one global norm.
 struct GradNormVisitor<'a> {
     grads: &'a GradientsParams,
-    sq: Option<Tensor<1>>,
+    flat: Vec<Tensor<1>>,
 }
 
 impl ModuleVisitor for GradNormVisitor<'_> {
     fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
         if let Some(g) = self.grads.get::<D>(param.id) {
-            let s = g.square().sum();
-            self.sq = Some(match self.sq.take() {
-                Some(acc) => acc + s,
-                None => s,
-            });
+            let n = g.shape().num_elements();
+            self.flat.push(g.reshape([n]));
         }
     }
 }
@@ -337,11 +334,13 @@ impl ModuleVisitor for GradScaleVisitor<'_> {
 
 /// Clips the global norm of `grads` to `max_norm`; returns the norm before clipping.
 pub fn clip_global_grad_norm<M: Module>(module: &M, grads: &mut GradientsParams, max_norm: f64) -> f64 {
-    let mut v = GradNormVisitor { grads, sq: None };
+    let mut v = GradNormVisitor { grads, flat: Vec::new() };
     module.visit(&mut v);
-    let norm = match v.sq {
-        Some(t) => (t.into_scalar::<f32>() as f64).sqrt(),
-        None => 0.0,
+    // One concatenation and one reduction: burn's fixed cost per op dominates here.
+    let norm = if v.flat.is_empty() {
+        0.0
+    } else {
+        (Tensor::cat(v.flat, 0).square().sum().into_scalar::<f32>() as f64).sqrt()
     };
     if norm > max_norm {
         let mut s = GradScaleVisitor { grads, factor: max_norm / (norm + 1e-6) };

@@ -185,3 +185,17 @@ fn necsa_projection_is_seeded_and_bad_configs_are_rejected() {
     assert!(Necsa::new(NecsaConfig { low: 1.0, high: -1.0, ..Default::default() }, 1, 1).is_err());
     assert!(Necsa::new(NecsaConfig { weight: f64::NAN, ..Default::default() }, 1, 1).is_err());
 }
+
+#[test]
+fn exp_based_activations_match_tanh_and_sigmoid() {
+    let d = dev();
+    let xs: Vec<f32> = (0..401).map(|i| (i as f32 - 200.0) * 0.1).chain([-1e4, 1e4, 0.0]).collect();
+    let n = xs.len();
+    let t = to_vec(airis_rl::nn::activation::tanh(tensor2(xs.clone(), n, 1, &d)));
+    let s = to_vec(airis_rl::nn::activation::sigmoid(tensor2(xs.clone(), n, 1, &d)));
+    for ((x, a), b) in xs.iter().zip(&t).zip(&s) {
+        assert!((a - x.tanh()).abs() < 1e-6, "tanh({x}) = {a}");
+        assert!((b - 1.0 / (1.0 + (-x).exp())).abs() < 1e-6, "sigmoid({x}) = {b}");
+        assert!(a.is_finite() && b.is_finite());
+    }
+}

@@ -3,7 +3,8 @@
 use burn::module::Module;
 use burn::nn::Linear;
 use rand_chacha::ChaCha8Rng;
-use burn::tensor::{Device, Tensor, activation::tanh};
+use super::activation::tanh;
+use burn::tensor::{Device, Tensor};
 
 /// Hidden layers, each `Linear` followed by `tanh` (CleanRL's PPO body).
 /// Weights use PyTorch's `nn.Linear` default init, drawn from a seeded RNG.

@@ -1,5 +1,6 @@
 //! Network building blocks: the MLP body and the recurrent cells.
 
+pub mod activation;
 pub mod init;
 pub mod mlp;
 pub mod recurrent;

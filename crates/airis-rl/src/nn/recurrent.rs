@@ -22,7 +22,7 @@ use super::init::linear;
 use burn::nn::Linear;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use burn::tensor::activation::{sigmoid, tanh};
+use super::activation::{sigmoid, tanh};
 use burn::tensor::{Device, Tensor};
 
 /// A recurrent state `(h, c)`, each `[batch, hidden]`.
