@@ -7,14 +7,54 @@
 //! - [`channel`] (airis-channel): mmWave links, IRS steering, phase control, rate.
 //! - [`energy`] (airis-energy): rotary-wing propulsion power and energy.
 //! - [`env`](mod@env) (airis-env): the Gymnasium-shaped env trait, the UAV-IRS MDP, Pendulum-v1.
+//! - [`rl`] (airis-rl): PPO, recurrent PPO, NECSA and EPPO on burn.
+//! - [`study`] (airis-study): runs, logs, figures and tables.
+//!
+//! [`variants`] embeds the paper's algorithm variants (the files under `configs/`).
 //!
 //! ```
 //! use airis::geom::{City, CityConfig};
 //! let city = City::generate(&CityConfig::default()).unwrap();
 //! assert_eq!(city.buildings().len(), 72);
+//! let eppo = airis::variants::get("eppo").unwrap();
+//! assert_eq!(eppo.name, "EPPO");
 //! ```
 
 pub use airis_channel as channel;
 pub use airis_energy as energy;
 pub use airis_env as env;
 pub use airis_geom as geom;
+pub use airis_rl as rl;
+pub use airis_study as study;
+
+pub mod variants {
+    //! The paper's algorithm variants, embedded from `configs/*.toml`.
+
+    use airis_study::{StudyError, Variant};
+
+    /// `(file stem, TOML text)` of every shipped variant.
+    pub const FILES: [(&str, &str); 8] = [
+        ("ppo", include_str!("../configs/ppo.toml")),
+        ("ppo_lstm", include_str!("../configs/ppo_lstm.toml")),
+        ("ppo_gru", include_str!("../configs/ppo_gru.toml")),
+        ("ppo_mogrifier", include_str!("../configs/ppo_mogrifier.toml")),
+        ("ppo_necsa", include_str!("../configs/ppo_necsa.toml")),
+        ("ppo_pc", include_str!("../configs/ppo_pc.toml")),
+        ("ppo_pc_mogrifier", include_str!("../configs/ppo_pc_mogrifier.toml")),
+        ("eppo", include_str!("../configs/eppo.toml")),
+    ];
+
+    /// The variant of file stem `stem` (e.g. `eppo`).
+    pub fn get(stem: &str) -> Result<Variant, StudyError> {
+        let (_, text) = FILES.iter().find(|(s, _)| *s == stem).ok_or_else(|| StudyError::Invalid {
+            field: "variant".into(),
+            reason: format!("`{stem}`: expected one of {:?}", FILES.iter().map(|f| f.0).collect::<Vec<_>>()),
+        })?;
+        Variant::from_toml_str(text)
+    }
+
+    /// Several variants by stem.
+    pub fn many(stems: &[&str]) -> Result<Vec<Variant>, StudyError> {
+        stems.iter().map(|s| get(s)).collect()
+    }
+}

@@ -58,7 +58,13 @@ fn checksum(model: &[u8], optim: &[u8], cfg: &str, extra: &str) -> u64 {
 }
 
 /// Saves `learner` and the caller's `extra` state to `dir`, atomically.
-pub fn save(dir: impl AsRef<Path>, learner: &PpoLearner, obs_dim: usize, act_dim: usize, extra: serde_json::Value) -> Result<(), RlError> {
+pub fn save(
+    dir: impl AsRef<Path>,
+    learner: &PpoLearner,
+    obs_dim: usize,
+    act_dim: usize,
+    extra: serde_json::Value,
+) -> Result<(), RlError> {
     let dir = dir.as_ref();
     let tmp = PathBuf::from(format!("{}.tmp", dir.display()));
     let old = PathBuf::from(format!("{}.old", dir.display()));
@@ -95,7 +101,8 @@ pub fn save(dir: impl AsRef<Path>, learner: &PpoLearner, obs_dim: usize, act_dim
 pub fn load(dir: impl AsRef<Path>, expect: Option<&PpoConfig>) -> Result<(PpoLearner, CheckpointState), RlError> {
     let dir = dir.as_ref();
     let text = std::fs::read_to_string(dir.join("state.json")).map_err(|e| err(dir, format!("state.json: {e}")))?;
-    let state: CheckpointState = serde_json::from_str(&text).map_err(|e| err(dir, format!("state.json is corrupt: {e}")))?;
+    let state: CheckpointState =
+        serde_json::from_str(&text).map_err(|e| err(dir, format!("state.json is corrupt: {e}")))?;
     if state.version != FORMAT_VERSION {
         return Err(err(dir, format!("format version {} (this build reads {FORMAT_VERSION})", state.version)));
     }

@@ -58,7 +58,16 @@ pub struct NecsaConfig {
 
 impl Default for NecsaConfig {
     fn default() -> Self {
-        Self { grid_num: 5, step: 3, weight: 0.2, proj_dim: None, low: -1.0, high: 1.0, max_patterns: 1_000_000, seed: 0 }
+        Self {
+            grid_num: 5,
+            step: 3,
+            weight: 0.2,
+            proj_dim: None,
+            low: -1.0,
+            high: 1.0,
+            max_patterns: 1_000_000,
+            seed: 0,
+        }
     }
 }
 
@@ -75,7 +84,10 @@ impl NecsaConfig {
             return Err(cfg_err("necsa.weight", "must be finite"));
         }
         if !(self.low.is_finite() && self.high.is_finite() && self.low < self.high) {
-            return Err(cfg_err("necsa.low/high", format!("[{}, {}]: must be finite with low < high", self.low, self.high)));
+            return Err(cfg_err(
+                "necsa.low/high",
+                format!("[{}, {}]: must be finite with low < high", self.low, self.high),
+            ));
         }
         if self.max_patterns < 10 {
             return Err(cfg_err("necsa.max_patterns", "must be at least 10"));
@@ -137,7 +149,9 @@ impl Necsa {
         let proj = cfg.proj_dim.map(|k| {
             let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
             let s = 1.0 / (k as f64).sqrt();
-            (0..k * in_dim).map(|_| s * <StandardNormal as Distribution<f64>>::sample(&StandardNormal, &mut rng)).collect()
+            (0..k * in_dim)
+                .map(|_| s * <StandardNormal as Distribution<f64>>::sample(&StandardNormal, &mut rng))
+                .collect()
         });
         let d = cfg.proj_dim.unwrap_or(in_dim);
         Ok(Self {

@@ -12,9 +12,9 @@
 use crate::nn::{GruCell, LstmCell, Mlp, MogrifierLstm, Rnn, RnnState};
 use burn::module::{Module, Param};
 use burn::nn::Linear;
+use burn::tensor::{Device, Tensor};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use burn::tensor::{Device, Tensor};
 use serde::{Deserialize, Serialize};
 
 /// `ln(2 pi)`.
@@ -161,7 +161,13 @@ impl ActorCritic {
     /// Recurrent actor over sequences: `obs` is `[L * B, O]` time-major (row
     /// `t * B + b`), `keep` is `[L * B, 1]` with 0 where a new episode starts at that
     /// step (the state is zeroed before it). Returns `(mean, log_std)`, `[L * B, A]`.
-    pub fn actor_seq(&self, obs: Tensor<2>, keep: Tensor<2>, state0: RnnState, seq_len: usize) -> (Tensor<2>, Tensor<2>) {
+    pub fn actor_seq(
+        &self,
+        obs: Tensor<2>,
+        keep: Tensor<2>,
+        state0: RnnState,
+        seq_len: usize,
+    ) -> (Tensor<2>, Tensor<2>) {
         let Some(rnn) = &self.rnn else {
             return self.actor(obs);
         };

@@ -140,14 +140,7 @@ impl PpoConfig {
     /// rl-zoo's Pendulum-v1 settings (without gSDE): 4 envs, 1024 steps, gamma 0.9,
     /// lr 1e-3, 10 epochs, minibatch 64, 64x64, 100k steps.
     pub fn pendulum() -> Self {
-        Self {
-            total_steps: 100_000,
-            n_envs: 4,
-            n_steps: 1024,
-            gamma: 0.9,
-            learning_rate: 1e-3,
-            ..Self::default()
-        }
+        Self { total_steps: 100_000, n_envs: 4, n_steps: 1024, gamma: 0.9, learning_rate: 1e-3, ..Self::default() }
     }
 
     /// Checks every field; returns the first problem.
@@ -166,7 +159,9 @@ impl PpoConfig {
                 return Err(cfg_err(f, "0: must be at least 1"));
             }
         }
-        for (f, v) in [("epochs", self.epochs), ("minibatch_size", self.minibatch_size), ("rnn_hidden", self.rnn_hidden)] {
+        for (f, v) in
+            [("epochs", self.epochs), ("minibatch_size", self.minibatch_size), ("rnn_hidden", self.rnn_hidden)]
+        {
             if v == 0 {
                 return Err(cfg_err(f, "0: must be at least 1"));
             }
@@ -187,7 +182,10 @@ impl PpoConfig {
         }
         let batch = self.n_envs * self.n_steps;
         if self.minibatch_size > batch {
-            return Err(cfg_err("minibatch_size", format!("{} exceeds the rollout size n_envs * n_steps = {batch}", self.minibatch_size)));
+            return Err(cfg_err(
+                "minibatch_size",
+                format!("{} exceeds the rollout size n_envs * n_steps = {batch}", self.minibatch_size),
+            ));
         }
         if self.actor != ActorKind::Mlp {
             if self.seq_len == 0 || self.n_steps % self.seq_len != 0 {
@@ -260,7 +258,17 @@ pub struct Rollout {
 impl Rollout {
     /// Clears for a new rollout, keeping capacity.
     pub fn clear(&mut self) {
-        for v in [&mut self.obs, &mut self.actions, &mut self.logp, &mut self.rewards, &mut self.values, &mut self.h, &mut self.c, &mut self.advantages, &mut self.returns] {
+        for v in [
+            &mut self.obs,
+            &mut self.actions,
+            &mut self.logp,
+            &mut self.rewards,
+            &mut self.values,
+            &mut self.h,
+            &mut self.c,
+            &mut self.advantages,
+            &mut self.returns,
+        ] {
             v.clear();
         }
         self.dones.clear();
@@ -401,7 +409,13 @@ impl PpoLearner {
 
     /// One PPO update over `ro` (advantages and returns filled); `order` is the
     /// shuffled sample (or chunk) order per epoch, drawn by the caller.
-    pub fn update(&mut self, ro: &Rollout, lr: f64, orders: &[Vec<usize>], update: usize) -> Result<UpdateStats, RlError> {
+    pub fn update(
+        &mut self,
+        ro: &Rollout,
+        lr: f64,
+        orders: &[Vec<usize>],
+        update: usize,
+    ) -> Result<UpdateStats, RlError> {
         let cfg = self.cfg.clone();
         let (od, ad, hd, n) = (ro.obs_dim, ro.act_dim, ro.hidden, ro.n_envs);
         let recurrent = hd > 0;
@@ -416,8 +430,13 @@ impl PpoLearner {
                 let rows = mb.len() * seq;
                 let mut obs = Vec::with_capacity(rows * od);
                 let mut act = Vec::with_capacity(rows * ad);
-                let (mut logp, mut adv, mut ret, mut val, mut keep) =
-                    (Vec::with_capacity(rows), Vec::with_capacity(rows), Vec::with_capacity(rows), Vec::with_capacity(rows), Vec::with_capacity(rows));
+                let (mut logp, mut adv, mut ret, mut val, mut keep) = (
+                    Vec::with_capacity(rows),
+                    Vec::with_capacity(rows),
+                    Vec::with_capacity(rows),
+                    Vec::with_capacity(rows),
+                    Vec::with_capacity(rows),
+                );
                 let (mut h0, mut c0) = (Vec::new(), Vec::new());
                 let index = |t: usize, k: usize| -> usize {
                     if recurrent {
@@ -478,7 +497,8 @@ impl PpoLearner {
                     (v - ret_t).square().mean().mul_scalar(0.5)
                 };
                 let entropy = gaussian_entropy(log_std).mean();
-                let loss = pg_loss.clone() - entropy.clone().mul_scalar(cfg.ent_coef) + v_loss.clone().mul_scalar(cfg.vf_coef);
+                let loss =
+                    pg_loss.clone() - entropy.clone().mul_scalar(cfg.ent_coef) + v_loss.clone().mul_scalar(cfg.vf_coef);
                 let grads = loss.backward();
                 let mut grads = GradientsParams::from_grads(grads, &self.model);
                 clip_global_grad_norm(&self.model, &mut grads, cfg.max_grad_norm);
@@ -492,8 +512,10 @@ impl PpoLearner {
                     if !(pg.is_finite() && vl.is_finite()) {
                         return Err(RlError::NonFinite { what: "loss", update });
                     }
-                    let kl = lr_v.iter().map(|l| ((*l as f64).exp() - 1.0) - *l as f64).sum::<f64>() / lr_v.len() as f64;
-                    let cf = lr_v.iter().filter(|l| ((**l as f64).exp() - 1.0).abs() > cfg.clip_coef).count() as f64 / lr_v.len() as f64;
+                    let kl =
+                        lr_v.iter().map(|l| ((*l as f64).exp() - 1.0) - *l as f64).sum::<f64>() / lr_v.len() as f64;
+                    let cf = lr_v.iter().filter(|l| ((**l as f64).exp() - 1.0).abs() > cfg.clip_coef).count() as f64
+                        / lr_v.len() as f64;
                     pg_s += pg as f64;
                     v_s += vl as f64;
                     ent_s += en as f64;

@@ -9,8 +9,8 @@
 
 use crate::error::RlError;
 use crate::necsa::Necsa;
-use crate::normalize::{ObsNormalizer, RewardScaler};
 use crate::nn::RnnState;
+use crate::normalize::{ObsNormalizer, RewardScaler};
 use crate::policy::ActorCritic;
 use crate::ppo::{PpoConfig, PpoLearner, Rollout, UpdateStats, tensor2, to_vec};
 use airis_env::{BoxSpace, Env, EnvError, VecEnv};
@@ -95,27 +95,35 @@ impl Agent {
         Self { model: model.valid(), obs_norm, action_space, device }
     }
 
+    /// The zero recurrent state, to start an episode with.
+    pub fn initial_state(&self) -> RnnState {
+        RnnState::zeros(1, self.model.rnn_hidden().max(1), &self.device)
+    }
+
+    /// The deterministic (mean) action for `obs`, clipped to the action space, and
+    /// the next recurrent state.
+    pub fn act(&mut self, obs: &[f64], state: RnnState) -> (Vec<f64>, RnnState) {
+        let od = obs.len();
+        let mut x = vec![0.0f32; od];
+        self.obs_norm.apply(obs, false, &mut x);
+        let (mean, _, s) = self.model.actor_step(tensor2(x, 1, od, &self.device), state);
+        let mut act: Vec<f64> = to_vec(mean).into_iter().map(|m| m as f64).collect();
+        self.action_space.clip(&mut act);
+        (act, s)
+    }
+
     /// Runs `episodes` episodes with the deterministic (mean) policy, resetting with
     /// `seed + k`; returns each episode's return.
     pub fn evaluate<E: Env>(&mut self, env: &mut E, episodes: usize, seed: u64) -> Result<Vec<f64>, EnvError> {
-        let od = env.observation_space().dim();
-        let hd = self.model.rnn_hidden();
         let mut returns = Vec::with_capacity(episodes);
-        let mut x = vec![0.0f32; od];
-        let mut act = vec![0.0f64; self.action_space.dim()];
         for k in 0..episodes {
             let (obs, _) = env.reset(Some(seed.wrapping_add(k as u64)));
             let mut obs = obs.to_vec();
-            let mut state = RnnState::zeros(1, hd.max(1), &self.device);
+            let mut state = self.initial_state();
             let mut ret = 0.0;
             loop {
-                self.obs_norm.apply(&obs, false, &mut x);
-                let (mean, _, s) = self.model.actor_step(tensor2(x.clone(), 1, od, &self.device), state);
+                let (act, s) = self.act(&obs, state);
                 state = s;
-                for (a, m) in act.iter_mut().zip(to_vec(mean)) {
-                    *a = m as f64;
-                }
-                self.action_space.clip(&mut act);
                 let st = env.step(&act)?;
                 ret += st.reward;
                 if st.done() {
@@ -172,7 +180,10 @@ impl<E: Env> Trainer<E> {
     pub fn new(envs: Vec<E>, cfg: PpoConfig) -> Result<Self, RlError> {
         cfg.validate()?;
         if envs.len() != cfg.n_envs {
-            return Err(crate::error::cfg_err("n_envs", format!("{} envs given, config says {}", envs.len(), cfg.n_envs)));
+            return Err(crate::error::cfg_err(
+                "n_envs",
+                format!("{} envs given, config says {}", envs.len(), cfg.n_envs),
+            ));
         }
         let mut venv = VecEnv::new(envs)?;
         let (od, ad) = (venv.observation_space().dim(), venv.action_space().dim());
@@ -320,7 +331,11 @@ impl<E: Env> Trainer<E> {
             }
             for e in 0..n {
                 let r = e * ad..(e + 1) * ad;
-                self.ro.logp.push(crate::policy::gaussian_log_prob_scalar(&self.ro.actions[base * ad + r.start..base * ad + r.end], &mean[r.clone()], &log_std[r.clone()]) as f32);
+                self.ro.logp.push(crate::policy::gaussian_log_prob_scalar(
+                    &self.ro.actions[base * ad + r.start..base * ad + r.end],
+                    &mean[r.clone()],
+                    &log_std[r.clone()],
+                ) as f32);
                 space.clip(&mut actions[r]);
             }
             self.ro.values.extend_from_slice(&values);
@@ -328,7 +343,8 @@ impl<E: Env> Trainer<E> {
             self.steps += n;
             // Truncated copies bootstrap from V(s_final).
             let mut boot = vec![0.0f32; n];
-            let trunc: Vec<usize> = (0..n).filter(|&e| self.venv.truncated()[e] && !self.venv.terminated()[e]).collect();
+            let trunc: Vec<usize> =
+                (0..n).filter(|&e| self.venv.truncated()[e] && !self.venv.terminated()[e]).collect();
             if !trunc.is_empty() {
                 let mut xs = Vec::with_capacity(trunc.len() * od);
                 for &e in &trunc {

@@ -61,7 +61,11 @@ fn gaussian_log_prob_and_entropy_match_the_scalar_formula() {
     let a = vec![0.3f32, -1.2, 2.0, 0.0];
     let m = vec![0.0f32, -1.0, 1.0, 0.5];
     let ls = vec![0.0f32, -0.5, 0.7, 0.1];
-    let lp = to_vec(gaussian_log_prob(tensor2(a.clone(), 2, 2, &d), tensor2(m.clone(), 2, 2, &d), tensor2(ls.clone(), 2, 2, &d)));
+    let lp = to_vec(gaussian_log_prob(
+        tensor2(a.clone(), 2, 2, &d),
+        tensor2(m.clone(), 2, 2, &d),
+        tensor2(ls.clone(), 2, 2, &d),
+    ));
     for row in 0..2 {
         let r = row * 2..row * 2 + 2;
         let want = gaussian_log_prob_scalar(&a[r.clone()], &m[r.clone()], &ls[r.clone()]);
@@ -69,7 +73,8 @@ fn gaussian_log_prob_and_entropy_match_the_scalar_formula() {
         let mut p = 1.0f64;
         for k in r.clone() {
             let s = (ls[k] as f64).exp();
-            p *= (-(a[k] as f64 - m[k] as f64).powi(2) / (2.0 * s * s)).exp() / (s * (2.0 * std::f64::consts::PI).sqrt());
+            p *= (-(a[k] as f64 - m[k] as f64).powi(2) / (2.0 * s * s)).exp()
+                / (s * (2.0 * std::f64::consts::PI).sqrt());
         }
         assert!((want - p.ln()).abs() < 1e-9);
         assert!((lp[row] as f64 - want).abs() < 1e-5, "{} vs {want}", lp[row]);

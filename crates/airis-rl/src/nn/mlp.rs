@@ -1,10 +1,10 @@
 //! A tanh MLP body.
 
+use super::activation::tanh;
 use burn::module::Module;
 use burn::nn::Linear;
-use rand_chacha::ChaCha8Rng;
-use super::activation::tanh;
 use burn::tensor::{Device, Tensor};
+use rand_chacha::ChaCha8Rng;
 
 /// Hidden layers, each `Linear` followed by `tanh` (CleanRL's PPO body).
 /// Weights use PyTorch's `nn.Linear` default init, drawn from a seeded RNG.

@@ -17,13 +17,13 @@
 //!    the step equals a plain LSTM step with the same weights (a unit test says so).
 //! 5. GRU carries `c` untouched, so every cell has the same state shape.
 
-use burn::module::Module;
+use super::activation::{sigmoid, tanh};
 use super::init::linear;
+use burn::module::Module;
 use burn::nn::Linear;
+use burn::tensor::{Device, Tensor};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use super::activation::{sigmoid, tanh};
-use burn::tensor::{Device, Tensor};
 
 /// A recurrent state `(h, c)`, each `[batch, hidden]`.
 #[derive(Debug, Clone)]
@@ -170,7 +170,14 @@ impl MogrifierLstm {
 
     /// As [`MogrifierLstm::new`], with every gating matrix and bias zero: the cell
     /// then behaves exactly as its inner LSTM.
-    pub fn new_zero_gates(input: usize, hidden: usize, rounds: usize, rank: Option<usize>, seed: u64, device: &Device) -> Self {
+    pub fn new_zero_gates(
+        input: usize,
+        hidden: usize,
+        rounds: usize,
+        rank: Option<usize>,
+        seed: u64,
+        device: &Device,
+    ) -> Self {
         Self::build(input, hidden, rounds, rank, 0.0, &mut ChaCha8Rng::seed_from_u64(seed), device)
     }
 

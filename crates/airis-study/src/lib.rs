@@ -1,0 +1,284 @@
+//! # airis-study: the paper's studies
+//!
+//! A study is a set of runs (algorithm variant x scenario x seed). This crate runs
+//! them in parallel with a progress bar, writes per-episode CSV logs, trajectories
+//! and the exact configs, resumes interrupted studies, splits them into shards, and
+//! draws the figures (SVG) and summary tables (Markdown) from whatever run
+//! directories exist.
+//!
+//! The examples in the repository's `examples/` folder (`single_user`, `ablation`,
+//! `multi_user`, `irs_elements`, `user_count`) are thin wrappers over [`run_cli`].
+//!
+//! Modules:
+//! - [`spec`]: variants, runs and grids;
+//! - [`runner`]: parallel execution, resume and shards;
+//! - [`log`]: CSV logs;
+//! - [`plot`]: figures;
+//! - [`summary`]: tables.
+
+pub mod error;
+pub mod log;
+pub mod plot;
+pub mod runner;
+pub mod spec;
+pub mod summary;
+
+pub use error::StudyError;
+pub use runner::{RunDone, RunOptions, run_one, run_study};
+pub use spec::{RunSpec, Variant, grid, slug};
+
+use airis_env::{UavIrsConfig, UavIrsEnv};
+use clap::Parser;
+use log::{EpisodeRow, read_trajectory};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// Flags every study example takes.
+#[derive(Debug, Clone, Parser)]
+pub struct StudyArgs {
+    /// Training episodes per run (default: the example's quick budget).
+    #[arg(long)]
+    pub episodes: Option<usize>,
+    /// The paper's budget: 3000 episodes per run.
+    #[arg(long)]
+    pub full: bool,
+    /// Seeds per (variant, scenario): 1..=N.
+    #[arg(long, default_value_t = 2)]
+    pub seeds: u64,
+    /// Parallel runs.
+    #[arg(long, default_value_t = 2)]
+    pub jobs: usize,
+    /// Output folder.
+    #[arg(long, default_value = "runs")]
+    pub out: PathBuf,
+    /// This process's share, `i/k` (Slurm arrays, GNU parallel).
+    #[arg(long, default_value = "0/1")]
+    pub shard: String,
+    /// Skip training: redraw figures and tables from existing run folders.
+    #[arg(long)]
+    pub plot_only: bool,
+    /// Hide progress bars.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// A study: its name, variants, scenarios and quick budget.
+#[derive(Debug, Clone)]
+pub struct StudyDef {
+    /// Folder name under `--out`.
+    pub name: String,
+    /// Variants to compare.
+    pub variants: Vec<Variant>,
+    /// Scenarios `(label, config)`.
+    pub scenarios: Vec<(String, UavIrsConfig)>,
+    /// Episodes per run by default.
+    pub quick_episodes: usize,
+}
+
+/// Episodes per run with `--full`.
+pub const FULL_EPISODES: usize = 3000;
+
+/// Parses `i/k`.
+pub fn parse_shard(s: &str) -> Result<(usize, usize), StudyError> {
+    let bad =
+        || StudyError::Invalid { field: "--shard".into(), reason: format!("`{s}`: expected i/k with 0 <= i < k") };
+    let (a, b) = s.split_once('/').ok_or_else(bad)?;
+    let (i, k): (usize, usize) = (a.trim().parse().map_err(|_| bad())?, b.trim().parse().map_err(|_| bad())?);
+    if k == 0 || i >= k {
+        return Err(bad());
+    }
+    Ok((i, k))
+}
+
+/// A finished run read back from its folder.
+#[derive(Debug, Clone)]
+pub struct LoadedRun {
+    /// Its spec.
+    pub spec: RunSpec,
+    /// Its completion record.
+    pub done: RunDone,
+    /// Its episode rows.
+    pub rows: Vec<EpisodeRow>,
+    /// Its folder.
+    pub dir: PathBuf,
+}
+
+/// Reads every finished run under `dir` (folders with `run.json` and `done.json`).
+pub fn load_runs(dir: &Path) -> Result<Vec<LoadedRun>, StudyError> {
+    let mut out = Vec::new();
+    let Ok(entries) = std::fs::read_dir(dir) else { return Ok(out) };
+    let mut paths: Vec<PathBuf> = entries.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.is_dir()).collect();
+    paths.sort();
+    for p in paths {
+        let (Ok(spec), Ok(done)) =
+            (std::fs::read_to_string(p.join("run.json")), std::fs::read_to_string(p.join("done.json")))
+        else {
+            continue;
+        };
+        let spec: RunSpec = serde_json::from_str(&spec).map_err(|e| error::file_err(&p.join("run.json"), e))?;
+        let done: RunDone = serde_json::from_str(&done).map_err(|e| error::file_err(&p.join("done.json"), e))?;
+        let rows =
+            EpisodeRow::read_all(&p.join("episodes.csv")).map_err(|e| error::file_err(&p.join("episodes.csv"), e))?;
+        out.push(LoadedRun { spec, done, rows, dir: p });
+    }
+    Ok(out)
+}
+
+/// Runs a study from the command line: trains the missing runs of this shard, then
+/// draws the figures and the summary from every finished run in the study folder.
+/// Returns the study folder.
+pub fn run_cli(def: &StudyDef, args: &StudyArgs) -> Result<PathBuf, StudyError> {
+    let episodes = if args.full { FULL_EPISODES } else { args.episodes.unwrap_or(def.quick_episodes) };
+    if episodes == 0 {
+        return Err(StudyError::Invalid { field: "--episodes".into(), reason: "0: must be at least 1".into() });
+    }
+    if args.seeds == 0 {
+        return Err(StudyError::Invalid { field: "--seeds".into(), reason: "0: must be at least 1".into() });
+    }
+    let shard = parse_shard(&args.shard)?;
+    let dir = args.out.join(&def.name);
+    let seeds: Vec<u64> = (1..=args.seeds).collect();
+    let runs = grid(&def.variants, &def.scenarios, &seeds, episodes);
+    if !args.plot_only {
+        let opts = RunOptions { out: dir.clone(), jobs: args.jobs, shard, progress: !args.quiet };
+        let t0 = std::time::Instant::now();
+        let done = run_study(&runs, &opts)?;
+        println!(
+            "{}: {} runs of {episodes} episodes finished in {:.1} s (shard {}/{})",
+            def.name,
+            done.len(),
+            t0.elapsed().as_secs_f64(),
+            shard.0,
+            shard.1
+        );
+    }
+    report(def, &dir)?;
+    Ok(dir)
+}
+
+/// Draws the standard figures and the summary of a study folder.
+pub fn report(def: &StudyDef, dir: &Path) -> Result<(), StudyError> {
+    let runs = load_runs(dir)?;
+    if runs.is_empty() {
+        return Err(StudyError::Invalid {
+            field: "study".into(),
+            reason: format!("no finished runs under {}", dir.display()),
+        });
+    }
+    let fig = dir.join("figures");
+    std::fs::create_dir_all(&fig).map_err(|e| error::file_err(&fig, e))?;
+    // Group by (scenario, variant), keeping the definition's order.
+    let mut groups: BTreeMap<(usize, usize), Vec<&LoadedRun>> = BTreeMap::new();
+    for r in &runs {
+        let vi = def.variants.iter().position(|v| v.name == r.spec.variant.name).unwrap_or(usize::MAX);
+        let si = def.scenarios.iter().position(|(n, _)| n == &r.spec.scenario_name).unwrap_or(usize::MAX);
+        groups.entry((si, vi)).or_default().push(r);
+    }
+    let window = (runs.iter().map(|r| r.rows.len()).max().unwrap_or(10) / 20).clamp(1, 100);
+    let mut md = format!("# {}\n\nFinal-{}-episode mean ± std over seeds (std across seeds).\n\n", def.name, 100);
+    for (si, (sname, scfg)) in def.scenarios.iter().enumerate() {
+        let in_sc: Vec<(&String, &Vec<&LoadedRun>)> =
+            groups.iter().filter(|((s, _), _)| *s == si).map(|((_, _), v)| (&v[0].spec.variant.name, v)).collect();
+        if in_sc.is_empty() {
+            continue;
+        }
+        let tag = slug(sname);
+        let metric = |f: fn(&EpisodeRow) -> f64| -> Vec<plot::Series> {
+            in_sc
+                .iter()
+                .map(|(name, rs)| plot::Series {
+                    name: (*name).clone(),
+                    seeds: rs.iter().map(|r| r.rows.iter().map(f).collect()).collect(),
+                })
+                .collect()
+        };
+        let title = |what: &str| format!("{} ({sname}): {what}", def.name);
+        let perr = |e: String| StudyError::File { path: fig.display().to_string(), reason: e };
+        plot::curves(
+            &fig.join(format!("{tag}_reward.svg")),
+            &title("episode return"),
+            "return (Mbit/J)",
+            &metric(|r| r.ret),
+            window,
+        )
+        .map_err(perr)?;
+        plot::curves(
+            &fig.join(format!("{tag}_rate.svg")),
+            &title("average sum rate"),
+            "Mbit/s",
+            &metric(|r| r.rate_mbps),
+            window,
+        )
+        .map_err(perr)?;
+        plot::curves(
+            &fig.join(format!("{tag}_energy.svg")),
+            &title("energy per episode"),
+            "kJ",
+            &metric(|r| r.energy_j / 1e3),
+            window,
+        )
+        .map_err(perr)?;
+        plot::curves(
+            &fig.join(format!("{tag}_penalty.svg")),
+            &title("boundary penalty per episode"),
+            "penalty",
+            &metric(|r| r.penalty),
+            window,
+        )
+        .map_err(perr)?;
+        let users = scfg.users_m.len();
+        if users > 1 {
+            for (name, rs) in &in_sc {
+                let series: Vec<plot::Series> = (0..users)
+                    .map(|u| plot::Series {
+                        name: format!("user {}", u + 1),
+                        seeds: rs
+                            .iter()
+                            .map(|r| r.rows.iter().map(|e| e.user_rates_mbps.get(u).copied().unwrap_or(0.0)).collect())
+                            .collect(),
+                    })
+                    .collect();
+                plot::curves(
+                    &fig.join(format!("{tag}_{}_user_rates.svg", slug(name))),
+                    &title(&format!("{name}: each user's rate")),
+                    "Mbit/s",
+                    &series,
+                    window,
+                )
+                .map_err(perr)?;
+            }
+        }
+        // 3-D trajectories of the first seed of each variant.
+        let env = UavIrsEnv::new(scfg.clone())?;
+        let trajs: Vec<(String, Vec<log::TrajectoryRow>)> = in_sc
+            .iter()
+            .filter_map(|(name, rs)| {
+                read_trajectory(&rs[0].dir.join("trajectory.csv")).ok().map(|t| ((*name).clone(), t))
+            })
+            .collect();
+        let cc = env.city().config();
+        plot::trajectory_3d(
+            &fig.join(format!("{tag}_trajectory.svg")),
+            &title("evaluation trajectories"),
+            env.city().buildings(),
+            (cc.size_x_m, cc.size_y_m),
+            scfg.source_m,
+            &trajs,
+        )
+        .map_err(perr)?;
+        let inputs: Vec<summary::SummaryInput> = in_sc
+            .iter()
+            .map(|(name, rs)| summary::SummaryInput {
+                name: (*name).clone(),
+                seeds: rs.iter().map(|r| r.rows.clone()).collect(),
+                wall_s: rs.iter().map(|r| r.done.wall_s).collect(),
+            })
+            .collect();
+        md.push_str(&format!("## {sname}\n\n{}\n", summary::table(&inputs, 100)));
+    }
+    let p = dir.join("summary.md");
+    std::fs::write(&p, &md).map_err(|e| error::file_err(&p, e))?;
+    println!("{md}");
+    println!("figures in {}", fig.display());
+    Ok(())
+}

@@ -1,0 +1,189 @@
+//! CSV logs: per-episode rows and evaluation trajectories, written and read back.
+
+use airis_env::UavIrsInfo;
+use airis_rl::EpisodeLog;
+use std::io::Write;
+use std::path::Path;
+
+/// One training episode, as `episodes.csv` stores it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EpisodeRow {
+    /// Episode index.
+    pub episode: usize,
+    /// Env steps done when it finished.
+    pub steps: usize,
+    /// Undiscounted return.
+    pub ret: f64,
+    /// Length in slots.
+    pub length: usize,
+    /// Mean sum rate per slot, in Mbit/s.
+    pub rate_mbps: f64,
+    /// Episode propulsion energy, in joules (sum over slots).
+    pub energy_j: f64,
+    /// Number of boundary violations.
+    pub violations: f64,
+    /// Total penalty, in reward units (`p_o x violations`).
+    pub penalty: f64,
+    /// Mean Jain index per slot.
+    pub fairness: f64,
+    /// Fraction of slots with SU-UAV line of sight.
+    pub source_los: f64,
+    /// Each user's mean rate per slot, in Mbit/s.
+    pub user_rates_mbps: Vec<f64>,
+}
+
+impl EpisodeRow {
+    /// Builds a row from a trainer's episode log (metric names from `UavIrsInfo`).
+    pub fn from_log(ep: &EpisodeLog, names: &[String], penalty: f64) -> Self {
+        let get = |n: &str| names.iter().position(|x| x == n).map(|i| ep.metrics[i]).unwrap_or(f64::NAN);
+        let len = ep.length as f64;
+        let user_rates_mbps: Vec<f64> =
+            names.iter().enumerate().filter(|(_, n)| n.starts_with("rate_u")).map(|(i, _)| ep.metrics[i]).collect();
+        let violations = get("violation") * len;
+        Self {
+            episode: ep.episode,
+            steps: ep.steps,
+            ret: ep.ret,
+            length: ep.length,
+            rate_mbps: get("rate_sum_mbps"),
+            energy_j: get("energy_j") * len,
+            violations,
+            penalty: penalty * violations,
+            fairness: get("fairness"),
+            source_los: get("source_los"),
+            user_rates_mbps,
+        }
+    }
+
+    /// The CSV header for `users` users.
+    pub fn write_header(w: &mut impl Write, users: usize) -> std::io::Result<()> {
+        write!(w, "episode,steps,return,length,rate_mbps,energy_j,violations,penalty,fairness,source_los")?;
+        for u in 0..users {
+            write!(w, ",rate_u{u}_mbps")?;
+        }
+        writeln!(w)
+    }
+
+    /// Writes the row.
+    pub fn write(&self, w: &mut impl Write) -> std::io::Result<()> {
+        write!(
+            w,
+            "{},{},{},{},{},{},{},{},{},{}",
+            self.episode,
+            self.steps,
+            self.ret,
+            self.length,
+            self.rate_mbps,
+            self.energy_j,
+            self.violations,
+            self.penalty,
+            self.fairness,
+            self.source_los
+        )?;
+        for r in &self.user_rates_mbps {
+            write!(w, ",{r}")?;
+        }
+        writeln!(w)
+    }
+
+    /// Reads an `episodes.csv`.
+    pub fn read_all(path: &Path) -> Result<Vec<Self>, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
+        let mut rows = Vec::new();
+        for (n, line) in text.lines().enumerate().skip(1) {
+            let v: Result<Vec<f64>, _> = line.split(',').map(str::parse::<f64>).collect();
+            let v = v.map_err(|e| format!("line {}: {e}", n + 1))?;
+            if v.len() < 10 {
+                return Err(format!("line {}: {} columns, expected at least 10", n + 1, v.len()));
+            }
+            rows.push(Self {
+                episode: v[0] as usize,
+                steps: v[1] as usize,
+                ret: v[2],
+                length: v[3] as usize,
+                rate_mbps: v[4],
+                energy_j: v[5],
+                violations: v[6],
+                penalty: v[7],
+                fairness: v[8],
+                source_los: v[9],
+                user_rates_mbps: v[10..].to_vec(),
+            });
+        }
+        Ok(rows)
+    }
+}
+
+/// One slot of an evaluation trajectory.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrajectoryRow {
+    /// Slot.
+    pub t: usize,
+    /// Reward of the slot.
+    pub reward: f64,
+    /// UAV position, in metres.
+    pub uav_m: [f64; 3],
+    /// Users' ground positions (x, y), in metres.
+    pub users_m: Vec<[f64; 2]>,
+    /// Users' rates, in Mbit/s.
+    pub rates_mbps: Vec<f64>,
+    /// Energy of the slot, in joules.
+    pub energy_j: f64,
+}
+
+impl TrajectoryRow {
+    /// From an env info.
+    pub fn from_info(t: usize, reward: f64, info: &UavIrsInfo) -> Self {
+        Self {
+            t,
+            reward,
+            uav_m: info.uav_m,
+            users_m: info.users_m.iter().map(|p| [p[0], p[1]]).collect(),
+            rates_mbps: info.rates_mbps.clone(),
+            energy_j: info.energy_j,
+        }
+    }
+}
+
+/// Writes a trajectory CSV: `t,reward,uav_x,uav_y,uav_z,energy_j,` then per user
+/// `u{k}_x,u{k}_y,u{k}_rate_mbps`.
+pub fn write_trajectory(path: &Path, rows: &[TrajectoryRow]) -> std::io::Result<()> {
+    let mut w = std::io::BufWriter::new(std::fs::File::create(path)?);
+    let users = rows.first().map(|r| r.users_m.len()).unwrap_or(0);
+    write!(w, "t,reward,uav_x,uav_y,uav_z,energy_j")?;
+    for u in 0..users {
+        write!(w, ",u{u}_x,u{u}_y,u{u}_rate_mbps")?;
+    }
+    writeln!(w)?;
+    for r in rows {
+        write!(w, "{},{},{},{},{},{}", r.t, r.reward, r.uav_m[0], r.uav_m[1], r.uav_m[2], r.energy_j)?;
+        for (p, rate) in r.users_m.iter().zip(&r.rates_mbps) {
+            write!(w, ",{},{},{}", p[0], p[1], rate)?;
+        }
+        writeln!(w)?;
+    }
+    w.flush()
+}
+
+/// Reads a trajectory CSV back.
+pub fn read_trajectory(path: &Path) -> Result<Vec<TrajectoryRow>, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
+    let mut rows = Vec::new();
+    for (n, line) in text.lines().enumerate().skip(1) {
+        let v: Result<Vec<f64>, _> = line.split(',').map(str::parse::<f64>).collect();
+        let v = v.map_err(|e| format!("line {}: {e}", n + 1))?;
+        if v.len() < 6 || (v.len() - 6) % 3 != 0 {
+            return Err(format!("line {}: bad column count {}", n + 1, v.len()));
+        }
+        let users = (v.len() - 6) / 3;
+        rows.push(TrajectoryRow {
+            t: v[0] as usize,
+            reward: v[1],
+            uav_m: [v[2], v[3], v[4]],
+            energy_j: v[5],
+            users_m: (0..users).map(|u| [v[6 + 3 * u], v[7 + 3 * u]]).collect(),
+            rates_mbps: (0..users).map(|u| v[8 + 3 * u]).collect(),
+        });
+    }
+    Ok(rows)
+}

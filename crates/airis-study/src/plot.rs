@@ -1,0 +1,197 @@
+//! SVG figures with plotters: smoothed training curves with a band over seeds, and
+//! 3-D trajectories with the buildings, the users and the SU.
+
+use crate::log::TrajectoryRow;
+use airis_geom::Building;
+use plotters::prelude::*;
+use std::path::Path;
+
+/// A series for [`curves`]: a name and one curve per seed.
+#[derive(Debug, Clone)]
+pub struct Series {
+    /// Legend name.
+    pub name: String,
+    /// One curve per seed (episode-indexed values).
+    pub seeds: Vec<Vec<f64>>,
+}
+
+const COLORS: [RGBColor; 8] = [
+    RGBColor(214, 39, 40),
+    RGBColor(31, 119, 180),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+];
+
+/// Trailing moving average over `w` points.
+pub fn smooth(v: &[f64], w: usize) -> Vec<f64> {
+    let w = w.max(1);
+    let mut out = Vec::with_capacity(v.len());
+    let mut acc = 0.0;
+    for i in 0..v.len() {
+        acc += v[i];
+        if i >= w {
+            acc -= v[i - w];
+        }
+        out.push(acc / (i + 1).min(w) as f64);
+    }
+    out
+}
+
+/// Mean and standard deviation over seeds at each episode (up to the shortest curve).
+pub fn mean_std(seeds: &[Vec<f64>]) -> (Vec<f64>, Vec<f64>) {
+    let n = seeds.iter().map(Vec::len).min().unwrap_or(0);
+    let k = seeds.len().max(1) as f64;
+    let mut m = vec![0.0; n];
+    let mut s = vec![0.0; n];
+    for i in 0..n {
+        m[i] = seeds.iter().map(|c| c[i]).sum::<f64>() / k;
+        s[i] = (seeds.iter().map(|c| (c[i] - m[i]).powi(2)).sum::<f64>() / k).sqrt();
+    }
+    (m, s)
+}
+
+fn draw_err<E: std::fmt::Debug>(e: E) -> String {
+    format!("{e:?}")
+}
+
+/// Plots smoothed curves (window `window`), the mean over seeds with a band of one
+/// standard deviation, one colour per series.
+pub fn curves(path: &Path, title: &str, y_label: &str, series: &[Series], window: usize) -> Result<(), String> {
+    let root = SVGBackend::new(path, (900, 540)).into_drawing_area();
+    root.fill(&WHITE).map_err(draw_err)?;
+    let stats: Vec<(Vec<f64>, Vec<f64>)> = series
+        .iter()
+        .map(|s| {
+            let sm: Vec<Vec<f64>> = s.seeds.iter().map(|c| smooth(c, window)).collect();
+            mean_std(&sm)
+        })
+        .collect();
+    let n = stats.iter().map(|(m, _)| m.len()).max().unwrap_or(1).max(2);
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for (m, s) in &stats {
+        for (a, b) in m.iter().zip(s) {
+            if a.is_finite() && b.is_finite() {
+                lo = lo.min(a - b);
+                hi = hi.max(a + b);
+            }
+        }
+    }
+    if !lo.is_finite() || !hi.is_finite() {
+        lo = 0.0;
+        hi = 1.0;
+    }
+    if hi - lo < 1e-9 {
+        hi = lo + 1.0;
+    }
+    let pad = 0.05 * (hi - lo);
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 22))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .build_cartesian_2d(0f64..(n - 1) as f64, (lo - pad)..(hi + pad))
+        .map_err(draw_err)?;
+    chart.configure_mesh().x_desc("episode").y_desc(y_label).draw().map_err(draw_err)?;
+    for (k, (s, (m, sd))) in series.iter().zip(&stats).enumerate() {
+        let c = COLORS[k % COLORS.len()];
+        if s.seeds.len() > 1 {
+            let mut poly: Vec<(f64, f64)> = m.iter().zip(sd).enumerate().map(|(i, (a, b))| (i as f64, a + b)).collect();
+            poly.extend(m.iter().zip(sd).enumerate().rev().map(|(i, (a, b))| (i as f64, a - b)));
+            chart.draw_series(std::iter::once(Polygon::new(poly, c.mix(0.18).filled()))).map_err(draw_err)?;
+        }
+        chart
+            .draw_series(LineSeries::new(m.iter().enumerate().map(|(i, v)| (i as f64, *v)), c.stroke_width(2)))
+            .map_err(draw_err)?
+            .label(format!("{} ({} seed{})", s.name, s.seeds.len(), if s.seeds.len() == 1 { "" } else { "s" }))
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::LowerRight)
+        .draw()
+        .map_err(draw_err)?;
+    root.present().map_err(draw_err)
+}
+
+/// A 3-D view of buildings (wire boxes), the SU, the users' paths and the UAV path.
+pub fn trajectory_3d(
+    path: &Path,
+    title: &str,
+    buildings: &[Building],
+    area: (f64, f64),
+    source: [f64; 3],
+    runs: &[(String, Vec<TrajectoryRow>)],
+) -> Result<(), String> {
+    let root = SVGBackend::new(path, (900, 760)).into_drawing_area();
+    root.fill(&WHITE).map_err(draw_err)?;
+    let xmin = source[0].min(0.0);
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 22))
+        .margin(10)
+        .build_cartesian_3d(xmin..area.0, 0f64..130.0, 0f64..area.1)
+        .map_err(draw_err)?;
+    chart.with_projection(|mut p| {
+        p.yaw = 0.6;
+        p.pitch = 0.45;
+        p.scale = 0.85;
+        p.into_matrix()
+    });
+    chart.configure_axes().light_grid_style(BLACK.mix(0.08)).max_light_lines(3).draw().map_err(draw_err)?;
+    // Plotters' 3-D y axis is vertical: points are (x, z, y).
+    let grey = RGBColor(120, 120, 120).mix(0.55);
+    for b in buildings {
+        let (x0, x1, y0, y1, h) = (b.min.x, b.max.x, b.min.y, b.max.y, b.max.z);
+        let roof = vec![(x0, h, y0), (x1, h, y0), (x1, h, y1), (x0, h, y1), (x0, h, y0)];
+        chart.draw_series(std::iter::once(PathElement::new(roof, grey.stroke_width(1)))).map_err(draw_err)?;
+        for (x, y) in [(x0, y0), (x1, y0), (x1, y1), (x0, y1)] {
+            chart
+                .draw_series(std::iter::once(PathElement::new(vec![(x, 0.0, y), (x, h, y)], grey.stroke_width(1))))
+                .map_err(draw_err)?;
+        }
+    }
+    chart
+        .draw_series(std::iter::once(Circle::new((source[0], source[2], source[1]), 6, BLACK.filled())))
+        .map_err(draw_err)?
+        .label("SU")
+        .legend(|(x, y)| Circle::new((x + 10, y), 5, BLACK.filled()));
+    for (k, (name, rows)) in runs.iter().enumerate() {
+        let c = COLORS[k % COLORS.len()];
+        chart
+            .draw_series(LineSeries::new(rows.iter().map(|r| (r.uav_m[0], r.uav_m[2], r.uav_m[1])), c.stroke_width(3)))
+            .map_err(draw_err)?
+            .label(format!("{name}: UAV"))
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(3)));
+        if let Some(r0) = rows.first() {
+            chart
+                .draw_series(std::iter::once(Circle::new((r0.uav_m[0], r0.uav_m[2], r0.uav_m[1]), 5, c.filled())))
+                .map_err(draw_err)?;
+        }
+        let users = rows.first().map(|r| r.users_m.len()).unwrap_or(0);
+        for u in 0..users {
+            let uc = COLORS[(k + 3 + u) % COLORS.len()];
+            chart
+                .draw_series(LineSeries::new(
+                    rows.iter().map(|r| (r.users_m[u][0], 0.0, r.users_m[u][1])),
+                    uc.stroke_width(2),
+                ))
+                .map_err(draw_err)?;
+            if let Some(r0) = rows.first() {
+                chart
+                    .draw_series(std::iter::once(Cross::new(
+                        (r0.users_m[u][0], 0.0, r0.users_m[u][1]),
+                        5,
+                        uc.stroke_width(2),
+                    )))
+                    .map_err(draw_err)?;
+            }
+        }
+    }
+    chart.configure_series_labels().background_style(WHITE.mix(0.85)).border_style(BLACK).draw().map_err(draw_err)?;
+    root.present().map_err(draw_err)
+}

@@ -1,0 +1,64 @@
+//! Markdown summary tables: the final-N-episode mean ± std per variant and metric.
+
+use crate::log::EpisodeRow;
+
+/// One line of the summary: a variant and its runs (one row list per seed).
+#[derive(Debug, Clone)]
+pub struct SummaryInput {
+    /// Variant name.
+    pub name: String,
+    /// Each seed's episode rows.
+    pub seeds: Vec<Vec<EpisodeRow>>,
+    /// Each seed's training wall time, in seconds.
+    pub wall_s: Vec<f64>,
+}
+
+fn mean_std(v: &[f64]) -> (f64, f64) {
+    let n = v.len().max(1) as f64;
+    let m = v.iter().sum::<f64>() / n;
+    let s = (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / n).sqrt();
+    (m, s)
+}
+
+/// The table: for each variant, over seeds, the mean of each metric over each
+/// seed's last `last` episodes, as `mean ± std` (std across seeds).
+pub fn table(inputs: &[SummaryInput], last: usize) -> String {
+    let metrics: [(&str, fn(&EpisodeRow) -> f64); 6] = [
+        ("return", |r| r.ret),
+        ("rate (Mbit/s)", |r| r.rate_mbps),
+        ("energy (kJ/episode)", |r| r.energy_j / 1e3),
+        ("violations/episode", |r| r.violations),
+        ("fairness", |r| r.fairness),
+        ("SU LoS fraction", |r| r.source_los),
+    ];
+    let mut s = String::from("| variant | seeds | episodes |");
+    for (m, _) in &metrics {
+        s.push_str(&format!(" {m} |"));
+    }
+    s.push_str(" wall time per 100 episodes (s) |\n|---|---|---|");
+    for _ in &metrics {
+        s.push_str("---|");
+    }
+    s.push_str("---|\n");
+    for inp in inputs {
+        let eps = inp.seeds.iter().map(Vec::len).min().unwrap_or(0);
+        s.push_str(&format!("| {} | {} | {} |", inp.name, inp.seeds.len(), eps));
+        for (_, f) in &metrics {
+            let per_seed: Vec<f64> = inp
+                .seeds
+                .iter()
+                .map(|rows| {
+                    let tail = &rows[rows.len().saturating_sub(last)..];
+                    tail.iter().map(f).sum::<f64>() / tail.len().max(1) as f64
+                })
+                .collect();
+            let (m, sd) = mean_std(&per_seed);
+            s.push_str(&format!(" {m:.4} ± {sd:.4} |"));
+        }
+        let per100: Vec<f64> =
+            inp.seeds.iter().zip(&inp.wall_s).map(|(r, w)| 100.0 * w / r.len().max(1) as f64).collect();
+        let (m, sd) = mean_std(&per100);
+        s.push_str(&format!(" {m:.1} ± {sd:.1} |\n"));
+    }
+    s
+}

@@ -1,0 +1,22 @@
+//! The paper's single-user study (Fig. 4 and Fig. 6): EPPO against PPO and the
+//! partial variants on the single-user scenario; cumulative reward, average rate,
+//! energy and penalty curves, 3-D trajectories and a summary table.
+//!
+//! Quick default: `cargo run --release --example single_user`
+//! Paper budget:  `cargo run --release --example single_user -- --full --seeds 3`
+
+use airis::env::UavIrsConfig;
+use airis::study::{StudyArgs, StudyDef, run_cli};
+use clap::Parser;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args = StudyArgs::parse();
+    let def = StudyDef {
+        name: "single_user".into(),
+        variants: airis::variants::many(&["eppo", "ppo", "ppo_pc", "ppo_necsa"])?,
+        scenarios: vec![("single_user".into(), UavIrsConfig::single_user())],
+        quick_episodes: 150,
+    };
+    run_cli(&def, &args)?;
+    Ok(())
+}

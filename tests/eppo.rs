@@ -1,0 +1,53 @@
+//! EPPO end to end on the single-user scenario: it trains on a short budget with no
+//! NaN, and its return beats a random policy's.
+
+use airis::env::{Env, UavIrsConfig, UavIrsEnv};
+use airis::rl::{Callback, Control, EpisodeLog, Trainer};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+struct AllFinite(bool);
+impl Callback for AllFinite {
+    fn on_episode(&mut self, ep: &EpisodeLog, _names: &[String]) -> Control {
+        self.0 &= ep.ret.is_finite() && ep.metrics.iter().all(|m| m.is_finite());
+        Control::Continue
+    }
+}
+
+fn random_return(cfg: &UavIrsConfig, episodes: u64) -> f64 {
+    let mut env = UavIrsEnv::new(cfg.clone()).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let mut total = 0.0;
+    for k in 0..episodes {
+        env.reset(Some(1_000 + k));
+        loop {
+            let a = env.action_space().sample(&mut rng);
+            let s = env.step(&a).unwrap();
+            total += s.reward;
+            if s.truncated {
+                break;
+            }
+        }
+    }
+    total / episodes as f64
+}
+
+#[test]
+fn eppo_trains_end_to_end_without_nan_and_beats_a_random_policy() {
+    let variant = airis::variants::get("eppo").unwrap();
+    let scenario = UavIrsConfig { phase_mode: variant.phase_mode, ..UavIrsConfig::single_user() };
+    let mut cfg = variant.ppo.clone();
+    cfg.seed = 3;
+    cfg.total_steps = 240 * 300; // 240 episodes
+    let envs = (0..cfg.n_envs).map(|_| UavIrsEnv::new(scenario.clone()).unwrap()).collect();
+    let mut t = Trainer::new(envs, cfg).unwrap();
+    let mut cb = AllFinite(true);
+    t.run(&mut cb).unwrap();
+    assert!(cb.0, "a non-finite return or metric was logged");
+    assert!(t.log.updates.iter().all(|u| u.pg_loss.is_finite() && u.v_loss.is_finite()));
+    let eps = &t.log.episodes;
+    let last: f64 = eps[eps.len() - 20..].iter().map(|e| e.ret).sum::<f64>() / 20.0;
+    let random = random_return(&scenario, 20);
+    println!("EPPO last-20 training return {last:.3}, random {random:.3}");
+    assert!(last > random + 2.0, "EPPO {last} vs random {random}");
+}
