@@ -2,7 +2,8 @@
 //! per rollout, 10 epochs, minibatch 64, 64x64 MLP), printing env steps per second
 //! and the final deterministic evaluation return over 10 episodes.
 //!
-//! Run: `cargo run --release -p airis-rl --example ppo_pendulum -- [--steps N] [--seed S] [--device flex|ndarray] [--actor mlp|lstm|gru|mogrifier]`
+//! Run: `cargo run --release -p airis-rl --example ppo_pendulum -- [--steps N] [--seed S] [--device flex|ndarray]
+//! [--actor mlp|lstm|gru|mogrifier] [--minibatch B] [--seq-len L] [--lr LR]`
 
 use airis_env::Pendulum;
 use airis_rl::{ActorKind, BackendKind, NoCallback, PpoConfig, Trainer};
@@ -24,6 +25,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if let Some(s) = arg("--device") {
         cfg.backend = BackendKind::parse(&s)?;
     }
+    if let Some(s) = arg("--minibatch") {
+        cfg.minibatch_size = s.parse().map_err(|e| format!("--minibatch {s}: {e}"))?;
+    }
+    if let Some(s) = arg("--seq-len") {
+        cfg.seq_len = s.parse().map_err(|e| format!("--seq-len {s}: {e}"))?;
+    }
+    if let Some(s) = arg("--lr") {
+        cfg.learning_rate = s.parse().map_err(|e| format!("--lr {s}: {e}"))?;
+    }
     if let Some(s) = arg("--actor") {
         cfg.actor = match s.as_str() {
             "mlp" => ActorKind::Mlp,
@@ -38,6 +48,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut trainer = Trainer::new(envs, cfg.clone())?;
     trainer.run(&mut NoCallback)?;
     let wall = t0.elapsed().as_secs_f64();
+    if std::env::args().any(|a| a == "--verbose") {
+        for u in &trainer.log.updates {
+            println!(
+                "update {:3} steps {:6} pg {:+.4} v {:.3} ent {:.3} kl {:.4} clip {:.3}",
+                u.update, u.steps, u.pg_loss, u.v_loss, u.entropy, u.approx_kl, u.clip_frac
+            );
+        }
+    }
     let ro: f64 = trainer.log.updates.iter().map(|u| u.rollout_s).sum();
     let up: f64 = trainer.log.updates.iter().map(|u| u.update_s).sum();
     println!("time in rollouts {ro:.2} s, in updates {up:.2} s");

@@ -1,7 +1,8 @@
 //! # airis-rl: deep RL on burn
 //!
 //! PPO with MLP or recurrent (LSTM, GRU, Mogrifier LSTM) actors, NECSA episodic
-//! reward revision, and EPPO as their composition, on burn 0.22. It knows the
+//! reward revision, EPPO as their composition, and the off-policy baselines DDPG,
+//! TD3 and SAC, on burn 0.22. It knows the
 //! environment only through [`airis_env::Env`].
 //!
 //! The backend is chosen in one place, [`device::BackendKind`] in the config:
@@ -24,13 +25,16 @@ pub mod gae;
 pub mod necsa;
 pub mod nn;
 pub mod normalize;
+pub mod offpolicy;
 pub mod policy;
 pub mod ppo;
+pub mod replay;
 pub mod train;
 
 pub use device::BackendKind;
 pub use error::RlError;
 pub use necsa::{Necsa, NecsaConfig};
+pub use offpolicy::{NoiseKind, OffPolicy, OffPolicyAgent, OffPolicyAlgo, OffPolicyConfig};
 pub use policy::{ActorCritic, ActorKind};
 pub use ppo::{PpoConfig, PpoLearner, UpdateStats};
 pub use train::{Agent, Callback, Control, EpisodeLog, NoCallback, TrainLog, Trainer, train};

@@ -65,7 +65,10 @@ fn same_seed_gives_the_same_training_curve() {
     a.run(&mut NoCallback).unwrap();
     b.run(&mut NoCallback).unwrap();
     assert!(!a.log.episodes.is_empty());
-    assert_eq!(a.log, b.log);
+    assert_eq!(a.log.episodes, b.log.episodes);
+    // The update statistics agree too, apart from their wall times.
+    let strip = |u: &airis_rl::UpdateStats| airis_rl::UpdateStats { rollout_s: 0.0, update_s: 0.0, ..u.clone() };
+    assert_eq!(a.log.updates.iter().map(strip).collect::<Vec<_>>(), b.log.updates.iter().map(strip).collect::<Vec<_>>());
     let mut c = trainer(PpoConfig { seed: 2, ..cfg });
     c.run(&mut NoCallback).unwrap();
     assert_ne!(a.log.episodes, c.log.episodes);

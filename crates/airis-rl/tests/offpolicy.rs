@@ -1,0 +1,149 @@
+//! Off-policy unit and learning tests.
+
+use airis_env::{Env, Pendulum};
+use airis_rl::offpolicy::{ReluMlp, polyak, tanh_gaussian_log_prob, tanh_gaussian_log_prob_scalar, td3_target_actions};
+use airis_rl::ppo::{tensor2, to_vec};
+use airis_rl::replay::{Batch, ReplayBuffer};
+use airis_rl::{NoCallback, OffPolicy, OffPolicyAlgo, OffPolicyConfig};
+use burn::module::{Module, ModuleVisitor, Param};
+use burn::tensor::{Device, Tensor};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+#[test]
+fn tanh_squashed_log_prob_matches_a_numeric_change_of_variables() {
+    let d = Device::flex();
+    let u = [0.3f64, -1.7, 2.5, 0.0, -0.2, 4.0];
+    let m = [0.1f64, -1.0, 1.0, 0.5, 0.0, 2.0];
+    let ls = [-0.3f64, 0.2, 0.5, -1.0, 0.0, 0.7];
+    let f = |v: &[f64]| v.iter().map(|x| *x as f32).collect::<Vec<_>>();
+    let lp = to_vec(tanh_gaussian_log_prob(tensor2(f(&u), 2, 3, &d), tensor2(f(&m), 2, 3, &d), tensor2(f(&ls), 2, 3, &d)));
+    for row in 0..2 {
+        let r = row * 3..row * 3 + 3;
+        let want = tanh_gaussian_log_prob_scalar(&u[r.clone()], &m[r.clone()], &ls[r.clone()]);
+        // Numeric density of a = tanh(u): P(a in [a - h, a + h]) / 2h via the Gaussian CDF of u.
+        let mut num = 0.0;
+        for k in r.clone() {
+            let a = u[k].tanh();
+            let h = 1e-6;
+            let (lo, hi) = ((a - h).atanh(), (a + h).atanh());
+            let s = ls[k].exp();
+            let pdf = |x: f64| (-(x - m[k]).powi(2) / (2.0 * s * s)).exp() / (s * (2.0 * std::f64::consts::PI).sqrt());
+            // Simpson on [lo, hi] of the u-density.
+            let mass = (hi - lo) / 6.0 * (pdf(lo) + 4.0 * pdf(0.5 * (lo + hi)) + pdf(hi));
+            num += (mass / (2.0 * h)).ln();
+        }
+        assert!((want - num).abs() < 1e-3, "scalar {want} vs numeric {num}");
+        assert!((lp[row] as f64 - want).abs() < 1e-3, "tensor {} vs {want}", lp[row]);
+    }
+}
+
+struct Flat(Vec<f32>);
+impl ModuleVisitor for Flat {
+    fn visit_float<const D: usize>(&mut self, p: &Param<Tensor<D>>) {
+        let v = p.val();
+        let n = v.shape().num_elements();
+        self.0.extend(to_vec(v.reshape([1, n])));
+    }
+}
+
+fn flat<M: Module>(m: &M) -> Vec<f32> {
+    let mut f = Flat(Vec::new());
+    m.visit(&mut f);
+    f.0
+}
+
+#[test]
+fn polyak_update_blends_every_parameter_by_tau() {
+    let d = Device::flex();
+    let a = ReluMlp::new(&[3, 5, 2], 1.0, &mut ChaCha8Rng::seed_from_u64(1), &d);
+    let b = ReluMlp::new(&[3, 5, 2], 1.0, &mut ChaCha8Rng::seed_from_u64(2), &d);
+    let (fa, fb) = (flat(&a), flat(&b));
+    let c = polyak(b, &a, 0.25);
+    for ((x, y), z) in fa.iter().zip(&fb).zip(flat(&c)) {
+        assert!((z - (0.25 * x + 0.75 * y)).abs() < 1e-6);
+    }
+    let same = polyak(c, &a, 1.0);
+    assert_eq!(flat(&same), fa);
+}
+
+#[test]
+fn td3_target_smoothing_stays_within_its_bounds() {
+    let mut rng = ChaCha8Rng::seed_from_u64(0);
+    let mu: Vec<f32> = (0..10_000).map(|i| ((i as f32) * 0.01).sin() * 1.2).collect();
+    let a = td3_target_actions(&mu, 0.2, 0.5, &mut rng);
+    for (x, m) in a.iter().zip(&mu) {
+        assert!((-1.0..=1.0).contains(x));
+        assert!((x - m.clamp(-1.0, 1.0)).abs() <= 0.5 + 1e-6 || m.abs() > 1.0);
+        assert!((*x as f64 - *m as f64).abs() <= 0.5 + 1e-6 || m.abs() > 1.0);
+    }
+    // The noise is not degenerate.
+    let spread = a.iter().zip(&mu).map(|(x, m)| (x - m).abs()).fold(0.0f32, f32::max);
+    assert!(spread > 0.4);
+}
+
+#[test]
+fn replay_sampling_is_uniform_and_seeded() {
+    let mut rb = ReplayBuffer::new(100, 1, 1);
+    for i in 0..100 {
+        rb.push(&[i as f64], &[0.0], i as f64, &[0.0], false);
+    }
+    assert_eq!(rb.memory_bytes(), 100 * (2 + 1 + 2) * 4);
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let mut b = Batch::default();
+    let mut counts = vec![0usize; 100];
+    for _ in 0..1000 {
+        rb.sample(100, &mut rng, &mut b);
+        for (&i, r) in b.idx.iter().zip(&b.rew) {
+            counts[i] += 1;
+            assert_eq!(*r, i as f32);
+        }
+    }
+    // 1000 draws per index expected; chi-square with 99 dof stays far below 200.
+    let chi: f64 = counts.iter().map(|&c| (c as f64 - 1000.0).powi(2) / 1000.0).sum();
+    assert!(chi < 200.0, "chi-square {chi}");
+    let mut rng2 = ChaCha8Rng::seed_from_u64(7);
+    let mut b2 = Batch::default();
+    rb.sample(100, &mut rng2, &mut b2);
+    let mut rng3 = ChaCha8Rng::seed_from_u64(7);
+    let mut b3 = Batch::default();
+    rb.sample(100, &mut rng3, &mut b3);
+    assert_eq!(b2.idx, b3.idx);
+    // A full ring overwrites the oldest.
+    rb.push(&[1000.0], &[0.0], 1000.0, &[0.0], true);
+    assert_eq!(rb.len(), 100);
+}
+
+fn random_return() -> f64 {
+    let mut env = Pendulum::new();
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let mut tot = 0.0;
+    for k in 0..5 {
+        env.reset(Some(10_000 + k));
+        loop {
+            let a = env.action_space().sample(&mut rng);
+            let s = env.step(&a).unwrap();
+            tot += s.reward;
+            if s.truncated {
+                break;
+            }
+        }
+    }
+    tot / 5.0
+}
+
+/// Short CI versions: small networks and budgets, asserting clear learning.
+/// `examples/offpolicy_pendulum.rs` runs the full rl-zoo settings.
+#[test]
+fn sac_td3_and_ddpg_learn_pendulum_on_a_short_budget() {
+    let random = random_return();
+    for algo in [OffPolicyAlgo::Sac, OffPolicyAlgo::Td3, OffPolicyAlgo::Ddpg] {
+        let cfg = OffPolicyConfig { total_steps: 6000, hidden: vec![64, 64], batch_size: 64, ..OffPolicyConfig::pendulum(algo) };
+        let mut l = OffPolicy::new(Pendulum::new(), cfg).unwrap();
+        l.run(&mut NoCallback).unwrap();
+        let eval = l.agent().evaluate(&mut Pendulum::new(), 5, 10_000).unwrap();
+        let mean = eval.iter().sum::<f64>() / 5.0;
+        println!("{algo:?} 6k: eval {mean:.1}, random {random:.1}");
+        assert!(mean > random + 400.0, "{algo:?}: eval {mean} vs random {random}");
+    }
+}

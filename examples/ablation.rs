@@ -1,0 +1,31 @@
+//! The paper's ablation (Fig. 5): every part of EPPO switched on or off, each a
+//! config file under `configs/`, on the single-user scenario. The four panels are
+//! (a) recurrent actors, (b) NECSA, (c) phase control, (d) everything:
+//! PPO, PPO+LSTM, PPO+GRU, PPO+Mogrifier, PPO+NECSA, PPO+PC, PPO+PC+Mogrifier, EPPO.
+//!
+//! Quick default: `cargo run --release --example ablation`
+
+use airis::env::UavIrsConfig;
+use airis::study::{StudyArgs, StudyDef, run_cli};
+use clap::Parser;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args = StudyArgs::parse();
+    let def = StudyDef {
+        name: "ablation".into(),
+        variants: airis::variants::many(&[
+            "ppo",
+            "ppo_lstm",
+            "ppo_gru",
+            "ppo_mogrifier",
+            "ppo_necsa",
+            "ppo_pc",
+            "ppo_pc_mogrifier",
+            "eppo",
+        ])?,
+        scenarios: vec![("single_user".into(), UavIrsConfig::single_user())],
+        quick_episodes: 100,
+    };
+    run_cli(&def, &args)?;
+    Ok(())
+}
