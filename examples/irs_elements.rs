@@ -17,7 +17,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             (format!("M={}", side * side), c)
         })
         .collect();
-    let def = StudyDef { name: "irs_elements".into(), variants: airis::variants::many(&["eppo"])?, scenarios, quick_episodes: 100 };
+    let def = StudyDef {
+        name: "irs_elements".into(),
+        variants: airis::variants::many(&["eppo"])?,
+        scenarios,
+        quick_episodes: 100,
+    };
     run_cli(&def, &args)?;
     Ok(())
 }

@@ -9,7 +9,10 @@ use clap::Parser;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args = StudyArgs::parse();
-    let scenarios = (2..=5).rev().map(|n| Ok((format!("{n}_users"), UavIrsConfig::multi_user(n)?))).collect::<Result<Vec<_>, airis::env::EnvError>>()?;
+    let scenarios = (2..=5)
+        .rev()
+        .map(|n| Ok((format!("{n}_users"), UavIrsConfig::multi_user(n)?)))
+        .collect::<Result<Vec<_>, airis::env::EnvError>>()?;
     let def = StudyDef {
         name: "multi_user".into(),
         variants: airis::variants::many(&["eppo", "ppo"])?,

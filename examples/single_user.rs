@@ -1,5 +1,5 @@
-//! The paper's single-user study (Fig. 4 and Fig. 6): EPPO against PPO and the
-//! partial variants on the single-user scenario; cumulative reward, average rate,
+//! The paper's single-user study (Fig. 4 and Fig. 6): EPPO against PPO, PPO with
+//! phase control, PPO with NECSA, DDPG, TD3 and SAC on the single-user scenario; cumulative reward, average rate,
 //! energy and penalty curves, 3-D trajectories and a summary table.
 //!
 //! Quick default: `cargo run --release --example single_user`
@@ -13,9 +13,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args = StudyArgs::parse();
     let def = StudyDef {
         name: "single_user".into(),
-        variants: airis::variants::many(&["eppo", "ppo", "ppo_pc", "ppo_necsa"])?,
+        variants: airis::variants::many(&["eppo", "ppo", "ppo_pc", "ppo_necsa", "ddpg", "td3", "sac"])?,
         scenarios: vec![("single_user".into(), UavIrsConfig::single_user())],
-        quick_episodes: 150,
+        quick_episodes: 100,
     };
     run_cli(&def, &args)?;
     Ok(())

@@ -8,8 +8,15 @@ use clap::Parser;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args = StudyArgs::parse();
-    let scenarios = (2..=5).map(|n| Ok((format!("{n}_users"), UavIrsConfig::multi_user(n)?))).collect::<Result<Vec<_>, airis::env::EnvError>>()?;
-    let def = StudyDef { name: "user_count".into(), variants: airis::variants::many(&["eppo"])?, scenarios, quick_episodes: 100 };
+    let scenarios = (2..=5)
+        .map(|n| Ok((format!("{n}_users"), UavIrsConfig::multi_user(n)?)))
+        .collect::<Result<Vec<_>, airis::env::EnvError>>()?;
+    let def = StudyDef {
+        name: "user_count".into(),
+        variants: airis::variants::many(&["eppo"])?,
+        scenarios,
+        quick_episodes: 100,
+    };
     run_cli(&def, &args)?;
     Ok(())
 }

@@ -33,7 +33,7 @@ pub mod variants {
     use airis_study::{StudyError, Variant};
 
     /// `(file stem, TOML text)` of every shipped variant.
-    pub const FILES: [(&str, &str); 8] = [
+    pub const FILES: [(&str, &str); 11] = [
         ("ppo", include_str!("../configs/ppo.toml")),
         ("ppo_lstm", include_str!("../configs/ppo_lstm.toml")),
         ("ppo_gru", include_str!("../configs/ppo_gru.toml")),
@@ -42,6 +42,9 @@ pub mod variants {
         ("ppo_pc", include_str!("../configs/ppo_pc.toml")),
         ("ppo_pc_mogrifier", include_str!("../configs/ppo_pc_mogrifier.toml")),
         ("eppo", include_str!("../configs/eppo.toml")),
+        ("sac", include_str!("../configs/sac.toml")),
+        ("td3", include_str!("../configs/td3.toml")),
+        ("ddpg", include_str!("../configs/ddpg.toml")),
     ];
 
     /// The variant of file stem `stem` (e.g. `eppo`).

@@ -36,7 +36,7 @@ fn random_return(cfg: &UavIrsConfig, episodes: u64) -> f64 {
 fn eppo_trains_end_to_end_without_nan_and_beats_a_random_policy() {
     let variant = airis::variants::get("eppo").unwrap();
     let scenario = UavIrsConfig { phase_mode: variant.phase_mode, ..UavIrsConfig::single_user() };
-    let mut cfg = variant.ppo.clone();
+    let mut cfg = variant.ppo.clone().unwrap();
     cfg.seed = 3;
     cfg.total_steps = 240 * 300; // 240 episodes
     let envs = (0..cfg.n_envs).map(|_| UavIrsEnv::new(scenario.clone()).unwrap()).collect();

@@ -67,9 +67,10 @@ pub enum NoiseKind {
     OrnsteinUhlenbeck,
 }
 
-/// Off-policy hyperparameters; [`OffPolicyConfig::pendulum`] gives rl-zoo's.
+/// Off-policy hyperparameters; [`OffPolicyConfig::pendulum`] gives rl-zoo's, and
+/// the default is SAC with those settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct OffPolicyConfig {
     /// Algorithm.
     pub algo: OffPolicyAlgo,
@@ -111,6 +112,12 @@ pub struct OffPolicyConfig {
     pub alpha_init: f64,
 }
 
+impl Default for OffPolicyConfig {
+    fn default() -> Self {
+        Self::pendulum(OffPolicyAlgo::Sac)
+    }
+}
+
 impl OffPolicyConfig {
     /// rl-zoo's Pendulum-v1 settings: 20k steps, lr 1e-3, batch 256, buffer 1e6,
     /// 256 x 256 for SAC and 400 x 300 for TD3 and DDPG, Gaussian noise 0.1.
@@ -141,8 +148,15 @@ impl OffPolicyConfig {
 
     /// Checks every field.
     pub fn validate(&self) -> Result<(), RlError> {
-        let pos = |f: &str, v: f64| if v.is_finite() && v > 0.0 { Ok(()) } else { Err(cfg_err(f, format!("{v}: must be finite and > 0"))) };
-        for (f, v) in [("total_steps", self.total_steps), ("buffer_size", self.buffer_size), ("batch_size", self.batch_size), ("policy_delay", self.policy_delay)] {
+        let pos = |f: &str, v: f64| {
+            if v.is_finite() && v > 0.0 { Ok(()) } else { Err(cfg_err(f, format!("{v}: must be finite and > 0"))) }
+        };
+        for (f, v) in [
+            ("total_steps", self.total_steps),
+            ("buffer_size", self.buffer_size),
+            ("batch_size", self.batch_size),
+            ("policy_delay", self.policy_delay),
+        ] {
             if v == 0 {
                 return Err(cfg_err(f, "0: must be at least 1"));
             }
@@ -156,7 +170,11 @@ impl OffPolicyConfig {
         pos("actor_lr", self.actor_lr)?;
         pos("critic_lr", self.critic_lr)?;
         pos("alpha_init", self.alpha_init)?;
-        for (f, v) in [("exploration_noise", self.exploration_noise), ("target_noise", self.target_noise), ("noise_clip", self.noise_clip)] {
+        for (f, v) in [
+            ("exploration_noise", self.exploration_noise),
+            ("target_noise", self.target_noise),
+            ("noise_clip", self.noise_clip),
+        ] {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(cfg_err(f, format!("{v}: must be finite and >= 0")));
             }
@@ -179,7 +197,9 @@ impl ReluMlp {
     /// `sizes[0] -> ... -> sizes[k]`, the last layer scaled by `last_scale`.
     pub fn new(sizes: &[usize], last_scale: f32, rng: &mut ChaCha8Rng, device: &Device) -> Self {
         let n = sizes.len() - 1;
-        let layers = (0..n).map(|i| linear(rng, sizes[i], sizes[i + 1], true, if i + 1 == n { last_scale } else { 1.0 }, device)).collect();
+        let layers = (0..n)
+            .map(|i| linear(rng, sizes[i], sizes[i + 1], true, if i + 1 == n { last_scale } else { 1.0 }, device))
+            .collect();
         Self { layers }
     }
 
@@ -421,7 +441,12 @@ impl<E: Env> OffPolicy<E> {
 
     /// The current deterministic policy.
     pub fn agent(&self) -> OffPolicyAgent {
-        OffPolicyAgent { actor: self.actor.valid(), algo: self.cfg.algo, space: self.env.action_space().clone(), device: self.inner.clone() }
+        OffPolicyAgent {
+            actor: self.actor.valid(),
+            algo: self.cfg.algo,
+            space: self.env.action_space().clone(),
+            device: self.inner.clone(),
+        }
     }
 
     /// SAC's current alpha.
@@ -540,7 +565,8 @@ impl<E: Env> OffPolicy<E> {
                     let u = m.clone() + ls.clone().exp() * eps;
                     let logp = tanh_gaussian_log_prob(u.clone(), m, ls);
                     let act = crate::nn::activation::tanh(u);
-                    let q = self.critics.min(o, act);
+                    // Frozen critics: the actor loss needs no critic weight gradients.
+                    let q = self.critics.clone().no_grad().min(o, act);
                     let lp = to_vec(logp.clone().detach());
                     let loss = (logp.mul_scalar(self.alpha()) - q).mean();
                     let grads = GradientsParams::from_grads(loss.backward(), &self.actor);
@@ -556,18 +582,20 @@ impl<E: Env> OffPolicy<E> {
                 }
                 _ => {
                     let act = crate::nn::activation::tanh(out);
-                    let q = self.critics.forward(o, act).swap_remove(0);
+                    let q = self.critics.clone().no_grad().forward(o, act).swap_remove(0);
                     let loss = q.mean().neg();
                     let grads = GradientsParams::from_grads(loss.backward(), &self.actor);
                     self.actor = self.actor_opt.step(self.cfg.actor_lr, self.actor.clone(), grads);
                 }
             }
             if self.cfg.algo != OffPolicyAlgo::Sac {
-                self.actor_target = polyak(std::mem::replace(&mut self.actor_target, self.actor.valid()), &self.actor, self.cfg.tau);
+                self.actor_target =
+                    polyak(std::mem::replace(&mut self.actor_target, self.actor.valid()), &self.actor, self.cfg.tau);
             }
         }
         if actor_now || self.cfg.algo != OffPolicyAlgo::Td3 {
-            self.critics_target = polyak(std::mem::replace(&mut self.critics_target, self.critics.valid()), &self.critics, self.cfg.tau);
+            self.critics_target =
+                polyak(std::mem::replace(&mut self.critics_target, self.critics.valid()), &self.critics, self.cfg.tau);
         }
         self.batch = batch;
         Ok(())
@@ -593,7 +621,14 @@ impl<E: Env> OffPolicy<E> {
             self.steps += 1;
             if done {
                 let rec = acc.finish(0, term);
-                let ep = EpisodeLog { episode: self.log.episodes.len(), steps: self.steps, env_index: 0, ret: rec.ret, length: rec.length, metrics: rec.metric_means };
+                let ep = EpisodeLog {
+                    episode: self.log.episodes.len(),
+                    steps: self.steps,
+                    env_index: 0,
+                    ret: rec.ret,
+                    length: rec.length,
+                    metrics: rec.metric_means,
+                };
                 let stop = cb.on_episode(&ep, &self.log.metric_names) == Control::Stop;
                 self.log.episodes.push(ep);
                 let (o, _) = self.env.reset(None);

@@ -45,15 +45,17 @@ fn ppo_learns_pendulum_on_a_short_budget() {
 
 #[test]
 fn recurrent_ppo_clearly_beats_a_random_policy_on_pendulum() {
-    for actor in [ActorKind::Mogrifier] {
-        let cfg = PpoConfig { total_steps: 24_576, actor, n_steps: 1024, seq_len: 16, ..PpoConfig::pendulum() };
+    // LSTM: the Mogrifier costs about twice as much per step and learns alike;
+    // `examples/ppo_pendulum.rs --actor mogrifier` runs it.
+    for actor in [ActorKind::Lstm] {
+        let cfg = PpoConfig { total_steps: 61_440, actor, n_steps: 1024, seq_len: 16, ..PpoConfig::pendulum() };
         let mut t = trainer(cfg);
         t.run(&mut NoCallback).unwrap();
         let eval = t.agent().evaluate(&mut Pendulum::new(), 10, 10_000).unwrap();
         let mean = eval.iter().sum::<f64>() / 10.0;
         let random = random_return(10);
-        println!("{actor:?} 24k: eval {mean:.1}, random {random:.1}");
-        assert!(mean > random + 300.0, "{actor:?}: eval mean {mean} vs random {random}");
+        println!("{actor:?} 61k: eval {mean:.1}, random {random:.1}");
+        assert!(mean > random + 500.0, "{actor:?}: eval mean {mean} vs random {random}");
     }
 }
 
@@ -68,7 +70,10 @@ fn same_seed_gives_the_same_training_curve() {
     assert_eq!(a.log.episodes, b.log.episodes);
     // The update statistics agree too, apart from their wall times.
     let strip = |u: &airis_rl::UpdateStats| airis_rl::UpdateStats { rollout_s: 0.0, update_s: 0.0, ..u.clone() };
-    assert_eq!(a.log.updates.iter().map(strip).collect::<Vec<_>>(), b.log.updates.iter().map(strip).collect::<Vec<_>>());
+    assert_eq!(
+        a.log.updates.iter().map(strip).collect::<Vec<_>>(),
+        b.log.updates.iter().map(strip).collect::<Vec<_>>()
+    );
     let mut c = trainer(PpoConfig { seed: 2, ..cfg });
     c.run(&mut NoCallback).unwrap();
     assert_ne!(a.log.episodes, c.log.episodes);
@@ -123,4 +128,28 @@ fn save_load_and_continue_yields_the_same_next_update() {
     let e = checkpoint::load(&dir, None).unwrap_err().to_string();
     assert!(e.contains("checksum"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The ndarray backend (cargo feature `ndarray`): the same algorithm code trains
+/// there, reproducibly and without non-finite values.
+#[cfg(feature = "ndarray")]
+#[test]
+fn ppo_smoke_on_the_ndarray_backend() {
+    let cfg =
+        PpoConfig { total_steps: 8192, n_steps: 512, backend: airis_rl::BackendKind::Ndarray, ..PpoConfig::pendulum() };
+    let mut a = trainer(cfg.clone());
+    let mut b = trainer(cfg);
+    a.run(&mut NoCallback).unwrap();
+    b.run(&mut NoCallback).unwrap();
+    assert_eq!(a.log.episodes, b.log.episodes);
+    assert!(a.log.updates.iter().all(|u| u.pg_loss.is_finite() && u.v_loss.is_finite()));
+    let eval = a.agent().evaluate(&mut Pendulum::new(), 3, 10_000).unwrap();
+    assert!(eval.iter().all(|r| r.is_finite()));
+}
+
+#[cfg(not(feature = "ndarray"))]
+#[test]
+fn ndarray_backend_without_its_feature_is_a_clear_error() {
+    let e = airis_rl::BackendKind::Ndarray.device().unwrap_err().to_string();
+    assert!(e.contains("ndarray") && e.contains("feature"), "{e}");
 }

@@ -17,7 +17,8 @@ fn tanh_squashed_log_prob_matches_a_numeric_change_of_variables() {
     let m = [0.1f64, -1.0, 1.0, 0.5, 0.0, 2.0];
     let ls = [-0.3f64, 0.2, 0.5, -1.0, 0.0, 0.7];
     let f = |v: &[f64]| v.iter().map(|x| *x as f32).collect::<Vec<_>>();
-    let lp = to_vec(tanh_gaussian_log_prob(tensor2(f(&u), 2, 3, &d), tensor2(f(&m), 2, 3, &d), tensor2(f(&ls), 2, 3, &d)));
+    let lp =
+        to_vec(tanh_gaussian_log_prob(tensor2(f(&u), 2, 3, &d), tensor2(f(&m), 2, 3, &d), tensor2(f(&ls), 2, 3, &d)));
     for row in 0..2 {
         let r = row * 3..row * 3 + 3;
         let want = tanh_gaussian_log_prob_scalar(&u[r.clone()], &m[r.clone()], &ls[r.clone()]);
@@ -138,7 +139,12 @@ fn random_return() -> f64 {
 fn sac_td3_and_ddpg_learn_pendulum_on_a_short_budget() {
     let random = random_return();
     for algo in [OffPolicyAlgo::Sac, OffPolicyAlgo::Td3, OffPolicyAlgo::Ddpg] {
-        let cfg = OffPolicyConfig { total_steps: 6000, hidden: vec![64, 64], batch_size: 64, ..OffPolicyConfig::pendulum(algo) };
+        let cfg = OffPolicyConfig {
+            total_steps: 6000,
+            hidden: vec![64, 64],
+            batch_size: 64,
+            ..OffPolicyConfig::pendulum(algo)
+        };
         let mut l = OffPolicy::new(Pendulum::new(), cfg).unwrap();
         l.run(&mut NoCallback).unwrap();
         let eval = l.agent().evaluate(&mut Pendulum::new(), 5, 10_000).unwrap();

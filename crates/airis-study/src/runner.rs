@@ -18,7 +18,7 @@ use crate::error::{StudyError, file_err};
 use crate::log::{EpisodeRow, TrajectoryRow, write_trajectory};
 use crate::spec::RunSpec;
 use airis_env::{Env, StepInfo, UavIrsEnv};
-use airis_rl::{Callback, Control, EpisodeLog, Trainer};
+use airis_rl::{Callback, Control, EpisodeLog, OffPolicy, Trainer};
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
 use std::io::Write;
@@ -97,33 +97,52 @@ pub fn run_one(
     write_file(&dir.join("variant.toml"), &toml::to_string_pretty(&spec.variant).unwrap_or_default())?;
     let env_cfg = spec.env_config();
     write_file(&dir.join("scenario.toml"), &env_cfg.to_toml())?;
-    let cfg = spec.ppo_config();
-    let envs = (0..cfg.n_envs).map(|_| UavIrsEnv::new(env_cfg.clone())).collect::<Result<Vec<_>, _>>()?;
     let t0 = std::time::Instant::now();
-    let mut trainer = Trainer::new(envs, cfg)?;
     let csv_path = dir.join("episodes.csv");
     let file = std::fs::File::create(&csv_path).map_err(|e| file_err(&csv_path, e))?;
     let mut out = std::io::BufWriter::new(file);
     EpisodeRow::write_header(&mut out, env_cfg.users_m.len()).map_err(|e| file_err(&csv_path, e))?;
     let mut logger =
         CsvLogger { out, target: spec.episodes, written: 0, penalty: env_cfg.penalty, bar, overall, err: None };
-    trainer.run(&mut logger)?;
+    // Train; keep a deterministic policy `obs -> action` for the evaluation episode.
+    type Policy = Box<dyn FnMut(&[f64]) -> Vec<f64>>;
+    let (mut policy, steps): (Policy, usize) = if let Some(cfg) = spec.ppo_config() {
+        let envs = (0..cfg.n_envs).map(|_| UavIrsEnv::new(env_cfg.clone())).collect::<Result<Vec<_>, _>>()?;
+        let mut trainer = Trainer::new(envs, cfg)?;
+        trainer.run(&mut logger)?;
+        let mut agent = trainer.agent();
+        let mut state = Some(agent.initial_state());
+        let policy = move |obs: &[f64]| {
+            let s0 = state.take().unwrap_or_else(|| agent.initial_state());
+            let (a, s) = agent.act(obs, s0);
+            state = Some(s);
+            a
+        };
+        (Box::new(policy), trainer.steps())
+    } else if let Some(cfg) = spec.offpolicy_config() {
+        let mut learner = OffPolicy::new(UavIrsEnv::new(env_cfg.clone())?, cfg)?;
+        learner.run(&mut logger)?;
+        let agent = learner.agent();
+        (Box::new(move |obs: &[f64]| agent.act(obs)), learner.steps())
+    } else {
+        return Err(StudyError::Invalid {
+            field: "variant".into(),
+            reason: "has neither [ppo] nor [offpolicy]".into(),
+        });
+    };
     if let Some(e) = logger.err {
         return Err(file_err(&csv_path, e));
     }
     let wall_s = t0.elapsed().as_secs_f64();
     // One deterministic evaluation episode of the final policy, recorded step by step.
-    let mut agent = trainer.agent();
     let mut env = UavIrsEnv::new(env_cfg)?;
     let (obs, info) = env.reset(Some(spec.seed.wrapping_add(1_000_000)));
     let mut rows = vec![TrajectoryRow::from_info(0, 0.0, info)];
     let mut obs = obs.to_vec();
-    let mut state = agent.initial_state();
     let mut eval_return = 0.0;
     let mut scalars = vec![0.0; info.scalar_names().len()];
     loop {
-        let (a, s) = agent.act(&obs, state);
-        state = s;
+        let a = policy(&obs);
         let st = env.step(&a)?;
         st.info.scalars(&mut scalars);
         if scalars.iter().any(|v| !v.is_finite()) || !st.reward.is_finite() {
@@ -141,7 +160,7 @@ pub fn run_one(
     }
     let tpath = dir.join("trajectory.csv");
     write_trajectory(&tpath, &rows).map_err(|e| file_err(&tpath, e))?;
-    let done = RunDone { wall_s, episodes: logger.written, steps: trainer.steps(), eval_return };
+    let done = RunDone { wall_s, episodes: logger.written, steps, eval_return };
     write_file(&dir.join("done.json"), &serde_json::to_string_pretty(&done).unwrap_or_default())?;
     Ok(done)
 }
