@@ -31,9 +31,9 @@ pub fn gae(
     returns: &mut [f32],
 ) {
     let t_len = rewards.len() / n_envs;
-    for e in 0..n_envs {
+    for (e, &last) in last_values.iter().enumerate().take(n_envs) {
         let mut next_adv = 0.0;
-        let mut next_value = last_values[e];
+        let mut next_value = last;
         for t in (0..t_len).rev() {
             let i = t * n_envs + e;
             let nonterminal = if dones[i] { 0.0 } else { 1.0 };

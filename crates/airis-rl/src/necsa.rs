@@ -252,7 +252,7 @@ impl Necsa {
     /// per step from `step - 1` on.
     pub fn episode_patterns(&mut self, obs: &[f32], actions: &[f32]) -> Vec<u64> {
         let (od, ad) = (self.obs_dim, self.in_dim - self.obs_dim);
-        let n = if od > 0 { obs.len() / od } else { actions.len() / ad.max(1) };
+        let n = obs.len().checked_div(od).unwrap_or_else(|| actions.len() / ad.max(1));
         self.states.clear();
         for t in 0..n {
             let s = self.abstract_state(&obs[t * od..(t + 1) * od], &actions[t * ad..(t + 1) * ad]);

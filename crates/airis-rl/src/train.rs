@@ -401,11 +401,7 @@ impl<E: Env> Trainer<E> {
         }
         // Bootstrap value of the last observation, then GAE.
         self.obs_norm.apply(self.venv.obs(), false, &mut x);
-        let last = if hd > 0 {
-            to_vec(model.value(tensor2(x.clone(), n, od, &dev)))
-        } else {
-            to_vec(model.value(tensor2(x.clone(), n, od, &dev)))
-        };
+        let last = to_vec(model.value(tensor2(x.clone(), n, od, &dev)));
         let len = self.ro.len();
         self.ro.advantages.resize(len, 0.0);
         self.ro.returns.resize(len, 0.0);

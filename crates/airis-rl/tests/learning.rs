@@ -47,7 +47,8 @@ fn ppo_learns_pendulum_on_a_short_budget() {
 fn recurrent_ppo_clearly_beats_a_random_policy_on_pendulum() {
     // LSTM: the Mogrifier costs about twice as much per step and learns alike;
     // `examples/ppo_pendulum.rs --actor mogrifier` runs it.
-    for actor in [ActorKind::Lstm] {
+    {
+        let actor = ActorKind::Lstm;
         let cfg = PpoConfig { total_steps: 61_440, actor, n_steps: 1024, seq_len: 16, ..PpoConfig::pendulum() };
         let mut t = trainer(cfg);
         t.run(&mut NoCallback).unwrap();

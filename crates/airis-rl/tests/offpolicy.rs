@@ -1,5 +1,7 @@
 //! Off-policy unit and learning tests.
 
+#![allow(clippy::needless_range_loop)] // index loops read like the formulas here
+
 use airis_env::{Env, Pendulum};
 use airis_rl::offpolicy::{ReluMlp, polyak, tanh_gaussian_log_prob, tanh_gaussian_log_prob_scalar, td3_target_actions};
 use airis_rl::ppo::{tensor2, to_vec};

@@ -1,6 +1,8 @@
 //! Unit tests: GAE, the clipped objective, the Gaussian log-probability, the
 //! Mogrifier gates at init, and NECSA's table and revision.
 
+#![allow(clippy::needless_range_loop)] // index loops read like the formulas here
+
 use airis_rl::gae::gae;
 use airis_rl::necsa::{Necsa, NecsaConfig};
 use airis_rl::nn::{LstmCell, MogrifierLstm, RnnState};

@@ -10,11 +10,11 @@
 //! `multi_user`, `irs_elements`, `user_count`) are thin wrappers over [`run_cli`].
 //!
 //! Modules:
-//! - [`spec`]: variants, runs and grids;
-//! - [`runner`]: parallel execution, resume and shards;
-//! - [`log`]: CSV logs;
-//! - [`plot`]: figures;
-//! - [`summary`]: tables.
+//! - [`spec`] — variants, runs and grids;
+//! - [`runner`] — parallel execution, resume and shards;
+//! - [`log`] — CSV logs;
+//! - [`plot`] — figures;
+//! - [`summary`] — tables.
 
 pub mod error;
 pub mod log;

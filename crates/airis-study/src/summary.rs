@@ -13,6 +13,9 @@ pub struct SummaryInput {
     pub wall_s: Vec<f64>,
 }
 
+/// A metric column: its header and how to read it from a row.
+type Metric = (&'static str, fn(&EpisodeRow) -> f64);
+
 fn mean_std(v: &[f64]) -> (f64, f64) {
     let n = v.len().max(1) as f64;
     let m = v.iter().sum::<f64>() / n;
@@ -23,7 +26,7 @@ fn mean_std(v: &[f64]) -> (f64, f64) {
 /// The table: for each variant, over seeds, the mean of each metric over each
 /// seed's last `last` episodes, as `mean ± std` (std across seeds).
 pub fn table(inputs: &[SummaryInput], last: usize) -> String {
-    let metrics: [(&str, fn(&EpisodeRow) -> f64); 6] = [
+    let metrics: [Metric; 6] = [
         ("return", |r| r.ret),
         ("rate (Mbit/s)", |r| r.rate_mbps),
         ("energy (kJ/episode)", |r| r.energy_j / 1e3),

@@ -32,5 +32,5 @@ pub fn linear(rng: &mut ChaCha8Rng, d_in: usize, d_out: usize, bias: bool, scale
         let t = Tensor::<1>::from_data(TensorData::new(v, [d_out]), device);
         if ad { t.require_grad() } else { t }
     };
-    Linear { weight: l.weight.map(|_| leaf2(w)), bias: l.bias.map(|p: Param<Tensor<1>>| p.map(|_| leaf1(b))), ..l }
+    Linear { weight: l.weight.map(|_| leaf2(w)), bias: l.bias.map(|p: Param<Tensor<1>>| p.map(|_| leaf1(b))) }
 }
