@@ -126,6 +126,14 @@ impl PhaseShifts {
         }
     }
 
+    /// Copies `other`'s phases into `self` without allocating (the lengths must
+    /// match; extra elements of either are left alone).
+    pub fn copy_from(&mut self, other: &PhaseShifts) {
+        let n = self.len().min(other.len());
+        self.angles[..n].copy_from_slice(&other.angles[..n]);
+        self.unit[..n].copy_from_slice(&other.unit[..n]);
+    }
+
     /// All phases zero.
     pub fn set_zero(&mut self) {
         self.angles.fill(0.0);

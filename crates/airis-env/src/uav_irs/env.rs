@@ -347,7 +347,7 @@ impl Env for UavIrsEnv {
                 let (first, rest) = self.info.phases.split_at_mut(1);
                 first[0].set_angles_iter(action[3..].iter().map(|v| pi * v.clamp(-1.0, 1.0)));
                 for p in rest {
-                    p.clone_from(&first[0]);
+                    p.copy_from(&first[0]);
                 }
                 PhaseControl::External
             }

@@ -1,0 +1,66 @@
+//! The hot path allocates nothing: a counting global allocator watches 3000
+//! UavIrsEnv steps (1 and 5 users, Rician fading, control and learned phases) and
+//! 3000 Pendulum steps, after a warm-up episode.
+
+// A global allocator is the one place unsafe code is needed: it only counts.
+#![allow(unsafe_code)]
+
+use airis_env::{Env, Pendulum, PhaseMode, UavIrsConfig, UavIrsEnv};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        unsafe { System.dealloc(p, l) }
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.realloc(p, l, n) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn steps_allocate<E: Env>(env: &mut E, n: usize) -> usize {
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    let space = env.action_space().clone();
+    let mut a = vec![0.0; space.dim()];
+    env.reset(Some(0));
+    for _ in 0..400 {
+        space.sample_into(&mut rng, &mut a);
+        if env.step(&a).unwrap().done() {
+            env.reset(None);
+        }
+    }
+    let before = ALLOCS.load(Ordering::Relaxed);
+    for _ in 0..n {
+        space.sample_into(&mut rng, &mut a);
+        let done = env.step(&a).unwrap().done();
+        if done {
+            env.reset(None);
+        }
+    }
+    ALLOCS.load(Ordering::Relaxed) - before
+}
+
+#[test]
+fn env_steps_and_resets_allocate_nothing() {
+    let mut one = UavIrsEnv::new(UavIrsConfig::single_user()).unwrap();
+    assert_eq!(steps_allocate(&mut one, 3000), 0, "single user");
+    let mut five = UavIrsEnv::new(UavIrsConfig::multi_user(5).unwrap()).unwrap();
+    assert_eq!(steps_allocate(&mut five, 3000), 0, "five users");
+    let learned = UavIrsConfig { phase_mode: PhaseMode::Learned, ..UavIrsConfig::multi_user(3).unwrap() };
+    let mut l = UavIrsEnv::new(learned).unwrap();
+    assert_eq!(steps_allocate(&mut l, 3000), 0, "learned phases");
+    assert_eq!(steps_allocate(&mut Pendulum::new(), 3000), 0, "pendulum");
+}
