@@ -276,6 +276,42 @@ pub fn report(def: &StudyDef, dir: &Path) -> Result<(), StudyError> {
             .collect();
         md.push_str(&format!("## {sname}\n\n{}\n", summary::table(&inputs, 100)));
     }
+    // One variant over several scenarios (IRS sizes, user counts): the scenarios side by side.
+    if def.variants.len() == 1 && def.scenarios.len() > 1 {
+        let vname = &def.variants[0].name;
+        let across = |f: fn(&EpisodeRow) -> f64| -> Vec<plot::Series> {
+            def.scenarios
+                .iter()
+                .enumerate()
+                .filter_map(|(si, (sname, _))| {
+                    groups.iter().find(|((s, _), _)| *s == si).map(|(_, rs)| plot::Series {
+                        name: sname.clone(),
+                        seeds: rs.iter().map(|r| r.rows.iter().map(f).collect()).collect(),
+                    })
+                })
+                .collect()
+        };
+        let perr = |e: String| StudyError::File { path: fig.display().to_string(), reason: e };
+        let t = |what: &str| format!("{}: {vname} {what} across scenarios", def.name);
+        plot::curves(&fig.join("across_rate.svg"), &t("average sum rate"), "Mbit/s", &across(|r| r.rate_mbps), window)
+            .map_err(perr)?;
+        plot::curves(
+            &fig.join("across_energy.svg"),
+            &t("energy per episode"),
+            "kJ",
+            &across(|r| r.energy_j / 1e3),
+            window,
+        )
+        .map_err(perr)?;
+        plot::curves(
+            &fig.join("across_reward.svg"),
+            &t("episode return"),
+            "return (Mbit/J)",
+            &across(|r| r.ret),
+            window,
+        )
+        .map_err(perr)?;
+    }
     let p = dir.join("summary.md");
     std::fs::write(&p, &md).map_err(|e| error::file_err(&p, e))?;
     println!("{md}");
