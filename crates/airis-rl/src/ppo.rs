@@ -370,7 +370,7 @@ pub fn tensor2(data: Vec<f32>, rows: usize, cols: usize, device: &Device) -> Ten
     Tensor::from_data(TensorData::new(data, [rows, cols]), device)
 }
 
-/// Reads a tensor into a Vec<f32>.
+/// Reads a tensor into a `Vec<f32>`.
 pub fn to_vec(t: Tensor<2>) -> Vec<f32> {
     t.into_data().try_to_vec::<f32>().unwrap_or_default()
 }
