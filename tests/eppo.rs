@@ -1,10 +1,8 @@
 //! EPPO end to end on the single-user scenario: it trains on a short budget with no
 //! NaN, and its return beats a random policy's.
 
-use airis::env::{Env, UavIrsConfig, UavIrsEnv};
+use airis::env::{UavIrsConfig, UavIrsEnv};
 use airis::rl::{Callback, Control, EpisodeLog, Trainer};
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 
 struct AllFinite(bool);
 impl Callback for AllFinite {
@@ -12,24 +10,6 @@ impl Callback for AllFinite {
         self.0 &= ep.ret.is_finite() && ep.metrics.iter().all(|m| m.is_finite());
         Control::Continue
     }
-}
-
-fn random_return(cfg: &UavIrsConfig, episodes: u64) -> f64 {
-    let mut env = UavIrsEnv::new(cfg.clone()).unwrap();
-    let mut rng = ChaCha8Rng::seed_from_u64(5);
-    let mut total = 0.0;
-    for k in 0..episodes {
-        env.reset(Some(1_000 + k));
-        loop {
-            let a = env.action_space().sample(&mut rng);
-            let s = env.step(&a).unwrap();
-            total += s.reward;
-            if s.truncated {
-                break;
-            }
-        }
-    }
-    total / episodes as f64
 }
 
 #[test]
@@ -47,7 +27,7 @@ fn eppo_trains_end_to_end_without_nan_and_beats_a_random_policy() {
     assert!(t.log.updates.iter().all(|u| u.pg_loss.is_finite() && u.v_loss.is_finite()));
     let eps = &t.log.episodes;
     let last: f64 = eps[eps.len() - 20..].iter().map(|e| e.ret).sum::<f64>() / 20.0;
-    let random = random_return(&scenario, 20);
+    let random = airis::env::random_policy_return(&mut UavIrsEnv::new(scenario.clone()).unwrap(), 20, 5).unwrap();
     println!("EPPO last-20 training return {last:.3}, random {random:.3}");
     assert!(last > random + 2.0, "EPPO {last} vs random {random}");
 }

@@ -27,6 +27,7 @@
 //! - [`pendulum`] — Pendulum-v1.
 //! - [`uav_irs`] — the paper's MDP, its config and Jain fairness.
 
+pub mod baseline;
 pub mod check;
 pub mod env;
 pub mod error;
@@ -36,6 +37,7 @@ pub mod uav_irs;
 pub mod vector;
 pub mod wrappers;
 
+pub use baseline::random_policy_return;
 pub use check::{CheckError, CheckReport, check_env};
 pub use env::{Env, NoInfo, Step, StepInfo};
 pub use error::EnvError;

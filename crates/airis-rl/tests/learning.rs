@@ -1,29 +1,13 @@
 //! Learning and reproducibility tests. They assert learning results; CI runs these
 //! short budgets, and `examples/ppo_pendulum.rs` runs the full ones.
 
-use airis_env::{Env, Pendulum};
+use airis_env::Pendulum;
 use airis_rl::checkpoint;
 use airis_rl::ppo::Rollout;
 use airis_rl::{ActorKind, NoCallback, PpoConfig, Trainer};
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 
-fn random_return(episodes: u64) -> f64 {
-    let mut env = Pendulum::new();
-    let mut rng = ChaCha8Rng::seed_from_u64(99);
-    let mut total = 0.0;
-    for k in 0..episodes {
-        env.reset(Some(10_000 + k));
-        loop {
-            let a = env.action_space().sample(&mut rng);
-            let s = env.step(&a).unwrap();
-            total += s.reward;
-            if s.truncated {
-                break;
-            }
-        }
-    }
-    total / episodes as f64
+fn random_return(episodes: usize) -> f64 {
+    airis_env::random_policy_return(&mut Pendulum::new(), episodes, 99).unwrap()
 }
 
 fn trainer(cfg: PpoConfig) -> Trainer<Pendulum> {

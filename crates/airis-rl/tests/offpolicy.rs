@@ -2,7 +2,7 @@
 
 #![allow(clippy::needless_range_loop)] // index loops read like the formulas here
 
-use airis_env::{Env, Pendulum};
+use airis_env::Pendulum;
 use airis_rl::offpolicy::{ReluMlp, polyak, tanh_gaussian_log_prob, tanh_gaussian_log_prob_scalar, td3_target_actions};
 use airis_rl::ppo::{tensor2, to_vec};
 use airis_rl::replay::{Batch, ReplayBuffer};
@@ -118,21 +118,7 @@ fn replay_sampling_is_uniform_and_seeded() {
 }
 
 fn random_return() -> f64 {
-    let mut env = Pendulum::new();
-    let mut rng = ChaCha8Rng::seed_from_u64(3);
-    let mut tot = 0.0;
-    for k in 0..5 {
-        env.reset(Some(10_000 + k));
-        loop {
-            let a = env.action_space().sample(&mut rng);
-            let s = env.step(&a).unwrap();
-            tot += s.reward;
-            if s.truncated {
-                break;
-            }
-        }
-    }
-    tot / 5.0
+    airis_env::random_policy_return(&mut Pendulum::new(), 5, 3).unwrap()
 }
 
 /// Short CI versions: small networks and budgets, asserting clear learning.

@@ -1,0 +1,33 @@
+//! The uniform-random policy as a baseline: "does training beat random?"
+
+use crate::env::Env;
+use crate::error::EnvError;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+/// The mean undiscounted return of `episodes` episodes of uniform-random actions
+/// (from `ChaCha8Rng::seed_from_u64(seed)`), resetting with `seed + 10_000 + k`.
+///
+/// ```
+/// use airis_env::{Pendulum, random_policy_return};
+/// let r = random_policy_return(&mut Pendulum::new(), 5, 0).unwrap();
+/// assert!(r < -500.0); // random play never balances the pendulum
+/// ```
+pub fn random_policy_return<E: Env>(env: &mut E, episodes: usize, seed: u64) -> Result<f64, EnvError> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let space = env.action_space().clone();
+    let mut a = vec![0.0; space.dim()];
+    let mut total = 0.0;
+    for k in 0..episodes {
+        env.reset(Some(seed.wrapping_add(10_000 + k as u64)));
+        loop {
+            space.sample_into(&mut rng, &mut a);
+            let s = env.step(&a)?;
+            total += s.reward;
+            if s.done() {
+                break;
+            }
+        }
+    }
+    Ok(total / episodes.max(1) as f64)
+}
