@@ -294,6 +294,10 @@ impl<E: Env> Trainer<E> {
         let mut x = vec![0.0f32; n * od];
         let mut xf = vec![0.0f32; od];
         let mut actions = vec![0.0f64; n * ad];
+        // Per-step scratch, allocated once per rollout.
+        let mut boot = vec![0.0f32; n];
+        let mut trunc: Vec<usize> = Vec::with_capacity(n);
+        let mut xs: Vec<f32> = Vec::with_capacity(n * od);
         let mut control = Control::Continue;
         for _ in 0..cfg.n_steps {
             self.obs_norm.apply(self.venv.obs(), true, &mut x);
@@ -342,16 +346,16 @@ impl<E: Env> Trainer<E> {
             self.venv.step(&actions)?;
             self.steps += n;
             // Truncated copies bootstrap from V(s_final).
-            let mut boot = vec![0.0f32; n];
-            let trunc: Vec<usize> =
-                (0..n).filter(|&e| self.venv.truncated()[e] && !self.venv.terminated()[e]).collect();
+            boot.fill(0.0);
+            trunc.clear();
+            trunc.extend((0..n).filter(|&e| self.venv.truncated()[e] && !self.venv.terminated()[e]));
             if !trunc.is_empty() {
-                let mut xs = Vec::with_capacity(trunc.len() * od);
+                xs.clear();
                 for &e in &trunc {
                     self.obs_norm.apply(&self.venv.final_obs()[e * od..(e + 1) * od], false, &mut xf);
                     xs.extend_from_slice(&xf);
                 }
-                let v = to_vec(model.value(tensor2(xs, trunc.len(), od, &dev)));
+                let v = to_vec(model.value(tensor2(xs.clone(), trunc.len(), od, &dev)));
                 for (k, &e) in trunc.iter().enumerate() {
                     boot[e] = gamma * v[k];
                 }
