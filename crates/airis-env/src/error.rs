@@ -44,6 +44,14 @@ pub enum EnvError {
         /// The reader's or parser's message.
         reason: String,
     },
+    /// A snapshot does not fit the env it is restored into.
+    #[error("snapshot field `{field}`: {reason}")]
+    State {
+        /// The snapshot field, e.g. `walkers`.
+        field: String,
+        /// What does not fit.
+        reason: String,
+    },
     /// The geometry rejected the city.
     #[error(transparent)]
     Geom(#[from] GeomError),

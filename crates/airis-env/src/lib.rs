@@ -25,6 +25,7 @@
 //! - [`check`] — [`check_env`].
 //! - [`wrappers`] — time limit, normalisation, action rescale, episode statistics.
 //! - [`pendulum`] — Pendulum-v1.
+//! - [`snapshot`] — exact save and restore of an env's state, for resumable runs.
 //! - [`uav_irs`] — the paper's MDP, its config and Jain fairness.
 
 pub mod baseline;
@@ -32,6 +33,7 @@ pub mod check;
 pub mod env;
 pub mod error;
 pub mod pendulum;
+pub mod snapshot;
 pub mod space;
 pub mod uav_irs;
 pub mod vector;
@@ -41,9 +43,10 @@ pub use baseline::random_policy_return;
 pub use check::{CheckError, CheckReport, check_env};
 pub use env::{Env, NoInfo, Step, StepInfo};
 pub use error::EnvError;
-pub use pendulum::Pendulum;
+pub use pendulum::{Pendulum, PendulumState};
+pub use snapshot::Snapshot;
 pub use space::BoxSpace;
 pub use uav_irs::config::{DEFAULT_USER_STARTS_M, MAX_USERS, PhaseMode, UavIrsConfig};
-pub use uav_irs::env::{UavIrsEnv, UavIrsInfo};
+pub use uav_irs::env::{UavIrsEnv, UavIrsInfo, UavIrsState};
 pub use uav_irs::fairness::jain_index;
-pub use vector::{EpisodeAccumulator, EpisodeRecord, VecEnv};
+pub use vector::{EpisodeAccumulator, EpisodeRecord, VecEnv, VecEnvState};

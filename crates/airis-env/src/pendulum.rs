@@ -19,6 +19,7 @@
 
 use crate::env::{Env, NoInfo, Step};
 use crate::error::{EnvError, check_action};
+use crate::snapshot::{Snapshot, state_err};
 use crate::space::BoxSpace;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -159,5 +160,50 @@ impl Env for Pendulum {
             truncated: self.t >= self.max_episode_steps,
             info: &NoInfo,
         })
+    }
+}
+
+/// The dynamic state of a [`Pendulum`] (see [`Snapshot`]).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PendulumState {
+    /// Angle, in radians (0 is upright).
+    pub theta: f64,
+    /// Angular velocity, in rad/s.
+    pub theta_dot: f64,
+    /// Steps done in this episode.
+    pub t: usize,
+    /// Whether an episode has started.
+    pub started: bool,
+    /// The RNG (seed, stream and word position).
+    pub rng: ChaCha8Rng,
+}
+
+impl Snapshot for Pendulum {
+    type State = PendulumState;
+
+    fn snapshot(&self) -> PendulumState {
+        PendulumState {
+            theta: self.theta,
+            theta_dot: self.theta_dot,
+            t: self.t,
+            started: self.started,
+            rng: self.rng.clone(),
+        }
+    }
+
+    fn restore(&mut self, s: &PendulumState) -> Result<(), EnvError> {
+        if !(s.theta.is_finite() && s.theta_dot.is_finite()) {
+            return Err(state_err("theta/theta_dot", "must be finite"));
+        }
+        if s.t > self.max_episode_steps {
+            return Err(state_err("t", format!("{} is past max_episode_steps {}", s.t, self.max_episode_steps)));
+        }
+        self.theta = s.theta;
+        self.theta_dot = s.theta_dot;
+        self.t = s.t;
+        self.started = s.started;
+        self.rng = s.rng.clone();
+        self.write_obs();
+        Ok(())
     }
 }

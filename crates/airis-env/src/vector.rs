@@ -11,9 +11,13 @@
 //! 4. Each copy's episode statistics (return, length and the mean of every info
 //!    scalar) are accumulated; finished episodes queue up for
 //!    [`VecEnv::drain_episodes`]. Only a finished episode allocates.
+//! 5. For copies that implement [`Snapshot`], [`VecEnv::snapshot`] and
+//!    [`VecEnv::restore`] save and restore the whole batch: every copy's state, the
+//!    current observations and the running episode statistics.
 
 use crate::env::{Env, StepInfo};
 use crate::error::EnvError;
+use crate::snapshot::{Snapshot, state_err};
 use crate::space::BoxSpace;
 use serde::{Deserialize, Serialize};
 
@@ -34,11 +38,12 @@ pub struct EpisodeRecord {
 }
 
 /// Accumulates one running episode's statistics.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct EpisodeAccumulator {
     ret: f64,
     length: usize,
     sums: Vec<f64>,
+    #[serde(skip)]
     scratch: Vec<f64>,
 }
 
@@ -234,5 +239,60 @@ impl<E: Env> VecEnv<E> {
     /// Takes the episodes finished since the last call.
     pub fn drain_episodes(&mut self) -> Vec<EpisodeRecord> {
         std::mem::take(&mut self.finished)
+    }
+}
+
+/// The state of a [`VecEnv`] of [`Snapshot`] copies.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(bound = "S: Serialize + serde::de::DeserializeOwned")]
+pub struct VecEnvState<S> {
+    /// Each copy's state.
+    pub envs: Vec<S>,
+    /// The current observations, `N * obs_dim`.
+    pub obs: Vec<f64>,
+    /// Each copy's running episode statistics.
+    pub acc: Vec<EpisodeAccumulator>,
+    /// Finished episodes not yet drained.
+    pub finished: Vec<EpisodeRecord>,
+    /// Names of the info scalars.
+    pub metric_names: Vec<String>,
+}
+
+impl<E: Snapshot> VecEnv<E> {
+    /// The state of every copy and of the batch.
+    pub fn snapshot(&self) -> VecEnvState<E::State> {
+        VecEnvState {
+            envs: self.envs.iter().map(|e| e.snapshot()).collect(),
+            obs: self.obs.clone(),
+            acc: self.acc.clone(),
+            finished: self.finished.clone(),
+            metric_names: self.metric_names.clone(),
+        }
+    }
+
+    /// Restores a state taken from a batch of the same size and config.
+    pub fn restore(&mut self, s: &VecEnvState<E::State>) -> Result<(), EnvError> {
+        let n = self.envs.len();
+        if s.envs.len() != n || s.acc.len() != n {
+            return Err(state_err("envs", format!("{} copies in the state, this batch has {n}", s.envs.len())));
+        }
+        if s.obs.len() != n * self.obs_dim || s.obs.iter().any(|v| !v.is_finite()) {
+            return Err(state_err("obs", format!("need {} finite values, got {}", n * self.obs_dim, s.obs.len())));
+        }
+        let m = s.metric_names.len();
+        if s.acc.iter().any(|a| a.sums.len() != m) {
+            return Err(state_err("acc", format!("every accumulator needs {m} sums")));
+        }
+        for (e, st) in self.envs.iter_mut().zip(&s.envs) {
+            e.restore(st)?;
+        }
+        self.obs.copy_from_slice(&s.obs);
+        self.acc = s.acc.clone();
+        for a in &mut self.acc {
+            a.scratch = vec![0.0; m];
+        }
+        self.finished = s.finished.clone();
+        self.metric_names = s.metric_names.clone();
+        Ok(())
     }
 }

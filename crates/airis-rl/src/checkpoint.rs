@@ -68,6 +68,11 @@ pub fn save(
     let dir = dir.as_ref();
     let tmp = PathBuf::from(format!("{}.tmp", dir.display()));
     let old = PathBuf::from(format!("{}.old", dir.display()));
+    // A save cut between its two renames left the good copy in `.old`: put it back.
+    if latest(dir) == old {
+        let _ = std::fs::remove_dir_all(dir);
+        std::fs::rename(&old, dir).map_err(|e| err(dir, e.to_string()))?;
+    }
     let _ = std::fs::remove_dir_all(&tmp);
     std::fs::create_dir_all(&tmp).map_err(|e| err(&tmp, e.to_string()))?;
     learner.model.clone().save_file(tmp.join("model.bpk")).map_err(|e| err(&tmp, format!("model: {e:?}")))?;
@@ -94,6 +99,13 @@ pub fn save(
     std::fs::rename(&tmp, dir).map_err(|e| err(dir, e.to_string()))?;
     let _ = std::fs::remove_dir_all(&old);
     Ok(())
+}
+
+/// The checkpoint to read for `dir`: `dir` itself, or `<dir>.old` when `dir` has
+/// no `state.json` and the old copy has (a save cut between its two renames).
+pub fn latest(dir: &Path) -> PathBuf {
+    let old = PathBuf::from(format!("{}.old", dir.display()));
+    if !dir.join("state.json").exists() && old.join("state.json").exists() { old } else { dir.to_path_buf() }
 }
 
 /// Loads a checkpoint, verifying version and checksum; when `expect` is given the

@@ -106,6 +106,17 @@ struct Entry {
     last: u64,
 }
 
+/// The learned state of a [`Necsa`] module: the table sorted by key, the running
+/// sum of pattern means, the return bounds (absent before the first episode) and
+/// the episode counter. Serialisable, for checkpoints.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NecsaState {
+    table: Vec<(u64, Entry)>,
+    means_sum: f64,
+    bounds: Option<(f64, f64)>,
+    episodes: u64,
+}
+
 /// The NECSA module: abstraction, episodic table and reward revision.
 ///
 /// ```
@@ -316,6 +327,32 @@ impl Necsa {
                 self.means_sum -= e.sum / e.count as f64;
             }
         }
+    }
+
+    /// The learned part of the module (table, bounds, counters), for checkpoints.
+    pub fn state(&self) -> NecsaState {
+        let mut table: Vec<(u64, Entry)> = self.table.iter().map(|(k, e)| (*k, *e)).collect();
+        table.sort_unstable_by_key(|(k, _)| *k);
+        let bounds = (self.lo.is_finite() && self.hi.is_finite()).then_some((self.lo, self.hi));
+        NecsaState { table, means_sum: self.means_sum, bounds, episodes: self.episodes }
+    }
+
+    /// Restores a state taken from a module of the same config.
+    pub fn restore(&mut self, s: &NecsaState) -> Result<(), RlError> {
+        if s.table.len() > self.cfg.max_patterns {
+            return Err(cfg_err(
+                "necsa.table",
+                format!("{} patterns, more than max_patterns {}", s.table.len(), self.cfg.max_patterns),
+            ));
+        }
+        if !s.means_sum.is_finite() || s.table.iter().any(|(_, e)| e.count == 0 || !e.sum.is_finite()) {
+            return Err(cfg_err("necsa.table", "entries need a finite sum and a count of at least 1"));
+        }
+        self.table = s.table.iter().copied().collect();
+        self.means_sum = s.means_sum;
+        (self.lo, self.hi) = s.bounds.unwrap_or((f64::INFINITY, f64::NEG_INFINITY));
+        self.episodes = s.episodes;
+        Ok(())
     }
 
     /// The adaptive return bounds `(lo, hi)` seen so far.

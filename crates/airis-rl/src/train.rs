@@ -6,14 +6,19 @@
 //! burn's device seed fixes the network init; copy `i` of the env is reset with
 //! `seed + i`. The same seed therefore gives the same training curve on the same
 //! machine (a test says so).
+//!
+//! Checkpoints: for envs that implement [`airis_env::Snapshot`],
+//! [`Trainer::save_checkpoint`] writes the whole trainer between updates and
+//! [`Trainer::resume`] continues it bit for bit, so a killed run that resumes ends
+//! with the same episodes and the same final model as an uninterrupted one.
 
 use crate::error::RlError;
-use crate::necsa::Necsa;
+use crate::necsa::{Necsa, NecsaState};
 use crate::nn::RnnState;
 use crate::normalize::{ObsNormalizer, RewardScaler};
 use crate::policy::ActorCritic;
 use crate::ppo::{PpoConfig, PpoLearner, Rollout, UpdateStats, tensor2, to_vec};
-use airis_env::{BoxSpace, Env, EnvError, VecEnv};
+use airis_env::{BoxSpace, Env, EnvError, Snapshot, VecEnv, VecEnvState};
 use burn::module::Module;
 use burn::tensor::Device;
 use rand::SeedableRng;
@@ -21,6 +26,7 @@ use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
+use std::path::Path;
 
 /// Whether training goes on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -138,14 +144,37 @@ impl Agent {
 }
 
 /// Per-env buffers of the running episode, for NECSA.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 struct EpisodeTrace {
     obs: Vec<f32>,
     actions: Vec<f32>,
     rewards: Vec<f32>,
     /// Rollout indices of this episode's steps in the current rollout (the earlier
-    /// steps belong to rollouts already trained on).
+    /// steps belong to rollouts already trained on). Cleared at each rollout's
+    /// start, so checkpoints (taken between rollouts) leave it out.
+    #[serde(skip)]
     idx: Vec<usize>,
+}
+
+/// Everything a [`Trainer`] needs beyond the learner to continue exactly: the
+/// `extra` part of its checkpoint.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(bound = "S: Serialize + serde::de::DeserializeOwned")]
+struct TrainerState<S> {
+    steps: usize,
+    update: usize,
+    rng: ChaCha8Rng,
+    obs_norm: ObsNormalizer,
+    rew: RewardScaler,
+    necsa: Option<NecsaState>,
+    traces: Vec<EpisodeTrace>,
+    log: TrainLog,
+    h: Vec<f32>,
+    c: Vec<f32>,
+    starts: Vec<bool>,
+    venv: VecEnvState<S>,
+    /// The caller's data (e.g. how much of its CSV log this state covers).
+    user: serde_json::Value,
 }
 
 /// The PPO training loop over a vectorised env.
@@ -421,6 +450,80 @@ impl<E: Env> Trainer<E> {
             &mut self.ro.returns,
         );
         Ok(control)
+    }
+}
+
+impl<E: Snapshot> Trainer<E> {
+    /// Saves the whole trainer to the checkpoint directory `dir`, atomically (see
+    /// [`crate::checkpoint`]): model, Adam state, counters, RNG, normalisers, NECSA,
+    /// the running episodes' traces, recurrent states, every env copy and the log,
+    /// plus the caller's `user` data. Call it between updates.
+    pub fn save_checkpoint(&self, dir: impl AsRef<Path>, user: serde_json::Value) -> Result<(), RlError> {
+        let state = TrainerState {
+            steps: self.steps,
+            update: self.update,
+            rng: self.rng.clone(),
+            obs_norm: self.obs_norm.clone(),
+            rew: self.rew.clone(),
+            necsa: self.necsa.as_ref().map(Necsa::state),
+            traces: self.traces.clone(),
+            log: self.log.clone(),
+            h: self.h.clone(),
+            c: self.c.clone(),
+            starts: self.starts.clone(),
+            venv: self.venv.snapshot(),
+            user,
+        };
+        let dir = dir.as_ref();
+        let extra = serde_json::to_value(&state).map_err(|e| RlError::Checkpoint {
+            path: dir.display().to_string(),
+            reason: format!("trainer state: {e}"),
+        })?;
+        crate::checkpoint::save(dir, &self.learner, self.ro.obs_dim, self.ro.act_dim, extra)
+    }
+
+    /// Rebuilds a trainer from `envs` and `cfg` (the run's own) and loads the
+    /// checkpoint in `dir` (or its `.old` copy, if a save was cut between its two
+    /// renames) into it; returns it with the caller data given to
+    /// [`Trainer::save_checkpoint`]. Training then continues exactly as the saved
+    /// run would have: the same episodes, updates and final model.
+    pub fn resume(envs: Vec<E>, cfg: PpoConfig, dir: impl AsRef<Path>) -> Result<(Self, serde_json::Value), RlError> {
+        let mut t = Self::new(envs, cfg)?;
+        let dir = crate::checkpoint::latest(dir.as_ref());
+        let (learner, ck) = crate::checkpoint::load(&dir, Some(&t.learner.cfg))?;
+        let bad = |reason: String| RlError::Checkpoint { path: dir.display().to_string(), reason };
+        if (ck.obs_dim, ck.act_dim) != (t.ro.obs_dim, t.ro.act_dim) {
+            return Err(bad(format!(
+                "written for obs/action widths {}/{}, the env has {}/{}",
+                ck.obs_dim, ck.act_dim, t.ro.obs_dim, t.ro.act_dim
+            )));
+        }
+        let s: TrainerState<E::State> =
+            serde_json::from_value(ck.extra).map_err(|e| bad(format!("trainer state: {e}")))?;
+        let n = t.ro.n_envs;
+        let hd = t.ro.hidden;
+        if s.h.len() != n * hd || s.c.len() != n * hd || s.starts.len() != n || s.traces.len() != n {
+            return Err(bad(format!("trainer state sized for another batch than {n} envs x {hd} hidden")));
+        }
+        if s.obs_norm.stats.mean.len() != t.ro.obs_dim || s.rew.ret.len() != n {
+            return Err(bad("normaliser state of another width".into()));
+        }
+        t.venv.restore(&s.venv)?;
+        if let (Some(necsa), Some(ns)) = (&mut t.necsa, &s.necsa) {
+            necsa.restore(ns)?;
+        }
+        t.learner = learner;
+        t.steps = s.steps;
+        t.update = s.update;
+        t.rng = s.rng;
+        t.obs_norm = s.obs_norm;
+        t.rew = s.rew;
+        t.traces = s.traces;
+        t.log = s.log;
+        t.h = s.h;
+        t.c = s.c;
+        t.starts = s.starts;
+        Ok((t, s.user))
     }
 }
 

@@ -115,6 +115,50 @@ fn save_load_and_continue_yields_the_same_next_update() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// Runs `cfg` to its budget in one go, and again with a save after update `at`,
+/// the trainer dropped and a new one resumed from the checkpoint; the two logs and
+/// final policies must be identical.
+fn assert_resume_is_exact(cfg: PpoConfig, at: usize, tag: &str) {
+    let mut whole = trainer(cfg.clone());
+    whole.run(&mut NoCallback).unwrap();
+    let dir = std::env::temp_dir().join(format!("airis-rl-resume-{tag}-{}", std::process::id()));
+    let mut first = trainer(cfg.clone());
+    for _ in 0..at {
+        first.rollout_and_update(&mut NoCallback).unwrap();
+    }
+    first.save_checkpoint(&dir, serde_json::json!({"rows": first.log.episodes.len()})).unwrap();
+    drop(first);
+    let envs = (0..cfg.n_envs).map(|_| Pendulum::new()).collect();
+    let (mut resumed, user) = Trainer::resume(envs, cfg, &dir).unwrap();
+    assert_eq!(resumed.updates(), at);
+    assert!(user["rows"].as_u64().is_some());
+    resumed.run(&mut NoCallback).unwrap();
+    assert!(!whole.log.episodes.is_empty());
+    assert_eq!(whole.log.episodes, resumed.log.episodes, "{tag}: episodes differ after resume");
+    assert_eq!(whole.steps(), resumed.steps());
+    let a = whole.agent().evaluate(&mut Pendulum::new(), 2, 77).unwrap();
+    let b = resumed.agent().evaluate(&mut Pendulum::new(), 2, 77).unwrap();
+    assert_eq!(a, b, "{tag}: final policies differ after resume");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn resumed_trainer_ends_exactly_like_an_uninterrupted_run() {
+    // MLP with NECSA (table, bounds and half-finished episodes' traces in the state).
+    let necsa = Some(airis_rl::NecsaConfig { step: 2, ..Default::default() });
+    let cfg = PpoConfig { total_steps: 4 * 4 * 150, n_steps: 150, necsa, ..PpoConfig::pendulum() };
+    assert_resume_is_exact(cfg, 2, "mlp-necsa");
+    // LSTM: the recurrent states of the running episodes are in the state.
+    let cfg = PpoConfig {
+        total_steps: 2 * 4 * 128,
+        n_steps: 128,
+        actor: ActorKind::Lstm,
+        seq_len: 16,
+        ..PpoConfig::pendulum()
+    };
+    assert_resume_is_exact(cfg, 1, "lstm");
+}
+
 /// The ndarray backend (cargo feature `ndarray`): the same algorithm code trains
 /// there, reproducibly and without non-finite values.
 #[cfg(feature = "ndarray")]

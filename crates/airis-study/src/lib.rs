@@ -60,6 +60,10 @@ pub struct StudyArgs {
     /// Hide progress bars.
     #[arg(long)]
     pub quiet: bool,
+    /// Checkpoint PPO-family runs every N updates (0: never), so that an interrupted
+    /// study resumes mid-run.
+    #[arg(long, default_value_t = 25)]
+    pub checkpoint_every: usize,
 }
 
 /// A study: its name, variants, scenarios and quick budget.
@@ -140,7 +144,13 @@ pub fn run_cli(def: &StudyDef, args: &StudyArgs) -> Result<PathBuf, StudyError> 
     let seeds: Vec<u64> = (1..=args.seeds).collect();
     let runs = grid(&def.variants, &def.scenarios, &seeds, episodes);
     if !args.plot_only {
-        let opts = RunOptions { out: dir.clone(), jobs: args.jobs, shard, progress: !args.quiet };
+        let opts = RunOptions {
+            out: dir.clone(),
+            jobs: args.jobs,
+            shard,
+            progress: !args.quiet,
+            checkpoint_every: args.checkpoint_every,
+        };
         let t0 = std::time::Instant::now();
         let done = run_study(&runs, &opts)?;
         println!(

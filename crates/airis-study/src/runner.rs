@@ -8,8 +8,11 @@
 //! - `trajectory.csv`: one deterministic evaluation episode of the final policy;
 //! - `done.json`: written last, with the wall time and the evaluation return.
 //!
-//! Resume: a run with `done.json` is skipped; an unfinished run is restarted from
-//! scratch, its CSV rewritten (runs are the unit of resumption here).
+//! - `checkpoint/`: the trainer checkpoint of an unfinished PPO-family run.
+//!
+//! Resume: a run with `done.json` is skipped. An unfinished PPO-family run with a
+//! checkpoint continues from it, exactly (see [`run_one`]); other unfinished runs
+//! restart from scratch, their CSV rewritten.
 //! Shards: `--shard i/k` keeps the runs whose index in the study is `i mod k`; the
 //! plotting step reads whatever run directories exist, so the union of shards'
 //! outputs plots as one study.
@@ -36,6 +39,9 @@ pub struct RunOptions {
     pub shard: (usize, usize),
     /// Show progress bars.
     pub progress: bool,
+    /// Save a PPO run's trainer checkpoint every this many updates (0: never), so
+    /// an interrupted run resumes where it was.
+    pub checkpoint_every: usize,
 }
 
 /// What `done.json` records.
@@ -84,12 +90,51 @@ fn write_file(path: &Path, text: &str) -> Result<(), StudyError> {
     std::fs::write(path, text).map_err(|e| file_err(path, e))
 }
 
+/// The caller data a run stores in its trainer checkpoint: how much of
+/// `episodes.csv` the checkpoint covers.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+struct CsvMark {
+    rows: usize,
+    bytes: u64,
+    /// Training wall time before this checkpoint, in seconds (over all attempts).
+    wall_s: f64,
+}
+
+/// Opens `episodes.csv` for a resumed run: cuts it back to the `mark` the
+/// checkpoint covers (rows logged after the checkpoint are logged again, identically,
+/// by the resumed run) and opens it for appending.
+fn reopen_csv(path: &Path, mark: CsvMark) -> Result<std::fs::File, StudyError> {
+    let file = std::fs::OpenOptions::new().read(true).write(true).open(path).map_err(|e| file_err(path, e))?;
+    let len = file.metadata().map_err(|e| file_err(path, e))?.len();
+    if len < mark.bytes {
+        return Err(file_err(
+            path,
+            format!(
+                "{len} bytes, shorter than the {} its checkpoint covers: delete the run folder to restart",
+                mark.bytes
+            ),
+        ));
+    }
+    file.set_len(mark.bytes).map_err(|e| file_err(path, e))?;
+    drop(file);
+    std::fs::OpenOptions::new().append(true).open(path).map_err(|e| file_err(path, e))
+}
+
 /// Runs one spec into `dir`; `bar` counts its episodes, `overall` (if any) too.
+///
+/// PPO-family runs save a trainer checkpoint in `dir/checkpoint` every
+/// `checkpoint_every` updates (0: never). When `dir` holds a checkpoint (and no
+/// `done.json`), the run resumes from it: `episodes.csv` is cut back to the rows the
+/// checkpoint covers and training continues exactly, so the finished run has every
+/// episode once and the same result as an uninterrupted one. A checkpoint that
+/// fails its checks is an error that names it; the run is not silently restarted.
+/// Off-policy runs restart from scratch (their replay buffer is not checkpointed).
 pub fn run_one(
     spec: &RunSpec,
     dir: &Path,
     bar: &ProgressBar,
     overall: Option<&ProgressBar>,
+    checkpoint_every: usize,
 ) -> Result<RunDone, StudyError> {
     std::fs::create_dir_all(dir).map_err(|e| file_err(dir, e))?;
     let _ = std::fs::remove_file(dir.join("done.json"));
@@ -99,17 +144,52 @@ pub fn run_one(
     write_file(&dir.join("scenario.toml"), &env_cfg.to_toml())?;
     let t0 = std::time::Instant::now();
     let csv_path = dir.join("episodes.csv");
-    let file = std::fs::File::create(&csv_path).map_err(|e| file_err(&csv_path, e))?;
-    let mut out = std::io::BufWriter::new(file);
-    EpisodeRow::write_header(&mut out, env_cfg.users_m.len()).map_err(|e| file_err(&csv_path, e))?;
+    let ckpt = dir.join("checkpoint");
+    let ppo = spec.ppo_config();
+    let has_ckpt = airis_rl::checkpoint::latest(&ckpt).join("state.json").exists();
+    let make_envs = |n: usize| (0..n).map(|_| UavIrsEnv::new(env_cfg.clone())).collect::<Result<Vec<_>, _>>();
+    // A PPO run with a checkpoint resumes; anything else starts afresh.
+    let (resumed, file, written, wall_before) = match &ppo {
+        Some(cfg) if has_ckpt && csv_path.exists() => {
+            let (trainer, user) = Trainer::resume(make_envs(cfg.n_envs)?, cfg.clone(), &ckpt)?;
+            let mark: CsvMark = serde_json::from_value(user).map_err(|e| file_err(&ckpt, e))?;
+            (Some(trainer), reopen_csv(&csv_path, mark)?, mark.rows, mark.wall_s)
+        }
+        _ => {
+            let _ = std::fs::remove_dir_all(&ckpt);
+            let mut f = std::fs::File::create(&csv_path).map_err(|e| file_err(&csv_path, e))?;
+            EpisodeRow::write_header(&mut f, env_cfg.users_m.len()).map_err(|e| file_err(&csv_path, e))?;
+            (None, f, 0, 0.0)
+        }
+    };
+    bar.inc(written as u64);
+    if let Some(o) = overall {
+        o.inc(written as u64);
+    }
+    let out = std::io::BufWriter::new(file);
     let mut logger =
-        CsvLogger { out, target: spec.episodes, written: 0, penalty: env_cfg.penalty, bar, overall, err: None };
+        CsvLogger { out, target: spec.episodes, written, penalty: env_cfg.penalty, bar, overall, err: None };
     // Train; keep a deterministic policy `obs -> action` for the evaluation episode.
     type Policy = Box<dyn FnMut(&[f64]) -> Vec<f64>>;
-    let (mut policy, steps): (Policy, usize) = if let Some(cfg) = spec.ppo_config() {
-        let envs = (0..cfg.n_envs).map(|_| UavIrsEnv::new(env_cfg.clone())).collect::<Result<Vec<_>, _>>()?;
-        let mut trainer = Trainer::new(envs, cfg)?;
-        trainer.run(&mut logger)?;
+    let (mut policy, steps): (Policy, usize) = if let Some(cfg) = ppo {
+        let mut trainer = match resumed {
+            Some(t) => t,
+            None => Trainer::new(make_envs(cfg.n_envs)?, cfg)?,
+        };
+        while logger.written < logger.target && trainer.updates() < trainer.total_updates() {
+            let control = trainer.rollout_and_update(&mut logger)?;
+            if let Some(e) = logger.err.take() {
+                return Err(file_err(&csv_path, e));
+            }
+            if control == Control::Stop {
+                break;
+            }
+            if checkpoint_every > 0 && trainer.updates() % checkpoint_every == 0 {
+                let bytes = std::fs::metadata(&csv_path).map_err(|e| file_err(&csv_path, e))?.len();
+                let mark = CsvMark { rows: logger.written, bytes, wall_s: wall_before + t0.elapsed().as_secs_f64() };
+                trainer.save_checkpoint(&ckpt, serde_json::to_value(mark).map_err(|e| file_err(&ckpt, e))?)?;
+            }
+        }
         let mut agent = trainer.agent();
         let mut state = Some(agent.initial_state());
         let policy = move |obs: &[f64]| {
@@ -133,7 +213,7 @@ pub fn run_one(
     if let Some(e) = logger.err {
         return Err(file_err(&csv_path, e));
     }
-    let wall_s = t0.elapsed().as_secs_f64();
+    let wall_s = wall_before + t0.elapsed().as_secs_f64();
     // One deterministic evaluation episode of the final policy, recorded step by step.
     let mut env = UavIrsEnv::new(env_cfg)?;
     let (obs, info) = env.reset(Some(spec.seed.wrapping_add(1_000_000)));
@@ -162,6 +242,7 @@ pub fn run_one(
     write_trajectory(&tpath, &rows).map_err(|e| file_err(&tpath, e))?;
     let done = RunDone { wall_s, episodes: logger.written, steps, eval_return };
     write_file(&dir.join("done.json"), &serde_json::to_string_pretty(&done).unwrap_or_default())?;
+    let _ = std::fs::remove_dir_all(&ckpt);
     Ok(done)
 }
 
@@ -212,7 +293,7 @@ pub fn run_study(runs: &[RunSpec], opts: &RunOptions) -> Result<Vec<(RunSpec, Ru
                             .unwrap_or_else(|_| ProgressStyle::default_bar()),
                     );
                     bar.set_prefix(r.dir_name());
-                    let res = run_one(&r, &dir, &bar, Some(&overall));
+                    let res = run_one(&r, &dir, &bar, Some(&overall), opts.checkpoint_every);
                     bar.finish_and_clear();
                     match res {
                         Ok(done) => {

@@ -28,16 +28,18 @@ use super::config::{PhaseMode, UavIrsConfig};
 use super::fairness::jain_index;
 use crate::env::{Env, Step, StepInfo};
 use crate::error::{EnvError, check_action};
+use crate::snapshot::{Snapshot, state_err};
 use crate::space::BoxSpace;
 use airis_channel::{ChannelModel, Link, PhaseControl, PhaseShifts};
 use airis_energy::PropulsionModel;
 use airis_geom::{City, Point2, Point3, Walker};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
-/// What one step of [`UavIrsEnv`] reports.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// What one step of [`UavIrsEnv`] reports. It deserialises without its phases
+/// (they come back empty).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct UavIrsInfo {
     /// Slot index after this step (0 after reset).
     pub t: usize,
@@ -60,6 +62,7 @@ pub struct UavIrsInfo {
     /// Users' positions, in metres (z = 0).
     pub users_m: Vec<[f64; 3]>,
     /// The IRS phases used for each user, in radians.
+    #[serde(default, skip_deserializing)]
     pub phases: Vec<PhaseShifts>,
 }
 
@@ -383,5 +386,77 @@ impl Env for UavIrsEnv {
         self.info.rate_term = rate_term;
         self.write_obs();
         Ok(Step { obs: &self.obs, reward, terminated: false, truncated, info: &self.info })
+    }
+}
+
+/// The dynamic state of a [`UavIrsEnv`] (see [`Snapshot`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct UavIrsState {
+    /// The episode RNG (seed, stream and word position).
+    pub rng: ChaCha8Rng,
+    /// Slots done in this episode.
+    pub t: usize,
+    /// Whether `step` needs a `reset` first.
+    pub needs_reset: bool,
+    /// The users' walkers (positions in metres, headings).
+    pub walkers: Vec<Walker>,
+    /// The last step's info; the UAV position is its `uav_m`. Its phases are not
+    /// restored (they describe the last step only).
+    pub info: UavIrsInfo,
+}
+
+impl Snapshot for UavIrsEnv {
+    type State = UavIrsState;
+
+    fn snapshot(&self) -> UavIrsState {
+        UavIrsState {
+            rng: self.rng.clone(),
+            t: self.t,
+            needs_reset: self.needs_reset,
+            walkers: self.walkers.clone(),
+            info: self.info.clone(),
+        }
+    }
+
+    fn restore(&mut self, s: &UavIrsState) -> Result<(), EnvError> {
+        let n = self.walkers.len();
+        let i = &s.info;
+        let lens = [
+            ("walkers", s.walkers.len()),
+            ("info.rates_mbps", i.rates_mbps.len()),
+            ("info.user_los", i.user_los.len()),
+        ];
+        for (field, len) in lens {
+            if len != n {
+                return Err(state_err(field, format!("{len} entries, this env has {n} users")));
+            }
+        }
+        if s.t > self.cfg.horizon {
+            return Err(state_err("t", format!("{} is past the horizon {}", s.t, self.cfg.horizon)));
+        }
+        let (lo, hi) = (self.box_lo, self.box_hi);
+        let inside = |v: f64, a: f64, b: f64| v.is_finite() && v >= a && v <= b;
+        let u = i.uav_m;
+        if !(inside(u[0], lo.x, hi.x) && inside(u[1], lo.y, hi.y) && inside(u[2], lo.z, hi.z)) {
+            return Err(state_err("info.uav_m", format!("{u:?} is outside the flight box")));
+        }
+        if let Some(k) = s.walkers.iter().position(|w| !self.city.roads().is_on_road(&w.position)) {
+            return Err(state_err(&format!("walkers[{k}]"), "not on a road centre line of this city"));
+        }
+        if [i.energy_j, i.fairness, i.rate_term].iter().chain(&i.rates_mbps).any(|v| !v.is_finite()) {
+            return Err(state_err("info", "rates, energy, fairness and rate term must be finite"));
+        }
+        self.rng = s.rng.clone();
+        self.uav = Point3::new(u[0], u[1], u[2]);
+        self.walkers.copy_from_slice(&s.walkers);
+        self.t = s.t;
+        self.needs_reset = s.needs_reset;
+        let me = &mut self.info;
+        me.rates_mbps.copy_from_slice(&i.rates_mbps);
+        me.user_los.copy_from_slice(&i.user_los);
+        (me.source_los, me.energy_j, me.violation) = (i.source_los, i.energy_j, i.violation);
+        (me.fairness, me.rate_term) = (i.fairness, i.rate_term);
+        self.write_obs();
+        Ok(())
     }
 }

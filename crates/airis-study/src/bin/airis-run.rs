@@ -1,0 +1,81 @@
+//! `airis-run`: trains one run (variant x scenario x seed) into a folder, with
+//! checkpoints; run it again on the same folder to resume an interrupted run.
+//!
+//! ```text
+//! airis-run --variant configs/eppo.toml --episodes 300 --seed 1 --out runs/one
+//! airis-run --variant my_variant.toml --scenario my_city.toml --out runs/mine
+//! ```
+//!
+//! The folder gets what [`airis_study::run_one`] writes: `run.json`, the configs,
+//! `episodes.csv`, `trajectory.csv`, `done.json` and, while unfinished,
+//! `checkpoint/`. Exit status 0 when the run finished, 2 on bad input or a failed run.
+
+use airis_env::UavIrsConfig;
+use airis_study::{RunSpec, StudyError, Variant, run_one};
+use clap::Parser;
+use indicatif::ProgressBar;
+use std::path::PathBuf;
+
+/// Trains one run into a folder, resuming it if it holds a checkpoint.
+#[derive(Debug, Parser)]
+#[command(name = "airis-run")]
+struct Args {
+    /// Variant TOML file (see `configs/`).
+    #[arg(long)]
+    variant: PathBuf,
+    /// Scenario TOML or JSON file (default: the paper's single-user scenario).
+    #[arg(long)]
+    scenario: Option<PathBuf>,
+    /// Seed of the run.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Training episodes.
+    #[arg(long, default_value_t = 100)]
+    episodes: usize,
+    /// The run's folder.
+    #[arg(long)]
+    out: PathBuf,
+    /// Checkpoint every N updates (0: never).
+    #[arg(long, default_value_t = 25)]
+    checkpoint_every: usize,
+    /// Show a progress bar.
+    #[arg(long)]
+    progress: bool,
+}
+
+fn main() {
+    let args = Args::parse();
+    match run(&args) {
+        Ok(()) => {}
+        Err(e) => {
+            eprintln!("airis-run: {e}");
+            std::process::exit(2);
+        }
+    }
+}
+
+fn run(args: &Args) -> Result<(), StudyError> {
+    if args.episodes == 0 {
+        return Err(StudyError::Invalid { field: "--episodes".into(), reason: "0: must be at least 1".into() });
+    }
+    let variant = Variant::from_file(&args.variant)?;
+    let (scenario_name, scenario) = match &args.scenario {
+        Some(p) => {
+            (p.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(), UavIrsConfig::from_file(p)?)
+        }
+        None => ("single_user".to_string(), UavIrsConfig::single_user()),
+    };
+    let spec = RunSpec { variant, scenario_name, scenario, seed: args.seed, episodes: args.episodes };
+    let bar = if args.progress { ProgressBar::new(args.episodes as u64) } else { ProgressBar::hidden() };
+    let done = run_one(&spec, &args.out, &bar, None, args.checkpoint_every)?;
+    bar.finish_and_clear();
+    println!(
+        "{}: {} episodes, {} steps, eval return {:.4}, {:.1} s",
+        args.out.display(),
+        done.episodes,
+        done.steps,
+        done.eval_return,
+        done.wall_s
+    );
+    Ok(())
+}
