@@ -26,6 +26,7 @@ pub mod necsa;
 pub mod nn;
 pub mod normalize;
 pub mod offpolicy;
+pub mod optim;
 pub mod policy;
 pub mod ppo;
 pub mod replay;

@@ -28,21 +28,21 @@
 use crate::device::BackendKind;
 use crate::error::{RlError, cfg_err};
 use crate::nn::init::linear;
+use crate::optim::FusedAdam;
 use crate::policy::LN_2PI;
 use crate::ppo::{tensor2, to_vec};
 use crate::replay::{Batch, ReplayBuffer};
 use crate::train::{Callback, Control, EpisodeLog, TrainLog};
 use airis_env::{BoxSpace, Env, EnvError, EpisodeAccumulator, StepInfo};
-use burn::module::{Module, ModuleMapper, ModuleVisitor, Param};
+use burn::module::Module;
 use burn::nn::Linear;
-use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
+use burn::optim::GradientsParams;
 use burn::tensor::activation::{relu, softplus};
 use burn::tensor::{Device, Tensor};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
-use std::collections::VecDeque;
 
 /// Which off-policy algorithm.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -242,31 +242,7 @@ impl Critics {
 /// (the two modules must have the same structure; `online` may live on the
 /// autodiff device, `target` on the inner one).
 pub fn polyak<M: Module>(target: M, online: &M, tau: f64) -> M {
-    struct Collect(VecDeque<Tensor<1>>);
-    impl ModuleVisitor for Collect {
-        fn visit_float<const D: usize>(&mut self, p: &Param<Tensor<D>>) {
-            let v = p.val();
-            let n = v.shape().num_elements();
-            self.0.push_back(v.reshape([n]));
-        }
-    }
-    struct Blend(VecDeque<Tensor<1>>, f64);
-    impl ModuleMapper for Blend {
-        fn map_float<const D: usize>(&mut self, p: Param<Tensor<D>>) -> Param<Tensor<D>> {
-            let src = self.0.pop_front();
-            let tau = self.1;
-            p.map(|t| match src {
-                Some(s) => {
-                    let dims = t.dims();
-                    t.mul_scalar(1.0 - tau) + s.reshape(dims).mul_scalar(tau)
-                }
-                None => t,
-            })
-        }
-    }
-    let mut c = Collect(VecDeque::new());
-    online.valid().visit(&mut c);
-    target.map(&mut Blend(c.0, tau))
+    crate::optim::polyak_fused(target, online, tau)
 }
 
 /// `log pi(tanh(u))` for `u ~ N(mean, exp(log_std))`, summed over actions:
@@ -375,8 +351,8 @@ pub struct OffPolicy<E: Env> {
     actor_target: ReluMlp,
     critics: Critics,
     critics_target: Critics,
-    actor_opt: ModuleOptimizer,
-    critic_opt: ModuleOptimizer,
+    actor_opt: FusedAdam,
+    critic_opt: FusedAdam,
     log_alpha: f64,
     alpha_opt: ScalarAdam,
     buffer: ReplayBuffer,
@@ -415,14 +391,13 @@ impl<E: Env> OffPolicy<E> {
         let actor = ReluMlp::new(&a_sizes, 1.0, rng, &dev);
         let n_q = if cfg.algo == OffPolicyAlgo::Ddpg { 1 } else { 2 };
         let critics = Critics { q: (0..n_q).map(|_| ReluMlp::new(&q_sizes, 1.0, rng, &dev)).collect() };
-        let adam = AdamConfig::new().with_epsilon(1e-8);
         Ok(Self {
             actor_target: actor.valid(),
             critics_target: critics.valid(),
             actor,
             critics,
-            actor_opt: adam.init(),
-            critic_opt: adam.init(),
+            actor_opt: FusedAdam::new(1e-8),
+            critic_opt: FusedAdam::new(1e-8),
             log_alpha: cfg.alpha_init.ln(),
             alpha_opt: ScalarAdam { m: 0.0, v: 0.0, t: 0 },
             buffer: ReplayBuffer::new(cfg.buffer_size.min(cfg.total_steps.max(1)), od, ad),
@@ -496,6 +471,11 @@ impl<E: Env> OffPolicy<E> {
         }
     }
 
+    /// The actor, taken out of `self` (left empty until the optimiser puts it back).
+    fn take_actor(&mut self) -> ReluMlp {
+        ReluMlp { layers: std::mem::take(&mut self.actor.layers) }
+    }
+
     /// SAC actor head: `(mean, log_std)` with log-std clamped to [-5, 2].
     fn sac_head(out: Tensor<2>, ad: usize) -> (Tensor<2>, Tensor<2>) {
         (out.clone().narrow(1, 0, ad), out.narrow(1, ad, ad).clamp(-5.0, 2.0))
@@ -552,7 +532,9 @@ impl<E: Env> OffPolicy<E> {
         }
         let Some(loss) = loss else { return Ok(()) };
         let grads = GradientsParams::from_grads(loss.backward(), &self.critics);
-        self.critics = self.critic_opt.step(self.cfg.critic_lr, self.critics.clone(), grads);
+        // Taken out, so the optimiser holds the only reference to the parameters.
+        let critics = Critics { q: std::mem::take(&mut self.critics.q) };
+        self.critics = self.critic_opt.step(self.cfg.critic_lr, critics, grads);
         self.updates += 1;
         // Actor step (delayed for TD3).
         let actor_now = self.cfg.algo != OffPolicyAlgo::Td3 || self.updates % self.cfg.policy_delay == 0;
@@ -570,7 +552,8 @@ impl<E: Env> OffPolicy<E> {
                     let lp = to_vec(logp.clone().detach());
                     let loss = (logp.mul_scalar(self.alpha()) - q).mean();
                     let grads = GradientsParams::from_grads(loss.backward(), &self.actor);
-                    self.actor = self.actor_opt.step(self.cfg.actor_lr, self.actor.clone(), grads);
+                    let actor = self.take_actor();
+                    self.actor = self.actor_opt.step(self.cfg.actor_lr, actor, grads);
                     if self.cfg.autotune {
                         // d/d log_alpha of -(log_alpha (log pi + target_entropy)).mean()
                         let target = -(ad as f64);
@@ -585,7 +568,8 @@ impl<E: Env> OffPolicy<E> {
                     let q = self.critics.clone().no_grad().forward(o, act).swap_remove(0);
                     let loss = q.mean().neg();
                     let grads = GradientsParams::from_grads(loss.backward(), &self.actor);
-                    self.actor = self.actor_opt.step(self.cfg.actor_lr, self.actor.clone(), grads);
+                    let actor = self.take_actor();
+                    self.actor = self.actor_opt.step(self.cfg.actor_lr, actor, grads);
                 }
             }
             if self.cfg.algo != OffPolicyAlgo::Sac {

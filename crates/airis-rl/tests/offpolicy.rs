@@ -70,6 +70,37 @@ fn polyak_update_blends_every_parameter_by_tau() {
     assert_eq!(flat(&same), fa);
 }
 
+/// A small regression problem's loss for `m` (autodiff device).
+fn regression_loss(m: &ReluMlp, d: &Device, k: usize) -> Tensor<1> {
+    let x: Vec<f32> = (0..24).map(|i| ((i * 7 + k * 3) as f32 * 0.37).sin()).collect();
+    let y: Vec<f32> = (0..16).map(|i| ((i + k) as f32 * 0.21).cos()).collect();
+    (m.forward(tensor2(x, 8, 3, d)) - tensor2(y, 8, 2, d)).square().mean()
+}
+
+#[test]
+fn fused_adam_follows_burns_adam_to_float_rounding() {
+    let d = Device::flex().autodiff();
+    let mut a = ReluMlp::new(&[3, 16, 2], 1.0, &mut ChaCha8Rng::seed_from_u64(4), &d);
+    let mut b = ReluMlp::new(&[3, 16, 2], 1.0, &mut ChaCha8Rng::seed_from_u64(4), &d);
+    let mut burn_adam = burn::optim::AdamConfig::new().with_epsilon(1e-8).init();
+    let mut fused = airis_rl::optim::FusedAdam::new(1e-8);
+    let start = flat(&a);
+    for k in 0..50 {
+        let ga = burn::optim::GradientsParams::from_grads(regression_loss(&a, &d, k).backward(), &a);
+        a = burn_adam.step(3e-3, a, ga);
+        let gb = burn::optim::GradientsParams::from_grads(regression_loss(&b, &d, k).backward(), &b);
+        b = fused.step(3e-3, b, gb);
+    }
+    let (fa, fb) = (flat(&a), flat(&b));
+    let moved: f32 = fa.iter().zip(&start).map(|(x, y)| (x - y).abs()).fold(0.0, f32::max);
+    let diff: f32 = fa.iter().zip(&fb).map(|(x, y)| (x - y).abs()).fold(0.0, f32::max);
+    assert!(moved > 0.05, "the parameters barely moved ({moved})");
+    assert!(diff < 1e-4, "fused Adam drifted {diff} from burn's Adam (parameters moved {moved})");
+    // Still trainable: the updated parameters are leaves that require gradients.
+    let g = burn::optim::GradientsParams::from_grads(regression_loss(&b, &d, 0).backward(), &b);
+    assert!(!g.is_empty());
+}
+
 #[test]
 fn td3_target_smoothing_stays_within_its_bounds() {
     let mut rng = ChaCha8Rng::seed_from_u64(0);
