@@ -58,11 +58,9 @@ impl Default for FusedAdam {
 }
 
 fn data_f32(t: TensorData) -> Vec<f32> {
-    // Parameters and gradients here are always f32; anything else converts.
-    match t.try_into_vec::<f32>() {
-        Ok(v) => v,
-        Err(_) => Vec::new(),
-    }
+    // Parameters and gradients here are f32; anything else converts first, so the
+    // read cannot fail.
+    t.convert::<f32>().try_into_vec::<f32>().unwrap_or_default()
 }
 
 struct AdamMapper<'a> {
