@@ -3,7 +3,7 @@
 //! and DDPG), printing env steps per second and the final deterministic evaluation
 //! return over 10 episodes.
 //!
-//! Run: `cargo run --release -p airis-rl --example offpolicy_pendulum -- --algo sac [--steps N] [--seed S] [--device flex|ndarray]`
+//! Run: `cargo run --release -p airis-rl --example offpolicy_pendulum -- --algo sac [--steps N] [--seed S] [--device flex|ndarray] [--learning-starts N]`
 
 use airis_env::Pendulum;
 use airis_rl::{BackendKind, NoCallback, OffPolicy, OffPolicyAlgo, OffPolicyConfig};
@@ -31,20 +31,27 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if let Some(s) = arg("--device") {
         cfg.backend = BackendKind::parse(&s)?;
     }
+    // rl-zoo's TD3 and DDPG Pendulum settings warm up for 10k random steps.
+    if let Some(s) = arg("--learning-starts") {
+        cfg.learning_starts = s.parse().map_err(|e| format!("--learning-starts {s}: {e}"))?;
+    }
     let t0 = Instant::now();
     let mut learner = OffPolicy::new(Pendulum::new(), cfg.clone())?;
     learner.run(&mut NoCallback)?;
     let wall = t0.elapsed().as_secs_f64();
+    let updates = learner.updates();
     let eval = learner.agent().evaluate(&mut Pendulum::new(), 10, 10_000)?;
     let mean = eval.iter().sum::<f64>() / eval.len() as f64;
     println!(
-        "{:?} pendulum: backend {:?} seed {} steps {} wall {:.1} s => {:.0} env steps/s; eval mean (10 eps, deterministic) {:.1}",
+        "{:?} pendulum: backend {:?} seed {} steps {} (gradient steps {}) wall {:.1} s => {:.0} env steps/s, {:.0} gradient steps/s; eval mean (10 eps, deterministic) {:.1}",
         algo,
         cfg.backend,
         cfg.seed,
         learner.steps(),
+        updates,
         wall,
         learner.steps() as f64 / wall,
+        updates as f64 / wall,
         mean
     );
     Ok(())

@@ -4,7 +4,8 @@
 //! 1. Shared (all three, as CleanRL and SB3): one env, a preallocated
 //!    [`ReplayBuffer`], `learning_starts` uniform-random warm-up steps, one gradient
 //!    step per env step, target networks updated by Polyak averaging
-//!    `theta' <- tau theta + (1 - tau) theta'`, Adam with epsilon 1e-8. Actions are
+//!    `theta' <- tau theta + (1 - tau) theta'`, Adam with epsilon 1e-8. Both run
+//!    fused, one pass per parameter ([`crate::optim`]). Actions are
 //!    handled in `[-1, 1]^A` and rescaled affinely to the env's box; the buffer stores
 //!    the `[-1, 1]` action. Truncation bootstraps (the transition is stored as
 //!    non-terminal); termination does not.
@@ -432,6 +433,11 @@ impl<E: Env> OffPolicy<E> {
     /// Env steps done.
     pub fn steps(&self) -> usize {
         self.steps
+    }
+
+    /// Gradient steps (critic updates) done.
+    pub fn updates(&self) -> usize {
+        self.updates
     }
 
     /// The replay buffer.
