@@ -3,9 +3,9 @@
 
 use airis::channel::{ChannelConfig, ChannelModel, PhaseShifts};
 use airis::energy::{PropulsionConfig, PropulsionModel};
-use airis::env::{Env, Pendulum, UavIrsConfig, UavIrsEnv};
+use airis::env::{Env, Pendulum, Snapshot, UavIrsConfig, UavIrsEnv};
 use airis::geom::{Building, City, CityConfig, Point3};
-use airis::rl::{NecsaConfig, OffPolicyAlgo, OffPolicyConfig, PpoConfig, checkpoint};
+use airis::rl::{NecsaConfig, OffPolicyAlgo, OffPolicyConfig, PpoConfig, Trainer, checkpoint};
 use airis::study::{Variant, parse_shard};
 
 /// `(name, what the message must contain, the case)`; a case returns the error
@@ -175,6 +175,61 @@ fn cases() -> Vec<Case> {
                 let r = err(checkpoint::load(&dir, None));
                 std::fs::remove_dir_all(&dir).ok();
                 r
+            }),
+        ),
+        (
+            "trainer checkpoint resumed with another config",
+            "another config",
+            Box::new(|| {
+                let cfg = PpoConfig { n_envs: 1, n_steps: 32, minibatch_size: 32, ..PpoConfig::pendulum() };
+                let t = Trainer::new(vec![Pendulum::new()], cfg.clone()).unwrap();
+                let dir = std::env::temp_dir().join(format!("airis-resume-cfg-{}", std::process::id()));
+                t.save_checkpoint(&dir, serde_json::Value::Null).unwrap();
+                let r = err(Trainer::resume(vec![Pendulum::new()], PpoConfig { learning_rate: 5e-5, ..cfg }, &dir));
+                std::fs::remove_dir_all(&dir).ok();
+                r
+            }),
+        ),
+        (
+            "trainer resumed from a missing checkpoint",
+            "state.json",
+            Box::new(|| {
+                let cfg = PpoConfig { n_envs: 1, n_steps: 32, minibatch_size: 32, ..PpoConfig::pendulum() };
+                let dir = std::env::temp_dir().join("airis-no-such-checkpoint");
+                err(Trainer::resume(vec![Pendulum::new()], cfg, &dir))
+            }),
+        ),
+        (
+            "env snapshot of another user count",
+            "walkers",
+            Box::new(|| {
+                let mut one = UavIrsEnv::new(UavIrsConfig::single_user()).unwrap();
+                one.reset(Some(1));
+                let mut two = UavIrsEnv::new(UavIrsConfig::multi_user(2).unwrap()).unwrap();
+                err(two.restore(&one.snapshot()))
+            }),
+        ),
+        (
+            "env snapshot with a walker off the roads",
+            "walkers[0]",
+            Box::new(|| {
+                let mut env = UavIrsEnv::new(UavIrsConfig::single_user()).unwrap();
+                env.reset(Some(1));
+                let mut s = env.snapshot();
+                s.walkers[0].position.x += 3.3;
+                s.walkers[0].position.y += 3.3;
+                err(env.restore(&s))
+            }),
+        ),
+        (
+            "pendulum snapshot past its time limit",
+            "`t`",
+            Box::new(|| {
+                let mut p = Pendulum::new();
+                p.reset(Some(0));
+                let mut s = p.snapshot();
+                s.t = 10_000;
+                err(p.restore(&s))
             }),
         ),
     ]
