@@ -6,6 +6,10 @@ use airis::env::UavIrsConfig;
 use airis::study::{StudyArgs, StudyDef, run_cli};
 use clap::Parser;
 
+// mimalloc keeps freed tensor buffers for reuse (glibc unmaps and re-faults them).
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args = StudyArgs::parse();
     let scenarios = [4usize, 6, 8, 10, 12]

@@ -9,6 +9,11 @@ use airis_env::Pendulum;
 use airis_rl::{BackendKind, NoCallback, OffPolicy, OffPolicyAlgo, OffPolicyConfig};
 use std::time::Instant;
 
+// mimalloc keeps freed tensor buffers for reuse; glibc's malloc unmaps the large
+// ones and page-faults them back in on every step.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn arg(name: &str) -> Option<String> {
     let args: Vec<String> = std::env::args().collect();
     args.iter().position(|a| a == name).and_then(|i| args.get(i + 1).cloned())

@@ -9,6 +9,10 @@ use airis_env::Pendulum;
 use airis_rl::{ActorKind, BackendKind, NoCallback, PpoConfig, Trainer};
 use std::time::Instant;
 
+// mimalloc keeps freed tensor buffers for reuse (glibc unmaps and re-faults them).
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn arg(name: &str) -> Option<String> {
     let args: Vec<String> = std::env::args().collect();
     args.iter().position(|a| a == name).and_then(|i| args.get(i + 1).cloned())

@@ -16,6 +16,10 @@ use clap::Parser;
 use indicatif::ProgressBar;
 use std::path::PathBuf;
 
+// mimalloc keeps freed tensor buffers for reuse (glibc unmaps and re-faults them).
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// Trains one run into a folder, resuming it if it holds a checkpoint.
 #[derive(Debug, Parser)]
 #[command(name = "airis-run")]
