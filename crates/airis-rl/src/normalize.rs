@@ -3,49 +3,10 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Running mean and variance over vectors (parallel update of Chan et al.).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct RunningStats {
-    /// Per-dimension mean.
-    pub mean: Vec<f64>,
-    /// Per-dimension variance.
-    pub var: Vec<f64>,
-    /// Samples seen (starts at 1e-4).
-    pub count: f64,
-}
-
-impl RunningStats {
-    /// Mean 0, variance 1.
-    pub fn new(dim: usize) -> Self {
-        Self { mean: vec![0.0; dim], var: vec![1.0; dim], count: 1e-4 }
-    }
-
-    /// Adds a batch of `n = x.len() / dim` samples.
-    pub fn update_batch(&mut self, x: &[f64]) {
-        let dim = self.mean.len();
-        if dim == 0 || x.is_empty() {
-            return;
-        }
-        let n = (x.len() / dim) as f64;
-        for d in 0..dim {
-            let (mut s, mut s2) = (0.0, 0.0);
-            for row in x.chunks_exact(dim) {
-                s += row[d];
-            }
-            let bm = s / n;
-            for row in x.chunks_exact(dim) {
-                s2 += (row[d] - bm).powi(2);
-            }
-            let bv = s2 / n;
-            let delta = bm - self.mean[d];
-            let tot = self.count + n;
-            self.mean[d] += delta * n / tot;
-            let m2 = self.var[d] * self.count + bv * n + delta * delta * self.count * n / tot;
-            self.var[d] = m2 / tot;
-        }
-        self.count += n;
-    }
-}
+/// Running mean and variance over vectors (Chan et al.'s parallel update): the env
+/// crate's [`airis_env::wrappers::RunningMeanStd`], shared so both sides normalise
+/// alike.
+pub type RunningStats = airis_env::wrappers::RunningMeanStd;
 
 /// Optional observation normaliser: `clip((x - mean) / sqrt(var + 1e-8), -10, 10)`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -23,15 +23,34 @@ impl RunningMeanStd {
 
     /// Adds one sample.
     pub fn update(&mut self, x: &[f64]) {
-        let total = self.count + 1.0;
-        for ((m, v), &xi) in self.mean.iter_mut().zip(self.var.iter_mut()).zip(x) {
-            let delta = xi - *m;
-            let new_mean = *m + delta / total;
-            let m2 = *v * self.count + delta * delta * self.count / total;
-            *m = new_mean;
-            *v = m2 / total;
+        self.update_batch(x);
+    }
+
+    /// Adds a batch of `n = x.len() / dim` samples laid out back to back (for
+    /// `n = 1` this is exactly [`RunningMeanStd::update`]).
+    pub fn update_batch(&mut self, x: &[f64]) {
+        let dim = self.mean.len();
+        if dim == 0 || x.len() < dim {
+            return;
         }
-        self.count = total;
+        let n = (x.len() / dim) as f64;
+        for d in 0..dim {
+            let (mut s, mut s2) = (0.0, 0.0);
+            for row in x.chunks_exact(dim) {
+                s += row[d];
+            }
+            let bm = s / n;
+            for row in x.chunks_exact(dim) {
+                s2 += (row[d] - bm).powi(2);
+            }
+            let bv = s2 / n;
+            let delta = bm - self.mean[d];
+            let tot = self.count + n;
+            self.mean[d] += delta * n / tot;
+            let m2 = self.var[d] * self.count + bv * n + delta * delta * self.count * n / tot;
+            self.var[d] = m2 / tot;
+        }
+        self.count += n;
     }
 
     /// Writes `clip((x - mean) / sqrt(var + eps), -clip, clip)` into `out`.
