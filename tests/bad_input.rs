@@ -16,6 +16,11 @@ fn err<T, E: std::fmt::Display>(r: Result<T, E>) -> Option<String> {
     r.err().map(|e| e.to_string())
 }
 
+/// A one-env PPO config small enough to build and checkpoint in milliseconds.
+fn tiny_pendulum_ppo() -> PpoConfig {
+    PpoConfig { n_envs: 1, n_steps: 32, minibatch_size: 32, ..PpoConfig::pendulum() }
+}
+
 fn cases() -> Vec<Case> {
     let city = |f: fn(&mut CityConfig)| {
         let mut c = CityConfig::default();
@@ -181,7 +186,7 @@ fn cases() -> Vec<Case> {
             "trainer checkpoint resumed with another config",
             "another config",
             Box::new(|| {
-                let cfg = PpoConfig { n_envs: 1, n_steps: 32, minibatch_size: 32, ..PpoConfig::pendulum() };
+                let cfg = tiny_pendulum_ppo();
                 let t = Trainer::new(vec![Pendulum::new()], cfg.clone()).unwrap();
                 let dir = std::env::temp_dir().join(format!("airis-resume-cfg-{}", std::process::id()));
                 t.save_checkpoint(&dir, serde_json::Value::Null).unwrap();
@@ -194,7 +199,7 @@ fn cases() -> Vec<Case> {
             "trainer resumed from a missing checkpoint",
             "state.json",
             Box::new(|| {
-                let cfg = PpoConfig { n_envs: 1, n_steps: 32, minibatch_size: 32, ..PpoConfig::pendulum() };
+                let cfg = tiny_pendulum_ppo();
                 let dir = std::env::temp_dir().join("airis-no-such-checkpoint");
                 err(Trainer::resume(vec![Pendulum::new()], cfg, &dir))
             }),

@@ -45,6 +45,9 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
+/// Polyak averaging of the target networks (fused, from [`crate::optim`]).
+pub use crate::optim::polyak;
+
 /// Which off-policy algorithm.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -237,13 +240,6 @@ impl Critics {
         let first = qs.next().expect("at least one critic");
         qs.fold(first, |a, b| a.min_pair(b))
     }
-}
-
-/// Polyak averaging `target <- tau online + (1 - tau) target` over every parameter
-/// (the two modules must have the same structure; `online` may live on the
-/// autodiff device, `target` on the inner one).
-pub fn polyak<M: Module>(target: M, online: &M, tau: f64) -> M {
-    crate::optim::polyak_fused(target, online, tau)
 }
 
 /// `log pi(tanh(u))` for `u ~ N(mean, exp(log_std))`, summed over actions:

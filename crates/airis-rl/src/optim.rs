@@ -22,7 +22,7 @@
 //!    they are and keep their moments.
 //! 3. Parameters go to the inner backend as `TensorData`, are updated in place, and
 //!    come back as leaves that require gradients (as burn's optimiser does).
-//! 4. [`polyak_fused`] blends `target <- tau online + (1 - tau) target` the same way.
+//! 4. [`polyak`] blends `target <- tau online + (1 - tau) target` the same way.
 
 use burn::module::{Module, ModuleMapper, ModuleVisitor, Param};
 use burn::optim::GradientsParams;
@@ -139,7 +139,7 @@ impl FusedAdam {
 /// Polyak averaging `target <- tau online + (1 - tau) target` over every float
 /// parameter, one fused pass each (the two modules must have the same structure;
 /// `online` may live on the autodiff device, `target` on the inner one).
-pub fn polyak_fused<M: Module>(target: M, online: &M, tau: f64) -> M {
+pub fn polyak<M: Module>(target: M, online: &M, tau: f64) -> M {
     struct Collect(VecDeque<Vec<f32>>);
     impl ModuleVisitor for Collect {
         fn visit_float<const D: usize>(&mut self, p: &Param<Tensor<D>>) {
