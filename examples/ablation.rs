@@ -5,7 +5,6 @@
 //!
 //! Quick default: `cargo run --release --example ablation`
 
-use airis::env::UavIrsConfig;
 use airis::study::{StudyArgs, StudyDef, run_cli};
 use clap::Parser;
 
@@ -15,21 +14,17 @@ static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args = StudyArgs::parse();
-    let def = StudyDef {
-        name: "ablation".into(),
-        variants: airis::variants::many(&[
-            "ppo",
-            "ppo_lstm",
-            "ppo_gru",
-            "ppo_mogrifier",
-            "ppo_necsa",
-            "ppo_pc",
-            "ppo_pc_mogrifier",
-            "eppo",
-        ])?,
-        scenarios: vec![("single_user".into(), UavIrsConfig::single_user())],
-        quick_episodes: 100,
-    };
+    let variants = airis::variants::many(&[
+        "ppo",
+        "ppo_lstm",
+        "ppo_gru",
+        "ppo_mogrifier",
+        "ppo_necsa",
+        "ppo_pc",
+        "ppo_pc_mogrifier",
+        "eppo",
+    ])?;
+    let def = StudyDef::single_user("ablation", variants, 100);
     run_cli(&def, &args)?;
     Ok(())
 }

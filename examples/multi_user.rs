@@ -1,5 +1,6 @@
-//! The paper's multi-user study: five users (reward, each user's rate and energy,
-//! the penalty curve), and trajectories for 2 to 5 users, EPPO against PPO.
+//! The paper's multi-user study (Figs. 7, 8 and 10): with 5 users, EPPO against PPO,
+//! SAC, TD3 and DDPG (the return, each user's rate per algorithm, the energy and the
+//! penalty curve); with 2 to 4 users, EPPO alone, for the trajectories of Fig. 10.
 //!
 //! Quick default: `cargo run --release --example multi_user`
 
@@ -17,12 +18,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .rev()
         .map(|n| Ok((format!("{n}_users"), UavIrsConfig::multi_user(n)?)))
         .collect::<Result<Vec<_>, airis::env::EnvError>>()?;
-    let def = StudyDef {
-        name: "multi_user".into(),
-        variants: airis::variants::many(&["eppo", "ppo"])?,
-        scenarios,
-        quick_episodes: 100,
-    };
+    let variants = airis::variants::many(&["eppo", "ppo", "sac", "td3", "ddpg"])?;
+    // EPPO alone with 2 to 4 users; all five algorithms with 5.
+    let eppo = vec![variants[0].name.clone()];
+    let only = (2..=4).map(|n| (format!("{n}_users"), eppo.clone())).collect();
+    let def = StudyDef { name: "multi_user".into(), variants, scenarios, quick_episodes: 100, first_seed: 1, only };
     run_cli(&def, &args)?;
     Ok(())
 }

@@ -5,7 +5,6 @@
 //! Quick default: `cargo run --release --example single_user`
 //! Paper budget:  `cargo run --release --example single_user -- --full --seeds 3`
 
-use airis::env::UavIrsConfig;
 use airis::study::{StudyArgs, StudyDef, run_cli};
 use clap::Parser;
 
@@ -15,12 +14,8 @@ static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args = StudyArgs::parse();
-    let def = StudyDef {
-        name: "single_user".into(),
-        variants: airis::variants::many(&["eppo", "ppo", "ppo_pc", "ppo_necsa", "ddpg", "td3", "sac"])?,
-        scenarios: vec![("single_user".into(), UavIrsConfig::single_user())],
-        quick_episodes: 100,
-    };
+    let variants = airis::variants::many(&["eppo", "ppo", "ppo_pc", "ppo_necsa", "ddpg", "td3", "sac"])?;
+    let def = StudyDef::single_user("single_user", variants, 100);
     run_cli(&def, &args)?;
     Ok(())
 }

@@ -20,6 +20,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         variants: airis::variants::many(&["eppo"])?,
         scenarios,
         quick_episodes: 100,
+        first_seed: 1,
+        only: vec![],
     };
     run_cli(&def, &args)?;
     Ok(())

@@ -6,7 +6,8 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 /// The mean undiscounted return of `episodes` episodes of uniform-random actions
-/// (from `ChaCha8Rng::seed_from_u64(seed)`), resetting with `seed + 10_000 + k`.
+/// (from `ChaCha8Rng::seed_from_u64(seed)`), resetting episode `k` with
+/// [`child_seed`](crate::child_seed)`(seed, Baseline, k)`.
 ///
 /// ```
 /// use airis_env::{Pendulum, random_policy_return};
@@ -19,7 +20,7 @@ pub fn random_policy_return<E: Env>(env: &mut E, episodes: usize, seed: u64) -> 
     let mut a = vec![0.0; space.dim()];
     let mut total = 0.0;
     for k in 0..episodes {
-        env.reset(Some(seed.wrapping_add(10_000 + k as u64)));
+        env.reset(Some(crate::seeding::child_seed(seed, crate::seeding::SeedPurpose::Baseline, k as u64)));
         loop {
             space.sample_into(&mut rng, &mut a);
             let s = env.step(&a)?;

@@ -25,6 +25,7 @@
 //! - [`check`] — [`check_env`].
 //! - [`wrappers`] — time limit, normalisation, action rescale, episode statistics.
 //! - [`pendulum`] — Pendulum-v1.
+//! - [`seeding`] — child seeds from a run seed (no colliding `seed + i` streams).
 //! - [`snapshot`] — exact save and restore of an env's state, for resumable runs.
 //! - [`uav_irs`] — the paper's MDP, its config and Jain fairness.
 
@@ -33,6 +34,7 @@ pub mod check;
 pub mod env;
 pub mod error;
 pub mod pendulum;
+pub mod seeding;
 pub mod snapshot;
 pub mod space;
 pub mod uav_irs;
@@ -44,6 +46,7 @@ pub use check::{CheckError, CheckReport, check_env};
 pub use env::{Env, NoInfo, Step, StepInfo};
 pub use error::EnvError;
 pub use pendulum::{Pendulum, PendulumState};
+pub use seeding::{SeedPurpose, child_seed};
 pub use snapshot::Snapshot;
 pub use space::BoxSpace;
 pub use uav_irs::config::{DEFAULT_USER_STARTS_M, MAX_USERS, PhaseMode, UavIrsConfig};

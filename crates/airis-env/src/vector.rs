@@ -2,7 +2,7 @@
 //! rollouts.
 //!
 //! Implementation details:
-//! 1. `reset(seed)` seeds copy `i` with `seed + i`.
+//! 1. `reset(seed)` seeds copy `i` with [`crate::child_seed`]`(seed, TrainEnv, i)`.
 //! 2. `step(actions)` takes the N actions back to back (`N * act_dim`) and writes the
 //!    observations, rewards and flags into preallocated buffers.
 //! 3. A copy whose episode ends is reset at once with `reset(None)` (its own RNG
@@ -161,12 +161,13 @@ impl<E: Env> VecEnv<E> {
         &self.envs
     }
 
-    /// Resets copy `i` with seed `seed + i`; returns the stacked observations.
+    /// Resets copy `i` with seed `child_seed(seed, TrainEnv, i)`; returns the stacked observations.
     pub fn reset(&mut self, seed: u64) -> &[f64] {
         let od = self.obs_dim;
         let mut names = Vec::new();
         for (i, e) in self.envs.iter_mut().enumerate() {
-            let (o, info) = e.reset(Some(seed.wrapping_add(i as u64)));
+            let (o, info) =
+                e.reset(Some(crate::seeding::child_seed(seed, crate::seeding::SeedPurpose::TrainEnv, i as u64)));
             self.obs[i * od..(i + 1) * od].copy_from_slice(o);
             if i == 0 {
                 names = info.scalar_names();

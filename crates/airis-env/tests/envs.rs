@@ -353,3 +353,29 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn seed_sequence_gives_every_run_copy_and_evaluation_its_own_stream() {
+    use airis_env::{SeedPurpose, child_seed};
+    // No two (run seed, purpose, index) triples of a large study grid share a seed.
+    let mut seen = std::collections::HashSet::new();
+    for run in 0..200u64 {
+        for purpose in [SeedPurpose::TrainEnv, SeedPurpose::Evaluation, SeedPurpose::Baseline] {
+            for index in 0..32u64 {
+                assert!(seen.insert(child_seed(run, purpose, index)), "run {run}, {purpose:?} {index} collides");
+            }
+        }
+    }
+    // With `seed + i`, copy 1 of run s and copy 0 of run s + 1 started identically.
+    // Now their first episodes differ.
+    let make = || (0..2).map(|_| UavIrsEnv::new(UavIrsConfig::single_user()).unwrap()).collect::<Vec<_>>();
+    for s in 1..20u64 {
+        let mut a = VecEnv::new(make()).unwrap();
+        let mut b = VecEnv::new(make()).unwrap();
+        let oa = a.reset(s).to_vec();
+        let ob = b.reset(s + 1).to_vec();
+        let od = oa.len() / 2;
+        assert_ne!(oa[od..], ob[..od], "run {s} copy 1 = run {} copy 0", s + 1);
+        assert_ne!(oa[..od], oa[od..], "run {s}: its two copies start alike");
+    }
+}

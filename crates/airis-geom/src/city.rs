@@ -49,7 +49,8 @@ pub struct CityConfig {
     /// Clearance between a building and the road edge or its neighbour, in metres
     /// (default 2).
     pub setback_m: Real,
-    /// Buildings per block (default 2, so 72 in the default 6 x 6 blocks).
+    /// Buildings per block (default 2, so 72 in the default 6 x 6 blocks). 0 gives an
+    /// open city with no buildings, where every link has line of sight (a diagnostic).
     pub buildings_per_block: usize,
     /// Smallest fraction of its slot side a building covers, in (0, 1] (default 0.5).
     pub min_fill: Real,
@@ -222,7 +223,7 @@ impl City {
     pub fn generate(config: &CityConfig) -> Result<Self, GeomError> {
         config.validate()?;
         if config.buildings_per_block == 0 {
-            return Err(GeomError::EmptyCity { field: "buildings_per_block" });
+            return Self::from_buildings(config, Vec::new());
         }
         let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
         let s = config.setback_m;

@@ -67,12 +67,6 @@ pub enum GeomError {
         /// What is wrong with it.
         reason: String,
     },
-    /// A city has no building where one is required.
-    #[error("the city has no buildings: `{field}` must be at least 1")]
-    EmptyCity {
-        /// The field that asked for buildings.
-        field: &'static str,
-    },
     /// A block is too small to hold its buildings with the configured setback.
     #[error(
         "a block of {size_m} m cannot hold buildings with `setback_m` = {setback_m} and `buildings_per_block` = {per_block}"

@@ -180,7 +180,10 @@ fn invalid_configs_and_buildings_get_errors_that_name_the_field() {
         bad(CityConfig { road_y_m: vec![300.0, 200.0], ..d() }),
         GeomError::BadRoad { field: "road_y_m", index: 1, .. }
     ));
-    assert!(matches!(bad(CityConfig { buildings_per_block: 0, ..d() }), GeomError::EmptyCity { .. }));
+    // No buildings is an open city: every link is clear.
+    let open = City::generate(&CityConfig { buildings_per_block: 0, ..d() }).unwrap();
+    assert!(open.buildings().is_empty());
+    assert!(!open.los().is_blocked(&Point3::new(-200.0, 0.0, 25.0), &Point3::new(600.0, 600.0, 80.0)));
     assert!(matches!(bad(CityConfig { buildings_per_block: 60, ..d() }), GeomError::BlockTooSmall { .. }));
     let on_road = Building::new(Point3::new(100.0, 10.0, 0.0), Point3::new(120.0, 20.0, 30.0)).unwrap();
     assert!(matches!(

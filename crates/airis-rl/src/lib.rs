@@ -36,6 +36,6 @@ pub use device::BackendKind;
 pub use error::RlError;
 pub use necsa::{Necsa, NecsaConfig};
 pub use offpolicy::{NoiseKind, OffPolicy, OffPolicyAgent, OffPolicyAlgo, OffPolicyConfig};
-pub use policy::{ActorCritic, ActorKind};
+pub use policy::{ActorCritic, ActorKind, Squash};
 pub use ppo::{PpoConfig, PpoLearner, UpdateStats};
 pub use train::{Agent, Callback, Control, EpisodeLog, NoCallback, TrainLog, Trainer, train};

@@ -1,31 +1,54 @@
-//! NECSA: episodic reward revision by state abstraction (Li et al., ICLR 2023).
+//! NECSA: episodic reward revision by state abstraction (Li et al., ICLR 2023),
+//! following the official Tianshou code (`tianshou/data/abstracter.py` of
+//! lizhuo-1994/NECSA) except where a line below is marked *.
 //!
-//! Implementation details (design card "NECSA"; differences from the official
-//! Tianshou-based code are marked *):
-//! 1. Abstraction: the vector `[obs, action]` is optionally projected to `proj_dim`
-//!    dimensions by a seeded Gaussian matrix (entries N(0, 1/proj_dim)), then each
-//!    dimension is clipped to `[low, high]` and cut into `grid_num` equal cells. The
-//!    cell indices form one integer abstract state (mixed radix; hashed when the
-//!    radix product overflows 64 bits).
-//! 2. A pattern is `step` consecutive abstract states ending at step t; its key is a
-//!    64-bit hash of the states (integer keys, not the official code's strings*).
-//! 3. The episodic table maps each pattern to the mean undiscounted return of the
-//!    episodes that visited it (each episode counts once per pattern).
-//! 4. Score `(mean - lo) / (hi - lo)` in [0, 1], where `[lo, hi]` are the smallest
-//!    and largest episode returns seen so far: the bounds adapt to the returns,
-//!    unlike the official fixed start of [0, 1000]*, which leaves this env's returns
-//!    (tens per episode) scored near 0. With `hi == lo` every score is 0.5.
-//! 5. At episode end the table is first updated with the episode's return, then each
-//!    reward is revised: `r_hat_t = r_t + w (score(pattern_t) - mean score)`, where
-//!    the mean score is over all table entries (a baseline, kept in O(1) from the
-//!    running sum of entry means). Steps `t < step - 1` (no full pattern yet) keep
-//!    their reward*.
-//! 6. The table holds at most `max_patterns` entries. When full, the least recently
+//! Implementation details, in the order of a finished episode:
+//! 1. Abstraction (paper Sec. 4.1): each `[obs, action]` vector is optionally
+//!    projected to `proj_dim` dimensions by a fixed seeded matrix, clipped to
+//!    `[low, high]` and cut into `grid_num` equal cells per dimension; the cell
+//!    indices form one integer abstract state (mixed radix; hashed when the radix
+//!    product overflows 64 bits).
+//!    *The projection's entries are N(0, 1/n) for an input of n dimensions, so that
+//!    for inputs spread over [-1, 1] each projected coordinate has a standard
+//!    deviation near 0.58 and lands in every cell of the default grid (the official
+//!    U(0, 0.1) entries with projected bounds put nearly everything in the middle
+//!    cell; N(0, 1/k) entries put most of it in the two edge cells).
+//! 2. Patterns (paper Eq. 4, official `reward_shaping`): the pattern at step t is the
+//!    `step = k` abstract states `s_t .. s_{t+k-1}`, looking forward, and it revises
+//!    `r_t`. Patterns exist for `t < T - k`, as in the official loop, so the last k
+//!    steps of an episode keep their reward. Keys are 64-bit hashes of the states
+//!    (*integers, not the official strings).
+//! 3. Scoring against the past (paper Eq. 5-6): a pattern's score is the mean
+//!    undiscounted return of the earlier episodes that visited it, min-max
+//!    normalised by return bounds `[lo, hi]` and clipped to [0, 1]. The revision is
+//!    `r_hat_t = r_t + w (score(pattern_t) - mean score)`, where the mean score is
+//!    over the table's entries. Everything is read from the table **as it stood
+//!    before this episode**, so an episode's own return never changes its own
+//!    revision. A pattern not in the table is left unrevised, as in the official
+//!    `handle_pattern`. With `hi == lo` every score is 0.5.
+//!    *The official code stores each entry's score when the entry is written and
+//!    averages those stored scores; here scores are computed from the current
+//!    bounds when read, so old entries are rescored as the bounds widen.
+//!    *The official bounds start at [0, 1000] and widen; here they start at the
+//!    first episode's return and widen, since this env's returns are tens per
+//!    episode, which the fixed start would score near 0.
+//! 4. Only then does the episode enter the table: each distinct pattern of it gets
+//!    the episode's return once (*the official code adds it once per occurrence for
+//!    patterns already in the table, and overwrites new patterns that occur twice),
+//!    and the bounds widen to include the return.
+//! 5. The weight: the official scripts revise by `10 epsilon` with epsilon 0.1 to
+//!    0.4 on MuJoCo rewards of about 1 to 10 per step, so w is about 0.3 times a
+//!    typical per-step reward. The default `w = 0.01` applies that ratio to this
+//!    env's per-step rewards of about 0.03 Mbit/J (`docs/model.md` has the sweep).
+//! 6. Units: the revision is in the units of the raw reward. A learner that scales
+//!    its rewards must scale the revision the same way: [`crate::Trainer`]
+//!    multiplies each step's revision by the factor its reward was scaled by.
+//! 7. The table holds at most `max_patterns` entries. When full, the least recently
 //!    visited tenth is evicted (ties broken by key), so memory stays bounded at
-//!    about `max_patterns * 40` bytes.
-//! 7. For PPO, rewards are revised per finished episode before GAE; an episode still
-//!    running at the end of a rollout keeps its raw rewards (*: the official code is
-//!    off-policy and revises replayed episodes).
+//!    about `max_patterns * 40` bytes (*the official table is unbounded).
+//! 8. For PPO, rewards are revised per finished episode before GAE (*the official
+//!    code is off-policy and revises replayed episodes). An episode still running at
+//!    the end of a rollout keeps its raw rewards for the steps already trained on.
 
 use crate::error::{RlError, cfg_err};
 use rand::SeedableRng;
@@ -42,7 +65,8 @@ pub struct NecsaConfig {
     pub grid_num: usize,
     /// States per pattern (default 3).
     pub step: usize,
-    /// Revision weight w (default 0.2 = 10 x the official epsilon 0.02).
+    /// Revision weight w, in reward units (default 0.01: about 0.3 times a typical
+    /// per-step reward of this env, the official ratio; see the module docs).
     pub weight: f64,
     /// Project `[obs, action]` to this many dimensions first (default none).
     pub proj_dim: Option<usize>,
@@ -61,7 +85,7 @@ impl Default for NecsaConfig {
         Self {
             grid_num: 5,
             step: 3,
-            weight: 0.2,
+            weight: 0.01,
             proj_dim: None,
             low: -1.0,
             high: 1.0,
@@ -121,14 +145,22 @@ pub struct NecsaState {
 ///
 /// ```
 /// use airis_rl::necsa::{Necsa, NecsaConfig};
-/// let mut n = Necsa::new(NecsaConfig { step: 1, ..Default::default() }, 1, 1).unwrap();
-/// // Episode A (return 2) visits state 0; episode B (return 0) visits state 1.
-/// let mut ra = vec![2.0];
-/// n.revise_episode(&[-0.9], &[-0.9], &mut ra);
-/// let mut rb = vec![0.0];
-/// n.revise_episode(&[0.9], &[0.9], &mut rb);
+/// let cfg = NecsaConfig { step: 1, weight: 1.0, ..Default::default() };
+/// let mut n = Necsa::new(cfg, 1, 1).unwrap();
+/// // Two-step episodes; a one-state pattern revises the first step only.
+/// // Episode A (return 2) starts in state "low"; episode B (return 0) in "high".
+/// let mut ra = vec![1.0, 1.0];
+/// n.revise_episode(&[-0.9, 0.0], &[-0.9, 0.0], &mut ra);
+/// assert_eq!(ra, vec![1.0, 1.0]); // an empty table revises nothing
+/// let mut rb = vec![0.0, 0.0];
+/// n.revise_episode(&[0.9, 0.0], &[0.9, 0.0], &mut rb);
+/// assert_eq!(rb, vec![0.0, 0.0]); // "high" was unseen: left unrevised
 /// assert_eq!(n.score_of_state(&[-0.9], &[-0.9]), Some(1.0));
 /// assert_eq!(n.score_of_state(&[0.9], &[0.9]), Some(0.0));
+/// // Episode C starts in "low": score 1 against a mean score of 0.5.
+/// let mut rc = vec![0.0, 0.0];
+/// n.revise_episode(&[-0.9, 0.0], &[-0.9, 0.0], &mut rc);
+/// assert_eq!(rc, vec![0.5, 0.0]);
 /// ```
 #[derive(Debug, Clone)]
 pub struct Necsa {
@@ -159,7 +191,8 @@ impl Necsa {
         let in_dim = obs_dim + act_dim;
         let proj = cfg.proj_dim.map(|k| {
             let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
-            let s = 1.0 / (k as f64).sqrt();
+            // N(0, 1/n): a projected coordinate keeps the spread of one input coordinate.
+            let s = 1.0 / (in_dim as f64).sqrt();
             (0..k * in_dim)
                 .map(|_| s * <StandardNormal as Distribution<f64>>::sample(&StandardNormal, &mut rng))
                 .collect()
@@ -259,8 +292,8 @@ impl Necsa {
         self.table.get(&key).map(|e| (e.sum / e.count as f64, e.count))
     }
 
-    /// The pattern keys of an episode (`obs` `[T * O]`, `actions` `[T * A]`), one
-    /// per step from `step - 1` on.
+    /// The pattern keys of an episode (`obs` `[T * O]`, `actions` `[T * A]`): key `t`
+    /// is the pattern `s_t .. s_{t+k-1}`, for `t < T - k` (the last `k` steps have none).
     pub fn episode_patterns(&mut self, obs: &[f32], actions: &[f32]) -> Vec<u64> {
         let (od, ad) = (self.obs_dim, self.in_dim - self.obs_dim);
         let n = obs.len().checked_div(od).unwrap_or_else(|| actions.len() / ad.max(1));
@@ -270,23 +303,34 @@ impl Necsa {
             self.states.push(s);
         }
         let k = self.cfg.step;
-        (0..n).filter(|&t| t + 1 >= k).map(|t| Self::pattern_key(&self.states[t + 1 - k..=t])).collect()
+        (0..n.saturating_sub(k)).map(|t| Self::pattern_key(&self.states[t..t + k])).collect()
     }
 
-    /// Updates the table with one finished episode (`obs` `[T * O]`, `actions`
-    /// `[T * A]`, raw `rewards` `[T]`), then revises `rewards` in place.
+    /// Revises one finished episode's raw `rewards` `[T]` in place (`obs` `[T * O]`,
+    /// `actions` `[T * A]`) against the table as it stood before the episode, then
+    /// enters the episode (its raw return) into the table.
     pub fn revise_episode(&mut self, obs: &[f32], actions: &[f32], rewards: &mut [f32]) {
         let ret: f64 = rewards.iter().map(|r| *r as f64).sum();
+        let keys = self.episode_patterns(obs, actions);
+        // 1. Score against the past: unseen patterns keep their reward.
+        if self.cfg.weight != 0.0 && !self.table.is_empty() {
+            let mean = self.mean_score();
+            for (t, key) in keys.iter().enumerate() {
+                if let Some(e) = self.table.get(key) {
+                    rewards[t] += (self.cfg.weight * (self.score(e) - mean)) as f32;
+                }
+            }
+        }
+        // 2. Then enter the episode, once per distinct pattern.
         self.episodes += 1;
         self.lo = self.lo.min(ret);
         self.hi = self.hi.max(ret);
-        let keys = self.episode_patterns(obs, actions);
+        let ep = self.episodes;
         let mut seen = std::collections::HashSet::with_capacity(keys.len());
         for &key in &keys {
             if !seen.insert(key) {
                 continue;
             }
-            let ep = self.episodes;
             match self.table.get_mut(&key) {
                 Some(e) => {
                     let old = e.sum / e.count as f64;
@@ -303,17 +347,6 @@ impl Necsa {
         }
         if self.table.len() > self.cfg.max_patterns {
             self.evict();
-        }
-        if self.cfg.weight == 0.0 {
-            return;
-        }
-        let mean = self.mean_score();
-        let offset = self.cfg.step - 1;
-        for (i, key) in keys.iter().enumerate() {
-            if let Some(e) = self.table.get(key) {
-                let sc = self.score(e);
-                rewards[i + offset] += (self.cfg.weight * (sc - mean)) as f32;
-            }
         }
     }
 

@@ -72,6 +72,12 @@ impl RewardScaler {
         if done {
             self.ret[e] = 0.0;
         }
-        (r / (self.stats.var[0] + 1e-8).sqrt()).clamp(-10.0, 10.0)
+        (r * self.factor()).clamp(-10.0, 10.0)
+    }
+
+    /// The factor the last [`RewardScaler::scale`] multiplied by, `1 / sqrt(var(G) +
+    /// 1e-8)` (1 when disabled); a reward revision is scaled by it too.
+    pub fn factor(&self) -> f64 {
+        if self.enabled { 1.0 / (self.stats.var[0] + 1e-8).sqrt() } else { 1.0 }
     }
 }

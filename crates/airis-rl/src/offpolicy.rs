@@ -20,7 +20,7 @@
 //!    to `[-5, 2]` (CleanRL); log-probability with the stable tanh correction
 //!    `log pi(a) = log N(u) - sum 2 (ln 2 - u - softplus(-2 u))`; twin critics; target
 //!    `min(Q1', Q2') - alpha log pi(a'|s')`; automatic entropy tuning towards
-//!    `-A` with `alpha = exp(log_alpha)` learned by Adam (a scalar, on the CPU).
+//!    `A x target_entropy_per_dim` (default `-A`) with `alpha = exp(log_alpha)` learned by Adam (a scalar, on the CPU).
 //! 5. Networks: ReLU MLPs (rl-zoo: 256 x 256 for SAC, 400 x 300 for TD3 and DDPG),
 //!    initialised from the seeded RNG like the PPO networks.
 //! 6. Critic targets are computed on the inner (graph-free) device with the target
@@ -114,6 +114,10 @@ pub struct OffPolicyConfig {
     pub autotune: bool,
     /// SAC initial alpha.
     pub alpha_init: f64,
+    /// SAC target entropy per action dimension, in nats: the tuned alpha drives the
+    /// policy's entropy towards `A x target_entropy_per_dim` (default -1, i.e. `-A`,
+    /// SAC's heuristic).
+    pub target_entropy_per_dim: f64,
 }
 
 impl Default for OffPolicyConfig {
@@ -147,6 +151,7 @@ impl OffPolicyConfig {
             noise_clip: 0.5,
             autotune: true,
             alpha_init: 1.0,
+            target_entropy_per_dim: -1.0,
         }
     }
 
@@ -174,6 +179,9 @@ impl OffPolicyConfig {
         pos("actor_lr", self.actor_lr)?;
         pos("critic_lr", self.critic_lr)?;
         pos("alpha_init", self.alpha_init)?;
+        if !self.target_entropy_per_dim.is_finite() {
+            return Err(cfg_err("target_entropy_per_dim", format!("{}: must be finite", self.target_entropy_per_dim)));
+        }
         for (f, v) in [
             ("exploration_noise", self.exploration_noise),
             ("target_noise", self.target_noise),
@@ -313,11 +321,12 @@ impl OffPolicyAgent {
         (0..a).map(|i| rescale(&self.space, i, (out[i] as f64).tanh())).collect()
     }
 
-    /// Mean return of `episodes` deterministic episodes, reset with `seed + k`.
+    /// Mean return of `episodes` deterministic episodes, episode `k` reset with
+    /// `child_seed(seed, Evaluation, k)`.
     pub fn evaluate<E: Env>(&self, env: &mut E, episodes: usize, seed: u64) -> Result<Vec<f64>, EnvError> {
         let mut out = Vec::with_capacity(episodes);
         for k in 0..episodes {
-            let (o, _) = env.reset(Some(seed.wrapping_add(k as u64)));
+            let (o, _) = env.reset(Some(airis_env::child_seed(seed, airis_env::SeedPurpose::Evaluation, k as u64)));
             let mut obs = o.to_vec();
             let mut ret = 0.0;
             loop {
@@ -558,7 +567,7 @@ impl<E: Env> OffPolicy<E> {
                     self.actor = self.actor_opt.step(self.cfg.actor_lr, actor, grads);
                     if self.cfg.autotune {
                         // d/d log_alpha of -(log_alpha (log pi + target_entropy)).mean()
-                        let target = -(ad as f64);
+                        let target = self.cfg.target_entropy_per_dim * ad as f64;
                         let g = -lp.iter().map(|l| *l as f64 + target).sum::<f64>() / lp.len() as f64;
                         let mut la = self.log_alpha;
                         self.alpha_opt.step(&mut la, g, self.cfg.critic_lr);
@@ -589,14 +598,18 @@ impl<E: Env> OffPolicy<E> {
 
     /// Trains to `total_steps` or until a callback stops.
     pub fn run(&mut self, cb: &mut dyn Callback) -> Result<(), RlError> {
-        let (obs0, info) = self.env.reset(Some(self.cfg.seed));
+        let (obs0, info) =
+            self.env.reset(Some(airis_env::child_seed(self.cfg.seed, airis_env::SeedPurpose::TrainEnv, 0)));
         let mut obs = obs0.to_vec();
         let names = info.scalar_names();
         self.log.metric_names = names.clone();
         let mut acc = EpisodeAccumulator::new(names.len());
         let mut next = vec![0.0; obs.len()];
+        let mut clipped = 0usize;
         while self.steps < self.cfg.total_steps {
             let a_norm = self.explore(&obs);
+            // DDPG/TD3 clamp mean + noise to [-1, 1]; an entry at the bound was clipped.
+            clipped += a_norm.iter().any(|v| v.abs() >= 1.0) as usize;
             let space = self.env.action_space().clone();
             let a_env: Vec<f64> = (0..a_norm.len()).map(|i| rescale(&space, i, a_norm[i])).collect();
             let s = self.env.step(&a_env)?;
@@ -614,6 +627,7 @@ impl<E: Env> OffPolicy<E> {
                     ret: rec.ret,
                     length: rec.length,
                     metrics: rec.metric_means,
+                    clipped_frac: std::mem::take(&mut clipped) as f64 / rec.length.max(1) as f64,
                 };
                 let stop = cb.on_episode(&ep, &self.log.metric_names) == Control::Stop;
                 self.log.episodes.push(ep);

@@ -5,7 +5,12 @@
 //!    state-independent parameter (CleanRL, SB3) or, when `state_dependent_std`,
 //!    a second head output clamped to `[-20, 2]`.
 //! 2. Critic: `obs -> tanh MLP -> Linear -> V`, always feed-forward.
-//! 3. Gaussian log-probability `-0.5 sum ((a - mu) / sigma)^2 - sum log sigma - (A/2) ln 2 pi`
+//! 3. Action squashing ([`Squash`]): the Gaussian sample `u` is unbounded; the env
+//!    gets `clip(u)` (CleanRL, SB3's default) or `tanh(u)` rescaled to the box. The
+//!    tanh density is `N(u) / prod (1 - tanh^2 u)`; its log-Jacobian depends only on
+//!    the stored sample `u`, so it cancels in PPO's ratio and the log-probabilities
+//!    are kept for `u`. The entropy bonus uses the Gaussian's entropy.
+//! 4. Gaussian log-probability `-0.5 sum ((a - mu) / sigma)^2 - sum log sigma - (A/2) ln 2 pi`
 //!    and entropy `sum log sigma + (A/2) ln(2 pi e)`, written by hand (burn has no
 //!    distributions module) and tested against the scalar formula.
 
@@ -33,6 +38,49 @@ pub enum ActorKind {
     Gru,
     /// MLP, then a Mogrifier LSTM cell.
     Mogrifier,
+}
+
+/// How an unbounded Gaussian sample becomes an action inside the Box space.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Squash {
+    /// Clip each entry to `[low, high]` (CleanRL, SB3).
+    #[default]
+    Clip,
+    /// `low + (tanh(u) + 1) / 2 (high - low)`: a tanh-squashed Gaussian.
+    Tanh,
+}
+
+impl Squash {
+    /// Maps the samples `u` (a whole number of actions of `space`) into `space`, in place.
+    ///
+    /// ```
+    /// use airis_env::BoxSpace;
+    /// use airis_rl::policy::Squash;
+    /// let s = BoxSpace::uniform(2, -1.0, 1.0);
+    /// let mut u = [3.0, 0.0];
+    /// Squash::Clip.apply(&mut u, &s);
+    /// assert_eq!(u, [1.0, 0.0]);
+    /// let mut u = [3.0, 0.0];
+    /// Squash::Tanh.apply(&mut u, &s);
+    /// assert!((u[0] - 3f64.tanh()).abs() < 1e-12 && u[1] == 0.0);
+    /// ```
+    pub fn apply(self, u: &mut [f64], space: &airis_env::BoxSpace) {
+        match self {
+            Self::Clip => {
+                for a in u.chunks_mut(space.dim().max(1)) {
+                    space.clip(a);
+                }
+            }
+            Self::Tanh => {
+                let d = space.dim().max(1);
+                for (i, v) in u.iter_mut().enumerate() {
+                    let (lo, hi) = (space.low[i % d], space.high[i % d]);
+                    *v = lo + 0.5 * (v.tanh() + 1.0) * (hi - lo);
+                }
+            }
+        }
+    }
 }
 
 /// Sizes of the actor-critic.

@@ -3,8 +3,9 @@
 //!
 //! Implementation details (numbered as CleanRL's list):
 //! 1. Vectorised envs (`n_envs`), rollouts of `n_steps` per env.
-//! 2. Gaussian policy; actions are sampled unbounded and **clipped** to the action
-//!    space when sent to the env; the unclipped sample is stored for the log-prob.
+//! 2. Gaussian policy; actions are sampled unbounded and **clipped** (default) or
+//!    tanh-squashed (`squash = "tanh"`) into the action space when sent to the env;
+//!    the unbounded sample is stored for the log-prob (see [`crate::policy::Squash`]).
 //! 3. GAE (`gamma`, `gae_lambda`), see [`crate::gae`]. A truncated step adds
 //!    `gamma V(s_final)` to its reward (SB3), so truncation bootstraps and
 //!    termination does not.
@@ -30,7 +31,7 @@ use crate::device::BackendKind;
 use crate::error::{RlError, cfg_err};
 use crate::necsa::NecsaConfig;
 use crate::nn::RnnState;
-use crate::policy::{ActorCritic, ActorKind, PolicySpec, gaussian_entropy, gaussian_log_prob};
+use crate::policy::{ActorCritic, ActorKind, PolicySpec, Squash, gaussian_entropy, gaussian_log_prob};
 use burn::module::{Module, ModuleVisitor, Param};
 use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
 use burn::tensor::{Device, Tensor, TensorData};
@@ -94,6 +95,8 @@ pub struct PpoConfig {
     pub mogrifier_rank: Option<usize>,
     /// Initial log-std (default 0).
     pub log_std_init: f64,
+    /// How a Gaussian sample becomes an env action (default clip).
+    pub squash: Squash,
     /// State-dependent log-std head (default false).
     pub state_dependent_std: bool,
     /// NECSA episodic reward revision (default off).
@@ -130,6 +133,7 @@ impl Default for PpoConfig {
             mogrifier_rounds: 5,
             mogrifier_rank: None,
             log_std_init: 0.0,
+            squash: Squash::Clip,
             state_dependent_std: false,
             necsa: None,
         }

@@ -4,7 +4,7 @@
 //! the RNG; [`train`] runs it to the step budget. Randomness: one `ChaCha8Rng`
 //! seeded from the config's seed draws every action sample and minibatch order;
 //! burn's device seed fixes the network init; copy `i` of the env is reset with
-//! `seed + i`. The same seed therefore gives the same training curve on the same
+//! [`airis_env::child_seed`]`(seed, TrainEnv, i)`. The same seed therefore gives the same training curve on the same
 //! machine (a test says so).
 //!
 //! Checkpoints: for envs that implement [`airis_env::Snapshot`],
@@ -16,7 +16,7 @@ use crate::error::RlError;
 use crate::necsa::{Necsa, NecsaState};
 use crate::nn::RnnState;
 use crate::normalize::{ObsNormalizer, RewardScaler};
-use crate::policy::ActorCritic;
+use crate::policy::{ActorCritic, Squash};
 use crate::ppo::{PpoConfig, PpoLearner, Rollout, UpdateStats, tensor2, to_vec};
 use airis_env::{BoxSpace, Env, EnvError, Snapshot, VecEnv, VecEnvState};
 use burn::module::Module;
@@ -69,6 +69,10 @@ pub struct EpisodeLog {
     pub length: usize,
     /// Per-step means of the env's info scalars (see [`TrainLog::metric_names`]).
     pub metrics: Vec<f64>,
+    /// Fraction of the episode's steps whose sampled action had an entry outside
+    /// the action space, clipped before the env saw it (0 under tanh squashing).
+    #[serde(default)]
+    pub clipped_frac: f64,
 }
 
 /// Everything a training run logged.
@@ -89,16 +93,18 @@ pub struct Agent {
     pub model: ActorCritic,
     /// Frozen observation normaliser.
     pub obs_norm: ObsNormalizer,
-    /// The action space actions are clipped to.
+    /// The action space actions are mapped into.
     pub action_space: BoxSpace,
+    /// How the mean becomes an action (clip or tanh, as in training).
+    pub squash: Squash,
     device: Device,
 }
 
 impl Agent {
-    /// Builds an agent from a model and its normaliser.
-    pub fn new(model: ActorCritic, obs_norm: ObsNormalizer, action_space: BoxSpace) -> Self {
+    /// Builds an agent from a model, its normaliser and its action squashing.
+    pub fn new(model: ActorCritic, obs_norm: ObsNormalizer, action_space: BoxSpace, squash: Squash) -> Self {
         let device = model.devices().first().cloned().unwrap_or_else(Device::flex);
-        Self { model: model.valid(), obs_norm, action_space, device }
+        Self { model: model.valid(), obs_norm, action_space, squash, device }
     }
 
     /// The zero recurrent state, to start an episode with.
@@ -106,24 +112,24 @@ impl Agent {
         RnnState::zeros(1, self.model.rnn_hidden().max(1), &self.device)
     }
 
-    /// The deterministic (mean) action for `obs`, clipped to the action space, and
-    /// the next recurrent state.
+    /// The deterministic (mean) action for `obs`, clipped or squashed into the action
+    /// space, and the next recurrent state.
     pub fn act(&mut self, obs: &[f64], state: RnnState) -> (Vec<f64>, RnnState) {
         let od = obs.len();
         let mut x = vec![0.0f32; od];
         self.obs_norm.apply(obs, false, &mut x);
         let (mean, _, s) = self.model.actor_step(tensor2(x, 1, od, &self.device), state);
         let mut act: Vec<f64> = to_vec(mean).into_iter().map(|m| m as f64).collect();
-        self.action_space.clip(&mut act);
+        self.squash.apply(&mut act, &self.action_space);
         (act, s)
     }
 
     /// Runs `episodes` episodes with the deterministic (mean) policy, resetting with
-    /// `seed + k`; returns each episode's return.
+    /// `child_seed(seed, Evaluation, k)`; returns each episode's return.
     pub fn evaluate<E: Env>(&mut self, env: &mut E, episodes: usize, seed: u64) -> Result<Vec<f64>, EnvError> {
         let mut returns = Vec::with_capacity(episodes);
         for k in 0..episodes {
-            let (obs, _) = env.reset(Some(seed.wrapping_add(k as u64)));
+            let (obs, _) = env.reset(Some(airis_env::child_seed(seed, airis_env::SeedPurpose::Evaluation, k as u64)));
             let mut obs = obs.to_vec();
             let mut state = self.initial_state();
             let mut ret = 0.0;
@@ -149,6 +155,10 @@ struct EpisodeTrace {
     obs: Vec<f32>,
     actions: Vec<f32>,
     rewards: Vec<f32>,
+    /// The factor each step's reward was scaled by (1 without reward scaling), so
+    /// that its NECSA revision is scaled the same way.
+    #[serde(default)]
+    scale: Vec<f32>,
     /// Rollout indices of this episode's steps in the current rollout (the earlier
     /// steps belong to rollouts already trained on). Cleared at each rollout's
     /// start, so checkpoints (taken between rollouts) leave it out.
@@ -172,6 +182,8 @@ struct TrainerState<S> {
     h: Vec<f32>,
     c: Vec<f32>,
     starts: Vec<bool>,
+    #[serde(default)]
+    clip_counts: Vec<usize>,
     venv: VecEnvState<S>,
     /// The caller's data (e.g. how much of its CSV log this state covers).
     user: serde_json::Value,
@@ -195,6 +207,8 @@ pub struct Trainer<E: Env> {
     h: Vec<f32>,
     c: Vec<f32>,
     starts: Vec<bool>,
+    /// Per env copy: steps of the running episode whose sample was clipped.
+    clip_counts: Vec<usize>,
     infer_device: Device,
 }
 
@@ -236,6 +250,7 @@ impl<E: Env> Trainer<E> {
             h: vec![0.0; n * hd],
             c: vec![0.0; n * hd],
             starts: vec![true; n],
+            clip_counts: vec![0; n],
             infer_device,
             venv,
             learner,
@@ -260,7 +275,8 @@ impl<E: Env> Trainer<E> {
 
     /// The current policy as an inference agent.
     pub fn agent(&self) -> Agent {
-        Agent::new(self.learner.model.valid(), self.obs_norm.clone(), self.venv.action_space().clone())
+        let space = self.venv.action_space().clone();
+        Agent::new(self.learner.model.valid(), self.obs_norm.clone(), space, self.learner.cfg.squash)
     }
 
     /// The env copies.
@@ -369,7 +385,11 @@ impl<E: Env> Trainer<E> {
                     &mean[r.clone()],
                     &log_std[r.clone()],
                 ) as f32);
-                space.clip(&mut actions[r]);
+                let out = |((a, lo), hi): ((&f64, &f64), &f64)| a < lo || a > hi;
+                if cfg.squash == Squash::Clip && actions[r.clone()].iter().zip(&space.low).zip(&space.high).any(out) {
+                    self.clip_counts[e] += 1;
+                }
+                cfg.squash.apply(&mut actions[r], &space);
             }
             self.ro.values.extend_from_slice(&values);
             self.venv.step(&actions)?;
@@ -401,6 +421,7 @@ impl<E: Env> Trainer<E> {
                     tr.obs.extend_from_slice(&x[e * od..(e + 1) * od]);
                     tr.actions.extend(actions[e * ad..(e + 1) * ad].iter().map(|v| *v as f32));
                     tr.rewards.push(raw as f32);
+                    tr.scale.push(self.rew.factor() as f32);
                     tr.idx.push(base + e);
                 }
                 if done && let Some(necsa) = &mut self.necsa {
@@ -408,17 +429,22 @@ impl<E: Env> Trainer<E> {
                     let mut revised = tr.rewards.clone();
                     necsa.revise_episode(&tr.obs, &tr.actions, &mut revised);
                     let offset = tr.rewards.len() - tr.idx.len();
+                    // The revision in raw units, scaled as that step's reward was.
                     for (k, &i) in tr.idx.iter().enumerate() {
-                        self.ro.rewards[i] += revised[offset + k] - tr.rewards[offset + k];
+                        let j = offset + k;
+                        self.ro.rewards[i] += (revised[j] - tr.rewards[j]) * tr.scale[j];
                     }
                     tr.obs.clear();
                     tr.actions.clear();
                     tr.rewards.clear();
+                    tr.scale.clear();
                     tr.idx.clear();
                 }
             }
             for rec in self.venv.drain_episodes() {
+                let clipped = std::mem::take(&mut self.clip_counts[rec.env_index]);
                 let ep = EpisodeLog {
+                    clipped_frac: clipped as f64 / rec.length.max(1) as f64,
                     episode: self.log.episodes.len(),
                     steps: self.steps,
                     env_index: rec.env_index,
@@ -471,6 +497,7 @@ impl<E: Snapshot> Trainer<E> {
             h: self.h.clone(),
             c: self.c.clone(),
             starts: self.starts.clone(),
+            clip_counts: self.clip_counts.clone(),
             venv: self.venv.snapshot(),
             user,
         };
@@ -523,6 +550,9 @@ impl<E: Snapshot> Trainer<E> {
         t.h = s.h;
         t.c = s.c;
         t.starts = s.starts;
+        if s.clip_counts.len() == n {
+            t.clip_counts = s.clip_counts;
+        }
         Ok((t, s.user))
     }
 }

@@ -42,7 +42,7 @@ pub struct StudyArgs {
     /// The paper's budget: 3000 episodes per run.
     #[arg(long)]
     pub full: bool,
-    /// Seeds per (variant, scenario): 1..=N.
+    /// Seeds per (variant, scenario): N seeds from the study's first (1..=N).
     #[arg(long, default_value_t = 2)]
     pub seeds: u64,
     /// Parallel runs.
@@ -77,6 +77,38 @@ pub struct StudyDef {
     pub scenarios: Vec<(String, UavIrsConfig)>,
     /// Episodes per run by default.
     pub quick_episodes: usize,
+    /// The first seed: `--seeds N` runs seeds `first_seed ..= first_seed + N - 1`
+    /// (1 for the studies; the tuning grid uses seeds of its own).
+    pub first_seed: u64,
+    /// Scenario label -> the names of the variants that run on it; a scenario not
+    /// listed runs every variant (e.g. multi-user: five algorithms with 5 users,
+    /// EPPO alone with 2 to 4).
+    pub only: Vec<(String, Vec<String>)>,
+}
+
+impl StudyDef {
+    /// A study of `variants` on the paper's single-user scenario, seeds from 1.
+    pub fn single_user(name: &str, variants: Vec<Variant>, quick_episodes: usize) -> Self {
+        Self {
+            name: name.into(),
+            variants,
+            scenarios: vec![("single_user".into(), UavIrsConfig::single_user())],
+            quick_episodes,
+            first_seed: 1,
+            only: vec![],
+        }
+    }
+
+    /// The study's runs for `seeds` seeds of `episodes` episodes: the grid of
+    /// variants x scenarios x seeds, less the pairs that [`StudyDef::only`] leaves out.
+    pub fn runs(&self, seeds: u64, episodes: usize) -> Vec<RunSpec> {
+        let seeds: Vec<u64> = (0..seeds).map(|k| self.first_seed.saturating_add(k)).collect();
+        let keep = |r: &RunSpec| match self.only.iter().find(|(s, _)| *s == r.scenario_name) {
+            Some((_, names)) => names.contains(&r.variant.name),
+            None => true,
+        };
+        grid(&self.variants, &self.scenarios, &seeds, episodes).into_iter().filter(keep).collect()
+    }
 }
 
 /// Episodes per run with `--full`.
@@ -141,8 +173,7 @@ pub fn run_cli(def: &StudyDef, args: &StudyArgs) -> Result<PathBuf, StudyError> 
     }
     let shard = parse_shard(&args.shard)?;
     let dir = args.out.join(&def.name);
-    let seeds: Vec<u64> = (1..=args.seeds).collect();
-    let runs = grid(&def.variants, &def.scenarios, &seeds, episodes);
+    let runs = def.runs(args.seeds, episodes);
     if !args.plot_only {
         let opts = RunOptions {
             out: dir.clone(),

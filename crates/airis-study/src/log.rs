@@ -28,6 +28,12 @@ pub struct EpisodeRow {
     pub fairness: f64,
     /// Fraction of slots with SU-UAV line of sight.
     pub source_los: f64,
+    /// Fraction of slots whose sampled action had an entry outside [-1, 1] (clipped).
+    pub clipped_frac: f64,
+    /// Fraction of slots flown at the full `D_max` (displacement norm capped).
+    pub full_move_frac: f64,
+    /// Mean UAV speed per slot, in m/s.
+    pub speed_m_s: f64,
     /// Each user's mean rate per slot, in Mbit/s.
     pub user_rates_mbps: Vec<f64>,
 }
@@ -51,13 +57,16 @@ impl EpisodeRow {
             penalty: penalty * violations,
             fairness: get("fairness"),
             source_los: get("source_los"),
+            clipped_frac: ep.clipped_frac,
+            full_move_frac: get("full_move"),
+            speed_m_s: get("speed_m_s"),
             user_rates_mbps,
         }
     }
 
     /// The CSV header for `users` users.
     pub fn write_header(w: &mut impl Write, users: usize) -> std::io::Result<()> {
-        write!(w, "episode,steps,return,length,rate_mbps,energy_j,violations,penalty,fairness,source_los")?;
+        write!(w, "{}", FIXED_COLUMNS.join(","))?;
         for u in 0..users {
             write!(w, ",rate_u{u}_mbps")?;
         }
@@ -68,7 +77,7 @@ impl EpisodeRow {
     pub fn write(&self, w: &mut impl Write) -> std::io::Result<()> {
         write!(
             w,
-            "{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{}",
             self.episode,
             self.steps,
             self.ret,
@@ -78,7 +87,10 @@ impl EpisodeRow {
             self.violations,
             self.penalty,
             self.fairness,
-            self.source_los
+            self.source_los,
+            self.clipped_frac,
+            self.full_move_frac,
+            self.speed_m_s
         )?;
         for r in &self.user_rates_mbps {
             write!(w, ",{r}")?;
@@ -86,33 +98,70 @@ impl EpisodeRow {
         writeln!(w)
     }
 
-    /// Reads an `episodes.csv`.
+    /// Reads an `episodes.csv`: the columns of [`FIXED_COLUMNS`] by name (files
+    /// written before the action columns existed read them as NaN), then one
+    /// `rate_u{k}_mbps` column per user.
     pub fn read_all(path: &Path) -> Result<Vec<Self>, String> {
         let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
+        let mut lines = text.lines().enumerate();
+        let header: Vec<&str> = lines.next().map(|(_, h)| h.split(',').collect()).unwrap_or_default();
+        let col = |name: &str| header.iter().position(|h| *h == name);
+        let fixed: Vec<Option<usize>> = FIXED_COLUMNS.iter().map(|n| col(n)).collect();
+        if let Some(k) = fixed[..10].iter().position(Option::is_none) {
+            return Err(format!("line 1: no `{}` column", FIXED_COLUMNS[k]));
+        }
+        let users: Vec<usize> =
+            header.iter().enumerate().filter(|(_, h)| h.starts_with("rate_u")).map(|(i, _)| i).collect();
         let mut rows = Vec::new();
-        for (n, line) in text.lines().enumerate().skip(1) {
+        for (n, line) in lines {
             let v: Result<Vec<f64>, _> = line.split(',').map(str::parse::<f64>).collect();
             let v = v.map_err(|e| format!("line {}: {e}", n + 1))?;
-            if v.len() < 10 {
-                return Err(format!("line {}: {} columns, expected at least 10", n + 1, v.len()));
+            if v.len() != header.len() {
+                return Err(format!("line {}: {} columns, the header has {}", n + 1, v.len(), header.len()));
             }
+            let f = |k: usize| fixed[k].map(|i| v[i]).unwrap_or(f64::NAN);
             rows.push(Self {
-                episode: v[0] as usize,
-                steps: v[1] as usize,
-                ret: v[2],
-                length: v[3] as usize,
-                rate_mbps: v[4],
-                energy_j: v[5],
-                violations: v[6],
-                penalty: v[7],
-                fairness: v[8],
-                source_los: v[9],
-                user_rates_mbps: v[10..].to_vec(),
+                episode: f(0) as usize,
+                steps: f(1) as usize,
+                ret: f(2),
+                length: f(3) as usize,
+                rate_mbps: f(4),
+                energy_j: f(5),
+                violations: f(6),
+                penalty: f(7),
+                fairness: f(8),
+                source_los: f(9),
+                clipped_frac: f(10),
+                full_move_frac: f(11),
+                speed_m_s: f(12),
+                user_rates_mbps: users.iter().map(|&i| v[i]).collect(),
             });
         }
         Ok(rows)
     }
+
+    /// Mean propulsion energy per slot, in joules.
+    pub fn energy_per_slot_j(&self) -> f64 {
+        self.energy_j / self.length.max(1) as f64
+    }
 }
+
+/// The columns of `episodes.csv` before the per-user rates.
+pub const FIXED_COLUMNS: [&str; 13] = [
+    "episode",
+    "steps",
+    "return",
+    "length",
+    "rate_mbps",
+    "energy_j",
+    "violations",
+    "penalty",
+    "fairness",
+    "source_los",
+    "clipped_frac",
+    "full_move_frac",
+    "speed_m_s",
+];
 
 /// One slot of an evaluation trajectory.
 #[derive(Debug, Clone, PartialEq)]

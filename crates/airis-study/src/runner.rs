@@ -216,7 +216,7 @@ pub fn run_one(
     let wall_s = wall_before + t0.elapsed().as_secs_f64();
     // One deterministic evaluation episode of the final policy, recorded step by step.
     let mut env = UavIrsEnv::new(env_cfg)?;
-    let (obs, info) = env.reset(Some(spec.seed.wrapping_add(1_000_000)));
+    let (obs, info) = env.reset(Some(airis_env::child_seed(spec.seed, airis_env::SeedPurpose::Evaluation, 0)));
     let mut rows = vec![TrajectoryRow::from_info(0, 0.0, info)];
     let mut obs = obs.to_vec();
     let mut eval_return = 0.0;

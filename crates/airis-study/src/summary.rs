@@ -26,11 +26,13 @@ fn mean_std(v: &[f64]) -> (f64, f64) {
 /// The table: for each variant, over seeds, the mean of each metric over each
 /// seed's last `last` episodes, as `mean ± std` (std across seeds).
 pub fn table(inputs: &[SummaryInput], last: usize) -> String {
-    let metrics: [Metric; 6] = [
+    let metrics: [Metric; 8] = [
         ("return", |r| r.ret),
         ("rate (Mbit/s)", |r| r.rate_mbps),
-        ("energy (kJ/episode)", |r| r.energy_j / 1e3),
+        ("energy (J/slot)", |r| r.energy_per_slot_j()),
         ("violations/episode", |r| r.violations),
+        ("speed (m/s)", |r| r.speed_m_s),
+        ("clipped fraction", |r| r.clipped_frac),
         ("fairness", |r| r.fairness),
         ("SU LoS fraction", |r| r.source_los),
     ];

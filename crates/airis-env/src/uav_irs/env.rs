@@ -53,6 +53,13 @@ pub struct UavIrsInfo {
     pub energy_j: f64,
     /// Whether the move was clipped at the flight box.
     pub violation: bool,
+    /// Whether the displacement was scaled to the full `D_max` (paper C1:
+    /// `||a_{0..3}|| > 1` after clipping).
+    #[serde(default)]
+    pub full_move: bool,
+    /// The UAV's speed over the slot, in m/s (displacement actually flown / t_d).
+    #[serde(default)]
+    pub speed_m_s: f64,
     /// Jain's index over the users' rates.
     pub fairness: f64,
     /// The reward's rate term `xi sum R / E`, in Mbit/s per joule.
@@ -68,10 +75,11 @@ pub struct UavIrsInfo {
 
 impl StepInfo for UavIrsInfo {
     fn scalar_names(&self) -> Vec<String> {
-        let mut v: Vec<String> = ["rate_sum_mbps", "energy_j", "violation", "fairness", "source_los"]
-            .iter()
-            .map(|s| s.to_string())
-            .collect();
+        let mut v: Vec<String> =
+            ["rate_sum_mbps", "energy_j", "violation", "fairness", "source_los", "full_move", "speed_m_s"]
+                .iter()
+                .map(|s| s.to_string())
+                .collect();
         v.extend((0..self.rates_mbps.len()).map(|u| format!("rate_u{u}_mbps")));
         v
     }
@@ -82,7 +90,9 @@ impl StepInfo for UavIrsInfo {
         out[2] = self.violation as u8 as f64;
         out[3] = self.fairness;
         out[4] = self.source_los as u8 as f64;
-        for (o, r) in out[5..].iter_mut().zip(&self.rates_mbps) {
+        out[5] = self.full_move as u8 as f64;
+        out[6] = self.speed_m_s;
+        for (o, r) in out[7..].iter_mut().zip(&self.rates_mbps) {
             *o = *r;
         }
     }
@@ -159,6 +169,8 @@ impl UavIrsEnv {
             source_los: false,
             energy_j: 0.0,
             violation: false,
+            full_move: false,
+            speed_m_s: 0.0,
             fairness: 0.0,
             rate_term: 0.0,
             uav_m: [0.0; 3],
@@ -295,6 +307,8 @@ impl Env for UavIrsEnv {
         self.info.source_los = false;
         self.info.energy_j = 0.0;
         self.info.violation = false;
+        self.info.full_move = false;
+        self.info.speed_m_s = 0.0;
         self.info.fairness = 0.0;
         self.info.rate_term = 0.0;
         for p in &mut self.info.phases {
@@ -313,7 +327,8 @@ impl Env for UavIrsEnv {
         // 1. Move the UAV (C1), clip to the box.
         let mut a = [action[0].clamp(-1.0, 1.0), action[1].clamp(-1.0, 1.0), action[2].clamp(-1.0, 1.0)];
         let norm = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
-        if norm > 1.0 {
+        let full_move = norm > 1.0;
+        if full_move {
             a.iter_mut().for_each(|v| *v /= norm);
         }
         let d = cfg.max_displacement_m;
@@ -382,6 +397,8 @@ impl Env for UavIrsEnv {
         self.info.source_los = !source_blocked;
         self.info.energy_j = energy_j;
         self.info.violation = violation;
+        self.info.full_move = full_move;
+        self.info.speed_m_s = flown.norm() / cfg.slot_s;
         self.info.fairness = fairness;
         self.info.rate_term = rate_term;
         self.write_obs();
@@ -455,6 +472,7 @@ impl Snapshot for UavIrsEnv {
         me.rates_mbps.copy_from_slice(&i.rates_mbps);
         me.user_los.copy_from_slice(&i.user_los);
         (me.source_los, me.energy_j, me.violation) = (i.source_los, i.energy_j, i.violation);
+        (me.full_move, me.speed_m_s) = (i.full_move, i.speed_m_s);
         (me.fairness, me.rate_term) = (i.fairness, i.rate_term);
         self.write_obs();
         Ok(())

@@ -1,0 +1,51 @@
+//! Seed sequences: independent child seeds from one root seed.
+//!
+//! A run with seed `s` needs many RNG streams: one per env copy, one per evaluation
+//! episode, one for a random baseline. Deriving them as `s + i` makes streams of
+//! neighbouring runs collide (copy 1 of run `s` would be copy 0 of run `s + 1`).
+//! [`child_seed`] instead hashes `(root, purpose, index)` through SplitMix64's
+//! finaliser (a bijection of 64-bit words), in the spirit of NumPy's `SeedSequence`:
+//! children of different roots, purposes or indices are distinct in practice, and a
+//! test checks that no two `(run, purpose, index)` triples of a large grid share a seed.
+
+/// What a child seed is for; each purpose has its own family of streams.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum SeedPurpose {
+    /// The episode stream of training env copy `index`.
+    TrainEnv,
+    /// Deterministic evaluation episode `index`.
+    Evaluation,
+    /// Episode `index` of a random-policy baseline.
+    Baseline,
+}
+
+impl SeedPurpose {
+    fn tag(self) -> u64 {
+        match self {
+            Self::TrainEnv => 0x7472_6169_6e00_0001,
+            Self::Evaluation => 0x6576_616c_0000_0002,
+            Self::Baseline => 0x6261_7365_0000_0003,
+        }
+    }
+}
+
+/// SplitMix64's finaliser: a bijection of `u64` with full avalanche.
+pub fn splitmix64(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+/// The seed of stream `index` for `purpose` under the run seed `root`.
+///
+/// ```
+/// use airis_env::seeding::{SeedPurpose, child_seed};
+/// let a = child_seed(1, SeedPurpose::TrainEnv, 1);
+/// let b = child_seed(2, SeedPurpose::TrainEnv, 0);
+/// assert_ne!(a, b); // `seed + i` would give both the seed 2
+/// assert_eq!(a, child_seed(1, SeedPurpose::TrainEnv, 1)); // and it is a pure function
+/// ```
+pub fn child_seed(root: u64, purpose: SeedPurpose, index: u64) -> u64 {
+    splitmix64(splitmix64(splitmix64(root) ^ purpose.tag()) ^ index)
+}
