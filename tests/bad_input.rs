@@ -53,7 +53,7 @@ fn cases() -> Vec<Case> {
         ("infinite height", "height_max_m", Box::new(move || city(|c| c.height_max_m = f64::INFINITY))),
         ("min height > max", "height_min_m", Box::new(move || city(|c| c.height_min_m = 90.0))),
         ("empty road grid", "road_x_m", Box::new(move || city(|c| c.road_x_m.clear()))),
-        ("empty city", "buildings_per_block", Box::new(move || city(|c| c.buildings_per_block = 0))),
+        ("too many buildings per block", "buildings_per_block", Box::new(move || city(|c| c.buildings_per_block = 60))),
         (
             "zero-size building",
             "min[0]",
