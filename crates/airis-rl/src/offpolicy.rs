@@ -20,7 +20,8 @@
 //!    to `[-5, 2]` (CleanRL); log-probability with the stable tanh correction
 //!    `log pi(a) = log N(u) - sum 2 (ln 2 - u - softplus(-2 u))`; twin critics; target
 //!    `min(Q1', Q2') - alpha log pi(a'|s')`; automatic entropy tuning towards
-//!    `A x target_entropy_per_dim` (default `-A`) with `alpha = exp(log_alpha)` learned by Adam (a scalar, on the CPU).
+//!    `A x target_entropy_per_dim` (default `-A`) with `alpha = exp(log_alpha)`
+//!    learned by Adam (a scalar, on the CPU).
 //! 5. Networks: ReLU MLPs (rl-zoo: 256 x 256 for SAC, 400 x 300 for TD3 and DDPG),
 //!    initialised from the seeded RNG like the PPO networks.
 //! 6. Critic targets are computed on the inner (graph-free) device with the target

@@ -4,8 +4,8 @@
 //! the RNG; [`train`] runs it to the step budget. Randomness: one `ChaCha8Rng`
 //! seeded from the config's seed draws every action sample and minibatch order;
 //! burn's device seed fixes the network init; copy `i` of the env is reset with
-//! [`airis_env::child_seed`]`(seed, TrainEnv, i)`. The same seed therefore gives the same training curve on the same
-//! machine (a test says so).
+//! [`airis_env::child_seed`]`(seed, TrainEnv, i)`. The same seed therefore gives
+//! the same training curve on the same machine (a test says so).
 //!
 //! Checkpoints: for envs that implement [`airis_env::Snapshot`],
 //! [`Trainer::save_checkpoint`] writes the whole trainer between updates and
@@ -385,8 +385,7 @@ impl<E: Env> Trainer<E> {
                     &mean[r.clone()],
                     &log_std[r.clone()],
                 ) as f32);
-                let out = |((a, lo), hi): ((&f64, &f64), &f64)| a < lo || a > hi;
-                if cfg.squash == Squash::Clip && actions[r.clone()].iter().zip(&space.low).zip(&space.high).any(out) {
+                if cfg.squash == Squash::Clip && !space.contains(&actions[r.clone()]) {
                     self.clip_counts[e] += 1;
                 }
                 cfg.squash.apply(&mut actions[r], &space);
