@@ -1,0 +1,135 @@
+//! Golden logs: every shipped variant config (`configs/*.toml`), and the open-city
+//! scenario, run at a tiny budget with a fixed seed, must write exactly the
+//! `episodes.csv` and `trajectory.csv` recorded in `tests/golden/`.
+//!
+//! The files were recorded before the extension-seams refactor, so the test says that
+//! the refactor (and any later change) kept every learner's behaviour bit for bit.
+//! Re-record deliberately with `AIRIS_BLESS=1 cargo test -p airis-study --test golden`
+//! and name the change in the commit.
+//!
+//! Matrix products dispatch on the CPU's vector units at run time (gemm, pulp), so the
+//! bits can differ between CPU models. `tests/golden/cpu.txt` names the features of the
+//! recording machine: on a machine with the same ones the logs must match bit for bit;
+//! on another the test compares the episodes collected before the first update (the
+//! initial policy and the env only) to 1e-6 relative, and says so.
+
+use airis_env::UavIrsConfig;
+use airis_study::{RunSpec, Variant};
+use indicatif::ProgressBar;
+use std::path::{Path, PathBuf};
+
+const EPISODES: usize = 30;
+const HORIZON: usize = 50;
+const SEED: u64 = 7;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn golden_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
+}
+
+fn cpu_features() -> String {
+    let mut f: Vec<&str> = Vec::new();
+    #[cfg(target_arch = "x86_64")]
+    {
+        for (name, on) in [
+            ("avx512f", std::arch::is_x86_feature_detected!("avx512f")),
+            ("avx2", std::arch::is_x86_feature_detected!("avx2")),
+            ("fma", std::arch::is_x86_feature_detected!("fma")),
+        ] {
+            if on {
+                f.push(name);
+            }
+        }
+    }
+    format!("{} {}", std::env::consts::ARCH, f.join(","))
+}
+
+/// `(file stem, spec)` for every golden case.
+fn cases() -> Vec<(String, RunSpec)> {
+    let short = UavIrsConfig { horizon: HORIZON, ..UavIrsConfig::single_user() };
+    let mut out = Vec::new();
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(root().join("configs"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    paths.sort();
+    for p in paths {
+        let variant = Variant::from_file(&p).unwrap();
+        let stem = p.file_stem().unwrap().to_string_lossy().into_owned();
+        let spec =
+            RunSpec { variant, scenario_name: "golden".into(), scenario: short.clone(), seed: SEED, episodes: EPISODES };
+        out.push((stem, spec));
+    }
+    let open = UavIrsConfig::from_file(root().join("configs/scenarios/open_city.toml")).unwrap();
+    let variant = Variant::from_file(root().join("configs/ppo_pc.toml")).unwrap();
+    let scenario = UavIrsConfig { horizon: HORIZON, ..open };
+    out.push((
+        "open_city_ppo_pc".into(),
+        RunSpec { variant, scenario_name: "open".into(), scenario, seed: SEED, episodes: EPISODES },
+    ));
+    out
+}
+
+fn read(p: &Path) -> String {
+    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+/// The first `n` data rows of a CSV, as numbers.
+fn rows(text: &str, n: usize) -> Vec<Vec<f64>> {
+    text.lines().skip(1).take(n).map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap_or(f64::NAN)).collect()).collect()
+}
+
+fn close(a: &[Vec<f64>], b: &[Vec<f64>]) -> bool {
+    a.len() == b.len()
+        && a.iter().zip(b).all(|(x, y)| {
+            x.len() == y.len() && x.iter().zip(y).all(|(u, v)| (u - v).abs() <= 1e-6 * u.abs().max(v.abs()).max(1.0))
+        })
+}
+
+#[test]
+fn every_shipped_config_reproduces_its_golden_log() {
+    let bless = std::env::var("AIRIS_BLESS").is_ok_and(|v| v == "1");
+    let gdir = golden_dir();
+    let cpu = cpu_features();
+    if bless {
+        std::fs::create_dir_all(&gdir).unwrap();
+        std::fs::write(gdir.join("cpu.txt"), format!("{cpu}\n")).unwrap();
+    }
+    let same_cpu = read(&gdir.join("cpu.txt")).trim() == cpu;
+    if !same_cpu {
+        eprintln!("golden logs were recorded on another CPU ({cpu} here): comparing the pre-update episodes to 1e-6");
+    }
+    let tmp = std::env::temp_dir().join(format!("airis-golden-{}", std::process::id()));
+    let mut failures = Vec::new();
+    for (stem, spec) in cases() {
+        let dir = tmp.join(&stem);
+        airis_study::run_one(&spec, &dir, &ProgressBar::hidden(), None, 0).unwrap();
+        for file in ["episodes.csv", "trajectory.csv"] {
+            let got = read(&dir.join(file));
+            let path = gdir.join(format!("{stem}.{file}"));
+            if bless {
+                std::fs::write(&path, &got).unwrap();
+                continue;
+            }
+            let want = read(&path);
+            let ok = if same_cpu {
+                got == want
+            } else if file == "episodes.csv" {
+                // PPO collects 24 episodes of 50 slots before its first update; the
+                // off-policy learners start learning after 1000 steps (20 episodes).
+                close(&rows(&got, 20), &rows(&want, 20))
+            } else {
+                true
+            };
+            if !ok {
+                failures.push(format!("{stem}.{file}"));
+            }
+        }
+    }
+    let _ = std::fs::remove_dir_all(&tmp);
+    assert!(failures.is_empty(), "logs differ from tests/golden: {failures:?}");
+}
