@@ -18,7 +18,7 @@ static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 fn weighted(base: &str, w: f64) -> Result<Variant, StudyError> {
     let mut v = airis::variants::get(base)?;
     v.name = format!("{} w{w}", v.name);
-    if let Some(n) = v.ppo.as_mut().and_then(|p| p.necsa.as_mut()) {
+    if let Some(n) = v.learner.ppo_mut().and_then(|p| p.necsa.as_mut()) {
         n.weight = w;
     }
     Ok(v)

@@ -71,7 +71,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Some(p) => Variant::from_file(p)?,
         None => airis::variants::get("ppo_pc")?,
     };
-    let mut cfg = variant.ppo.clone().ok_or("--variant: needs a [ppo] table")?;
+    let mut cfg = variant.learner.ppo().cloned().ok_or("--variant: needs a PPO variant (algo = \"ppo\")")?;
     if let Some(l) = args.log_std_init {
         cfg.log_std_init = l;
     }

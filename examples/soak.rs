@@ -75,7 +75,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     let variant = airis::variants::get("ppo_pc")?;
     let scenario = UavIrsConfig { phase_mode: variant.phase_mode, ..UavIrsConfig::single_user() };
-    let mut cfg = variant.ppo.clone().ok_or("ppo_pc has a [ppo] table")?;
+    let mut cfg = variant.learner.ppo().cloned().ok_or("ppo_pc is a PPO variant")?;
     cfg.total_steps = ppo_episodes * scenario.horizon;
     println!("ppo soak: {ppo_episodes} episodes of PPO+PC");
     let envs = (0..cfg.n_envs).map(|_| UavIrsEnv::new(scenario.clone())).collect::<Result<Vec<_>, _>>()?;

@@ -27,14 +27,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut variants = Vec::new();
     for ls in [0.0, -1.0, -2.0] {
         variants.push(setting("ppo", &format!("PPO ls{ls}"), |v| {
-            if let Some(p) = &mut v.ppo {
+            if let Some(p) = v.learner.ppo_mut() {
                 p.log_std_init = ls;
             }
         })?);
     }
     for (a, h) in [(1.0, -1.0), (0.01, -1.0), (0.01, -2.0)] {
         variants.push(setting("sac", &format!("SAC a{a} h{h}"), |v| {
-            if let Some(o) = &mut v.offpolicy {
+            if let Some(o) = v.learner.offpolicy_mut() {
                 (o.alpha_init, o.target_entropy_per_dim) = (a, h);
             }
         })?);
@@ -42,7 +42,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for base in ["td3", "ddpg"] {
         for n in [0.05, 0.1, 0.3] {
             variants.push(setting(base, &format!("{} n{n}", base.to_uppercase()), |v| {
-                if let Some(o) = &mut v.offpolicy {
+                if let Some(o) = v.learner.offpolicy_mut() {
                     o.exploration_noise = n;
                 }
             })?);

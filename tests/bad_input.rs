@@ -5,7 +5,7 @@ use airis::channel::{ChannelConfig, ChannelModel, PhaseShifts};
 use airis::energy::{PropulsionConfig, PropulsionModel};
 use airis::env::{Env, Pendulum, Snapshot, UavIrsConfig, UavIrsEnv};
 use airis::geom::{Building, City, CityConfig, Point3};
-use airis::rl::{NecsaConfig, OffPolicyAlgo, OffPolicyConfig, PpoConfig, Trainer, checkpoint};
+use airis::rl::{NecsaConfig, OffPolicyConfig, PpoConfig, Trainer, checkpoint};
 use airis::study::{Variant, parse_shard};
 
 /// `(name, what the message must contain, the case)`; a case returns the error
@@ -141,15 +141,15 @@ fn cases() -> Vec<Case> {
             "necsa.grid_num",
             Box::new(move || ppo(|c| c.necsa = Some(NecsaConfig { grid_num: 0, ..Default::default() }))),
         ),
-        (
-            "SAC tau 0",
-            "tau",
-            Box::new(|| err(OffPolicyConfig { tau: 0.0, ..OffPolicyConfig::pendulum(OffPolicyAlgo::Sac) }.validate())),
-        ),
+        ("SAC tau 0", "tau", Box::new(|| err(OffPolicyConfig { tau: 0.0, ..OffPolicyConfig::pendulum() }.validate()))),
         (
             "unknown variant field",
             "unknown field",
-            Box::new(|| err(Variant::from_toml_str("name = \"x\"\nphase_mode = \"control\"\nfoo = 1\n[ppo]\n"))),
+            Box::new(|| {
+                err(Variant::from_toml_str(
+                    "name = \"x\"\nphase_mode = \"control\"\nfoo = 1\n[learner]\nalgo = \"ppo\"\n",
+                ))
+            }),
         ),
         ("bad shard", "--shard", Box::new(|| err(parse_shard("3/2")))),
         ("checkpoint missing", "state.json", Box::new(|| err(checkpoint::load("/nonexistent/ckpt", None)))),

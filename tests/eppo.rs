@@ -16,7 +16,7 @@ impl Callback for AllFinite {
 fn eppo_trains_end_to_end_without_nan_and_beats_a_random_policy() {
     let variant = airis::variants::get("eppo").unwrap();
     let scenario = UavIrsConfig { phase_mode: variant.phase_mode, ..UavIrsConfig::single_user() };
-    let mut cfg = variant.ppo.clone().unwrap();
+    let mut cfg = variant.learner.ppo().cloned().unwrap();
     cfg.seed = 3;
     cfg.total_steps = 240 * 300; // 240 episodes
     let envs = (0..cfg.n_envs).map(|_| UavIrsEnv::new(scenario.clone()).unwrap()).collect();

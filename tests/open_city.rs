@@ -30,7 +30,7 @@ fn means(eps: &[EpisodeLog], names: &[String]) -> (f64, f64, f64) {
 
 #[test]
 fn ppo_pc_learns_to_fly_slowly_in_an_open_city() {
-    let shipped = airis::variants::get("ppo_pc").unwrap().ppo.unwrap();
+    let shipped = airis::variants::get("ppo_pc").unwrap().learner.ppo().cloned().unwrap();
     let (eps, names) = train(PpoConfig { seed: 1, ..shipped.clone() }, 300);
     let (r0, e0, v0) = means(&eps[..4], &names);
     let (r1, e1, v1) = means(&eps[eps.len() - 50..], &names);

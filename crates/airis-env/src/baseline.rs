@@ -17,18 +17,12 @@ use rand_chacha::ChaCha8Rng;
 pub fn random_policy_return<E: Env>(env: &mut E, episodes: usize, seed: u64) -> Result<f64, EnvError> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let space = env.action_space().clone();
-    let mut a = vec![0.0; space.dim()];
     let mut total = 0.0;
     for k in 0..episodes {
-        env.reset(Some(crate::seeding::child_seed(seed, crate::seeding::SeedPurpose::Baseline, k as u64)));
-        loop {
-            space.sample_into(&mut rng, &mut a);
-            let s = env.step(&a)?;
-            total += s.reward;
-            if s.done() {
-                break;
-            }
-        }
+        let reset = crate::seeding::child_seed(seed, crate::seeding::SeedPurpose::Baseline, k as u64);
+        let out =
+            crate::run_episode(env, Some(reset), |_, a| space.sample_into(&mut rng, a), |_, _| Ok::<(), EnvError>(()))?;
+        total += out.ret;
     }
     Ok(total / episodes.max(1) as f64)
 }

@@ -23,6 +23,7 @@
 //! - [`space`] — [`BoxSpace`].
 //! - [`vector`] — [`VecEnv`].
 //! - [`check`] — [`check_env`].
+//! - [`episode`] — [`run_episode`], the one episode loop of every evaluation.
 //! - [`wrappers`] — time limit, normalisation, action rescale, episode statistics.
 //! - [`pendulum`] — Pendulum-v1.
 //! - [`seeding`] — child seeds from a run seed (no colliding `seed + i` streams).
@@ -32,6 +33,7 @@
 pub mod baseline;
 pub mod check;
 pub mod env;
+pub mod episode;
 pub mod error;
 pub mod pendulum;
 pub mod seeding;
@@ -44,6 +46,7 @@ pub mod wrappers;
 pub use baseline::random_policy_return;
 pub use check::{CheckError, CheckReport, check_env};
 pub use env::{Env, NoInfo, Step, StepInfo};
+pub use episode::{EpisodeOutcome, run_episode};
 pub use error::EnvError;
 pub use pendulum::{Pendulum, PendulumState};
 pub use seeding::{SeedPurpose, child_seed};

@@ -6,7 +6,8 @@
 //! Run: `cargo run --release -p airis-rl --example offpolicy_pendulum -- --algo sac [--steps N] [--seed S] [--device flex|ndarray] [--learning-starts N]`
 
 use airis_env::Pendulum;
-use airis_rl::{BackendKind, NoCallback, OffPolicy, OffPolicyAlgo, OffPolicyConfig};
+use airis_rl::{AlgoConfig, BackendKind, NoCallback, OffPolicyConfig, evaluate};
+use clap::Parser;
 use std::time::Instant;
 
 // mimalloc keeps freed tensor buffers for reuse; glibc's malloc unmaps the large
@@ -14,48 +15,58 @@ use std::time::Instant;
 #[global_allocator]
 static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
-fn arg(name: &str) -> Option<String> {
-    let args: Vec<String> = std::env::args().collect();
-    args.iter().position(|a| a == name).and_then(|i| args.get(i + 1).cloned())
+/// DDPG, TD3 or SAC on Pendulum-v1 with rl-zoo's settings.
+#[derive(Debug, Parser)]
+struct Args {
+    /// The algorithm.
+    #[arg(long, default_value = "sac", value_parser = ["sac", "td3", "ddpg"])]
+    algo: String,
+    /// Env steps.
+    #[arg(long, default_value_t = 20_000)]
+    steps: usize,
+    /// Seed.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Backend: flex or ndarray.
+    #[arg(long, default_value = "flex")]
+    device: String,
+    /// Uniform-random warm-up steps (rl-zoo's TD3 and DDPG Pendulum settings use 10000).
+    #[arg(long)]
+    learning_starts: Option<usize>,
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let algo = match arg("--algo").as_deref().unwrap_or("sac") {
-        "sac" => OffPolicyAlgo::Sac,
-        "td3" => OffPolicyAlgo::Td3,
-        "ddpg" => OffPolicyAlgo::Ddpg,
-        other => return Err(format!("--algo {other}: expected sac, td3 or ddpg").into()),
+    let args = Args::parse();
+    let base = if args.algo == "sac" { OffPolicyConfig::pendulum() } else { OffPolicyConfig::pendulum_td3() };
+    let cfg = OffPolicyConfig {
+        total_steps: args.steps,
+        seed: args.seed,
+        backend: BackendKind::parse(&args.device)?,
+        learning_starts: args.learning_starts.unwrap_or(base.learning_starts),
+        ..base
     };
-    let mut cfg = OffPolicyConfig::pendulum(algo);
-    if let Some(s) = arg("--steps") {
-        cfg.total_steps = s.parse().map_err(|e| format!("--steps {s}: {e}"))?;
-    }
-    if let Some(s) = arg("--seed") {
-        cfg.seed = s.parse().map_err(|e| format!("--seed {s}: {e}"))?;
-    }
-    if let Some(s) = arg("--device") {
-        cfg.backend = BackendKind::parse(&s)?;
-    }
-    // rl-zoo's TD3 and DDPG Pendulum settings warm up for 10k random steps.
-    if let Some(s) = arg("--learning-starts") {
-        cfg.learning_starts = s.parse().map_err(|e| format!("--learning-starts {s}: {e}"))?;
-    }
+    let algo = match args.algo.as_str() {
+        "td3" => AlgoConfig::Td3(cfg.clone()),
+        "ddpg" => AlgoConfig::Ddpg(cfg.clone()),
+        _ => AlgoConfig::Sac(cfg.clone()),
+    };
     let t0 = Instant::now();
-    let mut learner = OffPolicy::new(Pendulum::new(), cfg.clone())?;
-    learner.run(&mut NoCallback)?;
+    let mut learner = algo.build(vec![Pendulum::new()])?;
+    airis_rl::learner::run(learner.as_mut(), &mut NoCallback)?;
     let wall = t0.elapsed().as_secs_f64();
-    let updates = learner.updates();
-    let eval = learner.agent().evaluate(&mut Pendulum::new(), 10, 10_000)?;
+    let steps = learner.steps();
+    let updates = steps.saturating_sub(cfg.learning_starts.saturating_sub(1));
+    let eval = evaluate(learner.policy().as_mut(), &mut Pendulum::new(), 10, 10_000)?;
     let mean = eval.iter().sum::<f64>() / eval.len() as f64;
     println!(
-        "{:?} pendulum: backend {:?} seed {} steps {} (gradient steps {}) wall {:.1} s => {:.0} env steps/s, {:.0} gradient steps/s; eval mean (10 eps, deterministic) {:.1}",
-        algo,
+        "{} pendulum: backend {:?} seed {} steps {} (gradient steps {}) wall {:.1} s => {:.0} env steps/s, {:.0} gradient steps/s; eval mean (10 eps, deterministic) {:.1}",
+        algo.name(),
         cfg.backend,
         cfg.seed,
-        learner.steps(),
+        steps,
         updates,
         wall,
-        learner.steps() as f64 / wall,
+        steps as f64 / wall,
         updates as f64 / wall,
         mean
     );

@@ -1,7 +1,8 @@
-//! Checkpoints: the learner's model and optimiser in burn's burnpack format, plus a
-//! JSON state file, written atomically and verified on load.
+//! Checkpoints: written atomically and verified on load.
 //!
-//! Layout of a checkpoint directory:
+//! Layout of a PPO checkpoint directory (the off-policy layout is in
+//! [`crate::offpolicy::OffPolicy::save_checkpoint`]; both share the atomic write and the
+//! checksum below):
 //! - `model.bpk`: `ActorCritic::save_file` (burnpack);
 //! - `optim.bpk`: the Adam state (`ModuleOptimizer::save`);
 //! - `state.json`: format version, the config, the network dimensions, caller
@@ -44,17 +45,70 @@ fn fnv1a(h: u64, bytes: &[u8]) -> u64 {
     bytes.iter().fold(h, |h, b| (h ^ *b as u64).wrapping_mul(0x100_0000_01b3))
 }
 
-fn err(path: &Path, reason: impl Into<String>) -> RlError {
+pub(crate) fn err(path: &Path, reason: impl Into<String>) -> RlError {
     RlError::Checkpoint { path: path.display().to_string(), reason: reason.into() }
 }
 
 fn checksum(model: &[u8], optim: &[u8], cfg: &str, extra: &str) -> u64 {
+    checksum_parts(&[model, optim, cfg.as_bytes(), extra.as_bytes()])
+}
+
+/// FNV-1a 64 over each part's length and bytes, in order.
+pub(crate) fn checksum_parts(parts: &[&[u8]]) -> u64 {
     let mut h = 0xcbf2_9ce4_8422_2325;
-    for part in [model, optim, cfg.as_bytes(), extra.as_bytes()] {
+    for part in parts {
         h = fnv1a(h, &(part.len() as u64).to_le_bytes());
         h = fnv1a(h, part);
     }
     h
+}
+
+/// Writes a checkpoint directory atomically: `write` fills `<dir>.tmp`, which then
+/// replaces `dir` by two renames (the old copy is `<dir>.old` in between), so one
+/// complete checkpoint always exists.
+pub(crate) fn write_atomic(dir: &Path, write: impl FnOnce(&Path) -> Result<(), RlError>) -> Result<(), RlError> {
+    let tmp = PathBuf::from(format!("{}.tmp", dir.display()));
+    let old = PathBuf::from(format!("{}.old", dir.display()));
+    // A save cut between its two renames left the good copy in `.old`: put it back.
+    if latest(dir) == old {
+        let _ = std::fs::remove_dir_all(dir);
+        std::fs::rename(&old, dir).map_err(|e| err(dir, e.to_string()))?;
+    }
+    let _ = std::fs::remove_dir_all(&tmp);
+    std::fs::create_dir_all(&tmp).map_err(|e| err(&tmp, e.to_string()))?;
+    write(&tmp)?;
+    let _ = std::fs::remove_dir_all(&old);
+    if dir.exists() {
+        std::fs::rename(dir, &old).map_err(|e| err(dir, e.to_string()))?;
+    }
+    std::fs::rename(&tmp, dir).map_err(|e| err(dir, e.to_string()))?;
+    let _ = std::fs::remove_dir_all(&old);
+    Ok(())
+}
+
+/// Appends `xs` as a little-endian `u64` length and `f32` values.
+pub(crate) fn put_f32s(buf: &mut Vec<u8>, xs: &[f32]) {
+    buf.extend_from_slice(&(xs.len() as u64).to_le_bytes());
+    buf.reserve(4 * xs.len());
+    for x in xs {
+        buf.extend_from_slice(&x.to_le_bytes());
+    }
+}
+
+/// Reads what [`put_f32s`] wrote at `*pos`, advancing it; `None` if the bytes end early.
+pub(crate) fn get_f32s(bytes: &[u8], pos: &mut usize) -> Option<Vec<f32>> {
+    let n = get_u64(bytes, pos)? as usize;
+    let end = pos.checked_add(n.checked_mul(4)?)?;
+    let body = bytes.get(*pos..end)?;
+    *pos = end;
+    Some(body.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect())
+}
+
+/// Reads a little-endian `u64` at `*pos`, advancing it.
+pub(crate) fn get_u64(bytes: &[u8], pos: &mut usize) -> Option<u64> {
+    let b = bytes.get(*pos..*pos + 8)?;
+    *pos += 8;
+    Some(u64::from_le_bytes(b.try_into().ok()?))
 }
 
 /// Saves `learner` and the caller's `extra` state to `dir`, atomically.
@@ -66,39 +120,24 @@ pub fn save(
     extra: serde_json::Value,
 ) -> Result<(), RlError> {
     let dir = dir.as_ref();
-    let tmp = PathBuf::from(format!("{}.tmp", dir.display()));
-    let old = PathBuf::from(format!("{}.old", dir.display()));
-    // A save cut between its two renames left the good copy in `.old`: put it back.
-    if latest(dir) == old {
-        let _ = std::fs::remove_dir_all(dir);
-        std::fs::rename(&old, dir).map_err(|e| err(dir, e.to_string()))?;
-    }
-    let _ = std::fs::remove_dir_all(&tmp);
-    std::fs::create_dir_all(&tmp).map_err(|e| err(&tmp, e.to_string()))?;
-    learner.model.clone().save_file(tmp.join("model.bpk")).map_err(|e| err(&tmp, format!("model: {e:?}")))?;
-    learner.optim.save(tmp.join("optim.bpk")).map_err(|e| err(&tmp, format!("optimiser: {e:?}")))?;
-    let model = std::fs::read(tmp.join("model.bpk")).map_err(|e| err(&tmp, e.to_string()))?;
-    let optim = std::fs::read(tmp.join("optim.bpk")).map_err(|e| err(&tmp, e.to_string()))?;
-    let cfg_json = serde_json::to_string(&learner.cfg).map_err(|e| err(&tmp, e.to_string()))?;
-    let extra_json = serde_json::to_string(&extra).map_err(|e| err(&tmp, e.to_string()))?;
-    let state = CheckpointState {
-        version: FORMAT_VERSION,
-        config: learner.cfg.clone(),
-        obs_dim,
-        act_dim,
-        checksum: checksum(&model, &optim, &cfg_json, &extra_json),
-        extra,
-    };
-    let text = serde_json::to_string(&state).map_err(|e| err(&tmp, e.to_string()))?;
-    std::fs::write(tmp.join("state.json"), text).map_err(|e| err(&tmp, e.to_string()))?;
-    // Swap in: the old checkpoint moves aside first, so one complete copy always exists.
-    let _ = std::fs::remove_dir_all(&old);
-    if dir.exists() {
-        std::fs::rename(dir, &old).map_err(|e| err(dir, e.to_string()))?;
-    }
-    std::fs::rename(&tmp, dir).map_err(|e| err(dir, e.to_string()))?;
-    let _ = std::fs::remove_dir_all(&old);
-    Ok(())
+    write_atomic(dir, |tmp| {
+        learner.model.clone().save_file(tmp.join("model.bpk")).map_err(|e| err(tmp, format!("model: {e:?}")))?;
+        learner.optim.save(tmp.join("optim.bpk")).map_err(|e| err(tmp, format!("optimiser: {e:?}")))?;
+        let model = std::fs::read(tmp.join("model.bpk")).map_err(|e| err(tmp, e.to_string()))?;
+        let optim = std::fs::read(tmp.join("optim.bpk")).map_err(|e| err(tmp, e.to_string()))?;
+        let cfg_json = serde_json::to_string(&learner.cfg).map_err(|e| err(tmp, e.to_string()))?;
+        let extra_json = serde_json::to_string(&extra).map_err(|e| err(tmp, e.to_string()))?;
+        let state = CheckpointState {
+            version: FORMAT_VERSION,
+            config: learner.cfg.clone(),
+            obs_dim,
+            act_dim,
+            checksum: checksum(&model, &optim, &cfg_json, &extra_json),
+            extra,
+        };
+        let text = serde_json::to_string(&state).map_err(|e| err(tmp, e.to_string()))?;
+        std::fs::write(tmp.join("state.json"), text).map_err(|e| err(tmp, e.to_string()))
+    })
 }
 
 /// The checkpoint to read for `dir`: `dir` itself, or `<dir>.old` when `dir` has

@@ -165,3 +165,23 @@ pub fn polyak<M: Module>(target: M, online: &M, tau: f64) -> M {
     online.visit(&mut c);
     target.map(&mut Blend(c.0, tau as f32))
 }
+
+/// Adam on one scalar (SAC's `log_alpha`), betas (0.9, 0.999), epsilon 1e-8.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct ScalarAdam {
+    m: f64,
+    v: f64,
+    t: i32,
+}
+
+impl ScalarAdam {
+    /// One step on `x` with gradient `g` and learning rate `lr`.
+    pub fn step(&mut self, x: &mut f64, g: f64, lr: f64) {
+        self.t += 1;
+        self.m = 0.9 * self.m + 0.1 * g;
+        self.v = 0.999 * self.v + 0.001 * g * g;
+        let mh = self.m / (1.0 - 0.9f64.powi(self.t));
+        let vh = self.v / (1.0 - 0.999f64.powi(self.t));
+        *x -= lr * mh / (vh.sqrt() + 1e-8);
+    }
+}

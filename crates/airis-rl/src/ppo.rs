@@ -32,9 +32,11 @@ use crate::error::{RlError, cfg_err};
 use crate::necsa::NecsaConfig;
 use crate::nn::RnnState;
 use crate::policy::{ActorCritic, ActorKind, PolicySpec, Squash, gaussian_entropy, gaussian_log_prob};
+use crate::rollout::Rollout;
+use crate::tensor::{tensor2, to_vec};
 use burn::module::{Module, ModuleVisitor, Param};
 use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
-use burn::tensor::{Device, Tensor, TensorData};
+use burn::tensor::{Device, Tensor};
 use serde::{Deserialize, Serialize};
 
 /// PPO hyperparameters. Defaults follow CleanRL's `ppo_continuous_action`.
@@ -224,72 +226,6 @@ impl PpoConfig {
     }
 }
 
-/// A rollout of `n_steps x n_envs` samples, step-major, on the CPU.
-#[derive(Debug, Clone, Default)]
-pub struct Rollout {
-    /// Observation width.
-    pub obs_dim: usize,
-    /// Action width.
-    pub act_dim: usize,
-    /// Recurrent hidden width (0 = none).
-    pub hidden: usize,
-    /// Envs.
-    pub n_envs: usize,
-    /// Normalised observations `[T * N * O]`.
-    pub obs: Vec<f32>,
-    /// Unclipped actions `[T * N * A]`.
-    pub actions: Vec<f32>,
-    /// Log-probabilities at rollout time.
-    pub logp: Vec<f32>,
-    /// Rewards (scaled, truncation-bootstrapped, NECSA-revised).
-    pub rewards: Vec<f32>,
-    /// Whether the episode ended at this step.
-    pub dones: Vec<bool>,
-    /// Whether this step started an episode (its state was zeroed).
-    pub starts: Vec<bool>,
-    /// Values at rollout time.
-    pub values: Vec<f32>,
-    /// Recurrent `h` before the step `[T * N * H]`.
-    pub h: Vec<f32>,
-    /// Recurrent `c` before the step.
-    pub c: Vec<f32>,
-    /// GAE advantages.
-    pub advantages: Vec<f32>,
-    /// Return targets.
-    pub returns: Vec<f32>,
-}
-
-impl Rollout {
-    /// Clears for a new rollout, keeping capacity.
-    pub fn clear(&mut self) {
-        for v in [
-            &mut self.obs,
-            &mut self.actions,
-            &mut self.logp,
-            &mut self.rewards,
-            &mut self.values,
-            &mut self.h,
-            &mut self.c,
-            &mut self.advantages,
-            &mut self.returns,
-        ] {
-            v.clear();
-        }
-        self.dones.clear();
-        self.starts.clear();
-    }
-
-    /// Samples stored.
-    pub fn len(&self) -> usize {
-        self.logp.len()
-    }
-
-    /// Whether empty.
-    pub fn is_empty(&self) -> bool {
-        self.logp.is_empty()
-    }
-}
-
 /// Per-update training statistics (CleanRL's names).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct UpdateStats {
@@ -367,16 +303,6 @@ pub fn clipped_surrogate(ratio: Tensor<2>, adv: Tensor<2>, clip: f64) -> Tensor<
     let pg1 = adv.clone().neg() * ratio.clone();
     let pg2 = adv.neg() * ratio.clamp(1.0 - clip, 1.0 + clip);
     pg1.max_pair(pg2).mean()
-}
-
-/// Builds a `[rows, cols]` tensor from f32 data.
-pub fn tensor2(data: Vec<f32>, rows: usize, cols: usize, device: &Device) -> Tensor<2> {
-    Tensor::from_data(TensorData::new(data, [rows, cols]), device)
-}
-
-/// Reads a tensor into a `Vec<f32>`.
-pub fn to_vec(t: Tensor<2>) -> Vec<f32> {
-    t.into_data().try_to_vec::<f32>().unwrap_or_default()
 }
 
 /// The learner: model, optimiser and hyperparameters.

@@ -115,3 +115,56 @@ impl ReplayBuffer {
         }
     }
 }
+
+impl ReplayBuffer {
+    /// The stored transitions as bytes: `obs_dim, act_dim, capacity, len, pos` as
+    /// little-endian `u64`, then the first `len` rows of each array (see
+    /// [`crate::checkpoint`]). A full buffer of capacity `C` takes
+    /// `40 + 5 x 8 + C (2 O + A + 2) x 4` bytes.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let (o, a, n) = (self.obs_dim, self.act_dim, self.len);
+        let mut buf = Vec::with_capacity(80 + 4 * n * (2 * o + a + 2));
+        for v in [o, a, self.cap, n, self.pos] {
+            buf.extend_from_slice(&(v as u64).to_le_bytes());
+        }
+        for (arr, w) in [(&self.obs, o), (&self.next_obs, o), (&self.act, a), (&self.rew, 1), (&self.term, 1)] {
+            crate::checkpoint::put_f32s(&mut buf, &arr[..n * w]);
+        }
+        buf
+    }
+
+    /// Restores what [`ReplayBuffer::to_bytes`] wrote from a buffer of the same widths
+    /// and capacity, or says what does not fit; `self` is unchanged on error.
+    pub fn restore_bytes(&mut self, bytes: &[u8]) -> Result<(), String> {
+        let mut pos = 0;
+        let mut head = [0usize; 5];
+        for h in &mut head {
+            *h = crate::checkpoint::get_u64(bytes, &mut pos).ok_or("the replay buffer file ends early")? as usize;
+        }
+        let [o, a, cap, len, p] = head;
+        if (o, a, cap) != (self.obs_dim, self.act_dim, self.cap) {
+            return Err(format!(
+                "replay buffer of widths {o}/{a} and capacity {cap}, the run needs {}/{} and {}",
+                self.obs_dim, self.act_dim, self.cap
+            ));
+        }
+        if len > cap || p >= cap || (len < cap && p != len) {
+            return Err(format!("replay buffer position {p} and length {len} do not fit capacity {cap}"));
+        }
+        let mut arrays = Vec::with_capacity(5);
+        for w in [o, o, a, 1, 1] {
+            let v = crate::checkpoint::get_f32s(bytes, &mut pos).ok_or("the replay buffer file ends early")?;
+            if v.len() != len * w {
+                return Err(format!("replay buffer array of {} values, expected {}", v.len(), len * w));
+            }
+            arrays.push(v);
+        }
+        for (dst, src) in
+            [&mut self.obs, &mut self.next_obs, &mut self.act, &mut self.rew, &mut self.term].into_iter().zip(arrays)
+        {
+            dst[..src.len()].copy_from_slice(&src);
+        }
+        (self.len, self.pos) = (len, p);
+        Ok(())
+    }
+}

@@ -12,13 +12,18 @@
 //! [`Trainer::resume`] continues it bit for bit, so a killed run that resumes ends
 //! with the same episodes and the same final model as an uninterrupted one.
 
+use crate::agent::Agent;
 use crate::error::RlError;
+use crate::learner::{Learner, Policy};
+use crate::log::{Callback, Control, EpisodeLog, TrainLog};
 use crate::necsa::{Necsa, NecsaState};
 use crate::nn::RnnState;
 use crate::normalize::{ObsNormalizer, RewardScaler};
-use crate::policy::{ActorCritic, Squash};
-use crate::ppo::{PpoConfig, PpoLearner, Rollout, UpdateStats, tensor2, to_vec};
-use airis_env::{BoxSpace, Env, EnvError, Snapshot, VecEnv, VecEnvState};
+use crate::policy::Squash;
+use crate::ppo::{PpoConfig, PpoLearner};
+use crate::rollout::Rollout;
+use crate::tensor::{tensor2, to_vec};
+use airis_env::{Env, Snapshot, VecEnv, VecEnvState};
 use burn::module::Module;
 use burn::tensor::Device;
 use rand::SeedableRng;
@@ -27,127 +32,6 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
-
-/// Whether training goes on.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Control {
-    /// Keep training.
-    Continue,
-    /// Stop after this call (early stopping).
-    Stop,
-}
-
-/// Hooks for progress and early stopping. Every method has a default.
-pub trait Callback {
-    /// After each finished episode.
-    fn on_episode(&mut self, _episode: &EpisodeLog, _metric_names: &[String]) -> Control {
-        Control::Continue
-    }
-    /// After each update.
-    fn on_update(&mut self, _stats: &UpdateStats) -> Control {
-        Control::Continue
-    }
-}
-
-/// No callbacks.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct NoCallback;
-impl Callback for NoCallback {}
-
-/// One finished training episode.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct EpisodeLog {
-    /// Episode number (0-based, in finishing order).
-    pub episode: usize,
-    /// Env steps done when it finished.
-    pub steps: usize,
-    /// Which env copy ran it.
-    pub env_index: usize,
-    /// Undiscounted env return (before any scaling or NECSA revision).
-    pub ret: f64,
-    /// Length in steps.
-    pub length: usize,
-    /// Per-step means of the env's info scalars (see [`TrainLog::metric_names`]).
-    pub metrics: Vec<f64>,
-    /// Fraction of the episode's steps whose sampled action had an entry outside
-    /// the action space, clipped before the env saw it (0 under tanh squashing).
-    #[serde(default)]
-    pub clipped_frac: f64,
-}
-
-/// Everything a training run logged.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-pub struct TrainLog {
-    /// Names of [`EpisodeLog::metrics`].
-    pub metric_names: Vec<String>,
-    /// Episodes in finishing order.
-    pub episodes: Vec<EpisodeLog>,
-    /// Update statistics.
-    pub updates: Vec<UpdateStats>,
-}
-
-/// A trained policy for inference: graph-free model plus frozen normaliser.
-#[derive(Debug, Clone)]
-pub struct Agent {
-    /// The model on the inference device.
-    pub model: ActorCritic,
-    /// Frozen observation normaliser.
-    pub obs_norm: ObsNormalizer,
-    /// The action space actions are mapped into.
-    pub action_space: BoxSpace,
-    /// How the mean becomes an action (clip or tanh, as in training).
-    pub squash: Squash,
-    device: Device,
-}
-
-impl Agent {
-    /// Builds an agent from a model, its normaliser and its action squashing.
-    pub fn new(model: ActorCritic, obs_norm: ObsNormalizer, action_space: BoxSpace, squash: Squash) -> Self {
-        let device = model.devices().first().cloned().unwrap_or_else(Device::flex);
-        Self { model: model.valid(), obs_norm, action_space, squash, device }
-    }
-
-    /// The zero recurrent state, to start an episode with.
-    pub fn initial_state(&self) -> RnnState {
-        RnnState::zeros(1, self.model.rnn_hidden().max(1), &self.device)
-    }
-
-    /// The deterministic (mean) action for `obs`, clipped or squashed into the action
-    /// space, and the next recurrent state.
-    pub fn act(&mut self, obs: &[f64], state: RnnState) -> (Vec<f64>, RnnState) {
-        let od = obs.len();
-        let mut x = vec![0.0f32; od];
-        self.obs_norm.apply(obs, false, &mut x);
-        let (mean, _, s) = self.model.actor_step(tensor2(x, 1, od, &self.device), state);
-        let mut act: Vec<f64> = to_vec(mean).into_iter().map(|m| m as f64).collect();
-        self.squash.apply(&mut act, &self.action_space);
-        (act, s)
-    }
-
-    /// Runs `episodes` episodes with the deterministic (mean) policy, resetting with
-    /// `child_seed(seed, Evaluation, k)`; returns each episode's return.
-    pub fn evaluate<E: Env>(&mut self, env: &mut E, episodes: usize, seed: u64) -> Result<Vec<f64>, EnvError> {
-        let mut returns = Vec::with_capacity(episodes);
-        for k in 0..episodes {
-            let (obs, _) = env.reset(Some(airis_env::child_seed(seed, airis_env::SeedPurpose::Evaluation, k as u64)));
-            let mut obs = obs.to_vec();
-            let mut state = self.initial_state();
-            let mut ret = 0.0;
-            loop {
-                let (act, s) = self.act(&obs, state);
-                state = s;
-                let st = env.step(&act)?;
-                ret += st.reward;
-                if st.done() {
-                    break;
-                }
-                obs.copy_from_slice(st.obs);
-            }
-            returns.push(ret);
-        }
-        Ok(returns)
-    }
-}
 
 /// Per-env buffers of the running episode, for NECSA.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
@@ -553,6 +437,40 @@ impl<E: Snapshot> Trainer<E> {
             t.clip_counts = s.clip_counts;
         }
         Ok((t, s.user))
+    }
+}
+
+impl<E: Snapshot> Learner for Trainer<E> {
+    fn algo(&self) -> &'static str {
+        "ppo"
+    }
+
+    fn iterate(&mut self, cb: &mut dyn Callback) -> Result<Control, RlError> {
+        self.rollout_and_update(cb)
+    }
+
+    fn iterations(&self) -> usize {
+        self.update
+    }
+
+    fn total_iterations(&self) -> usize {
+        Trainer::total_updates(self)
+    }
+
+    fn steps(&self) -> usize {
+        self.steps
+    }
+
+    fn log(&self) -> &TrainLog {
+        &self.log
+    }
+
+    fn policy(&self) -> Box<dyn Policy> {
+        Box::new(self.agent())
+    }
+
+    fn save_checkpoint(&self, dir: &Path, user: serde_json::Value) -> Result<(), RlError> {
+        Trainer::save_checkpoint(self, dir, user)
     }
 }
 

@@ -3,7 +3,7 @@
 
 use airis_env::Pendulum;
 use airis_rl::checkpoint;
-use airis_rl::ppo::Rollout;
+use airis_rl::rollout::Rollout;
 use airis_rl::{ActorKind, NoCallback, PpoConfig, Trainer};
 
 fn random_return(episodes: usize) -> f64 {

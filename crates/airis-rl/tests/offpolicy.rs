@@ -3,10 +3,12 @@
 #![allow(clippy::needless_range_loop)] // index loops read like the formulas here
 
 use airis_env::Pendulum;
-use airis_rl::offpolicy::{ReluMlp, polyak, tanh_gaussian_log_prob, tanh_gaussian_log_prob_scalar, td3_target_actions};
-use airis_rl::ppo::{tensor2, to_vec};
+use airis_rl::nn::ReluMlp;
+use airis_rl::offpolicy::td3::td3_target_actions;
+use airis_rl::offpolicy::{polyak, tanh_gaussian_log_prob, tanh_gaussian_log_prob_scalar};
 use airis_rl::replay::{Batch, ReplayBuffer};
-use airis_rl::{NoCallback, OffPolicy, OffPolicyAlgo, OffPolicyConfig};
+use airis_rl::tensor::{tensor2, to_vec};
+use airis_rl::{AlgoConfig, NoCallback, OffPolicyConfig, evaluate};
 use burn::module::{Module, ModuleVisitor, Param};
 use burn::tensor::{Device, Tensor};
 use rand::SeedableRng;
@@ -157,18 +159,18 @@ fn random_return() -> f64 {
 #[test]
 fn sac_td3_and_ddpg_learn_pendulum_on_a_short_budget() {
     let random = random_return();
-    for algo in [OffPolicyAlgo::Sac, OffPolicyAlgo::Td3, OffPolicyAlgo::Ddpg] {
-        let cfg = OffPolicyConfig {
-            total_steps: 6000,
-            hidden: vec![64, 64],
-            batch_size: 64,
-            ..OffPolicyConfig::pendulum(algo)
-        };
-        let mut l = OffPolicy::new(Pendulum::new(), cfg).unwrap();
-        l.run(&mut NoCallback).unwrap();
-        let eval = l.agent().evaluate(&mut Pendulum::new(), 5, 10_000).unwrap();
+    let small = |c: OffPolicyConfig| OffPolicyConfig { total_steps: 6000, hidden: vec![64, 64], batch_size: 64, ..c };
+    for algo in [
+        AlgoConfig::Sac(small(OffPolicyConfig::pendulum())),
+        AlgoConfig::Td3(small(OffPolicyConfig::pendulum_td3())),
+        AlgoConfig::Ddpg(small(OffPolicyConfig::pendulum_td3())),
+    ] {
+        let mut l = algo.build(vec![Pendulum::new()]).unwrap();
+        airis_rl::learner::run(l.as_mut(), &mut NoCallback).unwrap();
+        let eval = evaluate(l.policy().as_mut(), &mut Pendulum::new(), 5, 10_000).unwrap();
         let mean = eval.iter().sum::<f64>() / 5.0;
-        println!("{algo:?} 6k: eval {mean:.1}, random {random:.1}");
-        assert!(mean > random + 400.0, "{algo:?}: eval {mean} vs random {random}");
+        let name = algo.name();
+        println!("{name} 6k: eval {mean:.1}, random {random:.1}");
+        assert!(mean > random + 400.0, "{name}: eval {mean} vs random {random}");
     }
 }

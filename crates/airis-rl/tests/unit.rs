@@ -7,7 +7,8 @@ use airis_rl::gae::gae;
 use airis_rl::necsa::{Necsa, NecsaConfig};
 use airis_rl::nn::{LstmCell, MogrifierLstm, RnnState};
 use airis_rl::policy::{gaussian_entropy, gaussian_log_prob, gaussian_log_prob_scalar};
-use airis_rl::ppo::{clipped_surrogate, tensor2, to_vec};
+use airis_rl::ppo::clipped_surrogate;
+use airis_rl::tensor::{tensor2, to_vec};
 use burn::tensor::Device;
 
 fn dev() -> Device {

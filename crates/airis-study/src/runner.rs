@@ -8,11 +8,11 @@
 //! - `trajectory.csv`: one deterministic evaluation episode of the final policy;
 //! - `done.json`: written last, with the wall time and the evaluation return.
 //!
-//! - `checkpoint/`: the trainer checkpoint of an unfinished PPO-family run.
+//! - `checkpoint/`: the learner checkpoint of an unfinished run (any algorithm).
 //!
-//! Resume: a run with `done.json` is skipped. An unfinished PPO-family run with a
-//! checkpoint continues from it, exactly (see [`run_one`]); other unfinished runs
-//! restart from scratch, their CSV rewritten.
+//! Resume: a run with `done.json` is skipped. An unfinished run with a checkpoint
+//! continues from it, exactly (see [`run_one`]); an unfinished run without one
+//! restarts from scratch, its CSV rewritten.
 //! Shards: `--shard i/k` keeps the runs whose index in the study is `i mod k`; the
 //! plotting step reads whatever run directories exist, so the union of shards'
 //! outputs plots as one study.
@@ -20,8 +20,9 @@
 use crate::error::{StudyError, file_err};
 use crate::log::{EpisodeRow, TrajectoryRow, write_trajectory};
 use crate::spec::RunSpec;
-use airis_env::{Env, StepInfo, UavIrsEnv};
-use airis_rl::{Callback, Control, EpisodeLog, OffPolicy, Trainer};
+use airis_env::{StepInfo, UavIrsConfig, UavIrsEnv};
+use airis_rl::learner::policy_episode;
+use airis_rl::{Callback, Control, EpisodeLog, Learner, Policy};
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
 use std::io::Write;
@@ -39,8 +40,9 @@ pub struct RunOptions {
     pub shard: (usize, usize),
     /// Show progress bars.
     pub progress: bool,
-    /// Save a PPO run's trainer checkpoint every this many updates (0: never), so
-    /// an interrupted run resumes where it was.
+    /// Save a run's learner checkpoint every this many iterations (PPO updates, or
+    /// `steps_per_iteration` off-policy steps; 0: never), so an interrupted run
+    /// resumes where it was.
     pub checkpoint_every: usize,
 }
 
@@ -120,15 +122,113 @@ fn reopen_csv(path: &Path, mark: CsvMark) -> Result<std::fs::File, StudyError> {
     std::fs::OpenOptions::new().append(true).open(path).map_err(|e| file_err(path, e))
 }
 
+/// Writes `run.json`, `variant.toml` and `scenario.toml`.
+fn write_run_files(spec: &RunSpec, dir: &Path, env_cfg: &UavIrsConfig) -> Result<(), StudyError> {
+    std::fs::create_dir_all(dir).map_err(|e| file_err(dir, e))?;
+    let _ = std::fs::remove_file(dir.join("done.json"));
+    write_file(&dir.join("run.json"), &serde_json::to_string_pretty(spec).unwrap_or_default())?;
+    write_file(&dir.join("variant.toml"), &toml::to_string_pretty(&spec.variant).unwrap_or_default())?;
+    write_file(&dir.join("scenario.toml"), &env_cfg.to_toml())
+}
+
+/// The run's learner, resumed from `ckpt` when a checkpoint and its CSV exist, else
+/// fresh (with a new CSV); with the CSV open for appending, the rows it already
+/// holds and the training wall time before this attempt.
+fn open_learner(
+    spec: &RunSpec,
+    env_cfg: &UavIrsConfig,
+    csv_path: &Path,
+    ckpt: &Path,
+) -> Result<(Box<dyn Learner>, std::fs::File, usize, f64), StudyError> {
+    let algo = spec.learner_config();
+    let envs = (0..algo.n_envs()).map(|_| UavIrsEnv::new(env_cfg.clone())).collect::<Result<Vec<_>, _>>()?;
+    let has_ckpt = airis_rl::checkpoint::latest(ckpt).join("state.json").exists();
+    if has_ckpt && csv_path.exists() {
+        let (learner, user) = algo.resume(envs, ckpt)?;
+        let mark: CsvMark = serde_json::from_value(user).map_err(|e| file_err(ckpt, e))?;
+        return Ok((learner, reopen_csv(csv_path, mark)?, mark.rows, mark.wall_s));
+    }
+    let _ = std::fs::remove_dir_all(ckpt);
+    let mut f = std::fs::File::create(csv_path).map_err(|e| file_err(csv_path, e))?;
+    EpisodeRow::write_header(&mut f, env_cfg.users_m.len()).map_err(|e| file_err(csv_path, e))?;
+    Ok((algo.build(envs)?, f, 0, 0.0))
+}
+
+/// Where a run's training writes: its CSV, its checkpoint, and how often.
+struct TrainTarget<'a> {
+    csv_path: &'a Path,
+    ckpt: &'a Path,
+    checkpoint_every: usize,
+    /// Training wall time before this attempt, in seconds.
+    wall_before: f64,
+    t0: std::time::Instant,
+}
+
+/// Iterates `learner` until the logger has its episodes or the budget is spent,
+/// saving a checkpoint every `checkpoint_every` iterations.
+fn train(learner: &mut dyn Learner, logger: &mut CsvLogger<'_>, t: &TrainTarget<'_>) -> Result<(), StudyError> {
+    while logger.written < logger.target && learner.iterations() < learner.total_iterations() {
+        let control = learner.iterate(logger)?;
+        if let Some(e) = logger.err.take() {
+            return Err(file_err(t.csv_path, e));
+        }
+        if control == Control::Stop {
+            break;
+        }
+        if t.checkpoint_every > 0 && learner.iterations() % t.checkpoint_every == 0 {
+            let bytes = std::fs::metadata(t.csv_path).map_err(|e| file_err(t.csv_path, e))?.len();
+            let wall_s = t.wall_before + t.t0.elapsed().as_secs_f64();
+            let mark = CsvMark { rows: logger.written, bytes, wall_s };
+            learner.save_checkpoint(t.ckpt, serde_json::to_value(mark).map_err(|e| file_err(t.ckpt, e))?)?;
+        }
+    }
+    match logger.err.take() {
+        Some(e) => Err(file_err(t.csv_path, e)),
+        None => Ok(()),
+    }
+}
+
+/// One deterministic evaluation episode of `policy`, reset with
+/// `child_seed(seed, Evaluation, 0)` and written step by step to `trajectory.csv`;
+/// returns its return.
+fn evaluation_trajectory(
+    policy: &mut dyn Policy,
+    env_cfg: &UavIrsConfig,
+    seed: u64,
+    dir: &Path,
+) -> Result<f64, StudyError> {
+    let mut env = UavIrsEnv::new(env_cfg.clone())?;
+    let mut rows = Vec::new();
+    let mut scalars = Vec::new();
+    let reset = airis_env::child_seed(seed, airis_env::SeedPurpose::Evaluation, 0);
+    let out = policy_episode(policy, &mut env, Some(reset), |reward, info| {
+        scalars.resize(info.scalar_names().len(), 0.0);
+        info.scalars(&mut scalars);
+        if scalars.iter().any(|v| !v.is_finite()) || reward.is_some_and(|r| !r.is_finite()) {
+            return Err(StudyError::Invalid {
+                field: "evaluation".into(),
+                reason: "non-finite value in an env step".into(),
+            });
+        }
+        rows.push(TrajectoryRow::from_info(rows.len(), reward.unwrap_or(0.0), info));
+        Ok(())
+    })?;
+    let tpath = dir.join("trajectory.csv");
+    write_trajectory(&tpath, &rows).map_err(|e| file_err(&tpath, e))?;
+    Ok(out.ret)
+}
+
 /// Runs one spec into `dir`; `bar` counts its episodes, `overall` (if any) too.
 ///
-/// PPO-family runs save a trainer checkpoint in `dir/checkpoint` every
-/// `checkpoint_every` updates (0: never). When `dir` holds a checkpoint (and no
-/// `done.json`), the run resumes from it: `episodes.csv` is cut back to the rows the
-/// checkpoint covers and training continues exactly, so the finished run has every
-/// episode once and the same result as an uninterrupted one. A checkpoint that
-/// fails its checks is an error that names it; the run is not silently restarted.
-/// Off-policy runs restart from scratch (their replay buffer is not checkpointed).
+/// Every algorithm runs through the same path: [`airis_rl::AlgoConfig::build`] (or
+/// `resume`), [`Learner::iterate`] until the budget, a checkpoint in
+/// `dir/checkpoint` every `checkpoint_every` iterations (0: never), then one
+/// deterministic evaluation episode of [`Learner::policy`]. When `dir` holds a
+/// checkpoint (and no `done.json`), the run resumes from it: `episodes.csv` is cut
+/// back to the rows the checkpoint covers and training continues exactly, so the
+/// finished run has every episode once and the same result as an uninterrupted one.
+/// A checkpoint that fails its checks is an error that names it; the run is not
+/// silently restarted.
 pub fn run_one(
     spec: &RunSpec,
     dir: &Path,
@@ -136,32 +236,11 @@ pub fn run_one(
     overall: Option<&ProgressBar>,
     checkpoint_every: usize,
 ) -> Result<RunDone, StudyError> {
-    std::fs::create_dir_all(dir).map_err(|e| file_err(dir, e))?;
-    let _ = std::fs::remove_file(dir.join("done.json"));
-    write_file(&dir.join("run.json"), &serde_json::to_string_pretty(spec).unwrap_or_default())?;
-    write_file(&dir.join("variant.toml"), &toml::to_string_pretty(&spec.variant).unwrap_or_default())?;
     let env_cfg = spec.env_config();
-    write_file(&dir.join("scenario.toml"), &env_cfg.to_toml())?;
+    write_run_files(spec, dir, &env_cfg)?;
     let t0 = std::time::Instant::now();
-    let csv_path = dir.join("episodes.csv");
-    let ckpt = dir.join("checkpoint");
-    let ppo = spec.ppo_config();
-    let has_ckpt = airis_rl::checkpoint::latest(&ckpt).join("state.json").exists();
-    let make_envs = |n: usize| (0..n).map(|_| UavIrsEnv::new(env_cfg.clone())).collect::<Result<Vec<_>, _>>();
-    // A PPO run with a checkpoint resumes; anything else starts afresh.
-    let (resumed, file, written, wall_before) = match &ppo {
-        Some(cfg) if has_ckpt && csv_path.exists() => {
-            let (trainer, user) = Trainer::resume(make_envs(cfg.n_envs)?, cfg.clone(), &ckpt)?;
-            let mark: CsvMark = serde_json::from_value(user).map_err(|e| file_err(&ckpt, e))?;
-            (Some(trainer), reopen_csv(&csv_path, mark)?, mark.rows, mark.wall_s)
-        }
-        _ => {
-            let _ = std::fs::remove_dir_all(&ckpt);
-            let mut f = std::fs::File::create(&csv_path).map_err(|e| file_err(&csv_path, e))?;
-            EpisodeRow::write_header(&mut f, env_cfg.users_m.len()).map_err(|e| file_err(&csv_path, e))?;
-            (None, f, 0, 0.0)
-        }
-    };
+    let (csv_path, ckpt) = (dir.join("episodes.csv"), dir.join("checkpoint"));
+    let (mut learner, file, written, wall_before) = open_learner(spec, &env_cfg, &csv_path, &ckpt)?;
     bar.inc(written as u64);
     if let Some(o) = overall {
         o.inc(written as u64);
@@ -169,78 +248,11 @@ pub fn run_one(
     let out = std::io::BufWriter::new(file);
     let mut logger =
         CsvLogger { out, target: spec.episodes, written, penalty: env_cfg.penalty, bar, overall, err: None };
-    // Train; keep a deterministic policy `obs -> action` for the evaluation episode.
-    type Policy = Box<dyn FnMut(&[f64]) -> Vec<f64>>;
-    let (mut policy, steps): (Policy, usize) = if let Some(cfg) = ppo {
-        let mut trainer = match resumed {
-            Some(t) => t,
-            None => Trainer::new(make_envs(cfg.n_envs)?, cfg)?,
-        };
-        while logger.written < logger.target && trainer.updates() < trainer.total_updates() {
-            let control = trainer.rollout_and_update(&mut logger)?;
-            if let Some(e) = logger.err.take() {
-                return Err(file_err(&csv_path, e));
-            }
-            if control == Control::Stop {
-                break;
-            }
-            if checkpoint_every > 0 && trainer.updates() % checkpoint_every == 0 {
-                let bytes = std::fs::metadata(&csv_path).map_err(|e| file_err(&csv_path, e))?.len();
-                let mark = CsvMark { rows: logger.written, bytes, wall_s: wall_before + t0.elapsed().as_secs_f64() };
-                trainer.save_checkpoint(&ckpt, serde_json::to_value(mark).map_err(|e| file_err(&ckpt, e))?)?;
-            }
-        }
-        let mut agent = trainer.agent();
-        let mut state = Some(agent.initial_state());
-        let policy = move |obs: &[f64]| {
-            let s0 = state.take().unwrap_or_else(|| agent.initial_state());
-            let (a, s) = agent.act(obs, s0);
-            state = Some(s);
-            a
-        };
-        (Box::new(policy), trainer.steps())
-    } else if let Some(cfg) = spec.offpolicy_config() {
-        let mut learner = OffPolicy::new(UavIrsEnv::new(env_cfg.clone())?, cfg)?;
-        learner.run(&mut logger)?;
-        let agent = learner.agent();
-        (Box::new(move |obs: &[f64]| agent.act(obs)), learner.steps())
-    } else {
-        return Err(StudyError::Invalid {
-            field: "variant".into(),
-            reason: "has neither [ppo] nor [offpolicy]".into(),
-        });
-    };
-    if let Some(e) = logger.err {
-        return Err(file_err(&csv_path, e));
-    }
+    let target = TrainTarget { csv_path: &csv_path, ckpt: &ckpt, checkpoint_every, wall_before, t0 };
+    train(learner.as_mut(), &mut logger, &target)?;
     let wall_s = wall_before + t0.elapsed().as_secs_f64();
-    // One deterministic evaluation episode of the final policy, recorded step by step.
-    let mut env = UavIrsEnv::new(env_cfg)?;
-    let (obs, info) = env.reset(Some(airis_env::child_seed(spec.seed, airis_env::SeedPurpose::Evaluation, 0)));
-    let mut rows = vec![TrajectoryRow::from_info(0, 0.0, info)];
-    let mut obs = obs.to_vec();
-    let mut eval_return = 0.0;
-    let mut scalars = vec![0.0; info.scalar_names().len()];
-    loop {
-        let a = policy(&obs);
-        let st = env.step(&a)?;
-        st.info.scalars(&mut scalars);
-        if scalars.iter().any(|v| !v.is_finite()) || !st.reward.is_finite() {
-            return Err(StudyError::Invalid {
-                field: "evaluation".into(),
-                reason: "non-finite value in an env step".into(),
-            });
-        }
-        eval_return += st.reward;
-        rows.push(TrajectoryRow::from_info(rows.len(), st.reward, st.info));
-        if st.done() {
-            break;
-        }
-        obs.copy_from_slice(st.obs);
-    }
-    let tpath = dir.join("trajectory.csv");
-    write_trajectory(&tpath, &rows).map_err(|e| file_err(&tpath, e))?;
-    let done = RunDone { wall_s, episodes: logger.written, steps, eval_return };
+    let eval_return = evaluation_trajectory(learner.policy().as_mut(), &env_cfg, spec.seed, dir)?;
+    let done = RunDone { wall_s, episodes: logger.written, steps: learner.steps(), eval_return };
     write_file(&dir.join("done.json"), &serde_json::to_string_pretty(&done).unwrap_or_default())?;
     let _ = std::fs::remove_dir_all(&ckpt);
     Ok(done)

@@ -2,13 +2,13 @@
 
 use crate::error::{StudyError, file_err};
 use airis_env::{PhaseMode, UavIrsConfig};
-use airis_rl::{OffPolicyConfig, PpoConfig};
+use airis_rl::AlgoConfig;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-/// An algorithm variant: a name, the env's phase mode, and either a PPO-family
-/// config (`[ppo]`: actor, NECSA, hyperparameters) or an off-policy one
-/// (`[offpolicy]`: DDPG, TD3 or SAC). The paper's variants are files under `configs/`.
+/// An algorithm variant: a name, the env's phase mode, and the learner's config in a
+/// `[learner]` table tagged by `algo` (`"ppo"`, `"ddpg"`, `"td3"` or `"sac"`; see
+/// [`AlgoConfig`]). The paper's variants are files under `configs/`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Variant {
@@ -16,12 +16,8 @@ pub struct Variant {
     pub name: String,
     /// Phase control by the env (`control`) or learned by the agent (`learned`).
     pub phase_mode: PhaseMode,
-    /// The PPO-family config.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub ppo: Option<PpoConfig>,
-    /// The off-policy config.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub offpolicy: Option<OffPolicyConfig>,
+    /// The learner's config.
+    pub learner: AlgoConfig,
 }
 
 impl Variant {
@@ -29,16 +25,7 @@ impl Variant {
     pub fn from_toml_str(s: &str) -> Result<Self, StudyError> {
         let v: Self =
             toml::from_str(s).map_err(|e| StudyError::Invalid { field: "variant".into(), reason: e.to_string() })?;
-        match (&v.ppo, &v.offpolicy) {
-            (Some(p), None) => p.validate()?,
-            (None, Some(o)) => o.validate()?,
-            _ => {
-                return Err(StudyError::Invalid {
-                    field: "variant".into(),
-                    reason: "exactly one of the tables [ppo] and [offpolicy] is required".into(),
-                });
-            }
-        }
+        v.learner.validate()?;
         Ok(v)
     }
 
@@ -84,24 +71,11 @@ impl RunSpec {
         format!("{}__{}__s{}", self.variant.slug(), slug(&self.scenario_name), self.seed)
     }
 
-    /// The PPO config of this run: the variant's, with the seed and the step
-    /// budget (`episodes` episodes of the scenario's horizon, rounded up to whole
-    /// rollouts) filled in.
-    pub fn ppo_config(&self) -> Option<PpoConfig> {
-        let mut c = self.variant.ppo.clone()?;
-        c.seed = self.seed;
-        let per_rollout = c.n_envs * c.n_steps;
-        let steps = self.episodes * self.scenario.horizon;
-        c.total_steps = steps.div_ceil(per_rollout) * per_rollout;
-        Some(c)
-    }
-
-    /// The off-policy config of this run, with the seed and `episodes x horizon` steps.
-    pub fn offpolicy_config(&self) -> Option<OffPolicyConfig> {
-        let mut c = self.variant.offpolicy.clone()?;
-        c.seed = self.seed;
-        c.total_steps = self.episodes * self.scenario.horizon;
-        Some(c)
+    /// The learner config of this run: the variant's, with the seed and a budget of
+    /// `episodes` episodes of the scenario's horizon (PPO rounds it up to whole
+    /// rollouts).
+    pub fn learner_config(&self) -> AlgoConfig {
+        self.variant.learner.for_run(self.seed, self.episodes.saturating_mul(self.scenario.horizon))
     }
 
     /// The scenario with the variant's phase mode.

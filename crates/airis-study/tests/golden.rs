@@ -60,8 +60,13 @@ fn cases() -> Vec<(String, RunSpec)> {
     for p in paths {
         let variant = Variant::from_file(&p).unwrap();
         let stem = p.file_stem().unwrap().to_string_lossy().into_owned();
-        let spec =
-            RunSpec { variant, scenario_name: "golden".into(), scenario: short.clone(), seed: SEED, episodes: EPISODES };
+        let spec = RunSpec {
+            variant,
+            scenario_name: "golden".into(),
+            scenario: short.clone(),
+            seed: SEED,
+            episodes: EPISODES,
+        };
         out.push((stem, spec));
     }
     let open = UavIrsConfig::from_file(root().join("configs/scenarios/open_city.toml")).unwrap();

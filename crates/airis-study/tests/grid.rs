@@ -4,7 +4,10 @@ use airis_env::UavIrsConfig;
 use airis_study::{StudyDef, Variant};
 
 fn variant(name: &str) -> Variant {
-    Variant::from_toml_str(&format!("name = \"{name}\"\nphase_mode = \"control\"\n[ppo]\nn_envs = 1\n")).unwrap()
+    Variant::from_toml_str(&format!(
+        "name = \"{name}\"\nphase_mode = \"control\"\n[learner]\nalgo = \"ppo\"\nn_envs = 1\n"
+    ))
+    .unwrap()
 }
 
 #[test]

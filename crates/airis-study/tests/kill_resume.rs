@@ -21,7 +21,8 @@ const EPISODES: usize = 96;
 const VARIANT: &str = r#"
 name = "EPPO-small"
 phase_mode = "control"
-[ppo]
+[learner]
+algo = "ppo"
 n_envs = 2
 n_steps = 60
 epochs = 2
@@ -32,10 +33,24 @@ actor = "mogrifier"
 rnn_hidden = 16
 seq_len = 10
 mogrifier_rounds = 3
-[ppo.necsa]
+[learner.necsa]
 grid_num = 5
 step = 3
 weight = 0.2
+"#;
+
+/// SAC at a small size, with a buffer smaller than the run so that it wraps, and a
+/// checkpoint every 60 env steps.
+const SAC_VARIANT: &str = r#"
+name = "SAC-small"
+phase_mode = "control"
+[learner]
+algo = "sac"
+learning_starts = 200
+buffer_size = 2000
+batch_size = 32
+hidden = [32, 32]
+steps_per_iteration = 60
 "#;
 
 fn scratch(tag: &str) -> PathBuf {
@@ -70,8 +85,19 @@ fn done_result(out: &Path) -> (u64, u64, u64) {
 
 #[test]
 fn sigkill_at_random_points_then_resume_loses_and_duplicates_no_episode() {
-    let root = scratch("root");
-    std::fs::write(root.join("variant.toml"), VARIANT).unwrap();
+    kill_and_resume("ppo", VARIANT, "model.bpk");
+}
+
+#[test]
+fn sigkill_of_an_offpolicy_run_then_resume_ends_identical() {
+    kill_and_resume("sac", SAC_VARIANT, "buffer.bin");
+}
+
+/// Kills a run of `variant` at random points, corrupts `corrupt` in its checkpoint
+/// once, and checks that the resumed run ends identical to an uninterrupted one.
+fn kill_and_resume(tag: &str, variant: &str, corrupt: &str) {
+    let root = scratch(&format!("root-{tag}"));
+    std::fs::write(root.join("variant.toml"), variant).unwrap();
     let mut scenario = airis_env::UavIrsConfig::single_user();
     scenario.horizon = 60;
     std::fs::write(root.join("scenario.toml"), scenario.to_toml()).unwrap();
@@ -108,7 +134,7 @@ fn sigkill_at_random_points_then_resume_loses_and_duplicates_no_episode() {
         kills.push((target, rows(&cut)));
         // Once: a corrupted checkpoint is refused with a clear error, not silently
         // restarted; with the byte restored the run resumes.
-        let model = cut.join("checkpoint/model.bpk");
+        let model = cut.join("checkpoint").join(corrupt);
         if !corrupted_once && model.exists() {
             corrupted_once = true;
             let good = std::fs::read(&model).unwrap();

@@ -1,0 +1,66 @@
+//! A module's float parameters as flat `f32` vectors, for exact checkpoints of
+//! networks that burn's recorders do not cover (the off-policy learners' actors,
+//! critics and their targets).
+//!
+//! Implementation details:
+//! 1. Parameters are visited in the module's fixed structural order; each becomes
+//!    one `Vec<f32>` of its elements in row-major order.
+//! 2. Loading checks the number of parameters and each one's length against the
+//!    module before it changes anything, and keeps each parameter's id, device and
+//!    whether it tracks gradients, so an optimiser's state still matches.
+
+use burn::module::{Module, ModuleMapper, ModuleVisitor, Param};
+use burn::tensor::{Tensor, TensorData};
+
+fn data_f32(t: TensorData) -> Vec<f32> {
+    t.convert::<f32>().try_into_vec::<f32>().unwrap_or_default()
+}
+
+/// Every float parameter of `m`, flattened, in visiting order.
+pub fn flatten<M: Module>(m: &M) -> Vec<Vec<f32>> {
+    struct Collect(Vec<Vec<f32>>);
+    impl ModuleVisitor for Collect {
+        fn visit_float<const D: usize>(&mut self, p: &Param<Tensor<D>>) {
+            self.0.push(data_f32(p.val().inner().into_data()));
+        }
+    }
+    let mut c = Collect(Vec::new());
+    m.visit(&mut c);
+    c.0
+}
+
+/// Replaces every float parameter of `m` by `data` (as [`flatten`] wrote it), or
+/// says which parameter does not fit.
+pub fn load<M: Module>(m: M, data: Vec<Vec<f32>>) -> Result<M, String> {
+    let lens: Vec<usize> = flatten(&m).iter().map(Vec::len).collect();
+    if lens.len() != data.len() {
+        return Err(format!("{} parameter tensors, the network has {}", data.len(), lens.len()));
+    }
+    if let Some(i) = (0..lens.len()).find(|&i| lens[i] != data[i].len()) {
+        return Err(format!("parameter {i} has {} values, the network needs {}", data[i].len(), lens[i]));
+    }
+    struct Put(std::vec::IntoIter<Vec<f32>>);
+    impl ModuleMapper for Put {
+        fn map_float<const D: usize>(&mut self, param: Param<Tensor<D>>) -> Param<Tensor<D>> {
+            let Some(w) = self.0.next() else { return param };
+            let (id, tensor, mapper) = param.consume();
+            let require_grad = tensor.is_require_grad();
+            let (device, shape) = (tensor.device(), tensor.shape());
+            let t = Tensor::<D>::from_data(TensorData::new(w, shape), &device);
+            let t = if require_grad { t.require_grad() } else { t };
+            Param::from_mapped_value(id, t, mapper)
+        }
+    }
+    Ok(m.map(&mut Put(data.into_iter())))
+}
+
+/// Splits checkpointed tensors into consecutive groups of `counts[i]` tensors (one
+/// group per network), or says that the total does not fit.
+pub fn split(tensors: Vec<Vec<f32>>, counts: &[usize]) -> Result<Vec<Vec<Vec<f32>>>, String> {
+    let want: usize = counts.iter().sum();
+    if tensors.len() != want {
+        return Err(format!("{} parameter tensors, the networks have {want}", tensors.len()));
+    }
+    let mut it = tensors.into_iter();
+    Ok(counts.iter().map(|&n| it.by_ref().take(n).collect()).collect())
+}

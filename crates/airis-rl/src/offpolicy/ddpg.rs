@@ -1,0 +1,75 @@
+//! DDPG (Lillicrap et al. 2016).
+//!
+//! Implementation details:
+//! 1. A deterministic tanh actor `mu` and one critic `Q`, each with a target copy
+//!    ([`DeterministicActorCritic`]).
+//! 2. Exploration: `clip(tanh(mu(s)) + noise, -1, 1)`, the noise Gaussian
+//!    `N(0, exploration_noise)` or Ornstein-Uhlenbeck ([`super::ExplorationNoise`]).
+//! 3. Target: `y = r + gamma (1 - term) Q'(s', tanh(mu'(s')))`.
+//! 4. Every step: the critic towards `y`, the actor by `-mean Q(s, tanh(mu(s)))`,
+//!    then both targets by Polyak averaging.
+
+use super::deterministic::DeterministicActorCritic;
+use super::{
+    AlgoState, Devices, OffPolicyAlgorithm, OffPolicyConfig, critic_step, deterministic_actor_step, td_targets,
+};
+use crate::error::RlError;
+use crate::nn::ReluMlp;
+use crate::nn::activation::tanh;
+use crate::replay::Batch;
+use crate::tensor::{tensor2, to_vec};
+use rand_chacha::ChaCha8Rng;
+
+/// DDPG's networks and optimisers.
+#[derive(Debug)]
+pub struct Ddpg(DeterministicActorCritic);
+
+impl OffPolicyAlgorithm for Ddpg {
+    const NAME: &'static str = "ddpg";
+
+    fn new(cfg: &OffPolicyConfig, obs_dim: usize, act_dim: usize, init: &mut ChaCha8Rng, dev: &Devices) -> Self {
+        Self(DeterministicActorCritic::new(cfg, obs_dim, act_dim, 1, init, dev))
+    }
+
+    fn explore(&mut self, cfg: &OffPolicyConfig, obs: &[f64], rng: &mut ChaCha8Rng, dev: &Devices, out: &mut [f64]) {
+        self.0.explore(cfg, obs, rng, dev, out);
+    }
+
+    fn episode_start(&mut self) {
+        self.0.noise.reset();
+    }
+
+    fn update(
+        &mut self,
+        cfg: &OffPolicyConfig,
+        batch: &Batch,
+        _rng: &mut ChaCha8Rng,
+        dev: &Devices,
+        update: usize,
+    ) -> Result<(), RlError> {
+        let n = &mut self.0;
+        let b = batch.rew.len();
+        let od = batch.obs.len() / b.max(1);
+        let o2 = tensor2(batch.next_obs.clone(), b, od, &dev.inner);
+        let a2 = tanh(n.actor_target.forward(o2.clone()));
+        let q_next = to_vec(n.critics_target.min(o2, a2));
+        let y = td_targets(batch, cfg.gamma, &q_next, update)?;
+        critic_step(&mut n.critics, &mut n.critic_opt, cfg.critic_lr, batch, y, &dev.train);
+        deterministic_actor_step(&mut n.actor, &mut n.actor_opt, cfg.actor_lr, &n.critics, batch, &dev.train);
+        n.update_actor_target(cfg.tau);
+        n.update_critics_target(cfg.tau);
+        Ok(())
+    }
+
+    fn actor(&self) -> &ReluMlp {
+        &self.0.actor
+    }
+
+    fn save(&self) -> AlgoState {
+        self.0.save()
+    }
+
+    fn load(&mut self, state: AlgoState) -> Result<(), String> {
+        self.0.load(state)
+    }
+}

@@ -1,0 +1,448 @@
+//! DDPG, TD3 and SAC: the paper's off-policy baselines.
+//!
+//! Implementation details common to all three are listed here; each algorithm's own
+//! are in its module.
+//!
+//! Implementation details:
+//! 1. Shared (all three, as CleanRL and SB3): one env, a preallocated
+//!    [`ReplayBuffer`], `learning_starts` uniform-random warm-up steps, one gradient
+//!    step per env step, target networks updated by Polyak averaging
+//!    `theta' <- tau theta + (1 - tau) theta'`, Adam with epsilon 1e-8. Both run
+//!    fused, one pass per parameter ([`crate::optim`]). Actions are
+//!    handled in `[-1, 1]^A` and rescaled affinely to the env's box; the buffer stores
+//!    the `[-1, 1]` action. Truncation bootstraps (the transition is stored as
+//!    non-terminal); termination does not.
+//! 2. DDPG (Lillicrap et al. 2016): deterministic tanh actor, one critic,
+//!    exploration noise Gaussian `N(0, sigma)` by default or Ornstein-Uhlenbeck
+//!    (theta = 0.15, dt = 1e-2, as SB3) as an option; actor updated every step.
+//! 3. TD3 (Fujimoto et al. 2018): twin critics with the clipped double-Q target
+//!    `min(Q1', Q2')`, target-policy smoothing
+//!    `a' = clip(mu'(s') + clip(N(0, 0.2), -0.5, 0.5), -1, 1)`, and delayed actor and
+//!    target updates (every `policy_delay` = 2 critic updates).
+//! 4. SAC (Haarnoja et al. 2018): tanh-squashed Gaussian actor with log-std clamped
+//!    to `[-5, 2]` (CleanRL); log-probability with the stable tanh correction
+//!    `log pi(a) = log N(u) - sum 2 (ln 2 - u - softplus(-2 u))`; twin critics; target
+//!    `min(Q1', Q2') - alpha log pi(a'|s')`; automatic entropy tuning towards
+//!    `A x target_entropy_per_dim` (default `-A`) with `alpha = exp(log_alpha)`
+//!    learned by Adam (a scalar, on the CPU).
+//! 5. Networks: ReLU MLPs (rl-zoo: 256 x 256 for SAC, 400 x 300 for TD3 and DDPG),
+//!    initialised from the seeded RNG like the PPO networks: the actor first, then
+//!    the critics ([`crate::nn::ReluMlp`], [`crate::nn::Critics`]).
+//! 6. Critic targets are computed on the inner (graph-free) device with the target
+//!    networks; only the losses build an autodiff graph.
+//! 7. Randomness: the networks are drawn from `ChaCha8Rng::seed_from_u64(seed)`;
+//!    warm-up actions, exploration noise, minibatch indices and the SAC and TD3
+//!    target noise from one stream `seed ^ 0x0ff`, in that order within a step; the
+//!    env is reset with `child_seed(seed, TrainEnv, 0)`.
+//!
+//! Layout: the loop, the replay buffer and the checkpoints are shared
+//! ([`OffPolicy`], in `trainer.rs`); each algorithm is one file implementing
+//! [`OffPolicyAlgorithm`]: [`ddpg`], [`td3`], [`sac`].
+
+use crate::device::BackendKind;
+use crate::error::{RlError, cfg_err};
+use crate::learner::Policy;
+use crate::nn::{Critics, ReluMlp, RnnState};
+use crate::optim::FusedAdam;
+use crate::policy::LN_2PI;
+use crate::replay::Batch;
+use crate::tensor::{tensor2, to_vec};
+use airis_env::BoxSpace;
+use burn::module::Module;
+use burn::optim::GradientsParams;
+use burn::tensor::activation::softplus;
+use burn::tensor::{Device, Tensor};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+use serde::{Deserialize, Serialize};
+
+pub mod ddpg;
+pub mod deterministic;
+pub mod sac;
+pub mod td3;
+mod trainer;
+
+pub use ddpg::Ddpg;
+pub use sac::Sac;
+pub use td3::Td3;
+pub use trainer::OffPolicy;
+pub(crate) use trainer::single;
+
+/// Polyak averaging of the target networks (fused, from [`crate::optim`]).
+pub use crate::optim::polyak;
+
+/// Exploration noise of DDPG and TD3.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum NoiseKind {
+    /// `N(0, sigma)` per step.
+    #[default]
+    Gaussian,
+    /// Ornstein-Uhlenbeck, theta 0.15, dt 0.01.
+    OrnsteinUhlenbeck,
+}
+
+/// Off-policy hyperparameters, shared by DDPG, TD3 and SAC (each field says which
+/// algorithms read it); [`OffPolicyConfig::pendulum`] gives rl-zoo's SAC settings,
+/// [`OffPolicyConfig::pendulum_td3`] its TD3 and DDPG settings, and the default is the
+/// former.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OffPolicyConfig {
+    /// Backend (default flex).
+    pub backend: BackendKind,
+    /// Seed of init, exploration, sampling and env resets.
+    pub seed: u64,
+    /// Env steps.
+    pub total_steps: usize,
+    /// Uniform-random warm-up steps before learning.
+    pub learning_starts: usize,
+    /// Replay capacity, in transitions.
+    pub buffer_size: usize,
+    /// Minibatch size.
+    pub batch_size: usize,
+    /// Discount.
+    pub gamma: f64,
+    /// Polyak coefficient.
+    pub tau: f64,
+    /// Actor learning rate.
+    pub actor_lr: f64,
+    /// Critic learning rate.
+    pub critic_lr: f64,
+    /// Hidden widths of actor and critics.
+    pub hidden: Vec<usize>,
+    /// Exploration noise std in `[-1, 1]` action units (DDPG, TD3).
+    pub exploration_noise: f64,
+    /// Exploration noise process (DDPG, TD3).
+    pub noise: NoiseKind,
+    /// TD3 actor and target delay.
+    pub policy_delay: usize,
+    /// TD3 target smoothing std.
+    pub target_noise: f64,
+    /// TD3 target smoothing clip.
+    pub noise_clip: f64,
+    /// SAC: tune alpha automatically (else fixed at `alpha_init`).
+    pub autotune: bool,
+    /// SAC initial alpha.
+    pub alpha_init: f64,
+    /// Env steps per training iteration, the unit at which a run can checkpoint
+    /// (default 1000).
+    pub steps_per_iteration: usize,
+    /// SAC target entropy per action dimension, in nats: the tuned alpha drives the
+    /// policy's entropy towards `A x target_entropy_per_dim` (default -1, i.e. `-A`,
+    /// SAC's heuristic).
+    pub target_entropy_per_dim: f64,
+}
+
+impl Default for OffPolicyConfig {
+    fn default() -> Self {
+        Self::pendulum()
+    }
+}
+
+impl OffPolicyConfig {
+    /// rl-zoo's Pendulum-v1 settings for TD3 and DDPG: those of
+    /// [`OffPolicyConfig::pendulum`] with 400 x 300 networks.
+    pub fn pendulum_td3() -> Self {
+        Self { hidden: vec![400, 300], ..Self::pendulum() }
+    }
+
+    /// rl-zoo's Pendulum-v1 settings for SAC: 20k steps, lr 1e-3, batch 256, buffer
+    /// 1e6, 256 x 256 networks, gamma 0.98 (and Gaussian noise 0.1 for TD3 and DDPG).
+    pub fn pendulum() -> Self {
+        let hidden = vec![256, 256];
+        Self {
+            backend: BackendKind::Flex,
+            seed: 1,
+            total_steps: 20_000,
+            learning_starts: 100,
+            buffer_size: 1_000_000,
+            batch_size: 256,
+            gamma: 0.98,
+            tau: 0.005,
+            actor_lr: 1e-3,
+            critic_lr: 1e-3,
+            hidden,
+            exploration_noise: 0.1,
+            noise: NoiseKind::Gaussian,
+            policy_delay: 2,
+            target_noise: 0.2,
+            noise_clip: 0.5,
+            autotune: true,
+            alpha_init: 1.0,
+            target_entropy_per_dim: -1.0,
+            steps_per_iteration: 1000,
+        }
+    }
+
+    /// Checks every field.
+    pub fn validate(&self) -> Result<(), RlError> {
+        let pos = |f: &str, v: f64| {
+            if v.is_finite() && v > 0.0 { Ok(()) } else { Err(cfg_err(f, format!("{v}: must be finite and > 0"))) }
+        };
+        for (f, v) in [
+            ("total_steps", self.total_steps),
+            ("buffer_size", self.buffer_size),
+            ("batch_size", self.batch_size),
+            ("policy_delay", self.policy_delay),
+            ("steps_per_iteration", self.steps_per_iteration),
+        ] {
+            if v == 0 {
+                return Err(cfg_err(f, "0: must be at least 1"));
+            }
+        }
+        if !(0.0..=1.0).contains(&self.gamma) {
+            return Err(cfg_err("gamma", format!("{}: must be in [0, 1]", self.gamma)));
+        }
+        if !(self.tau > 0.0 && self.tau <= 1.0) {
+            return Err(cfg_err("tau", format!("{}: must be in (0, 1]", self.tau)));
+        }
+        pos("actor_lr", self.actor_lr)?;
+        pos("critic_lr", self.critic_lr)?;
+        pos("alpha_init", self.alpha_init)?;
+        if !self.target_entropy_per_dim.is_finite() {
+            return Err(cfg_err("target_entropy_per_dim", format!("{}: must be finite", self.target_entropy_per_dim)));
+        }
+        for (f, v) in [
+            ("exploration_noise", self.exploration_noise),
+            ("target_noise", self.target_noise),
+            ("noise_clip", self.noise_clip),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(cfg_err(f, format!("{v}: must be finite and >= 0")));
+            }
+        }
+        if self.hidden.is_empty() || self.hidden.contains(&0) {
+            return Err(cfg_err("hidden", "needs at least one layer, each of width >= 1"));
+        }
+        Ok(())
+    }
+}
+
+/// `log pi(tanh(u))` for `u ~ N(mean, exp(log_std))`, summed over actions:
+/// `log N(u) - sum 2 (ln 2 - u - softplus(-2 u))`. Shapes `[B, A] -> [B, 1]`.
+pub fn tanh_gaussian_log_prob(u: Tensor<2>, mean: Tensor<2>, log_std: Tensor<2>) -> Tensor<2> {
+    let base = crate::policy::gaussian_log_prob(u.clone(), mean, log_std);
+    let corr = (softplus(u.clone().mul_scalar(-2.0), 1.0) + u).neg().add_scalar(std::f64::consts::LN_2).mul_scalar(2.0);
+    base - corr.sum_dim(1)
+}
+
+/// Scalar reference of [`tanh_gaussian_log_prob`], written as the change of variables
+/// `log N(u) - sum ln(1 - tanh(u)^2)`.
+pub fn tanh_gaussian_log_prob_scalar(u: &[f64], mean: &[f64], log_std: &[f64]) -> f64 {
+    let mut s = 0.0;
+    for ((x, m), l) in u.iter().zip(mean).zip(log_std) {
+        let z = (x - m) / l.exp();
+        s += -0.5 * z * z - l - 0.5 * LN_2PI - (1.0 - x.tanh().powi(2)).ln();
+    }
+    s
+}
+
+/// TD3's smoothed target actions: `clip(mu + clip(N(0, sigma), -c, c), -1, 1)`.
+pub fn td3_target_actions<R: rand::Rng + ?Sized>(mu: &[f32], sigma: f64, clip: f64, rng: &mut R) -> Vec<f32> {
+    mu.iter()
+        .map(|m| {
+            let eps: f64 = StandardNormal.sample(rng);
+            (*m as f64 + (eps * sigma).clamp(-clip, clip)).clamp(-1.0, 1.0) as f32
+        })
+        .collect()
+}
+
+/// The training and inference devices of a learner.
+#[derive(Debug, Clone)]
+pub struct Devices {
+    /// The autodiff device the losses are built on.
+    pub train: Device,
+    /// The graph-free device for exploration and critic targets.
+    pub inner: Device,
+}
+
+/// An algorithm's networks and optimiser state as a checkpoint holds them.
+#[derive(Debug, Clone, Default)]
+pub struct AlgoState {
+    /// Every network's parameters ([`crate::nn::params::flatten`]), in a fixed order.
+    pub tensors: Vec<Vec<f32>>,
+    /// Everything else (optimiser moments, alpha, noise state), as JSON.
+    pub state: serde_json::Value,
+}
+
+/// One off-policy algorithm: its networks, how it explores and how it learns from a
+/// minibatch. The loop around it (env steps, warm-up, the replay buffer, logging,
+/// checkpoints) is [`OffPolicy`]'s.
+pub trait OffPolicyAlgorithm: Sized {
+    /// The config tag, e.g. `sac`.
+    const NAME: &'static str;
+
+    /// Builds the networks for `obs_dim -> act_dim`, drawing their weights from `init`.
+    fn new(cfg: &OffPolicyConfig, obs_dim: usize, act_dim: usize, init: &mut ChaCha8Rng, dev: &Devices) -> Self;
+
+    /// The exploration action in `[-1, 1]^A` for `obs` (after the warm-up).
+    fn explore(&mut self, cfg: &OffPolicyConfig, obs: &[f64], rng: &mut ChaCha8Rng, dev: &Devices, out: &mut [f64]);
+
+    /// Called when an episode starts (resets noise processes).
+    fn episode_start(&mut self) {}
+
+    /// One gradient step on `batch`; `update` counts the earlier ones.
+    fn update(
+        &mut self,
+        cfg: &OffPolicyConfig,
+        batch: &Batch,
+        rng: &mut ChaCha8Rng,
+        dev: &Devices,
+        update: usize,
+    ) -> Result<(), RlError>;
+
+    /// The deterministic actor: its first `A` outputs, through tanh, are the action.
+    fn actor(&self) -> &ReluMlp;
+
+    /// The state to checkpoint.
+    fn save(&self) -> AlgoState;
+
+    /// Restores a state that [`OffPolicyAlgorithm::save`] wrote for the same config,
+    /// or says what does not fit.
+    fn load(&mut self, state: AlgoState) -> Result<(), String>;
+}
+
+/// The actor's output for one observation, on the inner device.
+pub(crate) fn actor_output(actor: &ReluMlp, obs: &[f64], inner: &Device) -> Vec<f32> {
+    let x: Vec<f32> = obs.iter().map(|v| *v as f32).collect();
+    to_vec(actor.valid().forward(tensor2(x, 1, obs.len(), inner)))
+}
+
+/// The exploration noise of DDPG and TD3, Gaussian or Ornstein-Uhlenbeck.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct ExplorationNoise {
+    /// The OU process per action dimension.
+    pub ou: Vec<f64>,
+}
+
+impl ExplorationNoise {
+    /// `tanh(mu(s)) + noise`, clamped to `[-1, 1]`, from the actor output `out`.
+    pub fn apply(&mut self, cfg: &OffPolicyConfig, out: &[f32], rng: &mut ChaCha8Rng, act: &mut [f64]) {
+        if self.ou.len() != act.len() {
+            self.ou = vec![0.0; act.len()];
+        }
+        for (i, a) in act.iter_mut().enumerate() {
+            let eps: f64 = StandardNormal.sample(rng);
+            let n = match cfg.noise {
+                NoiseKind::Gaussian => cfg.exploration_noise * eps,
+                NoiseKind::OrnsteinUhlenbeck => {
+                    let dt = 1e-2;
+                    self.ou[i] += 0.15 * (0.0 - self.ou[i]) * dt + cfg.exploration_noise * dt.sqrt() * eps;
+                    self.ou[i]
+                }
+            };
+            *a = ((out[i] as f64).tanh() + n).clamp(-1.0, 1.0);
+        }
+    }
+
+    /// Zeroes the OU state (at an episode's start).
+    pub fn reset(&mut self) {
+        self.ou.fill(0.0);
+    }
+}
+
+/// The TD targets `y = r + gamma (1 - term) q_next`, or an error if one is not finite.
+pub(crate) fn td_targets(batch: &Batch, gamma: f64, q_next: &[f32], update: usize) -> Result<Vec<f32>, RlError> {
+    let gamma = gamma as f32;
+    let y: Vec<f32> = (0..q_next.len()).map(|i| batch.rew[i] + gamma * (1.0 - batch.term[i]) * q_next[i]).collect();
+    if y.iter().any(|v| !v.is_finite()) {
+        return Err(RlError::NonFinite { what: "critic target", update });
+    }
+    Ok(y)
+}
+
+/// One Adam step of every critic towards `y`: loss `sum_k mean((Q_k(o, a) - y)^2)`.
+pub(crate) fn critic_step(
+    critics: &mut Critics,
+    opt: &mut FusedAdam,
+    lr: f64,
+    batch: &Batch,
+    y: Vec<f32>,
+    dev: &Device,
+) {
+    let b = y.len();
+    let (od, ad) = (batch.obs.len() / b.max(1), batch.act.len() / b.max(1));
+    let o = tensor2(batch.obs.clone(), b, od, dev);
+    let a = tensor2(batch.act.clone(), b, ad, dev);
+    let yt = tensor2(y, b, 1, dev);
+    let mut loss = None;
+    for q in critics.forward(o, a) {
+        let l = (q - yt.clone()).square().mean();
+        loss = Some(match loss {
+            Some(acc) => acc + l,
+            None => l,
+        });
+    }
+    let Some(loss) = loss else { return };
+    let grads = GradientsParams::from_grads(loss.backward(), &*critics);
+    *critics = opt.step(lr, critics.take(), grads);
+}
+
+/// One Adam step of a deterministic actor (DDPG, TD3): loss `-mean(Q_1(o, tanh(mu(o))))`
+/// through frozen critics.
+pub(crate) fn deterministic_actor_step(
+    actor: &mut ReluMlp,
+    opt: &mut FusedAdam,
+    lr: f64,
+    critics: &Critics,
+    batch: &Batch,
+    dev: &Device,
+) {
+    let b = batch.rew.len();
+    let od = batch.obs.len() / b.max(1);
+    let o = tensor2(batch.obs.clone(), b, od, dev);
+    let act = crate::nn::activation::tanh(actor.forward(o.clone()));
+    let q = critics.clone().no_grad().forward(o, act).swap_remove(0);
+    let loss = q.mean().neg();
+    let grads = GradientsParams::from_grads(loss.backward(), &*actor);
+    *actor = opt.step(lr, actor.take(), grads);
+}
+
+/// Maps entry `i` of a `[-1, 1]` action affinely into the box (unbounded entries pass).
+pub(crate) fn rescale(space: &BoxSpace, i: usize, a: f64) -> f64 {
+    let (lo, hi) = (space.low[i], space.high[i]);
+    if lo.is_finite() && hi.is_finite() { lo + (a.clamp(-1.0, 1.0) + 1.0) * 0.5 * (hi - lo) } else { a }
+}
+
+/// A trained off-policy actor for inference.
+#[derive(Debug, Clone)]
+pub struct OffPolicyAgent {
+    actor: ReluMlp,
+    space: BoxSpace,
+    device: Device,
+}
+
+impl OffPolicyAgent {
+    /// An agent acting by `tanh` of the first `A` outputs of `actor`, rescaled to `space`.
+    pub fn new(actor: ReluMlp, space: BoxSpace, device: Device) -> Self {
+        Self { actor, space, device }
+    }
+
+    /// The deterministic action (SAC: `tanh(mean)`), rescaled to the env's box.
+    pub fn act(&self, obs: &[f64]) -> Vec<f64> {
+        let out = actor_output(&self.actor, obs, &self.device);
+        (0..self.space.dim()).map(|i| rescale(&self.space, i, (out[i] as f64).tanh())).collect()
+    }
+
+    /// The returns of `episodes` deterministic episodes, episode `k` reset with
+    /// `child_seed(seed, Evaluation, k)` (see [`crate::learner::evaluate`]).
+    pub fn evaluate<E: airis_env::Env>(
+        &mut self,
+        env: &mut E,
+        episodes: usize,
+        seed: u64,
+    ) -> Result<Vec<f64>, airis_env::EnvError> {
+        crate::learner::evaluate(self, env, episodes, seed)
+    }
+}
+
+impl Policy for OffPolicyAgent {
+    fn initial_state(&self) -> RnnState {
+        RnnState::zeros(1, 1, &self.device)
+    }
+
+    fn act(&mut self, obs: &[f64], state: RnnState) -> (Vec<f64>, RnnState) {
+        (OffPolicyAgent::act(self, obs), state)
+    }
+}

@@ -1,0 +1,348 @@
+//! The off-policy loop shared by DDPG, TD3 and SAC: env steps, warm-up, the replay
+//! buffer, one gradient step per env step, the log and exact checkpoints.
+
+use super::{AlgoState, Devices, OffPolicyAgent, OffPolicyAlgorithm, OffPolicyConfig, rescale};
+use crate::checkpoint::{checksum_parts, err, get_f32s, get_u64, put_f32s, write_atomic};
+use crate::error::{RlError, cfg_err};
+use crate::learner::{Learner, Policy};
+use crate::log::{Callback, Control, EpisodeLog, TrainLog};
+use crate::replay::{Batch, ReplayBuffer};
+use airis_env::{Env, Snapshot, VecEnv, VecEnvState};
+use burn::module::Module;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The off-policy checkpoint format version.
+pub const OFFPOLICY_FORMAT_VERSION: u32 = 1;
+
+/// The off-policy learner `A` and its training loop over one env (a [`VecEnv`] of one
+/// copy, so that auto-reset, episode statistics and snapshots are the PPO trainer's).
+pub struct OffPolicy<E: Env, A: OffPolicyAlgorithm> {
+    cfg: OffPolicyConfig,
+    venv: VecEnv<E>,
+    algo: A,
+    buffer: ReplayBuffer,
+    batch: Batch,
+    rng: ChaCha8Rng,
+    dev: Devices,
+    steps: usize,
+    updates: usize,
+    /// Steps of the running episode whose action reached a bound of `[-1, 1]`.
+    clipped: usize,
+    obs: Vec<f64>,
+    a_norm: Vec<f64>,
+    a_env: Vec<f64>,
+    /// The log.
+    pub log: TrainLog,
+}
+
+impl<E: Env, A: OffPolicyAlgorithm> std::fmt::Debug for OffPolicy<E, A> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("OffPolicy").field("algo", &A::NAME).field("steps", &self.steps).finish_non_exhaustive()
+    }
+}
+
+/// Everything beyond the networks, optimisers and buffer that a checkpoint holds.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(bound = "S: Serialize + serde::de::DeserializeOwned")]
+struct LoopState<S> {
+    steps: usize,
+    updates: usize,
+    clipped: usize,
+    rng: ChaCha8Rng,
+    venv: VecEnvState<S>,
+    log: TrainLog,
+    algo: serde_json::Value,
+    user: serde_json::Value,
+}
+
+/// The JSON file of an off-policy checkpoint.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct OffPolicyCheckpoint {
+    version: u32,
+    algo: String,
+    config: OffPolicyConfig,
+    obs_dim: usize,
+    act_dim: usize,
+    extra: serde_json::Value,
+    /// FNV-1a 64 over `nets.bin`, `buffer.bin` and the JSON of the config and extra.
+    checksum: u64,
+}
+
+impl<E: Env, A: OffPolicyAlgorithm> OffPolicy<E, A> {
+    /// Builds the learner for `env` and resets it with `child_seed(seed, TrainEnv, 0)`.
+    pub fn new(env: E, cfg: OffPolicyConfig) -> Result<Self, RlError> {
+        cfg.validate()?;
+        let mut venv = VecEnv::new(vec![env])?;
+        let (od, ad) = (venv.observation_space().dim(), venv.action_space().dim());
+        let dev = Devices { train: cfg.backend.train_device()?, inner: cfg.backend.device()? };
+        let algo = A::new(&cfg, od, ad, &mut ChaCha8Rng::seed_from_u64(cfg.seed), &dev);
+        let obs = venv.reset(cfg.seed).to_vec();
+        let log = TrainLog { metric_names: venv.metric_names().to_vec(), ..Default::default() };
+        Ok(Self {
+            buffer: ReplayBuffer::new(cfg.buffer_size.min(cfg.total_steps.max(1)), od, ad),
+            batch: Batch::default(),
+            rng: ChaCha8Rng::seed_from_u64(cfg.seed ^ 0x0ff),
+            steps: 0,
+            updates: 0,
+            clipped: 0,
+            obs,
+            a_norm: vec![0.0; ad],
+            a_env: vec![0.0; ad],
+            log,
+            algo,
+            venv,
+            dev,
+            cfg,
+        })
+    }
+
+    /// The algorithm (its networks; e.g. SAC's alpha).
+    pub fn algorithm(&self) -> &A {
+        &self.algo
+    }
+
+    /// The current deterministic policy.
+    pub fn agent(&self) -> OffPolicyAgent {
+        OffPolicyAgent::new(self.algo.actor().valid(), self.venv.action_space().clone(), self.dev.inner.clone())
+    }
+
+    /// Env steps done.
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// Gradient steps (critic updates) done.
+    pub fn updates(&self) -> usize {
+        self.updates
+    }
+
+    /// The replay buffer.
+    pub fn buffer(&self) -> &ReplayBuffer {
+        &self.buffer
+    }
+
+    /// Trains to `total_steps` or until a callback stops.
+    pub fn run(&mut self, cb: &mut dyn Callback) -> Result<(), RlError> {
+        while self.steps < self.cfg.total_steps {
+            if self.iterate(cb)? == Control::Stop {
+                break;
+            }
+        }
+        Ok(())
+    }
+
+    /// Runs env steps up to the next multiple of `steps_per_iteration` (or the budget).
+    pub fn iterate(&mut self, cb: &mut dyn Callback) -> Result<Control, RlError> {
+        let spi = self.cfg.steps_per_iteration;
+        let end = ((self.steps / spi + 1) * spi).min(self.cfg.total_steps);
+        while self.steps < end {
+            if self.env_step(cb)? == Control::Stop {
+                return Ok(Control::Stop);
+            }
+        }
+        Ok(Control::Continue)
+    }
+
+    /// One env step (uniform-random during the warm-up), its transition stored, then
+    /// one gradient step once `learning_starts` steps are done.
+    fn env_step(&mut self, cb: &mut dyn Callback) -> Result<Control, RlError> {
+        if self.steps < self.cfg.learning_starts {
+            self.a_norm.iter_mut().for_each(|a| *a = self.rng.random_range(-1.0..=1.0));
+        } else {
+            self.algo.explore(&self.cfg, &self.obs, &mut self.rng, &self.dev, &mut self.a_norm);
+        }
+        // An entry at a bound of [-1, 1] was clipped (DDPG, TD3) or saturated.
+        self.clipped += self.a_norm.iter().any(|v| v.abs() >= 1.0) as usize;
+        let space = self.venv.action_space();
+        for (i, a) in self.a_env.iter_mut().enumerate() {
+            *a = rescale(space, i, self.a_norm[i]);
+        }
+        self.venv.step(&self.a_env)?;
+        let (r, term) = (self.venv.rewards()[0], self.venv.terminated()[0]);
+        let done = term || self.venv.truncated()[0];
+        self.buffer.push(&self.obs, &self.a_norm, r, self.venv.final_obs(), term);
+        self.obs.copy_from_slice(self.venv.obs());
+        self.steps += 1;
+        if done && self.log_episodes(cb) == Control::Stop {
+            return Ok(Control::Stop);
+        }
+        if self.steps >= self.cfg.learning_starts {
+            self.buffer.sample(self.cfg.batch_size, &mut self.rng, &mut self.batch);
+            let update = self.updates;
+            self.updates += 1;
+            self.algo.update(&self.cfg, &self.batch, &mut self.rng, &self.dev, update)?;
+        }
+        Ok(Control::Continue)
+    }
+
+    fn log_episodes(&mut self, cb: &mut dyn Callback) -> Control {
+        let mut control = Control::Continue;
+        for rec in self.venv.drain_episodes() {
+            let ep = EpisodeLog {
+                episode: self.log.episodes.len(),
+                steps: self.steps,
+                env_index: 0,
+                ret: rec.ret,
+                length: rec.length,
+                metrics: rec.metric_means,
+                clipped_frac: std::mem::take(&mut self.clipped) as f64 / rec.length.max(1) as f64,
+            };
+            if cb.on_episode(&ep, &self.log.metric_names) == Control::Stop {
+                control = Control::Stop;
+            }
+            self.log.episodes.push(ep);
+        }
+        self.algo.episode_start();
+        control
+    }
+}
+
+impl<E: Snapshot, A: OffPolicyAlgorithm> OffPolicy<E, A> {
+    /// Saves the whole learner to the checkpoint directory `dir`, atomically:
+    /// - `nets.bin`: every network (online and target), as flat `f32` arrays;
+    /// - `buffer.bin`: the replay buffer ([`ReplayBuffer::to_bytes`]);
+    /// - `state.json`: version, algorithm, config, widths, the optimisers' moments,
+    ///   alpha and the noise state, the counters, the RNG, the env snapshot, the log,
+    ///   the caller's `user` data, and an FNV-1a 64 checksum over all of it.
+    pub fn save_checkpoint(&self, dir: impl AsRef<Path>, user: serde_json::Value) -> Result<(), RlError> {
+        let dir = dir.as_ref();
+        let AlgoState { tensors, state } = self.algo.save();
+        let mut nets = Vec::new();
+        nets.extend_from_slice(&(tensors.len() as u64).to_le_bytes());
+        for t in &tensors {
+            put_f32s(&mut nets, t);
+        }
+        let buffer = self.buffer.to_bytes();
+        let extra = LoopState {
+            steps: self.steps,
+            updates: self.updates,
+            clipped: self.clipped,
+            rng: self.rng.clone(),
+            venv: self.venv.snapshot(),
+            log: self.log.clone(),
+            algo: state,
+            user,
+        };
+        let ser = |e: serde_json::Error| err(dir, format!("state: {e}"));
+        let extra = serde_json::to_value(&extra).map_err(ser)?;
+        let cfg_json = serde_json::to_string(&self.cfg).map_err(ser)?;
+        let extra_json = serde_json::to_string(&extra).map_err(ser)?;
+        let ck = OffPolicyCheckpoint {
+            version: OFFPOLICY_FORMAT_VERSION,
+            algo: A::NAME.into(),
+            config: self.cfg.clone(),
+            obs_dim: self.venv.observation_space().dim(),
+            act_dim: self.venv.action_space().dim(),
+            checksum: checksum_parts(&[&nets, &buffer, cfg_json.as_bytes(), extra_json.as_bytes()]),
+            extra,
+        };
+        let text = serde_json::to_string(&ck).map_err(ser)?;
+        write_atomic(dir, |tmp| {
+            for (name, bytes) in [("nets.bin", &nets[..]), ("buffer.bin", &buffer[..]), ("state.json", text.as_bytes())]
+            {
+                std::fs::write(tmp.join(name), bytes).map_err(|e| err(tmp, format!("{name}: {e}")))?;
+            }
+            Ok(())
+        })
+    }
+
+    /// Rebuilds the learner from `env` and `cfg` (the run's own) and loads the
+    /// checkpoint in `dir` (or its `.old` copy); returns it with the caller data.
+    /// Training then continues exactly as the saved run would have.
+    pub fn resume(env: E, cfg: OffPolicyConfig, dir: impl AsRef<Path>) -> Result<(Self, serde_json::Value), RlError> {
+        let mut t = Self::new(env, cfg)?;
+        let dir = crate::checkpoint::latest(dir.as_ref());
+        let bad = |reason: String| err(&dir, reason);
+        let read = |name: &str| std::fs::read(dir.join(name)).map_err(|e| err(&dir, format!("{name}: {e}")));
+        let text = read("state.json")?;
+        let ck: OffPolicyCheckpoint =
+            serde_json::from_slice(&text).map_err(|e| bad(format!("state.json is corrupt: {e}")))?;
+        if ck.version != OFFPOLICY_FORMAT_VERSION {
+            return Err(bad(format!("format version {} (this build reads {OFFPOLICY_FORMAT_VERSION})", ck.version)));
+        }
+        if ck.algo != A::NAME {
+            return Err(bad(format!("written by `{}`, this run is `{}`", ck.algo, A::NAME)));
+        }
+        let (nets, buffer) = (read("nets.bin")?, read("buffer.bin")?);
+        let cfg_json = serde_json::to_string(&ck.config).map_err(|e| bad(e.to_string()))?;
+        let extra_json = serde_json::to_string(&ck.extra).map_err(|e| bad(e.to_string()))?;
+        if checksum_parts(&[&nets, &buffer, cfg_json.as_bytes(), extra_json.as_bytes()]) != ck.checksum {
+            return Err(bad("checksum mismatch: the checkpoint is corrupt or truncated".into()));
+        }
+        if ck.config != t.cfg {
+            return Err(bad("the checkpoint was written by another config".into()));
+        }
+        let (od, ad) = (t.venv.observation_space().dim(), t.venv.action_space().dim());
+        if (ck.obs_dim, ck.act_dim) != (od, ad) {
+            return Err(bad(format!(
+                "written for obs/action widths {}/{}, the env has {od}/{ad}",
+                ck.obs_dim, ck.act_dim
+            )));
+        }
+        let s: LoopState<E::State> = serde_json::from_value(ck.extra).map_err(|e| bad(format!("state: {e}")))?;
+        if s.steps > t.cfg.total_steps || s.updates > s.steps || s.log.episodes.len() > s.steps {
+            return Err(bad(format!(
+                "counters ({} steps, {} updates) past the budget of {}",
+                s.steps, s.updates, t.cfg.total_steps
+            )));
+        }
+        let mut pos = 0;
+        let n = get_u64(&nets, &mut pos).ok_or_else(|| bad("nets.bin ends early".into()))? as usize;
+        let tensors = (0..n.min(1 << 16))
+            .map(|_| get_f32s(&nets, &mut pos).ok_or_else(|| bad("nets.bin ends early".into())))
+            .collect::<Result<Vec<_>, _>>()?;
+        t.algo.load(AlgoState { tensors, state: s.algo }).map_err(|e| bad(format!("networks: {e}")))?;
+        t.buffer.restore_bytes(&buffer).map_err(bad)?;
+        t.venv.restore(&s.venv)?;
+        t.obs.copy_from_slice(t.venv.obs());
+        (t.steps, t.updates, t.clipped, t.rng, t.log) = (s.steps, s.updates, s.clipped, s.rng, s.log);
+        Ok((t, s.user))
+    }
+}
+
+impl<E: Snapshot, A: OffPolicyAlgorithm> Learner for OffPolicy<E, A> {
+    fn algo(&self) -> &'static str {
+        A::NAME
+    }
+
+    fn iterate(&mut self, cb: &mut dyn Callback) -> Result<Control, RlError> {
+        OffPolicy::iterate(self, cb)
+    }
+
+    fn iterations(&self) -> usize {
+        self.steps.div_ceil(self.cfg.steps_per_iteration)
+    }
+
+    fn total_iterations(&self) -> usize {
+        self.cfg.total_steps.div_ceil(self.cfg.steps_per_iteration)
+    }
+
+    fn steps(&self) -> usize {
+        self.steps
+    }
+
+    fn log(&self) -> &TrainLog {
+        &self.log
+    }
+
+    fn policy(&self) -> Box<dyn Policy> {
+        Box::new(self.agent())
+    }
+
+    fn save_checkpoint(&self, dir: &Path, user: serde_json::Value) -> Result<(), RlError> {
+        OffPolicy::save_checkpoint(self, dir, user)
+    }
+}
+
+/// Takes the one env an off-policy learner trains on.
+pub(crate) fn single<E>(envs: Vec<E>) -> Result<E, RlError> {
+    let n = envs.len();
+    let mut it = envs.into_iter();
+    match (it.next(), n) {
+        (Some(e), 1) => Ok(e),
+        _ => Err(cfg_err("n_envs", format!("{n} envs given: off-policy learners train on exactly 1"))),
+    }
+}
