@@ -77,7 +77,11 @@ fn cases() -> Vec<Case> {
         ("empty buildings file", "buildings file", Box::new(|| err(City::from_json_str(&CityConfig::default(), "")))),
         ("zero carrier", "carrier_hz", Box::new(move || chan(|c| c.carrier_hz = 0.0))),
         ("M = 0", "rows", Box::new(move || chan(|c| c.rows = 0))),
-        ("negative Rician k", "rician_k", Box::new(move || chan(|c| c.rician_k = -1.0))),
+        (
+            "negative Rician k",
+            "fading.k",
+            Box::new(move || chan(|c| c.fading = airis::channel::Fading::Rician { k: -1.0 })),
+        ),
         ("NaN bandwidth", "bandwidth_hz", Box::new(move || chan(|c| c.bandwidth_hz = f64::NAN))),
         ("wrong phase count", "phases", Box::new(|| err(PhaseShifts::zeros(4).set_angles(&[0.0; 5])))),
         ("negative mass", "mass_kg", Box::new(move || energy(|c| c.mass_kg = -2.0))),

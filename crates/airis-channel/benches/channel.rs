@@ -15,34 +15,38 @@ fn bench(c: &mut Criterion) {
     let mut grp = c.benchmark_group("channel");
     for side in [4usize, 8, 10, 16, 32] {
         let m = side * side;
-        for fading in [Fading::LosOnly, Fading::Rician] {
+        for fading in [Fading::LosOnly, Fading::default()] {
             let model =
                 ChannelModel::new(ChannelConfig { rows: side, cols: side, fading, ..Default::default() }).unwrap();
             let mut rng = ChaCha8Rng::seed_from_u64(0);
             let (mut g, mut h) = (model.link(), model.link());
             let mut th = model.phases();
-            let tag = if fading == Fading::Rician { "rician" } else { "los_only" };
+            let tag = if fading != Fading::LosOnly { "rician" } else { "los_only" };
             // Full slot: both links (NLoS drawn when Rician), geometric control, rate.
             grp.bench_with_input(BenchmarkId::new(format!("slot_{tag}"), m), &m, |b, _| {
                 b.iter(|| {
-                    model.update_link(&mut g, black_box(&irs), &su, &mut rng);
-                    model.update_link(&mut h, black_box(&irs), &user, &mut rng);
+                    model.update_link(&mut g, black_box(&irs), &su, true, &mut rng);
+                    model.update_link(&mut h, black_box(&irs), &user, true, &mut rng);
                     th.set_geometric(&g, &h, side);
-                    black_box(model.rate_bps(&g, &th, &h, false))
+                    black_box(model.rate_bps(&g, &th, &h))
                 })
             });
         }
-        let model =
-            ChannelModel::new(ChannelConfig { rows: side, cols: side, fading: Fading::Rician, ..Default::default() })
-                .unwrap();
+        let model = ChannelModel::new(ChannelConfig {
+            rows: side,
+            cols: side,
+            fading: Fading::default(),
+            ..Default::default()
+        })
+        .unwrap();
         let mut rng = ChaCha8Rng::seed_from_u64(0);
         let (mut g, mut h) = (model.link(), model.link());
-        model.update_link(&mut g, &irs, &su, &mut rng);
-        model.update_link(&mut h, &irs, &user, &mut rng);
+        model.update_link(&mut g, &irs, &su, true, &mut rng);
+        model.update_link(&mut h, &irs, &user, true, &mut rng);
         let mut th = model.phases();
         th.set_geometric(&g, &h, side);
         grp.bench_with_input(BenchmarkId::new("cascaded_gain_and_rate", m), &m, |b, _| {
-            b.iter(|| black_box(model.rate_bps(black_box(&g), &th, &h, false)))
+            b.iter(|| black_box(model.rate_bps(black_box(&g), &th, &h)))
         });
     }
     grp.finish();

@@ -23,22 +23,22 @@ fn main() -> Result<(), airis_channel::ChannelError> {
         let ric = ChannelModel::new(ChannelConfig { rows: side, cols: side, ..Default::default() })?;
         let mut rng = ChaCha8Rng::seed_from_u64(0);
         let (mut g, mut h) = (los.link(), los.link());
-        los.update_link(&mut g, &irs, &su, &mut rng);
-        los.update_link(&mut h, &irs, &user, &mut rng);
+        los.update_link(&mut g, &irs, &su, true, &mut rng);
+        los.update_link(&mut h, &irs, &user, true, &mut rng);
         let mut th = los.phases();
         th.apply(PhaseControl::Geometric, &g, &h, side, &mut rng);
         let snr_db = 10.0 * los.snr(&g, &th, &h).log10();
-        let rate = los.rate_bps(&g, &th, &h, false) / 1e6;
+        let rate = los.rate_bps(&g, &th, &h) / 1e6;
         let mut mean = [0.0; 3];
         let n = 2000;
         for _ in 0..n {
-            ric.update_link(&mut g, &irs, &su, &mut rng);
-            ric.update_link(&mut h, &irs, &user, &mut rng);
+            ric.update_link(&mut g, &irs, &su, true, &mut rng);
+            ric.update_link(&mut h, &irs, &user, true, &mut rng);
             for (k, c) in
                 [PhaseControl::Geometric, PhaseControl::CsiOptimal, PhaseControl::Zero].into_iter().enumerate()
             {
                 th.apply(c, &g, &h, side, &mut rng);
-                mean[k] += ric.rate_bps(&g, &th, &h, false) / 1e6 / n as f64;
+                mean[k] += ric.rate_bps(&g, &th, &h) / 1e6 / n as f64;
             }
         }
         println!("| {} | {snr_db:.2} | {rate:.2} | {:.2} | {:.2} | {:.2} |", side * side, mean[0], mean[1], mean[2]);

@@ -1,20 +1,11 @@
-//! The channel config: carrier, array, path loss, fading, power, noise and bandwidth.
+//! The channel config: carrier, array, the path-loss and fading models, power, noise
+//! and bandwidth.
 
 use crate::error::ChannelError;
+use crate::fading::Fading;
+use crate::pathloss::PathLoss;
 use crate::units::{SPEED_OF_LIGHT_M_S, dbm_to_w};
 use serde::{Deserialize, Serialize};
-
-/// How the small-scale fading is drawn.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum Fading {
-    /// Rician: LoS plus a fresh i.i.d. CN(0, 1) NLoS part per element per slot.
-    #[default]
-    Rician,
-    /// Deterministic: the LoS part only, at full amplitude (no NLoS draw). For
-    /// tests, traces and studies that need a noise-free channel.
-    LosOnly,
-}
 
 /// Channel parameters. Defaults follow model.md.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -28,21 +19,16 @@ pub struct ChannelConfig {
     pub rows: usize,
     /// IRS columns M_c, along y (default 10).
     pub cols: usize,
-    /// Path loss at the reference distance beta(D), in dB (default 30).
-    pub pathloss_ref_db: f64,
-    /// Reference distance D, in metres (default 1).
-    pub ref_distance_m: f64,
-    /// Path-loss exponent n, dimensionless (default 2.2).
-    pub pathloss_exponent: f64,
-    /// Rician factor k, linear (default 10).
-    pub rician_k: f64,
+    /// The path-loss model (default log-distance, 30 dB at 1 m, exponent 2.2; a
+    /// blocked hop has no link).
+    pub pathloss: PathLoss,
     /// Transmit power of the SU P, in watts (default 15).
     pub tx_power_w: f64,
     /// Noise power spectral density sigma^2, in dBm/Hz (default -174).
     pub noise_psd_dbm_hz: f64,
     /// Bandwidth B, in Hz (default 2e6).
     pub bandwidth_hz: f64,
-    /// Small-scale fading model (default Rician).
+    /// The small-scale fading model (default Rician, k = 10).
     pub fading: Fading,
 }
 
@@ -53,14 +39,11 @@ impl Default for ChannelConfig {
             spacing_wavelengths: 0.5,
             rows: 10,
             cols: 10,
-            pathloss_ref_db: 30.0,
-            ref_distance_m: 1.0,
-            pathloss_exponent: 2.2,
-            rician_k: 10.0,
+            pathloss: PathLoss::default(),
             tx_power_w: 15.0,
             noise_psd_dbm_hz: -174.0,
             bandwidth_hz: 2e6,
-            fading: Fading::Rician,
+            fading: Fading::default(),
         }
     }
 }
@@ -98,22 +81,8 @@ impl ChannelConfig {
         if self.cols == 0 || self.cols > 4096 {
             return Err(ChannelError::InvalidValue { field: "cols", value: self.cols as f64, allowed: "in 1..=4096" });
         }
-        if !self.pathloss_ref_db.is_finite() {
-            return Err(ChannelError::InvalidValue {
-                field: "pathloss_ref_db",
-                value: self.pathloss_ref_db,
-                allowed: "finite",
-            });
-        }
-        pos("ref_distance_m", self.ref_distance_m)?;
-        pos("pathloss_exponent", self.pathloss_exponent)?;
-        if !(self.rician_k.is_finite() && self.rician_k >= 0.0) {
-            return Err(ChannelError::InvalidValue {
-                field: "rician_k",
-                value: self.rician_k,
-                allowed: "finite and >= 0",
-            });
-        }
+        self.pathloss.validate()?;
+        self.fading.validate()?;
         pos("tx_power_w", self.tx_power_w)?;
         if !(self.noise_psd_dbm_hz.is_finite() && self.noise_psd_dbm_hz < 30.0) {
             return Err(ChannelError::InvalidValue {

@@ -1,6 +1,7 @@
 //! # airis-channel: the UAV-IRS mmWave channel
 //!
-//! Path loss and Rician fading, uniform planar IRS steering vectors, the cascaded
+//! Path-loss and fading models (log-distance with Rician fading as the paper, or
+//! 3GPP UMi street canyon with NLoS links), uniform planar IRS steering vectors, the cascaded
 //! SU-IRS-user channel, its SNR and rate, and IRS phase control (EPPO paper
 //! Section III-B, Eqs. 1-5 and 15, corrected as `docs/model.md` says).
 //! It knows nothing of learning and can be used on its own.
@@ -26,11 +27,11 @@
 //! let user = Point3::new(305.0, 205.0, 0.0);
 //! let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0);
 //! let (mut g, mut h) = (model.link(), model.link());
-//! model.update_link(&mut g, &irs, &su, &mut rng);
-//! model.update_link(&mut h, &irs, &user, &mut rng);
+//! model.update_link(&mut g, &irs, &su, true, &mut rng);
+//! model.update_link(&mut h, &irs, &user, true, &mut rng);
 //! let mut theta = model.phases();
 //! theta.apply(PhaseControl::Geometric, &g, &h, model.upa().cols, &mut rng);
-//! let rate_mbps = model.rate_bps(&g, &theta, &h, false) / 1e6;
+//! let rate_mbps = model.rate_bps(&g, &theta, &h) / 1e6;
 //! assert!((rate_mbps - 18.9).abs() < 0.3);
 //! # Ok::<(), airis_channel::ChannelError>(())
 //! ```
@@ -38,14 +39,18 @@
 pub mod array;
 pub mod config;
 pub mod error;
+pub mod fading;
 pub mod irs;
 pub mod link;
+pub mod pathloss;
 pub mod rate;
 pub mod units;
 
 pub use array::{PhaseSlope, Upa};
-pub use config::{ChannelConfig, Fading};
+pub use config::ChannelConfig;
 pub use error::ChannelError;
+pub use fading::Fading;
 pub use irs::{PhaseControl, PhaseShifts, wrap_phase};
-pub use link::{Link, pathloss_amplitude, pathloss_db};
+pub use link::Link;
+pub use pathloss::PathLoss;
 pub use rate::{ChannelModel, cascaded_gain};

@@ -1,42 +1,24 @@
-//! Path loss and Rician fading of one IRS link (SU-IRS `g` or IRS-user `h_u`).
+//! One IRS link (SU-IRS `g` or IRS-user `h_u`): its geometry, its LoS steering
+//! vector, and its channel vector under the configured path-loss and fading models.
 //!
 //! Implementation details (model.md, "mmWave channel and IRS"):
-//! 1. `Psi(d) = beta(D) + 10 n log10(d / D)` dB (paper Eq. 1, model.md Eq. C1).
-//! 2. The link is scaled by the **amplitude** `a = 10^(-Psi / 20)` (the paper
+//! 1. The hop's line-of-sight state comes from the caller (airis-geom's answer).
+//!    The path-loss model ([`crate::PathLoss`]) says whether the hop exists and its
+//!    loss `PL` in dB; a hop that does not exist has a zero channel and
+//!    [`Link::exists`] false, and draws nothing.
+//! 2. The link is scaled by the **amplitude** `a = 10^(-PL / 20)` (the paper
 //!    multiplies by Psi itself, a typo).
-//! 3. Rician: `g = a (sqrt(k / (1 + k)) g_los + sqrt(1 / (1 + k)) g_nlos)`, with
-//!    `g_nlos` i.i.d. CN(0, 1) per element, drawn fresh for each update from the
-//!    caller's RNG (paper Eq. 2-3, model.md Eq. C2). Real and imaginary parts are
-//!    N(0, 1/2).
-//! 4. In [`Fading::LosOnly`] mode the link is `a g_los`: no draw, full LoS amplitude.
-//! 5. Distances below the reference distance D are clamped to D: the far-field
-//!    model does not hold there, and the clamp keeps the gain finite.
-//! 6. The buffers are allocated once; an update allocates nothing.
+//! 3. The fading model ([`crate::Fading`]) gives the weights of the LoS steering
+//!    vector and of a fresh CN(0, 1) draw per element (paper Eq. 2-3, model.md
+//!    Eq. C2): `g = a (w_los g_los + w_nlos g_nlos)`, or `a g_los` with no draw.
+//! 4. The buffers are allocated once; an update allocates nothing.
 
 use crate::array::{PhaseSlope, Upa};
-use crate::config::{ChannelConfig, Fading};
+use crate::config::ChannelConfig;
 use airis_geom::Point3;
 use num_complex::Complex64;
 use rand::Rng;
 use rand_distr::{Distribution, StandardNormal};
-
-/// Path loss `Psi(d)` in dB at distance `d_m` metres (Eq. C1).
-///
-/// ```
-/// let cfg = airis_channel::ChannelConfig::default();
-/// assert!((airis_channel::pathloss_db(&cfg, 100.0) - 74.0).abs() < 1e-12);
-/// ```
-#[inline]
-pub fn pathloss_db(cfg: &ChannelConfig, d_m: f64) -> f64 {
-    let d = d_m.max(cfg.ref_distance_m);
-    cfg.pathloss_ref_db + 10.0 * cfg.pathloss_exponent * (d / cfg.ref_distance_m).log10()
-}
-
-/// The amplitude factor `10^(-Psi(d) / 20)` of a link of `d_m` metres.
-#[inline]
-pub fn pathloss_amplitude(cfg: &ChannelConfig, d_m: f64) -> f64 {
-    crate::units::loss_db_to_amplitude(pathloss_db(cfg, d_m))
-}
 
 /// One IRS link: its geometry, its LoS steering vector and its full channel vector.
 #[derive(Debug, Clone, PartialEq)]
@@ -51,30 +33,41 @@ pub struct Link {
     distance_m: f64,
     /// Phase slopes of `los`.
     slope: PhaseSlope,
+    /// Whether the hop exists (a path-loss model may rule a blocked hop out).
+    exists: bool,
 }
 
 impl Link {
     /// A link of `m` elements, zeroed until the first update.
     pub fn new(m: usize) -> Self {
         let z = Complex64::new(0.0, 0.0);
-        Self { los: vec![z; m], full: vec![z; m], amplitude: 0.0, distance_m: 0.0, slope: PhaseSlope::default() }
+        Self {
+            los: vec![z; m],
+            full: vec![z; m],
+            amplitude: 0.0,
+            distance_m: 0.0,
+            slope: PhaseSlope::default(),
+            exists: false,
+        }
     }
 
-    /// Recomputes the link between the IRS at `irs` and the node at `node`, drawing
-    /// the NLoS part from `rng` when `cfg.fading` is Rician.
+    /// Recomputes the link between the IRS at `irs` and the node at `node`, whose
+    /// line of sight is `los`, drawing the fading from `rng` as `cfg.fading` says.
     pub fn update<R: Rng + ?Sized>(
         &mut self,
         cfg: &ChannelConfig,
         upa: &Upa,
         irs: &Point3,
         node: &Point3,
+        los: bool,
         rng: &mut R,
     ) {
-        self.update_los(cfg, upa, irs, node);
-        if cfg.fading == Fading::Rician {
-            let k = cfg.rician_k;
-            let w_los = self.amplitude * (k / (1.0 + k)).sqrt();
-            let w_nlos = self.amplitude * (1.0 / (1.0 + k)).sqrt() * std::f64::consts::FRAC_1_SQRT_2;
+        if !self.update_geometry(cfg, upa, irs, node, los) {
+            return;
+        }
+        if let Some((wl, wn)) = cfg.fading.weights(los) {
+            let w_los = self.amplitude * wl;
+            let w_nlos = self.amplitude * wn * std::f64::consts::FRAC_1_SQRT_2;
             for (f, l) in self.full.iter_mut().zip(&self.los) {
                 let re: f64 = StandardNormal.sample(rng);
                 let im: f64 = StandardNormal.sample(rng);
@@ -83,18 +76,43 @@ impl Link {
         }
     }
 
-    /// Recomputes the geometry and LoS part only; the full vector becomes `a g_los`.
-    pub fn update_los(&mut self, cfg: &ChannelConfig, upa: &Upa, irs: &Point3, node: &Point3) {
+    /// Recomputes the geometry, the path loss and the deterministic channel `a g_los`
+    /// of a hop with line of sight `los`, drawing nothing; returns whether the hop
+    /// exists (if not, the link is marked absent).
+    pub fn update_geometry(&mut self, cfg: &ChannelConfig, upa: &Upa, irs: &Point3, node: &Point3, los: bool) -> bool {
         let v = node - irs;
         let d = v.norm();
+        let Some(loss_db) = cfg.pathloss.loss_db(d, los, cfg.carrier_hz) else {
+            self.mark_absent();
+            return false;
+        };
         let u = if d > 0.0 { v / d } else { airis_geom::Vector3::new(1.0, 0.0, 0.0) };
         self.distance_m = d;
-        self.amplitude = pathloss_amplitude(cfg, d);
+        self.amplitude = crate::units::loss_db_to_amplitude(loss_db);
         self.slope = upa.slope(&u);
+        self.exists = true;
         upa.steering(&u, &mut self.los);
         for (f, l) in self.full.iter_mut().zip(&self.los) {
             *f = l * self.amplitude;
         }
+        true
+    }
+
+    /// [`Link::update_geometry`] for a hop in line of sight.
+    pub fn update_los(&mut self, cfg: &ChannelConfig, upa: &Upa, irs: &Point3, node: &Point3) {
+        self.update_geometry(cfg, upa, irs, node, true);
+    }
+
+    /// Marks the hop absent: zero channel, zero amplitude, [`Link::exists`] false.
+    pub fn mark_absent(&mut self) {
+        self.exists = false;
+        self.amplitude = 0.0;
+        self.full.fill(Complex64::new(0.0, 0.0));
+    }
+
+    /// Whether the hop exists (see [`crate::PathLoss::link_exists`]).
+    pub fn exists(&self) -> bool {
+        self.exists
     }
 
     /// The LoS steering vector `g_los`.
@@ -112,7 +130,7 @@ impl Link {
         &mut self.full
     }
 
-    /// Path-loss amplitude `a = 10^(-Psi/20)`.
+    /// Path-loss amplitude `a = 10^(-PL/20)` (0 for an absent hop).
     pub fn amplitude(&self) -> f64 {
         self.amplitude
     }

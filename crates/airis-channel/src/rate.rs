@@ -4,8 +4,9 @@
 //! 1. Cascaded gain `c = sum_i g_i exp(j omega_i) h_{u,i}` (paper Eq. 4).
 //! 2. `SNR = P |c|^2 / (B sigma^2)` and `R = B log2(1 + SNR)` bit/s (paper Eq. 5,
 //!    with its missing modulus squared restored).
-//! 3. A blocked link (SU-IRS or IRS-user; the caller passes airis-geom's answer)
-//!    gives `R = 0`. There is no direct SU-user link.
+//! 3. A cascade over an absent hop ([`crate::Link::exists`], decided by the
+//!    path-loss model from the hop's line of sight) gives `R = 0`. There is no
+//!    direct SU-user link.
 //! 4. TDMA: each slot serves the users in a fixed order; the phases are set per
 //!    served user, and `R_u` is that user's rate when served.
 
@@ -96,15 +97,22 @@ impl ChannelModel {
         PhaseShifts::zeros(self.elements())
     }
 
-    /// Updates `link` between the IRS and `node` with this model's fading.
+    /// Updates `link` between the IRS and `node`, whose line of sight is `los`, with
+    /// this model's path loss and fading.
     pub fn update_link<R: Rng + ?Sized>(
         &self,
         link: &mut Link,
         irs: &airis_geom::Point3,
         node: &airis_geom::Point3,
+        los: bool,
         rng: &mut R,
     ) {
-        link.update(&self.cfg, &self.upa, irs, node, rng);
+        link.update(&self.cfg, &self.upa, irs, node, los, rng);
+    }
+
+    /// Whether a hop with line of sight `los` exists under this model's path loss.
+    pub fn link_exists(&self, los: bool) -> bool {
+        self.cfg.pathloss.link_exists(los)
     }
 
     /// The SNR (linear) of the cascade `g -> theta -> h`.
@@ -125,38 +133,35 @@ impl ChannelModel {
         self.cfg.bandwidth_hz * (1.0 + snr).log2()
     }
 
-    /// The rate in bit/s of the cascade, or 0 when `blocked`.
+    /// The rate in bit/s of the cascade, or 0 when either hop is absent.
     #[inline]
-    pub fn rate_bps(&self, g: &Link, theta: &PhaseShifts, h: &Link, blocked: bool) -> f64 {
-        if blocked { 0.0 } else { self.rate_of_snr_bps(self.snr(g, theta, h)) }
+    pub fn rate_bps(&self, g: &Link, theta: &PhaseShifts, h: &Link) -> f64 {
+        if g.exists() && h.exists() { self.rate_of_snr_bps(self.snr(g, theta, h)) } else { 0.0 }
     }
 
     /// TDMA rates: serves the users in order; for each, sets `phases[u]` by
     /// `control` (External keeps them) and writes its rate (bit/s) to `rates_bps[u]`,
-    /// 0 when `su_blocked` or `user_blocked[u]`.
-    #[allow(clippy::too_many_arguments)]
+    /// 0 when `g` or `users[u]` is absent.
     pub fn tdma_rates<R: Rng + ?Sized>(
         &self,
         g: &Link,
         users: &[Link],
-        su_blocked: bool,
-        user_blocked: &[bool],
         control: PhaseControl,
         phases: &mut [PhaseShifts],
         rng: &mut R,
         rates_bps: &mut [f64],
     ) -> Result<(), ChannelError> {
         let n = users.len();
-        for (field, got) in
-            [("user_blocked", user_blocked.len()), ("phases", phases.len()), ("rates_bps", rates_bps.len())]
-        {
+        for (field, got) in [("phases", phases.len()), ("rates_bps", rates_bps.len())] {
             if got != n {
                 return Err(ChannelError::Length { field, got, expected: n });
             }
         }
         for u in 0..n {
-            phases[u].apply(control, g, &users[u], self.upa.cols, rng);
-            rates_bps[u] = self.rate_bps(g, &phases[u], &users[u], su_blocked || user_blocked[u]);
+            if g.exists() && users[u].exists() {
+                phases[u].apply(control, g, &users[u], self.upa.cols, rng);
+            }
+            rates_bps[u] = self.rate_bps(g, &phases[u], &users[u]);
         }
         Ok(())
     }

@@ -1,7 +1,7 @@
 //! Property and unit tests of the channel model.
 
 use airis_channel::{
-    ChannelConfig, ChannelError, ChannelModel, Fading, Link, PhaseControl, PhaseShifts, cascaded_gain, pathloss_db,
+    ChannelConfig, ChannelError, ChannelModel, Fading, Link, PathLoss, PhaseControl, PhaseShifts, cascaded_gain,
     wrap_phase,
 };
 use airis_geom::{Point3, Vector3};
@@ -22,8 +22,8 @@ fn point() -> impl Strategy<Value = Point3> {
 fn links(m: &ChannelModel, irs: &Point3, su: &Point3, user: &Point3, seed: u64) -> (Link, Link) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let (mut g, mut h) = (m.link(), m.link());
-    m.update_link(&mut g, irs, su, &mut rng);
-    m.update_link(&mut h, irs, user, &mut rng);
+    m.update_link(&mut g, irs, su, true, &mut rng);
+    m.update_link(&mut h, irs, user, true, &mut rng);
     (g, h)
 }
 
@@ -72,7 +72,7 @@ proptest! {
 
     #[test]
     fn csi_optimal_phases_beat_or_equal_any_other_phases(irs in point(), su in point(), user in point(), seed in any::<u64>(), other in prop::collection::vec(-PI..PI, 64)) {
-        let m = model(8, 8, Fading::Rician);
+        let m = model(8, 8, Fading::default());
         let (g, h) = links(&m, &irs, &su, &user, seed);
         let mut best = m.phases();
         best.set_csi_optimal(&g, &h);
@@ -94,7 +94,7 @@ proptest! {
             let (g, h) = links(&m, &irs, &su, &user, 0);
             let mut th = m.phases();
             th.set_geometric(&g, &h, 4);
-            m.rate_bps(&g, &th, &h, false)
+            m.rate_bps(&g, &th, &h)
         };
         prop_assert!(rate(n, p * 1.5) > rate(n, p));
         prop_assert!(rate(n + 1, p) > rate(n, p));
@@ -109,10 +109,18 @@ proptest! {
 
     #[test]
     fn path_loss_matches_the_db_formula(d in 1.0f64..1e4, beta in 0.0f64..60.0, n in 1.5f64..4.0) {
-        let cfg = ChannelConfig { pathloss_ref_db: beta, pathloss_exponent: n, ..Default::default() };
-        prop_assert!((pathloss_db(&cfg, d) - (beta + 10.0 * n * d.log10())).abs() < 1e-9);
-        let a = airis_channel::pathloss_amplitude(&cfg, d);
-        prop_assert!((-20.0 * a.log10() - pathloss_db(&cfg, d)).abs() < 1e-9);
+        let pl = PathLoss::LogDistance { ref_db: beta, ref_distance_m: 1.0, exponent: n };
+        let cfg = ChannelConfig { pathloss: pl, fading: Fading::LosOnly, ..Default::default() };
+        let db = pl.loss_db(d, true, cfg.carrier_hz).unwrap();
+        prop_assert!((db - (beta + 10.0 * n * d.log10())).abs() < 1e-9);
+        // The link's amplitude is 10^(-PL/20); a blocked hop has no link.
+        let m = ChannelModel::new(cfg).unwrap();
+        let (irs, node) = (Point3::new(0.0, 0.0, 0.0), Point3::new(d, 0.0, 0.0));
+        let mut link = m.link();
+        link.update_los(m.config(), m.upa(), &irs, &node);
+        prop_assert!((-20.0 * link.amplitude().log10() - db).abs() < 1e-9);
+        prop_assert!(pl.loss_db(d, false, cfg.carrier_hz).is_none());
+        prop_assert!(!link.update_geometry(m.config(), m.upa(), &irs, &node, false) && !link.exists());
     }
 }
 
@@ -128,16 +136,18 @@ fn paper_geometry_gives_28_5_db_and_18_9_mbit_s_with_m_100() {
     let mut th = m.phases();
     th.set_geometric(&g, &h, 10);
     let snr_db = 10.0 * m.snr(&g, &th, &h).log10();
-    let rate = m.rate_bps(&g, &th, &h, false) / 1e6;
+    let rate = m.rate_bps(&g, &th, &h) / 1e6;
     // P = 15 W, B sigma^2 = -111 dBm, Psi = 90.29 + 74 dB, M^2 = 40 dB.
     assert!((snr_db - 28.46).abs() < 0.02, "snr {snr_db} dB");
     assert!((rate - 18.92).abs() < 0.02, "rate {rate} Mbit/s");
-    assert_eq!(m.rate_bps(&g, &th, &h, true), 0.0);
+    let mut blocked = h.clone();
+    blocked.mark_absent();
+    assert_eq!(m.rate_bps(&g, &th, &blocked), 0.0);
 }
 
 #[test]
 fn rician_draws_are_reproducible_and_have_unit_nlos_power() {
-    let m = model(32, 32, Fading::Rician);
+    let m = model(32, 32, Fading::default());
     let (su, irs, user) = (Point3::new(0.0, 0.0, 0.0), Point3::new(100.0, 0.0, 0.0), Point3::new(100.0, 0.0, 50.0));
     let (g1, _) = links(&m, &irs, &su, &user, 7);
     let (g2, _) = links(&m, &irs, &su, &user, 7);
@@ -157,25 +167,25 @@ fn tdma_gives_each_user_its_own_aligned_rate_and_zero_when_blocked() {
     let irs = Point3::new(305.0, 205.0, 100.0);
     let mut rng = ChaCha8Rng::seed_from_u64(0);
     let mut g = m.link();
-    m.update_link(&mut g, &irs, &su, &mut rng);
+    m.update_link(&mut g, &irs, &su, true, &mut rng);
     let users: Vec<Link> =
         [Point3::new(305.0, 205.0, 0.0), Point3::new(305.0, 405.0, 0.0), Point3::new(305.0, 105.0, 0.0)]
             .iter()
-            .map(|p| {
+            .zip([true, false, true])
+            .map(|(p, los)| {
                 let mut h = m.link();
-                m.update_link(&mut h, &irs, p, &mut rng);
+                m.update_link(&mut h, &irs, p, los, &mut rng);
                 h
             })
             .collect();
     let mut phases = vec![m.phases(); 3];
     let mut rates = [0.0; 3];
-    m.tdma_rates(&g, &users, false, &[false, true, false], PhaseControl::Geometric, &mut phases, &mut rng, &mut rates)
-        .unwrap();
+    m.tdma_rates(&g, &users, PhaseControl::Geometric, &mut phases, &mut rng, &mut rates).unwrap();
     assert_eq!(rates[1], 0.0);
     assert!(rates[0] > rates[2] && rates[2] > 0.0, "{rates:?}");
     assert!(matches!(
-        m.tdma_rates(&g, &users, false, &[false], PhaseControl::Zero, &mut phases, &mut rng, &mut rates),
-        Err(ChannelError::Length { field: "user_blocked", .. })
+        m.tdma_rates(&g, &users, PhaseControl::Zero, &mut phases[..1], &mut rng, &mut rates),
+        Err(ChannelError::Length { field: "phases", .. })
     ));
 }
 
@@ -189,8 +199,8 @@ fn bad_configs_and_phases_get_typed_errors() {
     ));
     assert!(matches!(bad(ChannelConfig { rows: 0, ..d() }), ChannelError::InvalidValue { field: "rows", .. }));
     assert!(matches!(
-        bad(ChannelConfig { rician_k: -1.0, ..d() }),
-        ChannelError::InvalidValue { field: "rician_k", .. }
+        bad(ChannelConfig { fading: Fading::Rician { k: -1.0 }, ..d() }),
+        ChannelError::InvalidValue { field: "fading.k", .. }
     ));
     assert!(matches!(
         bad(ChannelConfig { bandwidth_hz: f64::NAN, ..d() }),
@@ -205,5 +215,42 @@ fn bad_configs_and_phases_get_typed_errors() {
     assert!(matches!(
         p.set_angles(&[0.0, f64::NAN, 0.0, 0.0]),
         Err(ChannelError::InvalidValue { field: "phases", .. })
+    ));
+}
+
+#[test]
+fn umi_street_canyon_gives_a_blocked_hop_an_nlos_link_weaker_than_los() {
+    let cfg = ChannelConfig { pathloss: PathLoss::umi_street_canyon(), fading: Fading::LosOnly, ..Default::default() };
+    let m = ChannelModel::new(cfg).unwrap();
+    let su = Point3::new(-200.0, 0.0, 25.0);
+    let irs = Point3::new(305.0, 205.0, 100.0);
+    let user = Point3::new(305.0, 205.0, 0.0);
+    let mut rng = ChaCha8Rng::seed_from_u64(0);
+    let (mut g, mut h_los, mut h_nlos) = (m.link(), m.link(), m.link());
+    m.update_link(&mut g, &irs, &su, true, &mut rng);
+    m.update_link(&mut h_los, &irs, &user, true, &mut rng);
+    m.update_link(&mut h_nlos, &irs, &user, false, &mut rng);
+    assert!(g.exists() && h_los.exists() && h_nlos.exists());
+    // TR 38.901 UMi LoS at 550.16 m and 28 GHz: 32.4 + 21 log10(d) + 20 log10(28).
+    let want = 32.4 + 21.0 * 550.16f64.log10() + 20.0 * 28.0f64.log10();
+    assert!((-20.0 * g.amplitude().log10() - want).abs() < 1e-2);
+    // NLoS at 100 m: max(PL_LoS, 35.3 log10(100) + 22.4 + 21.3 log10(28)) = 123.83 dB.
+    assert!((-20.0 * h_nlos.amplitude().log10() - 123.825).abs() < 0.01);
+    assert!(h_nlos.amplitude() < h_los.amplitude());
+    let mut th = m.phases();
+    th.set_geometric(&g, &h_los, 10);
+    let (r_los, r_nlos) = (m.rate_bps(&g, &th, &h_los), m.rate_bps(&g, &th, &h_nlos));
+    assert!(r_los > r_nlos && r_nlos > 0.0, "{r_los} {r_nlos}");
+    // The default model has no link through a blocked hop.
+    let d = model(10, 10, Fading::LosOnly);
+    let mut h = d.link();
+    d.update_link(&mut h, &irs, &user, false, &mut rng);
+    assert!(!h.exists() && d.rate_bps(&g, &th, &h) == 0.0);
+    assert!(matches!(
+        ChannelModel::new(ChannelConfig {
+            pathloss: PathLoss::UmiStreetCanyon { ut_height_m: 1.5, min_distance_m: 0.0 },
+            ..Default::default()
+        }),
+        Err(ChannelError::InvalidValue { field: "pathloss.min_distance_m", .. })
     ));
 }

@@ -5,31 +5,41 @@
 //! cargo run -p airis-env --example print_scenario -- 3 json  # three users, JSON
 //! ```
 
-use airis_env::UavIrsConfig;
+use airis_env::{PhaseMode, UavIrsConfig};
+use clap::{Parser, ValueEnum};
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum Format {
+    Toml,
+    Json,
+}
+
+/// Prints the default scenario config.
+#[derive(Debug, Parser)]
+struct Args {
+    /// Users (1 to 8).
+    #[arg(default_value_t = 1)]
+    users: usize,
+    /// Output format.
+    #[arg(value_enum, default_value = "toml")]
+    format: Format,
+    /// Learned phases (the agent sets the IRS phases) instead of phase control.
+    #[arg(long)]
+    learned: bool,
+}
 
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let users = match args.first().map(|s| s.parse::<usize>()) {
-        None => 1,
-        Some(Ok(n)) => n,
-        Some(Err(_)) => {
-            eprintln!("print_scenario: the first argument is the user count (1 to {})", airis_env::MAX_USERS);
-            std::process::exit(2);
-        }
-    };
-    let cfg = match UavIrsConfig::multi_user(users) {
+    let args = Args::parse();
+    let cfg = match UavIrsConfig::multi_user(args.users) {
         Ok(c) => c,
         Err(e) => {
             eprintln!("print_scenario: {e}");
             std::process::exit(2);
         }
     };
-    match args.get(1).map(String::as_str) {
-        Some("json") => println!("{}", serde_json::to_string_pretty(&cfg).unwrap_or_default()),
-        None | Some("toml") => print!("{}", cfg.to_toml()),
-        Some(other) => {
-            eprintln!("print_scenario: format `{other}`: use toml or json");
-            std::process::exit(2);
-        }
+    let cfg = if args.learned { UavIrsConfig { phase_mode: PhaseMode::Learned, ..cfg } } else { cfg };
+    match args.format {
+        Format::Json => println!("{}", serde_json::to_string_pretty(&cfg).unwrap_or_default()),
+        Format::Toml => print!("{}", cfg.to_toml()),
     }
 }

@@ -5,7 +5,7 @@ use airis_env::wrappers::{EpisodeStatistics, NormalizeObservation, RescaleAction
 use airis_env::{Env, EnvError, Pendulum, PhaseMode, UavIrsConfig, UavIrsEnv, VecEnv, check_env, jain_index};
 use airis_geom::{Point3, RoadNetwork};
 use proptest::prelude::*;
-use rand::SeedableRng;
+use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 fn los_only(mut cfg: UavIrsConfig) -> UavIrsConfig {
@@ -378,4 +378,36 @@ fn seed_sequence_gives_every_run_copy_and_evaluation_its_own_stream() {
         assert_ne!(oa[od..], ob[..od], "run {s} copy 1 = run {} copy 0", s + 1);
         assert_ne!(oa[..od], oa[od..], "run {s}: its two copies start alike");
     }
+}
+
+/// With the 3GPP UMi model a blocked hop is NLoS, not absent: over a random-walk
+/// episode, slots with a blocked hop still carry a (smaller) positive rate, while the
+/// default model gives them 0.
+#[test]
+fn umi_pathloss_gives_blocked_slots_a_positive_rate_and_the_default_gives_zero() {
+    let mut rates = Vec::new();
+    for pathloss in [airis_channel::PathLoss::default(), airis_channel::PathLoss::umi_street_canyon()] {
+        let mut cfg = UavIrsConfig::single_user();
+        cfg.channel.pathloss = pathloss;
+        let mut env = UavIrsEnv::new(cfg).unwrap();
+        env.reset(Some(5));
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        let (mut blocked, mut blocked_rate, mut clear_rate) = (0usize, 0.0f64, 0.0f64);
+        for _ in 0..300 {
+            let a = [rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)];
+            let s = env.step(&a).unwrap();
+            let r = s.info.rates_mbps[0];
+            assert!(r.is_finite() && r >= 0.0);
+            if s.info.source_los && s.info.user_los[0] {
+                clear_rate = clear_rate.max(r);
+            } else {
+                blocked += 1;
+                blocked_rate = blocked_rate.max(r);
+            }
+        }
+        assert!(blocked > 0, "the walk never lost line of sight");
+        rates.push((blocked_rate, clear_rate));
+    }
+    assert_eq!(rates[0].0, 0.0, "log-distance: a blocked slot has rate 0");
+    assert!(rates[1].0 > 0.0 && rates[1].0 < rates[1].1, "UMi: blocked {:?}", rates[1]);
 }

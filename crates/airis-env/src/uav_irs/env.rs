@@ -11,14 +11,16 @@
 //! 3. A move that leaves the flight box is clipped to it and counts as a violation.
 //!    Energy is charged for the displacement actually flown (Eq. E2).
 //! 4. Users then walk `v_u t_d` metres along the roads.
-//! 5. Line of sight on both hops (SU-UAV and UAV-user) from airis-geom. A blocked
-//!    hop gives rate 0; its fading is then not drawn (the RNG stream depends on
-//!    blockage, deterministically).
+//! 5. Line of sight on both hops (SU-UAV and UAV-user) from airis-geom, handed to
+//!    the channel's path-loss model, which decides whether the hop exists (the
+//!    default log-distance model: a blocked hop gives rate 0, and its fading is not
+//!    drawn, so the RNG stream depends on blockage, deterministically; the 3GPP UMi
+//!    model: a blocked hop is NLoS, with its own loss and Rayleigh fading).
 //! 6. TDMA rates with the phases set per served user (control) or the learned
 //!    phases for everyone.
 //! 7. Reward `r_t = xi_t sum_u R_{u,t} / E_t - p_o 1[violation]` in Mbit/s per joule
 //!    (model.md Eq. M1), `xi_t` Jain's index; the rate term is 0 when no user has
-//!    an unblocked link.
+//!    a link.
 //! 8. The episode truncates after T slots and never terminates.
 //! 9. Reset: the UAV starts uniformly in the flight box, users at their starts with
 //!    random headings, all from the episode RNG (`ChaCha8Rng`), which also draws the
@@ -352,10 +354,14 @@ impl Env for UavIrsEnv {
         for (b, w) in self.user_blocked.iter_mut().zip(&self.walkers) {
             *b = los.is_blocked(&Point3::new(w.position.x, w.position.y, 0.0), &self.uav);
         }
-        // 4. Channel and TDMA rates.
-        let any_link = !source_blocked && self.user_blocked.iter().any(|b| !b);
+        // 4. Channel and TDMA rates. Which hops exist is the path-loss model's call
+        // (log-distance: only those in line of sight); an absent hop has rate 0.
+        let ch = &self.channel;
+        let any_link = ch.link_exists(!source_blocked) && self.user_blocked.iter().any(|b| ch.link_exists(!b));
         if any_link {
-            self.channel.update_link(&mut self.g, &self.uav, &self.source, &mut self.rng);
+            self.channel.update_link(&mut self.g, &self.uav, &self.source, !source_blocked, &mut self.rng);
+        } else {
+            self.g.mark_absent();
         }
         let control = match cfg.phase_mode {
             PhaseMode::Control => cfg.phase_control,
@@ -371,14 +377,15 @@ impl Env for UavIrsEnv {
             }
         };
         for (k, w) in self.walkers.iter().enumerate() {
-            if any_link && !self.user_blocked[k] {
+            let los = !self.user_blocked[k];
+            if any_link && self.channel.link_exists(los) {
                 let user = Point3::new(w.position.x, w.position.y, 0.0);
-                self.channel.update_link(&mut self.h[k], &self.uav, &user, &mut self.rng);
+                self.channel.update_link(&mut self.h[k], &self.uav, &user, los, &mut self.rng);
                 self.info.phases[k].apply(control, &self.g, &self.h[k], self.channel.upa().cols, &mut self.rng);
-                self.rates_bps[k] = self.channel.rate_bps(&self.g, &self.info.phases[k], &self.h[k], false);
             } else {
-                self.rates_bps[k] = 0.0;
+                self.h[k].mark_absent();
             }
+            self.rates_bps[k] = self.channel.rate_bps(&self.g, &self.info.phases[k], &self.h[k]);
         }
         // 5. Reward (M1).
         for (r, b) in self.info.rates_mbps.iter_mut().zip(&self.rates_bps) {
