@@ -4,14 +4,20 @@
 
 use airis::energy::{PropulsionConfig, PropulsionModel};
 use airis::geom::{City, CityConfig, Point3};
+use clap::Parser;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+/// The paper's city: blockage statistics and the UAV power curve.
+#[derive(Debug, Parser)]
+struct Args {
+    /// The city's seed.
+    #[arg(default_value_t = 0)]
+    seed: u64,
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let seed: u64 = match std::env::args().nth(1) {
-        Some(s) => s.parse().map_err(|e| format!("SEED must be an unsigned integer, got {s:?}: {e}"))?,
-        None => 0,
-    };
+    let seed = Args::parse().seed;
     let cfg = CityConfig { seed, ..CityConfig::default() };
     let city = City::generate(&cfg)?;
     let b = city.buildings();

@@ -7,6 +7,7 @@
 
 use airis::env::{Env, StepInfo, UavIrsConfig, UavIrsEnv};
 use airis::rl::{Callback, Control, EpisodeLog, Trainer};
+use clap::Parser;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -41,9 +42,19 @@ impl Callback for Watch {
     }
 }
 
+/// Soak run: random env steps, then a long PPO run, watching memory and NaN.
+#[derive(Debug, Parser)]
+struct Args {
+    /// UavIrsEnv steps with random actions.
+    #[arg(default_value_t = 1_000_000)]
+    env_steps: usize,
+    /// PPO+PC episodes.
+    #[arg(default_value_t = 2000)]
+    ppo_episodes: usize,
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let steps: usize = std::env::args().nth(1).map(|s| s.parse()).transpose()?.unwrap_or(1_000_000);
-    let ppo_episodes: usize = std::env::args().nth(2).map(|s| s.parse()).transpose()?.unwrap_or(2000);
+    let Args { env_steps: steps, ppo_episodes } = Args::parse();
     let mut env = UavIrsEnv::new(UavIrsConfig::multi_user(3)?)?;
     let mut rng = ChaCha8Rng::seed_from_u64(0);
     let mut action = vec![0.0; env.action_space().dim()];

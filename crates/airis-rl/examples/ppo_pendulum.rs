@@ -7,52 +7,66 @@
 
 use airis_env::Pendulum;
 use airis_rl::{ActorKind, BackendKind, NoCallback, PpoConfig, Trainer};
+use clap::Parser;
 use std::time::Instant;
 
 // mimalloc keeps freed tensor buffers for reuse (glibc unmaps and re-faults them).
 #[global_allocator]
 static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
-fn arg(name: &str) -> Option<String> {
-    let args: Vec<String> = std::env::args().collect();
-    args.iter().position(|a| a == name).and_then(|i| args.get(i + 1).cloned())
+/// PPO on Pendulum-v1 with rl-zoo's settings.
+#[derive(Debug, Parser)]
+struct Args {
+    /// Env steps.
+    #[arg(long, default_value_t = 100_000)]
+    steps: usize,
+    /// Seed.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Backend: flex or ndarray.
+    #[arg(long, default_value = "flex")]
+    device: String,
+    /// Minibatch size.
+    #[arg(long, default_value_t = 64)]
+    minibatch: usize,
+    /// Training chunk length for recurrent actors.
+    #[arg(long, default_value_t = 16)]
+    seq_len: usize,
+    /// Learning rate.
+    #[arg(long, default_value_t = 1e-3)]
+    lr: f64,
+    /// Actor body.
+    #[arg(long, default_value = "mlp", value_parser = ["mlp", "lstm", "gru", "mogrifier"])]
+    actor: String,
+    /// Print every update's statistics.
+    #[arg(long)]
+    verbose: bool,
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let mut cfg = PpoConfig::pendulum();
-    if let Some(s) = arg("--steps") {
-        cfg.total_steps = s.parse().map_err(|e| format!("--steps {s}: {e}"))?;
-    }
-    if let Some(s) = arg("--seed") {
-        cfg.seed = s.parse().map_err(|e| format!("--seed {s}: {e}"))?;
-    }
-    if let Some(s) = arg("--device") {
-        cfg.backend = BackendKind::parse(&s)?;
-    }
-    if let Some(s) = arg("--minibatch") {
-        cfg.minibatch_size = s.parse().map_err(|e| format!("--minibatch {s}: {e}"))?;
-    }
-    if let Some(s) = arg("--seq-len") {
-        cfg.seq_len = s.parse().map_err(|e| format!("--seq-len {s}: {e}"))?;
-    }
-    if let Some(s) = arg("--lr") {
-        cfg.learning_rate = s.parse().map_err(|e| format!("--lr {s}: {e}"))?;
-    }
-    if let Some(s) = arg("--actor") {
-        cfg.actor = match s.as_str() {
-            "mlp" => ActorKind::Mlp,
-            "lstm" => ActorKind::Lstm,
-            "gru" => ActorKind::Gru,
-            "mogrifier" => ActorKind::Mogrifier,
-            other => return Err(format!("--actor {other}: expected mlp, lstm, gru or mogrifier").into()),
-        };
-    }
+    let args = Args::parse();
+    let actor = match args.actor.as_str() {
+        "lstm" => ActorKind::Lstm,
+        "gru" => ActorKind::Gru,
+        "mogrifier" => ActorKind::Mogrifier,
+        _ => ActorKind::Mlp,
+    };
+    let cfg = PpoConfig {
+        total_steps: args.steps,
+        seed: args.seed,
+        backend: BackendKind::parse(&args.device)?,
+        minibatch_size: args.minibatch,
+        seq_len: args.seq_len,
+        learning_rate: args.lr,
+        actor,
+        ..PpoConfig::pendulum()
+    };
     let envs = (0..cfg.n_envs).map(|_| Pendulum::new()).collect();
     let t0 = Instant::now();
     let mut trainer = Trainer::new(envs, cfg.clone())?;
     trainer.run(&mut NoCallback)?;
     let wall = t0.elapsed().as_secs_f64();
-    if std::env::args().any(|a| a == "--verbose") {
+    if args.verbose {
         for u in &trainer.log.updates {
             println!(
                 "update {:3} steps {:6} pg {:+.4} v {:.3} ent {:.3} kl {:.4} clip {:.3}",
