@@ -51,7 +51,8 @@ pub mod variants {
     pub fn get(stem: &str) -> Result<Variant, StudyError> {
         let (_, text) = FILES.iter().find(|(s, _)| *s == stem).ok_or_else(|| StudyError::Invalid {
             field: "variant".into(),
-            reason: format!("`{stem}`: expected one of {:?}", FILES.iter().map(|f| f.0).collect::<Vec<_>>()),
+            value: format!("`{stem}`"),
+            allowed: format!("one of {:?}", FILES.iter().map(|f| f.0).collect::<Vec<_>>()),
         })?;
         Variant::from_toml_str(text)
     }

@@ -66,21 +66,11 @@ impl ChannelConfig {
 
     /// Checks every field; returns the first problem found.
     pub fn validate(&self) -> Result<(), ChannelError> {
-        let pos = |field, value: f64| {
-            if value.is_finite() && value > 0.0 {
-                Ok(())
-            } else {
-                Err(ChannelError::InvalidValue { field, value, allowed: "finite and > 0" })
-            }
-        };
+        let pos = airis_validate::positive;
         pos("carrier_hz", self.carrier_hz)?;
         pos("spacing_wavelengths", self.spacing_wavelengths)?;
-        if self.rows == 0 || self.rows > 4096 {
-            return Err(ChannelError::InvalidValue { field: "rows", value: self.rows as f64, allowed: "in 1..=4096" });
-        }
-        if self.cols == 0 || self.cols > 4096 {
-            return Err(ChannelError::InvalidValue { field: "cols", value: self.cols as f64, allowed: "in 1..=4096" });
-        }
+        airis_validate::count_in("rows", self.rows, 1, 4096, "in 1..=4096")?;
+        airis_validate::count_in("cols", self.cols, 1, 4096, "in 1..=4096")?;
         self.pathloss.validate()?;
         self.fading.validate()?;
         pos("tx_power_w", self.tx_power_w)?;

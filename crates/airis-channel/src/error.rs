@@ -25,3 +25,9 @@ pub enum ChannelError {
         expected: usize,
     },
 }
+
+impl From<airis_validate::Invalid<'static>> for ChannelError {
+    fn from(e: airis_validate::Invalid<'static>) -> Self {
+        ChannelError::InvalidValue { field: e.field, value: e.value, allowed: e.allowed }
+    }
+}

@@ -59,11 +59,9 @@ impl Fading {
 
     /// Checks the model's parameters.
     pub fn validate(&self) -> Result<(), ChannelError> {
-        match *self {
-            Self::Rician { k } if !(k.is_finite() && k >= 0.0) => {
-                Err(ChannelError::InvalidValue { field: "fading.k", value: k, allowed: "finite and >= 0" })
-            }
-            _ => Ok(()),
+        if let Self::Rician { k } = *self {
+            airis_validate::non_negative("fading.k", k)?;
         }
+        Ok(())
     }
 }

@@ -121,35 +121,18 @@ impl PathLoss {
 
     /// Checks the model's parameters.
     pub fn validate(&self) -> Result<(), ChannelError> {
-        let pos = |field, value: f64| {
-            if value.is_finite() && value > 0.0 {
-                Ok(())
-            } else {
-                Err(ChannelError::InvalidValue { field, value, allowed: "finite and > 0" })
-            }
-        };
+        use airis_validate::{finite, non_negative, positive};
         match *self {
             Self::LogDistance { ref_db, ref_distance_m, exponent } => {
-                if !ref_db.is_finite() {
-                    return Err(ChannelError::InvalidValue {
-                        field: "pathloss.ref_db",
-                        value: ref_db,
-                        allowed: "finite",
-                    });
-                }
-                pos("pathloss.ref_distance_m", ref_distance_m)?;
-                pos("pathloss.exponent", exponent)
+                finite("pathloss.ref_db", ref_db)?;
+                positive("pathloss.ref_distance_m", ref_distance_m)?;
+                positive("pathloss.exponent", exponent)?;
             }
             Self::UmiStreetCanyon { ut_height_m, min_distance_m } => {
-                if !(ut_height_m.is_finite() && ut_height_m >= 0.0) {
-                    return Err(ChannelError::InvalidValue {
-                        field: "pathloss.ut_height_m",
-                        value: ut_height_m,
-                        allowed: "finite and >= 0",
-                    });
-                }
-                pos("pathloss.min_distance_m", min_distance_m)
+                non_negative("pathloss.ut_height_m", ut_height_m)?;
+                positive("pathloss.min_distance_m", min_distance_m)?;
             }
         }
+        Ok(())
     }
 }

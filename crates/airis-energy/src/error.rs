@@ -15,3 +15,9 @@ pub enum EnergyError {
         allowed: &'static str,
     },
 }
+
+impl From<airis_validate::Invalid<'static>> for EnergyError {
+    fn from(e: airis_validate::Invalid<'static>) -> Self {
+        EnergyError::InvalidValue { field: e.field, value: e.value, allowed: e.allowed }
+    }
+}

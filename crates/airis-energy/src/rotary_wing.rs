@@ -73,20 +73,7 @@ impl PropulsionConfig {
     /// Checks every field: powers, speeds, density, solidity, area and mass finite
     /// and > 0 (the drag ratio and gravity may be 0).
     pub fn validate(&self) -> Result<(), EnergyError> {
-        let pos = |field, value: f64| {
-            if value.is_finite() && value > 0.0 {
-                Ok(())
-            } else {
-                Err(EnergyError::InvalidValue { field, value, allowed: "finite and > 0" })
-            }
-        };
-        let nonneg = |field, value: f64| {
-            if value.is_finite() && value >= 0.0 {
-                Ok(())
-            } else {
-                Err(EnergyError::InvalidValue { field, value, allowed: "finite and >= 0" })
-            }
-        };
+        use airis_validate::{non_negative as nonneg, positive as pos};
         pos("blade_profile_power_w", self.blade_profile_power_w)?;
         pos("induced_power_w", self.induced_power_w)?;
         pos("tip_speed_m_s", self.tip_speed_m_s)?;

@@ -73,3 +73,9 @@ pub fn check_action(action: &[f64], dim: usize) -> Result<(), EnvError> {
     }
     Ok(())
 }
+
+impl From<airis_validate::Invalid<'_>> for EnvError {
+    fn from(e: airis_validate::Invalid<'_>) -> Self {
+        EnvError::Config { field: e.field.to_string(), reason: format!("{}: must be {}", e.value, e.allowed) }
+    }
+}

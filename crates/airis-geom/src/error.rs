@@ -94,20 +94,18 @@ pub enum GeomError {
     File(String),
 }
 
-/// Checks that `value` is finite and strictly positive.
-pub(crate) fn positive(field: &str, value: f64) -> Result<f64, GeomError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(GeomError::InvalidValue { field: field.to_string(), value, allowed: "finite and > 0" })
+impl From<airis_validate::Invalid<'_>> for GeomError {
+    fn from(e: airis_validate::Invalid<'_>) -> Self {
+        GeomError::InvalidValue { field: e.field.to_string(), value: e.value, allowed: e.allowed }
     }
 }
 
-/// Checks that `value` is finite and non-negative.
+/// Checks that `value` is finite and strictly positive (see [`airis_validate`]).
+pub(crate) fn positive(field: &str, value: f64) -> Result<f64, GeomError> {
+    Ok(airis_validate::positive(field, value)?)
+}
+
+/// Checks that `value` is finite and non-negative (see [`airis_validate`]).
 pub(crate) fn non_negative(field: &str, value: f64) -> Result<f64, GeomError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(GeomError::InvalidValue { field: field.to_string(), value, allowed: "finite and >= 0" })
-    }
+    Ok(airis_validate::non_negative(field, value)?)
 }

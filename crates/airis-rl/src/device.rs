@@ -25,7 +25,7 @@ impl BackendKind {
         match s {
             "flex" => Ok(Self::Flex),
             "ndarray" => Ok(Self::Ndarray),
-            other => Err(crate::error::cfg_err("device", format!("`{other}`: expected `flex` or `ndarray`"))),
+            other => Err(crate::error::cfg_err("device", format!("`{other}`"), "`flex` or `ndarray`")),
         }
     }
 

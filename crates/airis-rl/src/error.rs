@@ -7,12 +7,14 @@ use airis_env::EnvError;
 #[non_exhaustive]
 pub enum RlError {
     /// A config field is invalid.
-    #[error("invalid `{field}`: {reason}")]
+    #[error("invalid `{field}` = {value}: must be {allowed}")]
     Config {
-        /// The field, e.g. `ppo.clip_coef`.
+        /// The field, e.g. `clip_coef` or `necsa.weight`.
         field: String,
-        /// What is wrong and what is allowed.
-        reason: String,
+        /// The value given, as written.
+        value: String,
+        /// What is allowed.
+        allowed: String,
     },
     /// The requested backend was not compiled in.
     #[error("backend `{0}` is not available: build airis-rl with the `{0}` cargo feature")]
@@ -38,6 +40,13 @@ pub enum RlError {
     },
 }
 
-pub(crate) fn cfg_err(field: &str, reason: impl Into<String>) -> RlError {
-    RlError::Config { field: field.to_string(), reason: reason.into() }
+/// The error for `field` = `value`, which must be `allowed`.
+pub(crate) fn cfg_err(field: &str, value: impl std::fmt::Display, allowed: impl Into<String>) -> RlError {
+    RlError::Config { field: field.to_string(), value: value.to_string(), allowed: allowed.into() }
+}
+
+impl From<airis_validate::Invalid<'_>> for RlError {
+    fn from(e: airis_validate::Invalid<'_>) -> Self {
+        cfg_err(e.field, e.value, e.allowed)
+    }
 }

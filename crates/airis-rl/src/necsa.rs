@@ -51,6 +51,7 @@
 //!    the end of a rollout keeps its raw rewards for the steps already trained on.
 
 use crate::error::{RlError, cfg_err};
+use airis_validate::{at_least_one, finite};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
@@ -98,26 +99,19 @@ impl Default for NecsaConfig {
 impl NecsaConfig {
     /// Checks every field.
     pub fn validate(&self) -> Result<(), RlError> {
-        if self.grid_num < 1 {
-            return Err(cfg_err("necsa.grid_num", "must be at least 1"));
-        }
-        if self.step < 1 {
-            return Err(cfg_err("necsa.step", "must be at least 1"));
-        }
-        if !self.weight.is_finite() {
-            return Err(cfg_err("necsa.weight", "must be finite"));
-        }
-        if !(self.low.is_finite() && self.high.is_finite() && self.low < self.high) {
-            return Err(cfg_err(
-                "necsa.low/high",
-                format!("[{}, {}]: must be finite with low < high", self.low, self.high),
-            ));
+        at_least_one("necsa.grid_num", self.grid_num)?;
+        at_least_one("necsa.step", self.step)?;
+        finite("necsa.weight", self.weight)?;
+        finite("necsa.low", self.low)?;
+        finite("necsa.high", self.high)?;
+        if self.low >= self.high {
+            return Err(cfg_err("necsa.low/high", format!("[{}, {}]", self.low, self.high), "low < high"));
         }
         if self.max_patterns < 10 {
-            return Err(cfg_err("necsa.max_patterns", "must be at least 10"));
+            return Err(cfg_err("necsa.max_patterns", self.max_patterns, "at least 10"));
         }
         if self.proj_dim == Some(0) {
-            return Err(cfg_err("necsa.proj_dim", "0: must be at least 1, or absent"));
+            return Err(cfg_err("necsa.proj_dim", 0, "at least 1, or absent"));
         }
         Ok(())
     }
@@ -375,11 +369,12 @@ impl Necsa {
         if s.table.len() > self.cfg.max_patterns {
             return Err(cfg_err(
                 "necsa.table",
-                format!("{} patterns, more than max_patterns {}", s.table.len(), self.cfg.max_patterns),
+                format!("{} patterns", s.table.len()),
+                format!("at most max_patterns = {}", self.cfg.max_patterns),
             ));
         }
         if !s.means_sum.is_finite() || s.table.iter().any(|(_, e)| e.count == 0 || !e.sum.is_finite()) {
-            return Err(cfg_err("necsa.table", "entries need a finite sum and a count of at least 1"));
+            return Err(cfg_err("necsa.table", "an entry", "a finite sum and a count of at least 1"));
         }
         self.table = s.table.iter().copied().collect();
         self.means_sum = s.means_sum;

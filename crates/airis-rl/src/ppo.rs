@@ -34,6 +34,7 @@ use crate::nn::RnnState;
 use crate::policy::{ActorCritic, ActorKind, PolicySpec, Squash, gaussian_entropy, gaussian_log_prob};
 use crate::rollout::Rollout;
 use crate::tensor::{tensor2, to_vec};
+use airis_validate::{at_least_one, finite, non_negative, positive, unit_interval};
 use burn::module::{Module, ModuleVisitor, Param};
 use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
 use burn::tensor::{Device, Tensor};
@@ -151,58 +152,54 @@ impl PpoConfig {
 
     /// Checks every field; returns the first problem.
     pub fn validate(&self) -> Result<(), RlError> {
-        let pos = |f: &str, v: f64| {
-            if v.is_finite() && v > 0.0 { Ok(()) } else { Err(cfg_err(f, format!("{v}: must be finite and > 0"))) }
-        };
-        let unit = |f: &str, v: f64| {
-            if (0.0..=1.0).contains(&v) { Ok(()) } else { Err(cfg_err(f, format!("{v}: must be in [0, 1]"))) }
-        };
-        let nonneg = |f: &str, v: f64| {
-            if v.is_finite() && v >= 0.0 { Ok(()) } else { Err(cfg_err(f, format!("{v}: must be finite and >= 0"))) }
-        };
-        for (f, v) in [("total_steps", self.total_steps), ("n_envs", self.n_envs), ("n_steps", self.n_steps)] {
-            if v == 0 {
-                return Err(cfg_err(f, "0: must be at least 1"));
-            }
+        for (f, v) in [
+            ("total_steps", self.total_steps),
+            ("n_envs", self.n_envs),
+            ("n_steps", self.n_steps),
+            ("epochs", self.epochs),
+            ("minibatch_size", self.minibatch_size),
+            ("rnn_hidden", self.rnn_hidden),
+        ] {
+            at_least_one(f, v)?;
         }
-        for (f, v) in
-            [("epochs", self.epochs), ("minibatch_size", self.minibatch_size), ("rnn_hidden", self.rnn_hidden)]
-        {
-            if v == 0 {
-                return Err(cfg_err(f, "0: must be at least 1"));
-            }
+        unit_interval("gamma", self.gamma)?;
+        unit_interval("gae_lambda", self.gae_lambda)?;
+        for (f, v) in [
+            ("learning_rate", self.learning_rate),
+            ("adam_eps", self.adam_eps),
+            ("clip_coef", self.clip_coef),
+            ("max_grad_norm", self.max_grad_norm),
+        ] {
+            positive(f, v)?;
         }
-        unit("gamma", self.gamma)?;
-        unit("gae_lambda", self.gae_lambda)?;
-        pos("learning_rate", self.learning_rate)?;
-        pos("adam_eps", self.adam_eps)?;
-        pos("clip_coef", self.clip_coef)?;
-        nonneg("ent_coef", self.ent_coef)?;
-        nonneg("vf_coef", self.vf_coef)?;
-        pos("max_grad_norm", self.max_grad_norm)?;
-        if !self.log_std_init.is_finite() {
-            return Err(cfg_err("log_std_init", "must be finite"));
-        }
+        non_negative("ent_coef", self.ent_coef)?;
+        non_negative("vf_coef", self.vf_coef)?;
+        finite("log_std_init", self.log_std_init)?;
         if self.hidden.is_empty() || self.hidden.contains(&0) {
-            return Err(cfg_err("hidden", format!("{:?}: needs at least one layer, each of width >= 1", self.hidden)));
+            return Err(cfg_err("hidden", format!("{:?}", self.hidden), "at least one layer, each of width >= 1"));
         }
         let batch = self.n_envs * self.n_steps;
         if self.minibatch_size > batch {
             return Err(cfg_err(
                 "minibatch_size",
-                format!("{} exceeds the rollout size n_envs * n_steps = {batch}", self.minibatch_size),
+                self.minibatch_size,
+                format!("at most the rollout size n_envs * n_steps = {batch}"),
             ));
         }
         if self.actor != ActorKind::Mlp {
             if self.seq_len == 0 || self.n_steps % self.seq_len != 0 {
-                return Err(cfg_err("seq_len", format!("{}: must divide n_steps = {}", self.seq_len, self.n_steps)));
+                return Err(cfg_err("seq_len", self.seq_len, format!("a divisor of n_steps = {}", self.n_steps)));
             }
             if self.minibatch_size < self.seq_len {
-                return Err(cfg_err("minibatch_size", "must be at least seq_len for a recurrent actor"));
+                return Err(cfg_err(
+                    "minibatch_size",
+                    self.minibatch_size,
+                    format!("at least seq_len = {} for a recurrent actor", self.seq_len),
+                ));
             }
         }
         if self.mogrifier_rank == Some(0) {
-            return Err(cfg_err("mogrifier_rank", "0: must be at least 1, or absent for full rank"));
+            return Err(cfg_err("mogrifier_rank", 0, "at least 1, or absent for full rank"));
         }
         if let Some(n) = &self.necsa {
             n.validate()?;

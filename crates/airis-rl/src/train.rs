@@ -109,7 +109,8 @@ impl<E: Env> Trainer<E> {
         if envs.len() != cfg.n_envs {
             return Err(crate::error::cfg_err(
                 "n_envs",
-                format!("{} envs given, config says {}", envs.len(), cfg.n_envs),
+                format!("{} envs given", envs.len()),
+                format!("the config's n_envs = {}", cfg.n_envs),
             ));
         }
         let mut venv = VecEnv::new(envs)?;

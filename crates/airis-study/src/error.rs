@@ -16,13 +16,36 @@ pub enum StudyError {
         reason: String,
     },
     /// A command-line or spec value is invalid.
-    #[error("invalid `{field}`: {reason}")]
+    #[error("invalid `{field}` = {value}: must be {allowed}")]
     Invalid {
-        /// The flag or field.
+        /// The flag or field, e.g. `--shard`.
         field: String,
-        /// What is wrong and what is allowed.
+        /// The value given, as written.
+        value: String,
+        /// What is allowed.
+        allowed: String,
+    },
+    /// A variant document does not parse.
+    #[error("variant: {reason}")]
+    Parse {
+        /// The parser's message (line, column, field).
         reason: String,
     },
+    /// `--plot-only` found no finished run.
+    #[error("no finished runs under {dir}")]
+    NoRuns {
+        /// The study folder.
+        dir: String,
+    },
+    /// A run's evaluation episode produced a non-finite value.
+    #[error("non-finite {what} in the evaluation episode")]
+    NonFinite {
+        /// The quantity (reward or an info scalar).
+        what: String,
+    },
+    /// A worker thread panicked (a bug: please report it).
+    #[error("a worker thread panicked")]
+    Worker,
     /// The env rejected its config.
     #[error(transparent)]
     Env(#[from] EnvError),
@@ -33,4 +56,9 @@ pub enum StudyError {
 
 pub(crate) fn file_err(path: &std::path::Path, e: impl std::fmt::Display) -> StudyError {
     StudyError::File { path: path.display().to_string(), reason: e.to_string() }
+}
+
+/// The error for `field` = `value`, which must be `allowed`.
+pub(crate) fn invalid(field: &str, value: impl std::fmt::Display, allowed: impl Into<String>) -> StudyError {
+    StudyError::Invalid { field: field.to_string(), value: value.to_string(), allowed: allowed.into() }
 }

@@ -116,8 +116,7 @@ pub const FULL_EPISODES: usize = 3000;
 
 /// Parses `i/k`.
 pub fn parse_shard(s: &str) -> Result<(usize, usize), StudyError> {
-    let bad =
-        || StudyError::Invalid { field: "--shard".into(), reason: format!("`{s}`: expected i/k with 0 <= i < k") };
+    let bad = || crate::error::invalid("--shard", format!("`{s}`"), "i/k with 0 <= i < k");
     let (a, b) = s.split_once('/').ok_or_else(bad)?;
     let (i, k): (usize, usize) = (a.trim().parse().map_err(|_| bad())?, b.trim().parse().map_err(|_| bad())?);
     if k == 0 || i >= k {
@@ -166,10 +165,10 @@ pub fn load_runs(dir: &Path) -> Result<Vec<LoadedRun>, StudyError> {
 pub fn run_cli(def: &StudyDef, args: &StudyArgs) -> Result<PathBuf, StudyError> {
     let episodes = if args.full { FULL_EPISODES } else { args.episodes.unwrap_or(def.quick_episodes) };
     if episodes == 0 {
-        return Err(StudyError::Invalid { field: "--episodes".into(), reason: "0: must be at least 1".into() });
+        return Err(crate::error::invalid("--episodes", 0, "at least 1"));
     }
     if args.seeds == 0 {
-        return Err(StudyError::Invalid { field: "--seeds".into(), reason: "0: must be at least 1".into() });
+        return Err(crate::error::invalid("--seeds", 0, "at least 1"));
     }
     let shard = parse_shard(&args.shard)?;
     let dir = args.out.join(&def.name);
@@ -201,10 +200,7 @@ pub fn run_cli(def: &StudyDef, args: &StudyArgs) -> Result<PathBuf, StudyError> 
 pub fn report(def: &StudyDef, dir: &Path) -> Result<(), StudyError> {
     let runs = load_runs(dir)?;
     if runs.is_empty() {
-        return Err(StudyError::Invalid {
-            field: "study".into(),
-            reason: format!("no finished runs under {}", dir.display()),
-        });
+        return Err(StudyError::NoRuns { dir: dir.display().to_string() });
     }
     let fig = dir.join("figures");
     std::fs::create_dir_all(&fig).map_err(|e| error::file_err(&fig, e))?;

@@ -204,11 +204,11 @@ fn evaluation_trajectory(
     let out = policy_episode(policy, &mut env, Some(reset), |reward, info| {
         scalars.resize(info.scalar_names().len(), 0.0);
         info.scalars(&mut scalars);
-        if scalars.iter().any(|v| !v.is_finite()) || reward.is_some_and(|r| !r.is_finite()) {
-            return Err(StudyError::Invalid {
-                field: "evaluation".into(),
-                reason: "non-finite value in an env step".into(),
-            });
+        if let Some(i) = scalars.iter().position(|v| !v.is_finite()) {
+            return Err(StudyError::NonFinite { what: info.scalar_names()[i].clone() });
+        }
+        if reward.is_some_and(|r| !r.is_finite()) {
+            return Err(StudyError::NonFinite { what: "reward".into() });
         }
         rows.push(TrajectoryRow::from_info(rows.len(), reward.unwrap_or(0.0), info));
         Ok(())
@@ -263,7 +263,7 @@ pub fn run_one(
 pub fn run_study(runs: &[RunSpec], opts: &RunOptions) -> Result<Vec<(RunSpec, RunDone)>, StudyError> {
     let (i, k) = opts.shard;
     if k == 0 || i >= k {
-        return Err(StudyError::Invalid { field: "shard".into(), reason: format!("{i}/{k}: need k >= 1 and i < k") });
+        return Err(crate::error::invalid("shard", format!("{i}/{k}"), "i/k with k >= 1 and i < k"));
     }
     std::fs::create_dir_all(&opts.out).map_err(|e| file_err(&opts.out, e))?;
     let mine: Vec<&RunSpec> = runs.iter().enumerate().filter(|(n, _)| n % k == i).map(|(_, r)| r).collect();
@@ -332,5 +332,5 @@ pub fn run_study(runs: &[RunSpec], opts: &RunOptions) -> Result<Vec<(RunSpec, Ru
 }
 
 fn poisoned() -> StudyError {
-    StudyError::Invalid { field: "jobs".into(), reason: "a worker thread panicked".into() }
+    StudyError::Worker
 }

@@ -23,8 +23,7 @@ pub struct Variant {
 impl Variant {
     /// Parses a variant TOML document.
     pub fn from_toml_str(s: &str) -> Result<Self, StudyError> {
-        let v: Self =
-            toml::from_str(s).map_err(|e| StudyError::Invalid { field: "variant".into(), reason: e.to_string() })?;
+        let v: Self = toml::from_str(s).map_err(|e| StudyError::Parse { reason: e.to_string() })?;
         v.learner.validate()?;
         Ok(v)
     }
@@ -34,7 +33,7 @@ impl Variant {
         let p = path.as_ref();
         let text = std::fs::read_to_string(p).map_err(|e| file_err(p, e))?;
         Self::from_toml_str(&text).map_err(|e| match e {
-            StudyError::Invalid { reason, .. } => file_err(p, reason),
+            StudyError::Parse { reason } => file_err(p, reason),
             other => other,
         })
     }

@@ -172,17 +172,10 @@ impl UavIrsConfig {
                 ));
             }
         }
-        let pos = |field: &str, v: f64| {
-            if v.is_finite() && v > 0.0 { Ok(()) } else { Err(cfg_err(field, format!("{v}: must be finite and > 0"))) }
-        };
-        pos("max_displacement_m", self.max_displacement_m)?;
-        pos("slot_s", self.slot_s)?;
-        if !(self.user_speed_m_s.is_finite() && self.user_speed_m_s >= 0.0) {
-            return Err(cfg_err("user_speed_m_s", format!("{}: must be finite and >= 0", self.user_speed_m_s)));
-        }
-        if !(self.penalty.is_finite() && self.penalty >= 0.0) {
-            return Err(cfg_err("penalty", format!("{}: must be finite and >= 0", self.penalty)));
-        }
+        airis_validate::positive("max_displacement_m", self.max_displacement_m)?;
+        airis_validate::positive("slot_s", self.slot_s)?;
+        airis_validate::non_negative("user_speed_m_s", self.user_speed_m_s)?;
+        airis_validate::non_negative("penalty", self.penalty)?;
         if self.horizon == 0 {
             return Err(cfg_err("horizon", "0: must be at least 1 slot"));
         }

@@ -48,6 +48,7 @@ use crate::policy::LN_2PI;
 use crate::replay::Batch;
 use crate::tensor::{tensor2, to_vec};
 use airis_env::BoxSpace;
+use airis_validate::{at_least_one, finite, fraction, non_negative, positive, unit_interval};
 use burn::module::Module;
 use burn::optim::GradientsParams;
 use burn::tensor::activation::softplus;
@@ -177,9 +178,6 @@ impl OffPolicyConfig {
 
     /// Checks every field.
     pub fn validate(&self) -> Result<(), RlError> {
-        let pos = |f: &str, v: f64| {
-            if v.is_finite() && v > 0.0 { Ok(()) } else { Err(cfg_err(f, format!("{v}: must be finite and > 0"))) }
-        };
         for (f, v) in [
             ("total_steps", self.total_steps),
             ("buffer_size", self.buffer_size),
@@ -187,33 +185,19 @@ impl OffPolicyConfig {
             ("policy_delay", self.policy_delay),
             ("steps_per_iteration", self.steps_per_iteration),
         ] {
-            if v == 0 {
-                return Err(cfg_err(f, "0: must be at least 1"));
-            }
+            at_least_one(f, v)?;
         }
-        if !(0.0..=1.0).contains(&self.gamma) {
-            return Err(cfg_err("gamma", format!("{}: must be in [0, 1]", self.gamma)));
-        }
-        if !(self.tau > 0.0 && self.tau <= 1.0) {
-            return Err(cfg_err("tau", format!("{}: must be in (0, 1]", self.tau)));
-        }
-        pos("actor_lr", self.actor_lr)?;
-        pos("critic_lr", self.critic_lr)?;
-        pos("alpha_init", self.alpha_init)?;
-        if !self.target_entropy_per_dim.is_finite() {
-            return Err(cfg_err("target_entropy_per_dim", format!("{}: must be finite", self.target_entropy_per_dim)));
-        }
-        for (f, v) in [
-            ("exploration_noise", self.exploration_noise),
-            ("target_noise", self.target_noise),
-            ("noise_clip", self.noise_clip),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(cfg_err(f, format!("{v}: must be finite and >= 0")));
-            }
-        }
+        unit_interval("gamma", self.gamma)?;
+        fraction("tau", self.tau)?;
+        positive("actor_lr", self.actor_lr)?;
+        positive("critic_lr", self.critic_lr)?;
+        positive("alpha_init", self.alpha_init)?;
+        finite("target_entropy_per_dim", self.target_entropy_per_dim)?;
+        non_negative("exploration_noise", self.exploration_noise)?;
+        non_negative("target_noise", self.target_noise)?;
+        non_negative("noise_clip", self.noise_clip)?;
         if self.hidden.is_empty() || self.hidden.contains(&0) {
-            return Err(cfg_err("hidden", "needs at least one layer, each of width >= 1"));
+            return Err(cfg_err("hidden", format!("{:?}", self.hidden), "at least one layer, each of width >= 1"));
         }
         Ok(())
     }

@@ -343,6 +343,6 @@ pub(crate) fn single<E>(envs: Vec<E>) -> Result<E, RlError> {
     let mut it = envs.into_iter();
     match (it.next(), n) {
         (Some(e), 1) => Ok(e),
-        _ => Err(cfg_err("n_envs", format!("{n} envs given: off-policy learners train on exactly 1"))),
+        _ => Err(cfg_err("n_envs", n, "1: off-policy learners train on one env")),
     }
 }

@@ -60,7 +60,11 @@ fn main() {
 
 fn run(args: &Args) -> Result<(), StudyError> {
     if args.episodes == 0 {
-        return Err(StudyError::Invalid { field: "--episodes".into(), reason: "0: must be at least 1".into() });
+        return Err(StudyError::Invalid {
+            field: "--episodes".into(),
+            value: "0".into(),
+            allowed: "at least 1".into(),
+        });
     }
     let variant = Variant::from_file(&args.variant)?;
     let (scenario_name, scenario) = match &args.scenario {

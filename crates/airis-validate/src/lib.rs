@@ -1,0 +1,78 @@
+//! # airis-validate: the numeric checks every airis config shares
+//!
+//! Each check returns the value when it passes and an [`Invalid`] naming the field,
+//! the value and what is allowed when it does not; each crate turns that into its own
+//! typed error (`From<Invalid>`), so a bad config always names its field.
+//!
+//! ```
+//! use airis_validate::{positive, unit_interval, Invalid};
+//! assert_eq!(positive("mass_kg", 2.0), Ok(2.0));
+//! let e = positive("mass_kg", f64::NAN).unwrap_err();
+//! assert_eq!((e.field, e.allowed), ("mass_kg", "finite and > 0"));
+//! assert!(unit_interval("gamma", 1.5).is_err());
+//! assert_eq!(e.to_string(), "invalid `mass_kg` = NaN: must be finite and > 0");
+//! ```
+
+/// A value that failed a check.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Invalid<'a> {
+    /// The field, e.g. `mass_kg` or `pathloss.exponent`.
+    pub field: &'a str,
+    /// The value given.
+    pub value: f64,
+    /// What is allowed, e.g. `finite and > 0`.
+    pub allowed: &'static str,
+}
+
+impl std::fmt::Display for Invalid<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "invalid `{}` = {}: must be {}", self.field, self.value, self.allowed)
+    }
+}
+
+impl std::error::Error for Invalid<'_> {}
+
+fn check<'a>(field: &'a str, value: f64, ok: bool, allowed: &'static str) -> Result<f64, Invalid<'a>> {
+    if ok { Ok(value) } else { Err(Invalid { field, value, allowed }) }
+}
+
+/// `value` is finite.
+pub fn finite(field: &str, value: f64) -> Result<f64, Invalid<'_>> {
+    check(field, value, value.is_finite(), "finite")
+}
+
+/// `value` is finite and > 0.
+pub fn positive(field: &str, value: f64) -> Result<f64, Invalid<'_>> {
+    check(field, value, value.is_finite() && value > 0.0, "finite and > 0")
+}
+
+/// `value` is finite and >= 0.
+pub fn non_negative(field: &str, value: f64) -> Result<f64, Invalid<'_>> {
+    check(field, value, value.is_finite() && value >= 0.0, "finite and >= 0")
+}
+
+/// `value` is in `[0, 1]`.
+pub fn unit_interval(field: &str, value: f64) -> Result<f64, Invalid<'_>> {
+    check(field, value, (0.0..=1.0).contains(&value), "in [0, 1]")
+}
+
+/// `value` is in `(0, 1]`.
+pub fn fraction(field: &str, value: f64) -> Result<f64, Invalid<'_>> {
+    check(field, value, value > 0.0 && value <= 1.0, "in (0, 1]")
+}
+
+/// A count is at least 1.
+pub fn at_least_one(field: &str, value: usize) -> Result<usize, Invalid<'_>> {
+    check(field, value as f64, value >= 1, "at least 1").map(|_| value)
+}
+
+/// A count is in `lo..=hi`; `allowed` says so in words (e.g. `in 1..=4096`).
+pub fn count_in<'a>(
+    field: &'a str,
+    value: usize,
+    lo: usize,
+    hi: usize,
+    allowed: &'static str,
+) -> Result<usize, Invalid<'a>> {
+    check(field, value as f64, (lo..=hi).contains(&value), allowed).map(|_| value)
+}
