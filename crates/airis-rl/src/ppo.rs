@@ -335,7 +335,8 @@ impl PpoLearner {
     }
 
     /// One PPO update over `ro` (advantages and returns filled); `order` is the
-    /// shuffled sample (or chunk) order per epoch, drawn by the caller.
+    /// shuffled sample (or chunk) order per epoch, drawn by the caller. The
+    /// statistics are the means over the last epoch's minibatches.
     pub fn update(
         &mut self,
         ro: &Rollout,
@@ -343,122 +344,149 @@ impl PpoLearner {
         orders: &[Vec<usize>],
         update: usize,
     ) -> Result<UpdateStats, RlError> {
-        let cfg = self.cfg.clone();
-        let (od, ad, hd, n) = (ro.obs_dim, ro.act_dim, ro.hidden, ro.n_envs);
-        let recurrent = hd > 0;
-        let seq = if recurrent { cfg.seq_len } else { 1 };
-        let per_mb = (cfg.minibatch_size / seq).max(1);
-        let mut stats = UpdateStats { update, learning_rate: lr, ..Default::default() };
-        let (mut cnt, mut pg_s, mut v_s, mut ent_s, mut kl_s, mut cf_s) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-        let t_len = ro.len() / n;
+        let seq = if ro.hidden > 0 { self.cfg.seq_len } else { 1 };
+        let per_mb = (self.cfg.minibatch_size / seq).max(1);
+        let mut sums = [0.0f64; 5];
+        let mut count = 0.0;
         for (epoch, order) in orders.iter().enumerate() {
             for mb in order.chunks(per_mb) {
-                // Gather the minibatch, time-major for recurrent chunks.
-                let rows = mb.len() * seq;
-                let mut obs = Vec::with_capacity(rows * od);
-                let mut act = Vec::with_capacity(rows * ad);
-                let (mut logp, mut adv, mut ret, mut val, mut keep) = (
-                    Vec::with_capacity(rows),
-                    Vec::with_capacity(rows),
-                    Vec::with_capacity(rows),
-                    Vec::with_capacity(rows),
-                    Vec::with_capacity(rows),
-                );
-                let (mut h0, mut c0) = (Vec::new(), Vec::new());
-                let index = |t: usize, k: usize| -> usize {
-                    if recurrent {
-                        // chunk id k -> env e, chunk start s
-                        let chunks_per_env = t_len / seq;
-                        let e = mb[k] / chunks_per_env;
-                        let s = (mb[k] % chunks_per_env) * seq;
-                        (s + t) * n + e
-                    } else {
-                        mb[k]
-                    }
-                };
-                for t in 0..seq {
-                    for k in 0..mb.len() {
-                        let i = index(t, k);
-                        obs.extend_from_slice(&ro.obs[i * od..(i + 1) * od]);
-                        act.extend_from_slice(&ro.actions[i * ad..(i + 1) * ad]);
-                        logp.push(ro.logp[i]);
-                        adv.push(ro.advantages[i]);
-                        ret.push(ro.returns[i]);
-                        val.push(ro.values[i]);
-                        keep.push(if ro.starts[i] { 0.0 } else { 1.0 });
-                        if recurrent && t == 0 {
-                            h0.extend_from_slice(&ro.h[i * hd..(i + 1) * hd]);
-                            c0.extend_from_slice(&ro.c[i * hd..(i + 1) * hd]);
-                        }
-                    }
-                }
-                if cfg.norm_adv && rows > 1 {
-                    let m = adv.iter().sum::<f32>() / rows as f32;
-                    let sd = (adv.iter().map(|a| (a - m).powi(2)).sum::<f32>() / (rows as f32 - 1.0)).sqrt();
-                    adv.iter_mut().for_each(|a| *a = (*a - m) / (sd + 1e-8));
-                }
-                let d = &self.device;
-                let obs_t = tensor2(obs, rows, od, d);
-                let act_t = tensor2(act, rows, ad, d);
-                let old_logp = tensor2(logp, rows, 1, d);
-                let adv_t = tensor2(adv, rows, 1, d);
-                let ret_t = tensor2(ret, rows, 1, d);
-                let (mean, log_std) = if recurrent {
-                    let state = RnnState { h: tensor2(h0, mb.len(), hd, d), c: tensor2(c0, mb.len(), hd, d) };
-                    self.model.actor_seq(obs_t.clone(), tensor2(keep, rows, 1, d), state, seq)
-                } else {
-                    self.model.actor(obs_t.clone())
-                };
-                let new_logp = gaussian_log_prob(act_t, mean, log_std.clone());
-                let log_ratio = new_logp - old_logp;
-                let ratio = log_ratio.clone().exp();
-                let pg_loss = clipped_surrogate(ratio, adv_t, cfg.clip_coef);
-                let v = self.model.value(obs_t);
-                let v_loss = if cfg.clip_vloss {
-                    let old_v = tensor2(val, rows, 1, d);
-                    let v_clip = old_v.clone() + (v.clone() - old_v).clamp(-cfg.clip_coef, cfg.clip_coef);
-                    let a = (v - ret_t.clone()).square();
-                    let b = (v_clip - ret_t).square();
-                    a.max_pair(b).mean().mul_scalar(0.5)
-                } else {
-                    (v - ret_t).square().mean().mul_scalar(0.5)
-                };
-                let entropy = gaussian_entropy(log_std).mean();
-                let loss =
-                    pg_loss.clone() - entropy.clone().mul_scalar(cfg.ent_coef) + v_loss.clone().mul_scalar(cfg.vf_coef);
-                let grads = loss.backward();
-                let mut grads = GradientsParams::from_grads(grads, &self.model);
-                clip_global_grad_norm(&self.model, &mut grads, cfg.max_grad_norm);
-                // Module clones share their tensors (reference-counted handles).
-                self.model = self.optim.step(lr, self.model.clone(), grads);
-                if epoch + 1 == orders.len() {
-                    let lr_v: Vec<f32> = to_vec(log_ratio.detach());
-                    let pg: f32 = pg_loss.into_scalar();
-                    let vl: f32 = v_loss.into_scalar();
-                    let en: f32 = entropy.into_scalar();
-                    if !(pg.is_finite() && vl.is_finite()) {
-                        return Err(RlError::NonFinite { what: "loss", update });
-                    }
-                    let kl =
-                        lr_v.iter().map(|l| ((*l as f64).exp() - 1.0) - *l as f64).sum::<f64>() / lr_v.len() as f64;
-                    let cf = lr_v.iter().filter(|l| ((**l as f64).exp() - 1.0).abs() > cfg.clip_coef).count() as f64
-                        / lr_v.len() as f64;
-                    pg_s += pg as f64;
-                    v_s += vl as f64;
-                    ent_s += en as f64;
-                    kl_s += kl;
-                    cf_s += cf;
-                    cnt += 1.0;
+                let batch = Minibatch::gather(ro, mb, seq, self.cfg.norm_adv);
+                let last_epoch = epoch + 1 == orders.len();
+                if let Some(st) = self.step(&batch, lr, last_epoch, update)? {
+                    sums.iter_mut().zip(st).for_each(|(s, v)| *s += v);
+                    count += 1.0;
                 }
             }
         }
-        if cnt > 0.0 {
-            stats.pg_loss = pg_s / cnt;
-            stats.v_loss = v_s / cnt;
-            stats.entropy = ent_s / cnt;
-            stats.approx_kl = kl_s / cnt;
-            stats.clip_frac = cf_s / cnt;
+        let mut stats = UpdateStats { update, learning_rate: lr, ..Default::default() };
+        if count > 0.0 {
+            let [pg, v, ent, kl, cf] = sums.map(|x| x / count);
+            (stats.pg_loss, stats.v_loss, stats.entropy, stats.approx_kl, stats.clip_frac) = (pg, v, ent, kl, cf);
         }
         Ok(stats)
+    }
+
+    /// One gradient step on a minibatch: the clipped surrogate, the (optionally
+    /// clipped) value loss and the entropy bonus, a global gradient-norm clip, Adam.
+    /// With `stats`, returns `[pg_loss, v_loss, entropy, approx_kl, clip_frac]`.
+    fn step(&mut self, b: &Minibatch, lr: f64, stats: bool, update: usize) -> Result<Option<[f64; 5]>, RlError> {
+        let cfg = &self.cfg;
+        let d = &self.device;
+        let (rows, od, ad) = (b.rows, b.obs_dim, b.act_dim);
+        let obs_t = tensor2(b.obs.clone(), rows, od, d);
+        let (mean, log_std) = match &b.state {
+            Some((h0, c0, hd)) => {
+                let chunks = h0.len() / hd;
+                let state = RnnState { h: tensor2(h0.clone(), chunks, *hd, d), c: tensor2(c0.clone(), chunks, *hd, d) };
+                self.model.actor_seq(obs_t.clone(), tensor2(b.keep.clone(), rows, 1, d), state, rows / chunks)
+            }
+            None => self.model.actor(obs_t.clone()),
+        };
+        let new_logp = gaussian_log_prob(tensor2(b.act.clone(), rows, ad, d), mean, log_std.clone());
+        let log_ratio = new_logp - tensor2(b.logp.clone(), rows, 1, d);
+        let pg_loss = clipped_surrogate(log_ratio.clone().exp(), tensor2(b.adv.clone(), rows, 1, d), cfg.clip_coef);
+        let v = self.model.value(obs_t);
+        let ret_t = tensor2(b.ret.clone(), rows, 1, d);
+        let v_loss = if cfg.clip_vloss {
+            let old_v = tensor2(b.val.clone(), rows, 1, d);
+            let v_clip = old_v.clone() + (v.clone() - old_v).clamp(-cfg.clip_coef, cfg.clip_coef);
+            let a = (v - ret_t.clone()).square();
+            let c = (v_clip - ret_t).square();
+            a.max_pair(c).mean().mul_scalar(0.5)
+        } else {
+            (v - ret_t).square().mean().mul_scalar(0.5)
+        };
+        let entropy = gaussian_entropy(log_std).mean();
+        let loss = pg_loss.clone() - entropy.clone().mul_scalar(cfg.ent_coef) + v_loss.clone().mul_scalar(cfg.vf_coef);
+        let mut grads = GradientsParams::from_grads(loss.backward(), &self.model);
+        clip_global_grad_norm(&self.model, &mut grads, cfg.max_grad_norm);
+        // Module clones share their tensors (reference-counted handles).
+        self.model = self.optim.step(lr, self.model.clone(), grads);
+        if !stats {
+            return Ok(None);
+        }
+        let lr_v: Vec<f32> = to_vec(log_ratio.detach());
+        let (pg, vl, en): (f32, f32, f32) = (pg_loss.into_scalar(), v_loss.into_scalar(), entropy.into_scalar());
+        if !(pg.is_finite() && vl.is_finite()) {
+            return Err(RlError::NonFinite { what: "loss", update });
+        }
+        let n = lr_v.len() as f64;
+        let kl = lr_v.iter().map(|l| ((*l as f64).exp() - 1.0) - *l as f64).sum::<f64>() / n;
+        let cf = lr_v.iter().filter(|l| ((**l as f64).exp() - 1.0).abs() > cfg.clip_coef).count() as f64 / n;
+        Ok(Some([pg as f64, vl as f64, en as f64, kl, cf]))
+    }
+}
+
+/// One minibatch gathered from a rollout, time-major for recurrent chunks.
+struct Minibatch {
+    rows: usize,
+    obs_dim: usize,
+    act_dim: usize,
+    obs: Vec<f32>,
+    act: Vec<f32>,
+    logp: Vec<f32>,
+    adv: Vec<f32>,
+    ret: Vec<f32>,
+    val: Vec<f32>,
+    /// 0 where an episode starts (the recurrent state is zeroed there), else 1.
+    keep: Vec<f32>,
+    /// Recurrent actors: each chunk's stored `(h, c)` and the hidden width.
+    state: Option<(Vec<f32>, Vec<f32>, usize)>,
+}
+
+impl Minibatch {
+    /// Gathers the samples (MLP) or `seq`-step chunks (recurrent) `mb` of `ro`, with
+    /// the advantages normalised over the minibatch when `norm_adv`.
+    fn gather(ro: &Rollout, mb: &[usize], seq: usize, norm_adv: bool) -> Self {
+        let (od, ad, hd, n) = (ro.obs_dim, ro.act_dim, ro.hidden, ro.n_envs);
+        let recurrent = hd > 0;
+        let rows = mb.len() * seq;
+        let t_len = ro.len() / n;
+        let mut b = Self {
+            rows,
+            obs_dim: od,
+            act_dim: ad,
+            obs: Vec::with_capacity(rows * od),
+            act: Vec::with_capacity(rows * ad),
+            logp: Vec::with_capacity(rows),
+            adv: Vec::with_capacity(rows),
+            ret: Vec::with_capacity(rows),
+            val: Vec::with_capacity(rows),
+            keep: Vec::with_capacity(rows),
+            state: recurrent.then(|| (Vec::new(), Vec::new(), hd)),
+        };
+        // Chunk id k -> env e, chunk start s (recurrent); sample id (MLP).
+        let index = |t: usize, k: usize| -> usize {
+            if recurrent {
+                let chunks_per_env = t_len / seq;
+                let e = mb[k] / chunks_per_env;
+                let s = (mb[k] % chunks_per_env) * seq;
+                (s + t) * n + e
+            } else {
+                mb[k]
+            }
+        };
+        for t in 0..seq {
+            for k in 0..mb.len() {
+                let i = index(t, k);
+                b.obs.extend_from_slice(&ro.obs[i * od..(i + 1) * od]);
+                b.act.extend_from_slice(&ro.actions[i * ad..(i + 1) * ad]);
+                b.logp.push(ro.logp[i]);
+                b.adv.push(ro.advantages[i]);
+                b.ret.push(ro.returns[i]);
+                b.val.push(ro.values[i]);
+                b.keep.push(if ro.starts[i] { 0.0 } else { 1.0 });
+                if let (Some((h0, c0, _)), 0) = (&mut b.state, t) {
+                    h0.extend_from_slice(&ro.h[i * hd..(i + 1) * hd]);
+                    c0.extend_from_slice(&ro.c[i * hd..(i + 1) * hd]);
+                }
+            }
+        }
+        if norm_adv && rows > 1 {
+            let m = b.adv.iter().sum::<f32>() / rows as f32;
+            let sd = (b.adv.iter().map(|a| (a - m).powi(2)).sum::<f32>() / (rows as f32 - 1.0)).sqrt();
+            b.adv.iter_mut().for_each(|a| *a = (*a - m) / (sd + 1e-8));
+        }
+        b
     }
 }

@@ -19,7 +19,7 @@ use crate::log::{Callback, Control, EpisodeLog, TrainLog};
 use crate::necsa::{Necsa, NecsaState};
 use crate::nn::RnnState;
 use crate::normalize::{ObsNormalizer, RewardScaler};
-use crate::policy::Squash;
+use crate::policy::{ActorCritic, Squash};
 use crate::ppo::{PpoConfig, PpoLearner};
 use crate::rollout::Rollout;
 use crate::tensor::{tensor2, to_vec};
@@ -210,157 +210,219 @@ impl<E: Env> Trainer<E> {
         Ok(control)
     }
 
+    /// Collects one rollout of `n_steps` vector steps, then its GAE advantages.
     fn collect(&mut self, cb: &mut dyn Callback) -> Result<Control, RlError> {
-        let cfg = self.learner.cfg.clone();
-        let (od, ad, hd, n) = (self.ro.obs_dim, self.ro.act_dim, self.ro.hidden, self.ro.n_envs);
         let model = self.learner.model.valid();
-        let dev = self.infer_device.clone();
-        let space = self.venv.action_space().clone();
-        let gamma = cfg.gamma as f32;
         self.ro.clear();
         for t in &mut self.traces {
             t.idx.clear();
         }
-        let mut x = vec![0.0f32; n * od];
-        let mut xf = vec![0.0f32; od];
-        let mut actions = vec![0.0f64; n * ad];
+        let (n, od, ad) = (self.ro.n_envs, self.ro.obs_dim, self.ro.act_dim);
         // Per-step scratch, allocated once per rollout.
-        let mut boot = vec![0.0f32; n];
-        let mut trunc: Vec<usize> = Vec::with_capacity(n);
-        let mut xs: Vec<f32> = Vec::with_capacity(n * od);
+        let mut sc = Scratch {
+            x: vec![0.0; n * od],
+            xf: vec![0.0; od],
+            actions: vec![0.0; n * ad],
+            boot: vec![0.0; n],
+            trunc: Vec::with_capacity(n),
+            xs: Vec::with_capacity(n * od),
+        };
         let mut control = Control::Continue;
-        for _ in 0..cfg.n_steps {
-            self.obs_norm.apply(self.venv.obs(), true, &mut x);
+        for _ in 0..self.learner.cfg.n_steps {
             let base = self.ro.len();
-            self.ro.obs.extend_from_slice(&x);
-            self.ro.starts.extend_from_slice(&self.starts);
-            let obs_t = tensor2(x.clone(), n, od, &dev);
-            let (mean, log_std) = if hd > 0 {
-                for e in 0..n {
-                    if self.starts[e] {
-                        self.h[e * hd..(e + 1) * hd].fill(0.0);
-                        self.c[e * hd..(e + 1) * hd].fill(0.0);
-                    }
-                }
-                self.ro.h.extend_from_slice(&self.h);
-                self.ro.c.extend_from_slice(&self.c);
-                let s = RnnState { h: tensor2(self.h.clone(), n, hd, &dev), c: tensor2(self.c.clone(), n, hd, &dev) };
-                let (m, ls, s) = model.actor_step(obs_t.clone(), s);
-                self.h = to_vec(s.h);
-                self.c = to_vec(s.c);
-                (m, ls)
-            } else {
-                model.actor(obs_t.clone())
-            };
-            let values = to_vec(model.value(obs_t));
-            let (mean, log_std) = (to_vec(mean), to_vec(log_std));
-            for i in 0..n * ad {
-                let eps: f64 = StandardNormal.sample(&mut self.rng);
-                let a = mean[i] as f64 + (log_std[i] as f64).exp() * eps;
-                if !a.is_finite() {
-                    return Err(RlError::NonFinite { what: "action", update: self.update });
-                }
-                self.ro.actions.push(a as f32);
-                actions[i] = a;
-            }
-            for e in 0..n {
-                let r = e * ad..(e + 1) * ad;
-                self.ro.logp.push(crate::policy::gaussian_log_prob_scalar(
-                    &self.ro.actions[base * ad + r.start..base * ad + r.end],
-                    &mean[r.clone()],
-                    &log_std[r.clone()],
-                ) as f32);
-                if cfg.squash == Squash::Clip && !space.contains(&actions[r.clone()]) {
-                    self.clip_counts[e] += 1;
-                }
-                cfg.squash.apply(&mut actions[r], &space);
-            }
-            self.ro.values.extend_from_slice(&values);
-            self.venv.step(&actions)?;
+            self.act(&model, &mut sc)?;
+            self.venv.step(&sc.actions)?;
             self.steps += n;
-            // Truncated copies bootstrap from V(s_final).
-            boot.fill(0.0);
-            trunc.clear();
-            trunc.extend((0..n).filter(|&e| self.venv.truncated()[e] && !self.venv.terminated()[e]));
-            if !trunc.is_empty() {
-                xs.clear();
-                for &e in &trunc {
-                    self.obs_norm.apply(&self.venv.final_obs()[e * od..(e + 1) * od], false, &mut xf);
-                    xs.extend_from_slice(&xf);
-                }
-                let v = to_vec(model.value(tensor2(xs.clone(), trunc.len(), od, &dev)));
-                for (k, &e) in trunc.iter().enumerate() {
-                    boot[e] = gamma * v[k];
-                }
-            }
-            for e in 0..n {
-                let raw = self.venv.rewards()[e];
-                let done = self.venv.terminated()[e] || self.venv.truncated()[e];
-                let scaled = self.rew.scale(e, raw, done) as f32 + boot[e];
-                self.ro.rewards.push(scaled);
-                self.ro.dones.push(done);
-                self.starts[e] = done;
-                if self.necsa.is_some() {
-                    let tr = &mut self.traces[e];
-                    tr.obs.extend_from_slice(&x[e * od..(e + 1) * od]);
-                    tr.actions.extend(actions[e * ad..(e + 1) * ad].iter().map(|v| *v as f32));
-                    tr.rewards.push(raw as f32);
-                    tr.scale.push(self.rew.factor() as f32);
-                    tr.idx.push(base + e);
-                }
-                if done && let Some(necsa) = &mut self.necsa {
-                    let tr = &mut self.traces[e];
-                    let mut revised = tr.rewards.clone();
-                    necsa.revise_episode(&tr.obs, &tr.actions, &mut revised);
-                    let offset = tr.rewards.len() - tr.idx.len();
-                    // The revision in raw units, scaled as that step's reward was.
-                    for (k, &i) in tr.idx.iter().enumerate() {
-                        let j = offset + k;
-                        self.ro.rewards[i] += (revised[j] - tr.rewards[j]) * tr.scale[j];
-                    }
-                    tr.obs.clear();
-                    tr.actions.clear();
-                    tr.rewards.clear();
-                    tr.scale.clear();
-                    tr.idx.clear();
-                }
-            }
-            for rec in self.venv.drain_episodes() {
-                let clipped = std::mem::take(&mut self.clip_counts[rec.env_index]);
-                let ep = EpisodeLog {
-                    clipped_frac: clipped as f64 / rec.length.max(1) as f64,
-                    episode: self.log.episodes.len(),
-                    steps: self.steps,
-                    env_index: rec.env_index,
-                    ret: rec.ret,
-                    length: rec.length,
-                    metrics: rec.metric_means,
-                };
-                if cb.on_episode(&ep, &self.log.metric_names) == Control::Stop {
-                    control = Control::Stop;
-                }
-                self.log.episodes.push(ep);
+            self.bootstrap_truncated(&model, &mut sc);
+            self.store_rewards(base, &sc);
+            if self.log_episodes(cb) == Control::Stop {
+                control = Control::Stop;
             }
         }
-        // Bootstrap value of the last observation, then GAE.
-        self.obs_norm.apply(self.venv.obs(), false, &mut x);
-        let last = to_vec(model.value(tensor2(x.clone(), n, od, &dev)));
+        self.advantages(&model, &mut sc.x);
+        Ok(control)
+    }
+
+    /// Normalises the observations, runs the policy (carrying recurrent states),
+    /// samples the actions and stores observation, action, log-prob and value.
+    fn act(&mut self, model: &ActorCritic, sc: &mut Scratch) -> Result<(), RlError> {
+        let (od, ad, hd, n) = (self.ro.obs_dim, self.ro.act_dim, self.ro.hidden, self.ro.n_envs);
+        let dev = &self.infer_device;
+        self.obs_norm.apply(self.venv.obs(), true, &mut sc.x);
+        let base = self.ro.len();
+        self.ro.obs.extend_from_slice(&sc.x);
+        self.ro.starts.extend_from_slice(&self.starts);
+        let obs_t = tensor2(sc.x.clone(), n, od, dev);
+        let (mean, log_std) = if hd > 0 {
+            for e in 0..n {
+                if self.starts[e] {
+                    self.h[e * hd..(e + 1) * hd].fill(0.0);
+                    self.c[e * hd..(e + 1) * hd].fill(0.0);
+                }
+            }
+            self.ro.h.extend_from_slice(&self.h);
+            self.ro.c.extend_from_slice(&self.c);
+            let s = RnnState { h: tensor2(self.h.clone(), n, hd, dev), c: tensor2(self.c.clone(), n, hd, dev) };
+            let (m, ls, s) = model.actor_step(obs_t.clone(), s);
+            self.h = to_vec(s.h);
+            self.c = to_vec(s.c);
+            (m, ls)
+        } else {
+            model.actor(obs_t.clone())
+        };
+        let values = to_vec(model.value(obs_t));
+        let (mean, log_std) = (to_vec(mean), to_vec(log_std));
+        for i in 0..n * ad {
+            let eps: f64 = StandardNormal.sample(&mut self.rng);
+            let a = mean[i] as f64 + (log_std[i] as f64).exp() * eps;
+            if !a.is_finite() {
+                return Err(RlError::NonFinite { what: "action", update: self.update });
+            }
+            self.ro.actions.push(a as f32);
+            sc.actions[i] = a;
+        }
+        let (squash, space) = (self.learner.cfg.squash, self.venv.action_space());
+        for e in 0..n {
+            let r = e * ad..(e + 1) * ad;
+            self.ro.logp.push(crate::policy::gaussian_log_prob_scalar(
+                &self.ro.actions[base * ad + r.start..base * ad + r.end],
+                &mean[r.clone()],
+                &log_std[r.clone()],
+            ) as f32);
+            if squash == Squash::Clip && !space.contains(&sc.actions[r.clone()]) {
+                self.clip_counts[e] += 1;
+            }
+            squash.apply(&mut sc.actions[r], space);
+        }
+        self.ro.values.extend_from_slice(&values);
+        Ok(())
+    }
+
+    /// `sc.boot[e] = gamma V(s_final)` for the copies the last step truncated (and 0
+    /// elsewhere), one batched forward.
+    fn bootstrap_truncated(&mut self, model: &ActorCritic, sc: &mut Scratch) {
+        let od = self.ro.obs_dim;
+        sc.boot.fill(0.0);
+        sc.trunc.clear();
+        sc.trunc.extend((0..self.ro.n_envs).filter(|&e| self.venv.truncated()[e] && !self.venv.terminated()[e]));
+        if sc.trunc.is_empty() {
+            return;
+        }
+        sc.xs.clear();
+        for &e in &sc.trunc {
+            self.obs_norm.apply(&self.venv.final_obs()[e * od..(e + 1) * od], false, &mut sc.xf);
+            sc.xs.extend_from_slice(&sc.xf);
+        }
+        let v = to_vec(model.value(tensor2(sc.xs.clone(), sc.trunc.len(), od, &self.infer_device)));
+        let gamma = self.learner.cfg.gamma as f32;
+        for (k, &e) in sc.trunc.iter().enumerate() {
+            sc.boot[e] = gamma * v[k];
+        }
+    }
+
+    /// Stores each copy's scaled (and bootstrapped) reward and done flag; with NECSA,
+    /// extends the copy's episode trace and revises a finished episode.
+    fn store_rewards(&mut self, base: usize, sc: &Scratch) {
+        let (od, ad) = (self.ro.obs_dim, self.ro.act_dim);
+        for e in 0..self.ro.n_envs {
+            let raw = self.venv.rewards()[e];
+            let done = self.venv.terminated()[e] || self.venv.truncated()[e];
+            let scaled = self.rew.scale(e, raw, done) as f32 + sc.boot[e];
+            self.ro.rewards.push(scaled);
+            self.ro.dones.push(done);
+            self.starts[e] = done;
+            if self.necsa.is_some() {
+                let tr = &mut self.traces[e];
+                tr.obs.extend_from_slice(&sc.x[e * od..(e + 1) * od]);
+                tr.actions.extend(sc.actions[e * ad..(e + 1) * ad].iter().map(|v| *v as f32));
+                tr.rewards.push(raw as f32);
+                tr.scale.push(self.rew.factor() as f32);
+                tr.idx.push(base + e);
+            }
+            if done {
+                self.revise_episode(e);
+            }
+        }
+    }
+
+    /// NECSA: revises the finished episode of copy `e` and adds the revision, in raw
+    /// units scaled as each step's reward was, to its steps in this rollout.
+    fn revise_episode(&mut self, e: usize) {
+        let Some(necsa) = &mut self.necsa else { return };
+        let tr = &mut self.traces[e];
+        let mut revised = tr.rewards.clone();
+        necsa.revise_episode(&tr.obs, &tr.actions, &mut revised);
+        let offset = tr.rewards.len() - tr.idx.len();
+        for (k, &i) in tr.idx.iter().enumerate() {
+            let j = offset + k;
+            self.ro.rewards[i] += (revised[j] - tr.rewards[j]) * tr.scale[j];
+        }
+        tr.obs.clear();
+        tr.actions.clear();
+        tr.rewards.clear();
+        tr.scale.clear();
+        tr.idx.clear();
+    }
+
+    /// Logs the episodes finished in the last step; whether a callback stopped.
+    fn log_episodes(&mut self, cb: &mut dyn Callback) -> Control {
+        let mut control = Control::Continue;
+        for rec in self.venv.drain_episodes() {
+            let clipped = std::mem::take(&mut self.clip_counts[rec.env_index]);
+            let ep = EpisodeLog {
+                clipped_frac: clipped as f64 / rec.length.max(1) as f64,
+                episode: self.log.episodes.len(),
+                steps: self.steps,
+                env_index: rec.env_index,
+                ret: rec.ret,
+                length: rec.length,
+                metrics: rec.metric_means,
+            };
+            if cb.on_episode(&ep, &self.log.metric_names) == Control::Stop {
+                control = Control::Stop;
+            }
+            self.log.episodes.push(ep);
+        }
+        control
+    }
+
+    /// The bootstrap value of the last observation, then GAE over the rollout.
+    fn advantages(&mut self, model: &ActorCritic, x: &mut [f32]) {
+        let (od, n) = (self.ro.obs_dim, self.ro.n_envs);
+        self.obs_norm.apply(self.venv.obs(), false, x);
+        let last = to_vec(model.value(tensor2(x.to_vec(), n, od, &self.infer_device)));
         let len = self.ro.len();
         self.ro.advantages.resize(len, 0.0);
         self.ro.returns.resize(len, 0.0);
+        let cfg = &self.learner.cfg;
         crate::gae::gae(
             &self.ro.rewards,
             &self.ro.values,
             &self.ro.dones,
             &last,
             n,
-            gamma,
+            cfg.gamma as f32,
             cfg.gae_lambda as f32,
             &mut self.ro.advantages,
             &mut self.ro.returns,
         );
-        Ok(control)
     }
+}
+
+/// A rollout's per-step buffers.
+struct Scratch {
+    /// Normalised observations `[N * O]`.
+    x: Vec<f32>,
+    /// One normalised final observation `[O]`.
+    xf: Vec<f32>,
+    /// The env actions `[N * A]`.
+    actions: Vec<f64>,
+    /// Per copy: `gamma V(s_final)` if truncated, else 0.
+    boot: Vec<f32>,
+    /// The truncated copies.
+    trunc: Vec<usize>,
+    /// Their normalised final observations.
+    xs: Vec<f32>,
 }
 
 impl<E: Snapshot> Trainer<E> {
