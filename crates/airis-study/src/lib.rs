@@ -196,6 +196,107 @@ pub fn run_cli(def: &StudyDef, args: &StudyArgs) -> Result<PathBuf, StudyError> 
     Ok(dir)
 }
 
+/// One learning-curve figure of a study: the file name's suffix, what it shows, the
+/// y-axis label, and the per-episode quantity.
+struct Curve {
+    file: &'static str,
+    what: &'static str,
+    unit: &'static str,
+    metric: fn(&EpisodeRow) -> f64,
+}
+
+/// The learning curves drawn for every scenario (and, for a one-variant study over
+/// several scenarios, across them: those with `across`).
+const CURVES: [(Curve, bool); 4] = [
+    (Curve { file: "reward", what: "episode return", unit: "return (Mbit/J)", metric: |r| r.ret }, true),
+    (Curve { file: "rate", what: "average sum rate", unit: "Mbit/s", metric: |r| r.rate_mbps }, true),
+    (Curve { file: "energy", what: "energy per episode", unit: "kJ", metric: |r| r.energy_j / 1e3 }, true),
+    (Curve { file: "penalty", what: "boundary penalty per episode", unit: "penalty", metric: |r| r.penalty }, false),
+];
+
+/// The finished runs of one (scenario, variant), in the definition's order.
+type Group<'a> = (String, Vec<&'a LoadedRun>);
+
+/// Groups `runs` by scenario index, then variant, in the definition's order.
+fn group_runs<'a>(def: &StudyDef, runs: &'a [LoadedRun]) -> BTreeMap<(usize, usize), Vec<&'a LoadedRun>> {
+    let mut groups: BTreeMap<(usize, usize), Vec<&LoadedRun>> = BTreeMap::new();
+    for r in runs {
+        let vi = def.variants.iter().position(|v| v.name == r.spec.variant.name).unwrap_or(usize::MAX);
+        let si = def.scenarios.iter().position(|(n, _)| n == &r.spec.scenario_name).unwrap_or(usize::MAX);
+        groups.entry((si, vi)).or_default().push(r);
+    }
+    groups
+}
+
+/// Every seed's curve of `metric` for each group.
+fn series(groups: &[Group<'_>], metric: fn(&EpisodeRow) -> f64) -> Vec<plot::Series> {
+    groups
+        .iter()
+        .map(|(name, rs)| plot::Series {
+            name: name.clone(),
+            seeds: rs.iter().map(|r| r.rows.iter().map(metric).collect()).collect(),
+        })
+        .collect()
+}
+
+fn plot_err(fig: &Path) -> impl Fn(String) -> StudyError + '_ {
+    move |e| StudyError::File { path: fig.display().to_string(), reason: e }
+}
+
+/// One scenario's figures (the curves, each user's rate, the trajectories) and its
+/// summary section.
+fn scenario_report(
+    def: &StudyDef,
+    (sname, scfg): (&str, &UavIrsConfig),
+    groups: &[Group<'_>],
+    fig: &Path,
+    window: usize,
+) -> Result<String, StudyError> {
+    let tag = slug(sname);
+    let title = |what: &str| format!("{} ({sname}): {what}", def.name);
+    for (c, _) in &CURVES {
+        let path = fig.join(format!("{tag}_{}.svg", c.file));
+        plot::curves(&path, &title(c.what), c.unit, &series(groups, c.metric), window).map_err(plot_err(fig))?;
+    }
+    let users = scfg.users_m.len();
+    if users > 1 {
+        for (name, rs) in groups {
+            let per_user: Vec<plot::Series> = (0..users)
+                .map(|u| plot::Series {
+                    name: format!("user {}", u + 1),
+                    seeds: rs
+                        .iter()
+                        .map(|r| r.rows.iter().map(|e| e.user_rates_mbps.get(u).copied().unwrap_or(0.0)).collect())
+                        .collect(),
+                })
+                .collect();
+            let path = fig.join(format!("{tag}_{}_user_rates.svg", slug(name)));
+            plot::curves(&path, &title(&format!("{name}: each user's rate")), "Mbit/s", &per_user, window)
+                .map_err(plot_err(fig))?;
+        }
+    }
+    // 3-D trajectories of the first seed of each variant.
+    let env = UavIrsEnv::new(scfg.clone())?;
+    let trajs: Vec<(String, Vec<log::TrajectoryRow>)> = groups
+        .iter()
+        .filter_map(|(name, rs)| read_trajectory(&rs[0].dir.join("trajectory.csv")).ok().map(|t| (name.clone(), t)))
+        .collect();
+    let cc = env.city().config();
+    let path = fig.join(format!("{tag}_trajectory.svg"));
+    let (area, source) = ((cc.size_x_m, cc.size_y_m), scfg.source_m);
+    plot::trajectory_3d(&path, &title("evaluation trajectories"), env.city().buildings(), area, source, &trajs)
+        .map_err(plot_err(fig))?;
+    let inputs: Vec<summary::SummaryInput> = groups
+        .iter()
+        .map(|(name, rs)| summary::SummaryInput {
+            name: name.clone(),
+            seeds: rs.iter().map(|r| r.rows.clone()).collect(),
+            wall_s: rs.iter().map(|r| r.done.wall_s).collect(),
+        })
+        .collect();
+    Ok(format!("## {sname}\n\n{}\n", summary::table(&inputs, 100)))
+}
+
 /// Draws the standard figures and the summary of a study folder.
 pub fn report(def: &StudyDef, dir: &Path) -> Result<(), StudyError> {
     let runs = load_runs(dir)?;
@@ -204,150 +305,32 @@ pub fn report(def: &StudyDef, dir: &Path) -> Result<(), StudyError> {
     }
     let fig = dir.join("figures");
     std::fs::create_dir_all(&fig).map_err(|e| error::file_err(&fig, e))?;
-    // Group by (scenario, variant), keeping the definition's order.
-    let mut groups: BTreeMap<(usize, usize), Vec<&LoadedRun>> = BTreeMap::new();
-    for r in &runs {
-        let vi = def.variants.iter().position(|v| v.name == r.spec.variant.name).unwrap_or(usize::MAX);
-        let si = def.scenarios.iter().position(|(n, _)| n == &r.spec.scenario_name).unwrap_or(usize::MAX);
-        groups.entry((si, vi)).or_default().push(r);
-    }
+    let groups = group_runs(def, &runs);
     let window = (runs.iter().map(|r| r.rows.len()).max().unwrap_or(10) / 20).clamp(1, 100);
     let mut md = format!("# {}\n\nFinal-{}-episode mean ± std over seeds (std across seeds).\n\n", def.name, 100);
+    let in_scenario = |si: usize| -> Vec<Group<'_>> {
+        groups.iter().filter(|((s, _), _)| *s == si).map(|(_, v)| (v[0].spec.variant.name.clone(), v.clone())).collect()
+    };
     for (si, (sname, scfg)) in def.scenarios.iter().enumerate() {
-        let in_sc: Vec<(&String, &Vec<&LoadedRun>)> =
-            groups.iter().filter(|((s, _), _)| *s == si).map(|((_, _), v)| (&v[0].spec.variant.name, v)).collect();
-        if in_sc.is_empty() {
-            continue;
+        let in_sc = in_scenario(si);
+        if !in_sc.is_empty() {
+            md.push_str(&scenario_report(def, (sname, scfg), &in_sc, &fig, window)?);
         }
-        let tag = slug(sname);
-        let metric = |f: fn(&EpisodeRow) -> f64| -> Vec<plot::Series> {
-            in_sc
-                .iter()
-                .map(|(name, rs)| plot::Series {
-                    name: (*name).clone(),
-                    seeds: rs.iter().map(|r| r.rows.iter().map(f).collect()).collect(),
-                })
-                .collect()
-        };
-        let title = |what: &str| format!("{} ({sname}): {what}", def.name);
-        let perr = |e: String| StudyError::File { path: fig.display().to_string(), reason: e };
-        plot::curves(
-            &fig.join(format!("{tag}_reward.svg")),
-            &title("episode return"),
-            "return (Mbit/J)",
-            &metric(|r| r.ret),
-            window,
-        )
-        .map_err(perr)?;
-        plot::curves(
-            &fig.join(format!("{tag}_rate.svg")),
-            &title("average sum rate"),
-            "Mbit/s",
-            &metric(|r| r.rate_mbps),
-            window,
-        )
-        .map_err(perr)?;
-        plot::curves(
-            &fig.join(format!("{tag}_energy.svg")),
-            &title("energy per episode"),
-            "kJ",
-            &metric(|r| r.energy_j / 1e3),
-            window,
-        )
-        .map_err(perr)?;
-        plot::curves(
-            &fig.join(format!("{tag}_penalty.svg")),
-            &title("boundary penalty per episode"),
-            "penalty",
-            &metric(|r| r.penalty),
-            window,
-        )
-        .map_err(perr)?;
-        let users = scfg.users_m.len();
-        if users > 1 {
-            for (name, rs) in &in_sc {
-                let series: Vec<plot::Series> = (0..users)
-                    .map(|u| plot::Series {
-                        name: format!("user {}", u + 1),
-                        seeds: rs
-                            .iter()
-                            .map(|r| r.rows.iter().map(|e| e.user_rates_mbps.get(u).copied().unwrap_or(0.0)).collect())
-                            .collect(),
-                    })
-                    .collect();
-                plot::curves(
-                    &fig.join(format!("{tag}_{}_user_rates.svg", slug(name))),
-                    &title(&format!("{name}: each user's rate")),
-                    "Mbit/s",
-                    &series,
-                    window,
-                )
-                .map_err(perr)?;
-            }
-        }
-        // 3-D trajectories of the first seed of each variant.
-        let env = UavIrsEnv::new(scfg.clone())?;
-        let trajs: Vec<(String, Vec<log::TrajectoryRow>)> = in_sc
-            .iter()
-            .filter_map(|(name, rs)| {
-                read_trajectory(&rs[0].dir.join("trajectory.csv")).ok().map(|t| ((*name).clone(), t))
-            })
-            .collect();
-        let cc = env.city().config();
-        plot::trajectory_3d(
-            &fig.join(format!("{tag}_trajectory.svg")),
-            &title("evaluation trajectories"),
-            env.city().buildings(),
-            (cc.size_x_m, cc.size_y_m),
-            scfg.source_m,
-            &trajs,
-        )
-        .map_err(perr)?;
-        let inputs: Vec<summary::SummaryInput> = in_sc
-            .iter()
-            .map(|(name, rs)| summary::SummaryInput {
-                name: (*name).clone(),
-                seeds: rs.iter().map(|r| r.rows.clone()).collect(),
-                wall_s: rs.iter().map(|r| r.done.wall_s).collect(),
-            })
-            .collect();
-        md.push_str(&format!("## {sname}\n\n{}\n", summary::table(&inputs, 100)));
     }
     // One variant over several scenarios (IRS sizes, user counts): the scenarios side by side.
     if def.variants.len() == 1 && def.scenarios.len() > 1 {
         let vname = &def.variants[0].name;
-        let across = |f: fn(&EpisodeRow) -> f64| -> Vec<plot::Series> {
-            def.scenarios
-                .iter()
-                .enumerate()
-                .filter_map(|(si, (sname, _))| {
-                    groups.iter().find(|((s, _), _)| *s == si).map(|(_, rs)| plot::Series {
-                        name: sname.clone(),
-                        seeds: rs.iter().map(|r| r.rows.iter().map(f).collect()).collect(),
-                    })
-                })
-                .collect()
-        };
-        let perr = |e: String| StudyError::File { path: fig.display().to_string(), reason: e };
-        let t = |what: &str| format!("{}: {vname} {what} across scenarios", def.name);
-        plot::curves(&fig.join("across_rate.svg"), &t("average sum rate"), "Mbit/s", &across(|r| r.rate_mbps), window)
-            .map_err(perr)?;
-        plot::curves(
-            &fig.join("across_energy.svg"),
-            &t("energy per episode"),
-            "kJ",
-            &across(|r| r.energy_j / 1e3),
-            window,
-        )
-        .map_err(perr)?;
-        plot::curves(
-            &fig.join("across_reward.svg"),
-            &t("episode return"),
-            "return (Mbit/J)",
-            &across(|r| r.ret),
-            window,
-        )
-        .map_err(perr)?;
+        let across: Vec<Group<'_>> = def
+            .scenarios
+            .iter()
+            .enumerate()
+            .filter_map(|(si, (sname, _))| in_scenario(si).into_iter().next().map(|(_, rs)| (sname.clone(), rs)))
+            .collect();
+        for (c, _) in CURVES.iter().filter(|(_, a)| *a) {
+            let title = format!("{}: {vname} {} across scenarios", def.name, c.what);
+            let path = fig.join(format!("across_{}.svg", c.file));
+            plot::curves(&path, &title, c.unit, &series(&across, c.metric), window).map_err(plot_err(&fig))?;
+        }
     }
     let p = dir.join("summary.md");
     std::fs::write(&p, &md).map_err(|e| error::file_err(&p, e))?;

@@ -3,6 +3,8 @@
 
 use crate::log::TrajectoryRow;
 use airis_geom::Building;
+use plotters::coord::ranged3d::Cartesian3d;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -143,7 +145,25 @@ pub fn trajectory_3d(
         p.into_matrix()
     });
     chart.configure_axes().light_grid_style(BLACK.mix(0.08)).max_light_lines(3).draw().map_err(draw_err)?;
-    // Plotters' 3-D y axis is vertical: points are (x, z, y).
+    draw_buildings(&mut chart, buildings)?;
+    chart
+        .draw_series(std::iter::once(Circle::new((source[0], source[2], source[1]), 6, BLACK.filled())))
+        .map_err(draw_err)?
+        .label("SU")
+        .legend(|(x, y)| Circle::new((x + 10, y), 5, BLACK.filled()));
+    for (k, (name, rows)) in runs.iter().enumerate() {
+        draw_run(&mut chart, k, name, rows)?;
+    }
+    chart.configure_series_labels().background_style(WHITE.mix(0.85)).border_style(BLACK).draw().map_err(draw_err)?;
+    root.present().map_err(draw_err)
+}
+
+/// The 3-D chart of [`trajectory_3d`]; plotters' 3-D y axis is vertical, so points
+/// are `(x, z, y)`.
+type Chart3d<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian3d<RangedCoordf64, RangedCoordf64, RangedCoordf64>>;
+
+/// Each building as a roof outline and four vertical edges.
+fn draw_buildings(chart: &mut Chart3d<'_, '_>, buildings: &[Building]) -> Result<(), String> {
     let grey = RGBColor(120, 120, 120).mix(0.55);
     for b in buildings {
         let (x0, x1, y0, y1, h) = (b.min.x, b.max.x, b.min.y, b.max.y, b.max.z);
@@ -155,43 +175,27 @@ pub fn trajectory_3d(
                 .map_err(draw_err)?;
         }
     }
+    Ok(())
+}
+
+/// Run `k`'s UAV path (labelled, start dotted) and its users' paths (start crossed).
+fn draw_run(chart: &mut Chart3d<'_, '_>, k: usize, name: &str, rows: &[TrajectoryRow]) -> Result<(), String> {
+    let c = COLORS[k % COLORS.len()];
     chart
-        .draw_series(std::iter::once(Circle::new((source[0], source[2], source[1]), 6, BLACK.filled())))
+        .draw_series(LineSeries::new(rows.iter().map(|r| (r.uav_m[0], r.uav_m[2], r.uav_m[1])), c.stroke_width(3)))
         .map_err(draw_err)?
-        .label("SU")
-        .legend(|(x, y)| Circle::new((x + 10, y), 5, BLACK.filled()));
-    for (k, (name, rows)) in runs.iter().enumerate() {
-        let c = COLORS[k % COLORS.len()];
-        chart
-            .draw_series(LineSeries::new(rows.iter().map(|r| (r.uav_m[0], r.uav_m[2], r.uav_m[1])), c.stroke_width(3)))
-            .map_err(draw_err)?
-            .label(format!("{name}: UAV"))
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(3)));
-        if let Some(r0) = rows.first() {
-            chart
-                .draw_series(std::iter::once(Circle::new((r0.uav_m[0], r0.uav_m[2], r0.uav_m[1]), 5, c.filled())))
-                .map_err(draw_err)?;
-        }
-        let users = rows.first().map(|r| r.users_m.len()).unwrap_or(0);
-        for u in 0..users {
-            let uc = COLORS[(k + 3 + u) % COLORS.len()];
-            chart
-                .draw_series(LineSeries::new(
-                    rows.iter().map(|r| (r.users_m[u][0], 0.0, r.users_m[u][1])),
-                    uc.stroke_width(2),
-                ))
-                .map_err(draw_err)?;
-            if let Some(r0) = rows.first() {
-                chart
-                    .draw_series(std::iter::once(Cross::new(
-                        (r0.users_m[u][0], 0.0, r0.users_m[u][1]),
-                        5,
-                        uc.stroke_width(2),
-                    )))
-                    .map_err(draw_err)?;
-            }
-        }
+        .label(format!("{name}: UAV"))
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(3)));
+    let Some(r0) = rows.first() else { return Ok(()) };
+    chart
+        .draw_series(std::iter::once(Circle::new((r0.uav_m[0], r0.uav_m[2], r0.uav_m[1]), 5, c.filled())))
+        .map_err(draw_err)?;
+    for u in 0..r0.users_m.len() {
+        let uc = COLORS[(k + 3 + u) % COLORS.len()];
+        let path = rows.iter().map(|r| (r.users_m[u][0], 0.0, r.users_m[u][1]));
+        chart.draw_series(LineSeries::new(path, uc.stroke_width(2))).map_err(draw_err)?;
+        let start = (r0.users_m[u][0], 0.0, r0.users_m[u][1]);
+        chart.draw_series(std::iter::once(Cross::new(start, 5, uc.stroke_width(2)))).map_err(draw_err)?;
     }
-    chart.configure_series_labels().background_style(WHITE.mix(0.85)).border_style(BLACK).draw().map_err(draw_err)?;
-    root.present().map_err(draw_err)
+    Ok(())
 }

@@ -266,23 +266,13 @@ pub fn run_study(runs: &[RunSpec], opts: &RunOptions) -> Result<Vec<(RunSpec, Ru
         return Err(crate::error::invalid("shard", format!("{i}/{k}"), "i/k with k >= 1 and i < k"));
     }
     std::fs::create_dir_all(&opts.out).map_err(|e| file_err(&opts.out, e))?;
-    let mine: Vec<&RunSpec> = runs.iter().enumerate().filter(|(n, _)| n % k == i).map(|(_, r)| r).collect();
-    let results = Mutex::new(Vec::new());
-    let mut todo = Vec::new();
-    for r in mine {
-        let dir = opts.out.join(r.dir_name());
-        match std::fs::read_to_string(dir.join("done.json")).ok().and_then(|t| serde_json::from_str::<RunDone>(&t).ok())
-        {
-            Some(done) => results.lock().map_err(|_| poisoned())?.push((r.clone(), done)),
-            None => todo.push(r.clone()),
-        }
-    }
-    let total: u64 = todo.iter().map(|r| r.episodes as u64).sum();
+    let mine = runs.iter().enumerate().filter(|(n, _)| n % k == i).map(|(_, r)| r);
+    let (finished, todo) = split_finished(mine, &opts.out);
     let multi = MultiProgress::new();
     if !opts.progress {
         multi.set_draw_target(indicatif::ProgressDrawTarget::hidden());
     }
-    let overall = multi.add(ProgressBar::new(total));
+    let overall = multi.add(ProgressBar::new(todo.iter().map(|r| r.episodes as u64).sum()));
     overall.set_style(
         ProgressStyle::with_template(
             "{prefix:>10} [{bar:30}] {pos}/{len} episodes  {elapsed_precise} ETA {eta_precise}  {msg}",
@@ -290,45 +280,80 @@ pub fn run_study(runs: &[RunSpec], opts: &RunOptions) -> Result<Vec<(RunSpec, Ru
         .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     overall.set_prefix("study");
-    let queue = Mutex::new(todo);
-    let first_err: Mutex<Option<StudyError>> = Mutex::new(None);
+    let pool = Pool {
+        queue: Mutex::new(todo),
+        results: Mutex::new(finished),
+        first_err: Mutex::new(None),
+        multi: &multi,
+        overall: &overall,
+        opts,
+    };
     std::thread::scope(|scope| {
         for _ in 0..opts.jobs.max(1) {
-            scope.spawn(|| {
-                loop {
-                    let next = queue.lock().ok().and_then(|mut q| if q.is_empty() { None } else { Some(q.remove(0)) });
-                    let Some(r) = next else { break };
-                    let dir = opts.out.join(r.dir_name());
-                    let bar = multi.add(ProgressBar::new(r.episodes as u64));
-                    bar.set_style(
-                        ProgressStyle::with_template("{prefix:>24} [{bar:20}] {pos}/{len}  {msg}")
-                            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-                    );
-                    bar.set_prefix(r.dir_name());
-                    let res = run_one(&r, &dir, &bar, Some(&overall), opts.checkpoint_every);
-                    bar.finish_and_clear();
-                    match res {
-                        Ok(done) => {
-                            overall.set_message(format!("{} eval {:.2}", r.dir_name(), done.eval_return));
-                            if let Ok(mut v) = results.lock() {
-                                v.push((r, done));
-                            }
-                        }
-                        Err(e) => {
-                            if let Ok(mut f) = first_err.lock() {
-                                f.get_or_insert(e);
-                            }
-                        }
-                    }
-                }
-            });
+            scope.spawn(|| pool.work());
         }
     });
     overall.finish_and_clear();
-    if let Some(e) = first_err.into_inner().map_err(|_| poisoned())? {
+    if let Some(e) = pool.first_err.into_inner().map_err(|_| poisoned())? {
         return Err(e);
     }
-    results.into_inner().map_err(|_| poisoned())
+    pool.results.into_inner().map_err(|_| poisoned())
+}
+
+/// Splits runs into those already finished under `out` (with their `done.json`) and
+/// those still to run.
+fn split_finished<'a>(runs: impl Iterator<Item = &'a RunSpec>, out: &Path) -> (Vec<(RunSpec, RunDone)>, Vec<RunSpec>) {
+    let (mut finished, mut todo) = (Vec::new(), Vec::new());
+    for r in runs {
+        let done = std::fs::read_to_string(out.join(r.dir_name()).join("done.json")).ok();
+        match done.and_then(|t| serde_json::from_str::<RunDone>(&t).ok()) {
+            Some(done) => finished.push((r.clone(), done)),
+            None => todo.push(r.clone()),
+        }
+    }
+    (finished, todo)
+}
+
+/// The shared state of a study's worker threads.
+struct Pool<'a> {
+    queue: Mutex<Vec<RunSpec>>,
+    results: Mutex<Vec<(RunSpec, RunDone)>>,
+    first_err: Mutex<Option<StudyError>>,
+    multi: &'a MultiProgress,
+    overall: &'a ProgressBar,
+    opts: &'a RunOptions,
+}
+
+impl Pool<'_> {
+    /// Takes runs off the queue until it is empty; keeps each result, or the first error.
+    fn work(&self) {
+        loop {
+            let next = self.queue.lock().ok().and_then(|mut q| if q.is_empty() { None } else { Some(q.remove(0)) });
+            let Some(r) = next else { break };
+            let bar = self.multi.add(ProgressBar::new(r.episodes as u64));
+            bar.set_style(
+                ProgressStyle::with_template("{prefix:>24} [{bar:20}] {pos}/{len}  {msg}")
+                    .unwrap_or_else(|_| ProgressStyle::default_bar()),
+            );
+            bar.set_prefix(r.dir_name());
+            let dir = self.opts.out.join(r.dir_name());
+            let res = run_one(&r, &dir, &bar, Some(self.overall), self.opts.checkpoint_every);
+            bar.finish_and_clear();
+            match res {
+                Ok(done) => {
+                    self.overall.set_message(format!("{} eval {:.2}", r.dir_name(), done.eval_return));
+                    if let Ok(mut v) = self.results.lock() {
+                        v.push((r, done));
+                    }
+                }
+                Err(e) => {
+                    if let Ok(mut f) = self.first_err.lock() {
+                        f.get_or_insert(e);
+                    }
+                }
+            }
+        }
+    }
 }
 
 fn poisoned() -> StudyError {
