@@ -5,7 +5,7 @@
 //!
 //! Implementation details:
 //! 1. Shared (all three, as CleanRL and SB3): one env, a preallocated
-//!    [`ReplayBuffer`], `learning_starts` uniform-random warm-up steps, one gradient
+//!    [`ReplayBuffer`](crate::replay::ReplayBuffer), `learning_starts` uniform-random warm-up steps, one gradient
 //!    step per env step, target networks updated by Polyak averaging
 //!    `theta' <- tau theta + (1 - tau) theta'`, Adam with epsilon 1e-8. Both run
 //!    fused, one pass per parameter ([`crate::optim`]). Actions are
