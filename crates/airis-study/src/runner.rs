@@ -57,6 +57,31 @@ pub struct RunDone {
     pub steps: usize,
     /// Return of the deterministic evaluation episode.
     pub eval_return: f64,
+    /// The git commit the running binary was built from (`git rev-parse HEAD` in the
+    /// working directory, with `-dirty` when the tree had uncommitted changes to
+    /// tracked files), or `None` outside a git checkout.
+    #[serde(default)]
+    pub commit: Option<String>,
+}
+
+/// The current git commit of the working directory, as [`RunDone::commit`] records it.
+pub fn source_commit() -> Option<String> {
+    static COMMIT: std::sync::OnceLock<Option<String>> = std::sync::OnceLock::new();
+    COMMIT
+        .get_or_init(|| {
+            let git = |args: &[&str]| {
+                std::process::Command::new("git")
+                    .args(args)
+                    .output()
+                    .ok()
+                    .filter(|o| o.status.success())
+                    .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+            };
+            let head = git(&["rev-parse", "HEAD"])?;
+            let dirty = git(&["status", "--porcelain", "--untracked-files=no"]).is_some_and(|s| !s.is_empty());
+            Some(if dirty { format!("{head}-dirty") } else { head })
+        })
+        .clone()
 }
 
 struct CsvLogger<'a> {
@@ -252,7 +277,8 @@ pub fn run_one(
     train(learner.as_mut(), &mut logger, &target)?;
     let wall_s = wall_before + t0.elapsed().as_secs_f64();
     let eval_return = evaluation_trajectory(learner.policy().as_mut(), &env_cfg, spec.seed, dir)?;
-    let done = RunDone { wall_s, episodes: logger.written, steps: learner.steps(), eval_return };
+    let done =
+        RunDone { wall_s, episodes: logger.written, steps: learner.steps(), eval_return, commit: source_commit() };
     write_file(&dir.join("done.json"), &serde_json::to_string_pretty(&done).unwrap_or_default())?;
     let _ = std::fs::remove_dir_all(&ckpt);
     Ok(done)
