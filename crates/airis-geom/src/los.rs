@@ -165,10 +165,10 @@ impl LineOfSight {
     pub fn first_hit_brute_force(&self, a: &Point3, b: &Point3) -> Option<Hit> {
         let mut best: Option<(usize, Real)> = None;
         for (k, bd) in self.buildings.iter().enumerate() {
-            if let Some(t) = bd.segment_hit(a, b) {
-                if best.is_none_or(|(_, bt)| t < bt) {
-                    best = Some((k, t));
-                }
+            if let Some(t) = bd.segment_hit(a, b)
+                && best.is_none_or(|(_, bt)| t < bt)
+            {
+                best = Some((k, t));
             }
         }
         best.map(|(building, t)| Hit { building, t, point: a + (b - a) * t })
@@ -239,10 +239,10 @@ impl LineOfSight {
                 }
             }
             // Everything nearer than this cell's exit has been seen.
-            if let Some((_, bt)) = best {
-                if bt <= t_out {
-                    return best;
-                }
+            if let Some((_, bt)) = best
+                && bt <= t_out
+            {
+                return best;
             }
             if t_out >= te {
                 return best;

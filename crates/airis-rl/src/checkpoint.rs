@@ -164,10 +164,10 @@ pub fn load(dir: impl AsRef<Path>, expect: Option<&PpoConfig>) -> Result<(PpoLea
     if checksum(&model_bytes, &optim_bytes, &cfg_json, &extra_json) != state.checksum {
         return Err(err(dir, "checksum mismatch: the checkpoint is corrupt or truncated"));
     }
-    if let Some(c) = expect {
-        if c != &state.config {
-            return Err(err(dir, "the checkpoint was written by another config"));
-        }
+    if let Some(c) = expect
+        && c != &state.config
+    {
+        return Err(err(dir, "the checkpoint was written by another config"));
     }
     let mut learner = PpoLearner::new(state.config.clone(), state.obs_dim, state.act_dim)?;
     let model: ActorCritic = learner.model.clone();

@@ -187,7 +187,7 @@ impl PpoConfig {
             ));
         }
         if self.actor != ActorKind::Mlp {
-            if self.seq_len == 0 || self.n_steps % self.seq_len != 0 {
+            if self.seq_len == 0 || !self.n_steps.is_multiple_of(self.seq_len) {
                 return Err(cfg_err("seq_len", self.seq_len, format!("a divisor of n_steps = {}", self.n_steps)));
             }
             if self.minibatch_size < self.seq_len {

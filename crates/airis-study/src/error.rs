@@ -43,6 +43,40 @@ pub enum StudyError {
         /// The quantity (reward or an info scalar).
         what: String,
     },
+    /// A run folder holds another run: its `run.json` differs from the requested spec.
+    #[error(
+        "{dir} holds another run: `{field}` is {stored} there, {requested} here (nothing was changed; use another --out, or --fresh to retrain it)"
+    )]
+    Identity {
+        /// The run folder.
+        dir: String,
+        /// The first differing field, e.g. `scenario.horizon`.
+        field: String,
+        /// Its value in the folder, as JSON.
+        stored: String,
+        /// The requested value, as JSON.
+        requested: String,
+    },
+    /// Several run folders of a study hold other runs (another budget, scenario or variant).
+    #[error("{} run folders hold other runs (nothing was changed; use another --out, or --fresh to retrain them):\n{}", .runs.len(), .runs.join("\n"))]
+    Mismatch {
+        /// One line per folder: its identity error.
+        runs: Vec<String>,
+    },
+    /// Another process holds the run folder's lock.
+    #[error("{dir} is locked by another process (another airis-run or study on the same folder)")]
+    Locked {
+        /// The run folder.
+        dir: String,
+    },
+    /// An interrupted run lacks a piece it needs to resume.
+    #[error("{dir}: {reason}; the run is not restarted silently: restore the piece, or rerun with --fresh")]
+    Incomplete {
+        /// The run folder.
+        dir: String,
+        /// What is missing.
+        reason: String,
+    },
     /// A worker thread panicked (a bug: please report it).
     #[error("a worker thread panicked")]
     Worker,

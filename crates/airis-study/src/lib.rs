@@ -17,6 +17,7 @@
 //! - [`summary`] — tables.
 
 pub mod error;
+pub mod folder;
 pub mod log;
 pub mod plot;
 pub mod runner;
@@ -24,7 +25,7 @@ pub mod spec;
 pub mod summary;
 
 pub use error::StudyError;
-pub use runner::{RunDone, RunOptions, run_one, run_study};
+pub use runner::{RunDone, RunMode, RunOptions, run_one, run_study};
 pub use spec::{RunSpec, Variant, grid, slug};
 
 use airis_env::{UavIrsConfig, UavIrsEnv};
@@ -64,6 +65,10 @@ pub struct StudyArgs {
     /// study resumes mid-run.
     #[arg(long, default_value_t = 25)]
     pub checkpoint_every: usize,
+    /// Retrain every run of this shard from scratch, replacing what its folder holds
+    /// (without it, a folder that holds another run, e.g. another budget, is an error).
+    #[arg(long)]
+    pub fresh: bool,
 }
 
 /// A study: its name, variants, scenarios and quick budget.
@@ -180,6 +185,7 @@ pub fn run_cli(def: &StudyDef, args: &StudyArgs) -> Result<PathBuf, StudyError> 
             shard,
             progress: !args.quiet,
             checkpoint_every: args.checkpoint_every,
+            fresh: args.fresh,
         };
         let t0 = std::time::Instant::now();
         let done = run_study(&runs, &opts)?;

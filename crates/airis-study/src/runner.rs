@@ -18,6 +18,7 @@
 //! outputs plots as one study.
 
 use crate::error::{StudyError, file_err};
+use crate::folder::{FolderState, RunFolder, write_atomic};
 use crate::log::{EpisodeRow, TrajectoryRow, write_trajectory};
 use crate::spec::RunSpec;
 use airis_env::{StepInfo, UavIrsConfig, UavIrsEnv};
@@ -44,6 +45,9 @@ pub struct RunOptions {
     /// `steps_per_iteration` off-policy steps; 0: never), so an interrupted run
     /// resumes where it was.
     pub checkpoint_every: usize,
+    /// Retrain every run of this shard from scratch, finished or not, whatever its
+    /// folder holds.
+    pub fresh: bool,
 }
 
 /// What `done.json` records.
@@ -113,10 +117,6 @@ impl Callback for CsvLogger<'_> {
     }
 }
 
-fn write_file(path: &Path, text: &str) -> Result<(), StudyError> {
-    std::fs::write(path, text).map_err(|e| file_err(path, e))
-}
-
 /// The caller data a run stores in its trainer checkpoint: how much of
 /// `episodes.csv` the checkpoint covers.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize)]
@@ -125,6 +125,20 @@ struct CsvMark {
     bytes: u64,
     /// Training wall time before this checkpoint, in seconds (over all attempts).
     wall_s: f64,
+    /// FNV-1a 64 of the first `bytes` bytes (absent in checkpoints written before it
+    /// was recorded).
+    #[serde(default)]
+    fnv: Option<u64>,
+}
+
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ *b as u64).wrapping_mul(0x100_0000_01b3))
+}
+
+/// The mark of `episodes.csv` as it is now, holding `rows` rows.
+fn csv_mark(path: &Path, rows: usize, wall_s: f64) -> Result<CsvMark, StudyError> {
+    let bytes = std::fs::read(path).map_err(|e| file_err(path, e))?;
+    Ok(CsvMark { rows, bytes: bytes.len() as u64, wall_s, fnv: Some(fnv1a(&bytes)) })
 }
 
 /// Opens `episodes.csv` for a resumed run: cuts it back to the `mark` the
@@ -142,33 +156,39 @@ fn reopen_csv(path: &Path, mark: CsvMark) -> Result<std::fs::File, StudyError> {
             ),
         ));
     }
+    // The cut point must fall on the checkpoint's own rows: a header and `rows` lines,
+    // ending in a newline, with the bytes it hashed.
+    let mut prefix = vec![0u8; mark.bytes as usize];
+    std::io::Read::read_exact(&mut &file, &mut prefix).map_err(|e| file_err(path, e))?;
+    let lines = prefix.iter().filter(|b| **b == b'\n').count();
+    let hash_ok = mark.fnv.is_none_or(|h| h == fnv1a(&prefix));
+    if lines != mark.rows + 1 || prefix.last() != Some(&b'\n') || !hash_ok {
+        return Err(file_err(
+            path,
+            format!(
+                "its first {} bytes are not the header and {} rows its checkpoint covers (the file was edited or replaced)",
+                mark.bytes, mark.rows
+            ),
+        ));
+    }
     file.set_len(mark.bytes).map_err(|e| file_err(path, e))?;
     drop(file);
     std::fs::OpenOptions::new().append(true).open(path).map_err(|e| file_err(path, e))
 }
 
-/// Writes `run.json`, `variant.toml` and `scenario.toml`.
-fn write_run_files(spec: &RunSpec, dir: &Path, env_cfg: &UavIrsConfig) -> Result<(), StudyError> {
-    std::fs::create_dir_all(dir).map_err(|e| file_err(dir, e))?;
-    let _ = std::fs::remove_file(dir.join("done.json"));
-    write_file(&dir.join("run.json"), &serde_json::to_string_pretty(spec).unwrap_or_default())?;
-    write_file(&dir.join("variant.toml"), &toml::to_string_pretty(&spec.variant).unwrap_or_default())?;
-    write_file(&dir.join("scenario.toml"), &env_cfg.to_toml())
-}
-
-/// The run's learner, resumed from `ckpt` when a checkpoint and its CSV exist, else
-/// fresh (with a new CSV); with the CSV open for appending, the rows it already
-/// holds and the training wall time before this attempt.
+/// The run's learner, resumed from `ckpt` when `resume`, else fresh (with a new
+/// CSV); with the CSV open for appending, the rows it already holds and the training
+/// wall time before this attempt.
 fn open_learner(
     spec: &RunSpec,
     env_cfg: &UavIrsConfig,
     csv_path: &Path,
     ckpt: &Path,
+    resume: bool,
 ) -> Result<(Box<dyn Learner>, std::fs::File, usize, f64), StudyError> {
-    let algo = spec.learner_config();
+    let algo = spec.learner_config()?;
     let envs = (0..algo.n_envs()).map(|_| UavIrsEnv::new(env_cfg.clone())).collect::<Result<Vec<_>, _>>()?;
-    let has_ckpt = airis_rl::checkpoint::latest(ckpt).join("state.json").exists();
-    if has_ckpt && csv_path.exists() {
+    if resume {
         let (learner, user) = algo.resume(envs, ckpt)?;
         let mark: CsvMark = serde_json::from_value(user).map_err(|e| file_err(ckpt, e))?;
         return Ok((learner, reopen_csv(csv_path, mark)?, mark.rows, mark.wall_s));
@@ -200,11 +220,14 @@ fn train(learner: &mut dyn Learner, logger: &mut CsvLogger<'_>, t: &TrainTarget<
         if control == Control::Stop {
             break;
         }
-        if t.checkpoint_every > 0 && learner.iterations() % t.checkpoint_every == 0 {
-            let bytes = std::fs::metadata(t.csv_path).map_err(|e| file_err(t.csv_path, e))?.len();
+        if t.checkpoint_every > 0 && learner.iterations().is_multiple_of(t.checkpoint_every) {
             let wall_s = t.wall_before + t.t0.elapsed().as_secs_f64();
-            let mark = CsvMark { rows: logger.written, bytes, wall_s };
+            let mark = csv_mark(t.csv_path, logger.written, wall_s)?;
             learner.save_checkpoint(t.ckpt, serde_json::to_value(mark).map_err(|e| file_err(t.ckpt, e))?)?;
+            let marker = t.ckpt.with_file_name(crate::folder::CHECKPOINTED);
+            if !marker.exists() {
+                std::fs::write(&marker, "").map_err(|e| file_err(&marker, e))?;
+            }
         }
     }
     match logger.err.take() {
@@ -243,29 +266,48 @@ fn evaluation_trajectory(
     Ok(out.ret)
 }
 
+/// How [`run_one`] treats its folder.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct RunMode {
+    /// Save a learner checkpoint every this many iterations (0: never).
+    pub checkpoint_every: usize,
+    /// Remove the folder's outputs and train from scratch, even a finished run.
+    pub fresh: bool,
+}
+
 /// Runs one spec into `dir`; `bar` counts its episodes, `overall` (if any) too.
+///
+/// The folder is a unit ([`crate::folder`]): `run_one` takes its lock, checks its
+/// identity against `spec` before touching anything, and returns a finished run's
+/// `done.json` unchanged (unless `mode.fresh`).
 ///
 /// Every algorithm runs through the same path: [`airis_rl::AlgoConfig::build`] (or
 /// `resume`), [`Learner::iterate`] until the budget, a checkpoint in
-/// `dir/checkpoint` every `checkpoint_every` iterations (0: never), then one
-/// deterministic evaluation episode of [`Learner::policy`]. When `dir` holds a
-/// checkpoint (and no `done.json`), the run resumes from it: `episodes.csv` is cut
-/// back to the rows the checkpoint covers and training continues exactly, so the
-/// finished run has every episode once and the same result as an uninterrupted one.
-/// A checkpoint that fails its checks is an error that names it; the run is not
-/// silently restarted.
+/// `dir/checkpoint` every `mode.checkpoint_every` iterations, then one deterministic
+/// evaluation episode of [`Learner::policy`]. An interrupted run resumes from its
+/// checkpoint: `episodes.csv` is cut back to the rows the checkpoint covers (checked
+/// against the bytes it hashed) and training continues exactly, so the finished run
+/// has every episode once and the same result as an uninterrupted one. A checkpoint
+/// that fails its checks, or a missing piece, is an error that names it; the run is
+/// never silently restarted.
 pub fn run_one(
     spec: &RunSpec,
     dir: &Path,
     bar: &ProgressBar,
     overall: Option<&ProgressBar>,
-    checkpoint_every: usize,
+    mode: RunMode,
 ) -> Result<RunDone, StudyError> {
+    let folder = RunFolder::lock(dir)?;
+    let state = folder.open(spec, mode.fresh)?;
+    if let FolderState::Finished(done) = state {
+        bar.inc(done.episodes as u64);
+        return Ok(done);
+    }
     let env_cfg = spec.env_config();
-    write_run_files(spec, dir, &env_cfg)?;
     let t0 = std::time::Instant::now();
     let (csv_path, ckpt) = (dir.join("episodes.csv"), dir.join("checkpoint"));
-    let (mut learner, file, written, wall_before) = open_learner(spec, &env_cfg, &csv_path, &ckpt)?;
+    let resume = state == FolderState::Resume;
+    let (mut learner, file, written, wall_before) = open_learner(spec, &env_cfg, &csv_path, &ckpt, resume)?;
     bar.inc(written as u64);
     if let Some(o) = overall {
         o.inc(written as u64);
@@ -273,14 +315,16 @@ pub fn run_one(
     let out = std::io::BufWriter::new(file);
     let mut logger =
         CsvLogger { out, target: spec.episodes, written, penalty: env_cfg.penalty, bar, overall, err: None };
+    let checkpoint_every = mode.checkpoint_every;
     let target = TrainTarget { csv_path: &csv_path, ckpt: &ckpt, checkpoint_every, wall_before, t0 };
     train(learner.as_mut(), &mut logger, &target)?;
     let wall_s = wall_before + t0.elapsed().as_secs_f64();
     let eval_return = evaluation_trajectory(learner.policy().as_mut(), &env_cfg, spec.seed, dir)?;
-    let done =
-        RunDone { wall_s, episodes: logger.written, steps: learner.steps(), eval_return, commit: source_commit() };
-    write_file(&dir.join("done.json"), &serde_json::to_string_pretty(&done).unwrap_or_default())?;
+    let steps = learner.steps();
+    let done = RunDone { wall_s, episodes: logger.written, steps, eval_return, commit: source_commit() };
+    write_atomic(&dir.join("done.json"), &serde_json::to_string_pretty(&done).unwrap_or_default())?;
     let _ = std::fs::remove_dir_all(&ckpt);
+    let _ = std::fs::remove_file(dir.join(crate::folder::CHECKPOINTED));
     Ok(done)
 }
 
@@ -293,7 +337,7 @@ pub fn run_study(runs: &[RunSpec], opts: &RunOptions) -> Result<Vec<(RunSpec, Ru
     }
     std::fs::create_dir_all(&opts.out).map_err(|e| file_err(&opts.out, e))?;
     let mine = runs.iter().enumerate().filter(|(n, _)| n % k == i).map(|(_, r)| r);
-    let (finished, todo) = split_finished(mine, &opts.out);
+    let (finished, todo) = split_finished(mine, &opts.out, opts.fresh)?;
     let multi = MultiProgress::new();
     if !opts.progress {
         multi.set_draw_target(indicatif::ProgressDrawTarget::hidden());
@@ -326,18 +370,44 @@ pub fn run_study(runs: &[RunSpec], opts: &RunOptions) -> Result<Vec<(RunSpec, Ru
     pool.results.into_inner().map_err(|_| poisoned())
 }
 
+/// A finished run and its `done.json`.
+type Finished = (RunSpec, RunDone);
+
 /// Splits runs into those already finished under `out` (with their `done.json`) and
-/// those still to run.
-fn split_finished<'a>(runs: impl Iterator<Item = &'a RunSpec>, out: &Path) -> (Vec<(RunSpec, RunDone)>, Vec<RunSpec>) {
-    let (mut finished, mut todo) = (Vec::new(), Vec::new());
+/// those still to run, after checking every existing folder's identity: a study
+/// rerun with another budget (or scenario, or variant) stops here with
+/// [`StudyError::Mismatch`] naming the folders, and changes nothing. With `fresh`,
+/// everything is to run.
+fn split_finished<'a>(
+    runs: impl Iterator<Item = &'a RunSpec>,
+    out: &Path,
+    fresh: bool,
+) -> Result<(Vec<Finished>, Vec<RunSpec>), StudyError> {
+    let (mut finished, mut todo, mut bad) = (Vec::new(), Vec::new(), Vec::new());
     for r in runs {
-        let done = std::fs::read_to_string(out.join(r.dir_name()).join("done.json")).ok();
+        let dir = out.join(r.dir_name());
+        if fresh {
+            todo.push(r.clone());
+            continue;
+        }
+        match crate::folder::check_identity(&dir, r) {
+            Err(e @ StudyError::Identity { .. }) => {
+                bad.push(e.to_string());
+                continue;
+            }
+            Err(e) => return Err(e),
+            Ok(_) => {}
+        }
+        let done = std::fs::read_to_string(dir.join("done.json")).ok();
         match done.and_then(|t| serde_json::from_str::<RunDone>(&t).ok()) {
             Some(done) => finished.push((r.clone(), done)),
             None => todo.push(r.clone()),
         }
     }
-    (finished, todo)
+    if !bad.is_empty() {
+        return Err(StudyError::Mismatch { runs: bad });
+    }
+    Ok((finished, todo))
 }
 
 /// The shared state of a study's worker threads.
@@ -363,7 +433,8 @@ impl Pool<'_> {
             );
             bar.set_prefix(r.dir_name());
             let dir = self.opts.out.join(r.dir_name());
-            let res = run_one(&r, &dir, &bar, Some(self.overall), self.opts.checkpoint_every);
+            let mode = RunMode { checkpoint_every: self.opts.checkpoint_every, fresh: self.opts.fresh };
+            let res = run_one(&r, &dir, &bar, Some(self.overall), mode);
             bar.finish_and_clear();
             match res {
                 Ok(done) => {

@@ -49,6 +49,9 @@ pub fn slug(s: &str) -> String {
     s.chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' }).collect()
 }
 
+/// The most env steps one run may take (10^10: about a year of this machine's time).
+pub const MAX_RUN_STEPS: usize = 10_000_000_000;
+
 /// One run of a study.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunSpec {
@@ -73,8 +76,18 @@ impl RunSpec {
     /// The learner config of this run: the variant's, with the seed and a budget of
     /// `episodes` episodes of the scenario's horizon (PPO rounds it up to whole
     /// rollouts).
-    pub fn learner_config(&self) -> AlgoConfig {
-        self.variant.learner.for_run(self.seed, self.episodes.saturating_mul(self.scenario.horizon))
+    pub fn learner_config(&self) -> Result<AlgoConfig, StudyError> {
+        let steps =
+            self.episodes.checked_mul(self.scenario.horizon).filter(|s| *s <= MAX_RUN_STEPS).ok_or_else(|| {
+                crate::error::invalid(
+                    "episodes",
+                    self.episodes,
+                    format!("episodes x horizon ({}) at most {MAX_RUN_STEPS} env steps", self.scenario.horizon),
+                )
+            })?;
+        let cfg = self.variant.learner.for_run(self.seed, steps);
+        cfg.validate()?;
+        Ok(cfg)
     }
 
     /// The scenario with the variant's phase mode.

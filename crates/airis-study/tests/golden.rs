@@ -112,7 +112,8 @@ fn every_shipped_config_reproduces_its_golden_log() {
     let mut failures = Vec::new();
     for (stem, spec) in cases() {
         let dir = tmp.join(&stem);
-        airis_study::run_one(&spec, &dir, &ProgressBar::hidden(), None, 0).unwrap();
+        let _ = std::fs::remove_dir_all(&dir);
+        airis_study::run_one(&spec, &dir, &ProgressBar::hidden(), None, Default::default()).unwrap();
         for file in ["episodes.csv", "trajectory.csv"] {
             let got = read(&dir.join(file));
             let path = gdir.join(format!("{stem}.{file}"));

@@ -68,7 +68,7 @@ impl OffPolicyAlgorithm for Td3 {
         let q_next = to_vec(n.critics_target.min(o2, tensor2(a2, b, ad, &dev.inner)));
         let y = td_targets(batch, cfg.gamma, &q_next, update)?;
         critic_step(&mut n.critics, &mut n.critic_opt, cfg.critic_lr, batch, y, &dev.train);
-        if (update + 1) % cfg.policy_delay == 0 {
+        if (update + 1).is_multiple_of(cfg.policy_delay) {
             deterministic_actor_step(&mut n.actor, &mut n.actor_opt, cfg.actor_lr, &n.critics, batch, &dev.train);
             n.update_actor_target(cfg.tau);
             n.update_critics_target(cfg.tau);

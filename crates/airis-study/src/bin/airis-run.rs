@@ -11,7 +11,7 @@
 //! `checkpoint/`. Exit status 0 when the run finished, 2 on bad input or a failed run.
 
 use airis_env::UavIrsConfig;
-use airis_study::{RunSpec, StudyError, Variant, run_one};
+use airis_study::{RunMode, RunSpec, StudyError, Variant, run_one};
 use clap::Parser;
 use indicatif::ProgressBar;
 use std::path::PathBuf;
@@ -45,6 +45,9 @@ struct Args {
     /// Show a progress bar.
     #[arg(long)]
     progress: bool,
+    /// Retrain from scratch, replacing what the folder holds (even a finished run).
+    #[arg(long)]
+    fresh: bool,
 }
 
 fn main() {
@@ -75,7 +78,8 @@ fn run(args: &Args) -> Result<(), StudyError> {
     };
     let spec = RunSpec { variant, scenario_name, scenario, seed: args.seed, episodes: args.episodes };
     let bar = if args.progress { ProgressBar::new(args.episodes as u64) } else { ProgressBar::hidden() };
-    let done = run_one(&spec, &args.out, &bar, None, args.checkpoint_every)?;
+    let mode = RunMode { checkpoint_every: args.checkpoint_every, fresh: args.fresh };
+    let done = run_one(&spec, &args.out, &bar, None, mode)?;
     bar.finish_and_clear();
     println!(
         "{}: {} episodes, {} steps, eval return {:.4}, {:.1} s",

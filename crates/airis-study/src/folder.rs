@@ -1,0 +1,249 @@
+//! A run's folder as a unit: its identity, an exclusive lock, and what state it is in.
+//!
+//! Rules (docs/architecture.md, "Run folders"):
+//! 1. **Identity.** `run.json` holds the run's [`RunSpec`] (variant, scenario, seed,
+//!    episodes) and the airis version, written once when the folder is created
+//!    (atomically, by a rename). Every later command compares its spec with it
+//!    before it touches anything; a mismatch is [`StudyError::Identity`], naming the
+//!    first differing field (e.g. `scenario.channel.fading.k`), and leaves every file
+//!    as it was. A folder written before versions were recorded has none and is
+//!    compared on the rest.
+//! 2. **Lock.** The command holds an exclusive OS lock on `.lock` in the folder for
+//!    as long as it works there ([`std::fs::File::try_lock`]); a second process gets
+//!    [`StudyError::Locked`]. The OS drops the lock when the process dies, so a killed
+//!    run can be resumed at once.
+//! 3. **State.** A folder with `done.json` is finished: rerunning it is a no-op,
+//!    unless `fresh` asks for a new run (every output is then removed first). A
+//!    folder without it is interrupted: it resumes from `checkpoint/`. A piece that
+//!    an interrupted run needs and lacks (the checkpoint once one was written, its
+//!    `state.json`, or `episodes.csv` beside a checkpoint) is
+//!    [`StudyError::Incomplete`], never a silent restart. A run killed before its
+//!    first checkpoint restarts from its first episode (no checkpoint was promised).
+//! 4. **No symlinks.** Outputs are never written through a symlink: an output path in
+//!    the folder that is a symlink is an error.
+
+use crate::error::{StudyError, file_err};
+use crate::runner::RunDone;
+use crate::spec::RunSpec;
+use serde::{Deserialize, Serialize};
+use std::fs::File;
+use std::path::{Path, PathBuf};
+
+/// Every file or folder a run writes in its folder.
+pub const OUTPUTS: [&str; 11] = [
+    "run.json",
+    "variant.toml",
+    "scenario.toml",
+    "episodes.csv",
+    "trajectory.csv",
+    "done.json",
+    "checkpoint",
+    "checkpoint.tmp",
+    "checkpoint.old",
+    CHECKPOINTED,
+    ".lock",
+];
+
+/// The marker written after a run's first checkpoint: from then on, a missing
+/// checkpoint is an error, not a restart.
+pub const CHECKPOINTED: &str = "checkpointed";
+
+/// The identity stored in `run.json`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct Identity {
+    #[serde(flatten)]
+    spec: RunSpec,
+    /// The airis version that created the folder.
+    #[serde(default)]
+    airis_version: Option<String>,
+}
+
+/// What a locked folder holds.
+#[derive(Debug, Clone, PartialEq)]
+pub enum FolderState {
+    /// Nothing yet (the identity files are now written).
+    New,
+    /// A finished run.
+    Finished(RunDone),
+    /// An interrupted run with a checkpoint to resume from.
+    Resume,
+    /// An interrupted run killed before its first checkpoint: it restarts.
+    Restart,
+}
+
+/// A run folder, locked for this process while the value lives.
+#[derive(Debug)]
+pub struct RunFolder {
+    dir: PathBuf,
+    _lock: File,
+}
+
+/// The first path at which two JSON values differ, as `a.b[2].c`.
+fn first_diff(a: &serde_json::Value, b: &serde_json::Value, path: &str) -> Option<String> {
+    use serde_json::Value::{Array, Object};
+    let join = |k: &str| if path.is_empty() { k.to_string() } else { format!("{path}.{k}") };
+    match (a, b) {
+        (Object(x), Object(y)) => {
+            let mut keys: Vec<&String> = x.keys().chain(y.keys()).collect();
+            keys.sort();
+            keys.dedup();
+            keys.into_iter().find_map(|k| match (x.get(k), y.get(k)) {
+                (Some(u), Some(v)) => first_diff(u, v, &join(k)),
+                _ => Some(join(k)),
+            })
+        }
+        (Array(x), Array(y)) if x.len() == y.len() => {
+            x.iter().zip(y).enumerate().find_map(|(i, (u, v))| first_diff(u, v, &format!("{path}[{i}]")))
+        }
+        _ if a == b => None,
+        _ => Some(if path.is_empty() { "run".into() } else { path.to_string() }),
+    }
+}
+
+fn json(v: &impl Serialize) -> serde_json::Value {
+    serde_json::to_value(v).unwrap_or_default()
+}
+
+/// Writes `text` to `path` atomically: a temporary file in the same folder, then a rename.
+pub(crate) fn write_atomic(path: &Path, text: &str) -> Result<(), StudyError> {
+    let tmp = path.with_extension("tmp-write");
+    std::fs::write(&tmp, text).map_err(|e| file_err(&tmp, e))?;
+    std::fs::rename(&tmp, path).map_err(|e| file_err(path, e))
+}
+
+/// Compares the identity stored in `dir/run.json` with `spec`, without locking or
+/// writing: `Ok(false)` when there is none, `Ok(true)` when it matches.
+pub fn check_identity(dir: &Path, spec: &RunSpec) -> Result<bool, StudyError> {
+    let path = dir.join("run.json");
+    let text = match std::fs::read_to_string(&path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(false),
+        Err(e) => return Err(file_err(&path, e)),
+    };
+    let stored: Identity = serde_json::from_str(&text).map_err(|e| file_err(&path, e))?;
+    if let Some(v) = &stored.airis_version
+        && v != env!("CARGO_PKG_VERSION")
+    {
+        return Err(StudyError::Identity {
+            dir: dir.display().to_string(),
+            field: "airis_version".into(),
+            stored: v.clone(),
+            requested: env!("CARGO_PKG_VERSION").into(),
+        });
+    }
+    let (a, b) = (json(&stored.spec), json(spec));
+    match first_diff(&a, &b, "") {
+        None => Ok(true),
+        Some(field) => {
+            let pick = |v: &serde_json::Value| {
+                let mut cur = v;
+                for part in field.split('.') {
+                    let (key, idx) = match part.split_once('[') {
+                        Some((k, i)) => (k, i.trim_end_matches(']').parse::<usize>().ok()),
+                        None => (part, None),
+                    };
+                    cur = cur.get(key).unwrap_or(&serde_json::Value::Null);
+                    if let Some(i) = idx {
+                        cur = cur.get(i).unwrap_or(&serde_json::Value::Null);
+                    }
+                }
+                cur.to_string()
+            };
+            Err(StudyError::Identity {
+                dir: dir.display().to_string(),
+                field: field.clone(),
+                stored: pick(&a),
+                requested: pick(&b),
+            })
+        }
+    }
+}
+
+impl RunFolder {
+    /// Creates `dir` if needed and takes its exclusive lock.
+    pub fn lock(dir: &Path) -> Result<Self, StudyError> {
+        std::fs::create_dir_all(dir).map_err(|e| file_err(dir, e))?;
+        for name in OUTPUTS {
+            let p = dir.join(name);
+            if std::fs::symlink_metadata(&p).is_ok_and(|m| m.file_type().is_symlink()) {
+                return Err(file_err(&p, "is a symlink: run outputs are never written through one"));
+            }
+        }
+        let path = dir.join(".lock");
+        let lock = std::fs::OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(&path)
+            .map_err(|e| file_err(&path, e))?;
+        match lock.try_lock() {
+            Ok(()) => Ok(Self { dir: dir.to_path_buf(), _lock: lock }),
+            Err(std::fs::TryLockError::WouldBlock) => Err(StudyError::Locked { dir: dir.display().to_string() }),
+            Err(std::fs::TryLockError::Error(e)) => Err(file_err(&path, e)),
+        }
+    }
+
+    /// The folder.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// Checks the folder against `spec` and says what it holds; a new folder gets
+    /// its identity files (`run.json`, `variant.toml`, `scenario.toml`). With `fresh`,
+    /// every output is removed first, whatever run the folder held.
+    pub fn open(&self, spec: &RunSpec, fresh: bool) -> Result<FolderState, StudyError> {
+        let dir = &self.dir;
+        if fresh {
+            self.clear()?;
+        } else if check_identity(dir, spec)? {
+            return self.state();
+        } else if let Some(name) = OUTPUTS[3..10].iter().find(|n| dir.join(n).exists()) {
+            return Err(StudyError::Incomplete {
+                dir: dir.display().to_string(),
+                reason: format!("`{name}` without `run.json`: not a run folder this command created"),
+            });
+        }
+        let id = Identity { spec: spec.clone(), airis_version: Some(env!("CARGO_PKG_VERSION").into()) };
+        write_atomic(&dir.join("variant.toml"), &toml::to_string_pretty(&spec.variant).unwrap_or_default())?;
+        write_atomic(&dir.join("scenario.toml"), &spec.env_config().to_toml())?;
+        write_atomic(&dir.join("run.json"), &serde_json::to_string_pretty(&id).unwrap_or_default())?;
+        Ok(FolderState::New)
+    }
+
+    /// The state of a folder whose identity matches.
+    fn state(&self) -> Result<FolderState, StudyError> {
+        let dir = &self.dir;
+        let incomplete =
+            |reason: &str| StudyError::Incomplete { dir: dir.display().to_string(), reason: reason.into() };
+        let done = dir.join("done.json");
+        if done.exists() {
+            let text = std::fs::read_to_string(&done).map_err(|e| file_err(&done, e))?;
+            return Ok(FolderState::Finished(serde_json::from_str(&text).map_err(|e| file_err(&done, e))?));
+        }
+        let ckpt = dir.join("checkpoint");
+        let has_state = airis_rl::checkpoint::latest(&ckpt).join("state.json").exists();
+        let has_csv = dir.join("episodes.csv").exists();
+        match (has_state, has_csv) {
+            (true, true) => Ok(FolderState::Resume),
+            (true, false) => Err(incomplete("a checkpoint without `episodes.csv`")),
+            (false, _) if ckpt.exists() => Err(incomplete("`checkpoint/` without its `state.json`")),
+            (false, _) if dir.join(CHECKPOINTED).exists() => {
+                Err(incomplete("the checkpoint this run wrote is gone (`checkpointed` is there, `checkpoint/` not)"))
+            }
+            (false, _) => Ok(FolderState::Restart),
+        }
+    }
+
+    /// Removes every output except the lock.
+    fn clear(&self) -> Result<(), StudyError> {
+        for name in &OUTPUTS[..10] {
+            let p = self.dir.join(name);
+            let r = if p.is_dir() { std::fs::remove_dir_all(&p) } else { std::fs::remove_file(&p) };
+            match r {
+                Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(file_err(&p, e)),
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+}

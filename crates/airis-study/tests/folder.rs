@@ -1,0 +1,242 @@
+//! The run folder as a unit: two processes on one folder, a resume under another
+//! scenario or seed, a rerun of a finished folder, missing pieces, symlinks, and a
+//! study rerun with another budget. Each refused command must leave every file as
+//! it was.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+const VARIANT: &str = r#"
+name = "PPO-small"
+phase_mode = "control"
+[learner]
+algo = "ppo"
+n_envs = 1
+n_steps = 60
+epochs = 1
+minibatch_size = 60
+hidden = [16, 16]
+"#;
+
+fn scratch(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("airis-folder-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    std::fs::write(d.join("variant.toml"), VARIANT).unwrap();
+    for (name, horizon) in [("scenario.toml", 60), ("other.toml", 30)] {
+        let s = airis_env::UavIrsConfig { horizon, ..airis_env::UavIrsConfig::single_user() };
+        std::fs::write(d.join(name), s.to_toml()).unwrap();
+    }
+    d
+}
+
+fn command(root: &Path, out: &Path, extra: &[&str]) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_airis-run"));
+    c.arg("--variant").arg(root.join("variant.toml"));
+    c.args(["--checkpoint-every", "1"]);
+    c.arg("--out").arg(out).stdout(Stdio::null()).stderr(Stdio::piped());
+    let has_scenario = extra.contains(&"--scenario");
+    if !has_scenario {
+        c.arg("--scenario").arg(root.join("scenario.toml"));
+    }
+    for a in extra {
+        c.arg(a);
+    }
+    c
+}
+
+fn run(root: &Path, out: &Path, extra: &[&str]) -> Output {
+    command(root, out, extra).output().unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Every file under `dir` (but the lock) with its bytes.
+fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
+    let mut out = BTreeMap::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.file_name().is_some_and(|n| n != ".lock") {
+                out.insert(p.clone(), std::fs::read(&p).unwrap());
+            }
+        }
+    }
+    out
+}
+
+fn rows(out: &Path) -> usize {
+    std::fs::read_to_string(out.join("episodes.csv")).map(|t| t.lines().count().saturating_sub(1)).unwrap_or(0)
+}
+
+/// Starts a long run and kills it once it has a checkpoint and some rows.
+fn interrupted(root: &Path, out: &Path) {
+    let mut child = command(root, out, &["--episodes", "3000"]).spawn().unwrap();
+    let t0 = Instant::now();
+    while !(rows(out) >= 4 && out.join("checkpointed").exists()) && t0.elapsed() < Duration::from_secs(120) {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(out.join("checkpoint/state.json").exists(), "no checkpoint before the kill");
+}
+
+#[test]
+fn a_second_process_on_a_locked_folder_gets_a_clear_error() {
+    let root = scratch("lock");
+    let out = root.join("run");
+    let mut a = command(&root, &out, &["--episodes", "3000"]).spawn().unwrap();
+    let t0 = Instant::now();
+    while rows(&out) < 2 && t0.elapsed() < Duration::from_secs(120) {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let b = run(&root, &out, &["--episodes", "3000"]);
+    let still_running = a.try_wait().unwrap().is_none();
+    a.kill().unwrap();
+    a.wait().unwrap();
+    assert!(still_running, "the first process ended before the second started");
+    assert_eq!(b.status.code(), Some(2), "{}", stderr(&b));
+    assert!(stderr(&b).contains("locked by another process"), "{}", stderr(&b));
+    // The lock dies with its process: the run resumes at once.
+    let c = run(&root, &out, &["--episodes", "8"]);
+    assert_eq!(c.status.code(), Some(2), "a changed budget must be refused: {}", stderr(&c));
+    assert!(stderr(&c).contains("`episodes`"), "{}", stderr(&c));
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
+fn resuming_under_another_scenario_or_seed_is_refused_and_changes_nothing() {
+    let root = scratch("identity");
+    let out = root.join("run");
+    interrupted(&root, &out);
+    let before = snapshot(&out);
+    let other = root.join("other.toml");
+    let o = run(&root, &out, &["--episodes", "3000", "--scenario", other.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("holds another run") && stderr(&o).contains("scenario"), "{}", stderr(&o));
+    assert_eq!(snapshot(&out), before, "a refused resume changed a file");
+    let o = run(&root, &out, &["--episodes", "3000", "--seed", "9"]);
+    assert!(stderr(&o).contains("`seed` is 1 there, 9 here"), "{}", stderr(&o));
+    assert_eq!(snapshot(&out), before, "a refused resume (another seed) changed a file");
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
+fn missing_pieces_of_an_interrupted_run_are_errors_not_restarts() {
+    let root = scratch("pieces");
+    let out = root.join("run");
+    interrupted(&root, &out);
+    let backup = root.join("backup");
+    copy_dir(&out, &backup);
+    for (remove, says) in [
+        ("checkpoint/state.json", "without its `state.json`"),
+        ("episodes.csv", "without `episodes.csv`"),
+        ("checkpoint", "the checkpoint this run wrote is gone"),
+    ] {
+        let p = out.join(remove);
+        if p.is_dir() {
+            std::fs::remove_dir_all(&p).unwrap();
+        } else {
+            std::fs::remove_file(&p).unwrap();
+        }
+        let before = snapshot(&out);
+        let o = run(&root, &out, &["--episodes", "3000"]);
+        assert_eq!(o.status.code(), Some(2), "{remove}: {}", stderr(&o));
+        assert!(stderr(&o).contains(says), "{remove}: {}", stderr(&o));
+        assert_eq!(snapshot(&out), before, "{remove}: a refused resume changed a file");
+        std::fs::remove_dir_all(&out).unwrap();
+        copy_dir(&backup, &out);
+    }
+    // An episodes.csv edited under the checkpoint is caught at the cut point.
+    let csv = out.join("episodes.csv");
+    let mut text = std::fs::read(&csv).unwrap();
+    let k = text.iter().position(|b| *b == b'\n').unwrap() + 3;
+    text[k] = if text[k] == b'9' { b'8' } else { b'9' };
+    std::fs::write(&csv, &text).unwrap();
+    let o = run(&root, &out, &["--episodes", "3000"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("edited or replaced"), "{}", stderr(&o));
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let p = e.unwrap().path();
+        let q = to.join(p.file_name().unwrap());
+        if p.is_dir() { copy_dir(&p, &q) } else { std::fs::copy(&p, &q).map(|_| ()).unwrap() }
+    }
+}
+
+#[test]
+fn rerunning_a_finished_folder_is_a_no_op_unless_fresh() {
+    let root = scratch("finished");
+    let out = root.join("run");
+    let o = run(&root, &out, &["--episodes", "6"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let before = snapshot(&out);
+    assert!(before.contains_key(&out.join("done.json")));
+    let o = run(&root, &out, &["--episodes", "6"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(snapshot(&out), before, "a rerun of a finished folder changed a file");
+    // --fresh retrains; the same seed gives the same run.
+    let done = out.join("done.json");
+    std::fs::write(&done, std::fs::read_to_string(&done).unwrap().replace("\"episodes\": 6", "\"episodes\": 6 "))
+        .unwrap();
+    let o = run(&root, &out, &["--episodes", "6", "--fresh"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let after = snapshot(&out);
+    assert_eq!(after.get(&out.join("episodes.csv")), before.get(&out.join("episodes.csv")));
+    assert!(!std::fs::read_to_string(&done).unwrap().contains("\"episodes\": 6 "), "--fresh kept the old done.json");
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+#[cfg(unix)]
+#[test]
+fn outputs_are_never_written_through_a_symlink() {
+    let root = scratch("symlink");
+    let out = root.join("run");
+    std::fs::create_dir_all(&out).unwrap();
+    let outside = root.join("outside.csv");
+    std::fs::write(&outside, "keep me").unwrap();
+    std::os::unix::fs::symlink(&outside, out.join("episodes.csv")).unwrap();
+    let o = run(&root, &out, &["--episodes", "4"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("symlink"), "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(&outside).unwrap(), "keep me");
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
+fn a_study_rerun_with_another_budget_names_the_runs_and_changes_nothing() {
+    let root = scratch("budget");
+    let variant = airis_study::Variant::from_toml_str(VARIANT).unwrap();
+    let scenario = airis_env::UavIrsConfig { horizon: 60, ..airis_env::UavIrsConfig::single_user() };
+    let grid = |episodes| {
+        airis_study::grid(std::slice::from_ref(&variant), &[("s".into(), scenario.clone())], &[1, 2], episodes)
+    };
+    let opts = airis_study::RunOptions {
+        out: root.join("study"),
+        jobs: 2,
+        shard: (0, 1),
+        progress: false,
+        checkpoint_every: 0,
+        fresh: false,
+    };
+    assert_eq!(airis_study::run_study(&grid(3), &opts).unwrap().len(), 2);
+    let before = snapshot(&opts.out);
+    let err = airis_study::run_study(&grid(5), &opts).unwrap_err().to_string();
+    assert!(err.contains("2 run folders hold other runs") && err.contains("`episodes` is 3 there, 5 here"), "{err}");
+    assert_eq!(snapshot(&opts.out), before);
+    let fresh = airis_study::RunOptions { fresh: true, ..opts.clone() };
+    let done = airis_study::run_study(&grid(5), &fresh).unwrap();
+    assert!(done.iter().all(|(_, d)| d.episodes == 5));
+    let _ = std::fs::remove_dir_all(&root);
+}
