@@ -66,7 +66,10 @@ impl Building {
     /// `a + t (b - a)` lies in the closed box, or `None` if it misses.
     ///
     /// This is the slab test; `t` is unbounded here, so callers clip to the
-    /// segment themselves.
+    /// segment themselves. Each slab's parameters are one correctly rounded
+    /// division, so equal exact parameters stay equal: where the inputs and their
+    /// differences are exact in f64, a touch (an edge or corner) is decided exactly
+    /// (`tests/exact_los.rs` checks this against a rational reference).
     #[inline]
     pub fn line_interval(&self, a: &Point3, b: &Point3) -> Option<(Real, Real)> {
         let mut t0 = Real::NEG_INFINITY;
@@ -79,9 +82,11 @@ impl Building {
                     return None;
                 }
             } else {
-                let inv = 1.0 / d;
-                let mut ta = (self.min[ax] - o) * inv;
-                let mut tb = (self.max[ax] - o) * inv;
+                // Divide, not multiply by 1/d: a quotient is rounded once, so two
+                // slabs whose exact parameters are equal (a segment through an edge
+                // or a corner) get equal floats, and the touch reads as blocked.
+                let mut ta = (self.min[ax] - o) / d;
+                let mut tb = (self.max[ax] - o) / d;
                 if ta > tb {
                     std::mem::swap(&mut ta, &mut tb);
                 }
