@@ -118,7 +118,7 @@ proptest! {
         s in scale(),
     ) {
         let boxes: Vec<([i64; 3], [i64; 3])> =
-            boxes.into_iter().map(|c| { let (mut lo, hi) = boxed(c); lo[2] = lo[2].min(0).max(-12); (lo, hi) }).collect();
+            boxes.into_iter().map(|c| { let (mut lo, hi) = boxed(c); lo[2] = lo[2].clamp(-12, 0); (lo, hi) }).collect();
         let los = LineOfSight::new(boxes.iter().map(|(lo, hi)| Building::new(p(*lo, s), p(*hi, s)).unwrap()).collect());
         for (a, b) in &segs {
             if a == b { continue; }
