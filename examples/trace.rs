@@ -1,6 +1,9 @@
-//! Runs an env from a config and writes one JSON line per step: obs, reward,
-//! terminated, truncated and info. Actions come from a CSV or JSON file, or from a
-//! named policy. With it, results can be checked against other implementations.
+//! Runs an env from a config and writes one JSON line per step (obs, reward,
+//! terminated, truncated and info) and one per reset (t = 0, the start state); the
+//! format is [`airis::trace`]'s. Actions come from a CSV or JSON file, or from a named
+//! policy. `--dump-city FILE` writes the generated buildings as JSON, which loads back
+//! as a scenario's `buildings_file`. With it, results can be checked against other
+//! implementations.
 //!
 //! ```text
 //! cargo run --release --example trace -- --env uav-irs --config scenario.toml --policy random --steps 300 --seed 1
@@ -12,12 +15,11 @@
 //! line is taken as a header); a JSON file holds an array of arrays.
 
 use airis::env::{Env, Pendulum, UavIrsConfig, UavIrsEnv};
+use airis::trace::{Actions, read_actions, trace};
 use clap::{Parser, ValueEnum};
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
 enum EnvKind {
@@ -56,87 +58,28 @@ struct Args {
     /// Output file; stdout if absent.
     #[arg(long)]
     out: Option<PathBuf>,
-}
-
-#[derive(Serialize)]
-struct Line<'a, I: Serialize> {
-    t: usize,
-    action: &'a [f64],
-    obs: &'a [f64],
-    reward: f64,
-    terminated: bool,
-    truncated: bool,
-    info: &'a I,
-}
-
-fn read_actions(path: &Path, dim: usize) -> Result<Vec<Vec<f64>>, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("--actions {}: {e}", path.display()))?;
-    let rows: Vec<Vec<f64>> = if path.extension().is_some_and(|e| e == "json") {
-        serde_json::from_str(&text)
-            .map_err(|e| format!("--actions {}: not a JSON array of arrays: {e}", path.display()))?
-    } else {
-        let mut rows = Vec::new();
-        for (i, line) in text.lines().enumerate() {
-            if line.trim().is_empty() {
-                continue;
-            }
-            let parsed: Result<Vec<f64>, _> = line.split(',').map(|v| v.trim().parse::<f64>()).collect();
-            match parsed {
-                Ok(r) => rows.push(r),
-                Err(_) if i == 0 => continue, // header
-                Err(e) => return Err(format!("--actions {} line {}: {e}", path.display(), i + 1)),
-            }
-        }
-        rows
-    };
-    if let Some((i, r)) = rows.iter().enumerate().find(|(_, r)| r.len() != dim) {
-        return Err(format!("--actions row {} has {} values; the action space has {dim}", i + 1, r.len()));
-    }
-    Ok(rows)
+    /// Write the generated city's buildings as JSON to this file (uav-irs only); the
+    /// file loads back as a scenario's `buildings_file`.
+    #[arg(long)]
+    dump_city: Option<PathBuf>,
 }
 
 fn run<E: Env>(mut env: E, args: &Args) -> Result<(), Box<dyn std::error::Error>>
 where
     E::Info: Serialize,
 {
-    let dim = env.action_space().dim();
-    let file_actions = args.actions.as_ref().map(|p| read_actions(p, dim)).transpose()?;
+    let actions = match (&args.actions, args.policy) {
+        (Some(p), _) => Actions::Rows(read_actions(p, env.action_space().dim())?),
+        (None, Policy::Zero | Policy::Hover) => Actions::Zero,
+        (None, Policy::Random) => Actions::Random,
+    };
     let mut out: Box<dyn Write> = match &args.out {
         Some(p) => Box::new(std::io::BufWriter::new(
             std::fs::File::create(p).map_err(|e| format!("--out {}: {e}", p.display()))?,
         )),
         None => Box::new(std::io::BufWriter::new(std::io::stdout().lock())),
     };
-    let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
-    let space = env.action_space().clone();
-    let mut action = vec![0.0; dim];
-    env.reset(Some(args.seed));
-    for t in 0..args.steps {
-        match &file_actions {
-            Some(rows) if t >= rows.len() => break,
-            Some(rows) => action.copy_from_slice(&rows[t]),
-            None => match args.policy {
-                Policy::Zero | Policy::Hover => action.fill(0.0),
-                Policy::Random => space.sample_into(&mut rng, &mut action),
-            },
-        }
-        let s = env.step(&action)?;
-        let line = Line {
-            t: t + 1,
-            action: &action,
-            obs: s.obs,
-            reward: s.reward,
-            terminated: s.terminated,
-            truncated: s.truncated,
-            info: s.info,
-        };
-        serde_json::to_writer(&mut out, &line)?;
-        out.write_all(b"\n")?;
-        if s.terminated || s.truncated {
-            env.reset(None);
-        }
-    }
-    out.flush()?;
+    trace(&mut env, &actions, args.steps, args.seed, &mut out)?;
     Ok(())
 }
 
@@ -148,8 +91,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 Some(p) => UavIrsConfig::from_file(p)?,
                 None => UavIrsConfig::single_user(),
             };
-            run(UavIrsEnv::new(cfg)?, &args)
+            let env = UavIrsEnv::new(cfg)?;
+            if let Some(p) = &args.dump_city {
+                std::fs::write(p, env.city().to_json()).map_err(|e| format!("--dump-city {}: {e}", p.display()))?;
+            }
+            run(env, &args)
         }
-        EnvKind::Pendulum => run(Pendulum::new(), &args),
+        EnvKind::Pendulum => {
+            for (flag, given) in [("--config", args.config.is_some()), ("--dump-city", args.dump_city.is_some())] {
+                if given {
+                    return Err(format!("{flag}: only for --env uav-irs (Pendulum-v1 has no config or city)").into());
+                }
+            }
+            run(Pendulum::new(), &args)
+        }
     }
 }

@@ -9,8 +9,10 @@
 //! - [`env`](mod@env) (airis-env): the Gymnasium-shaped env trait, the UAV-IRS MDP, Pendulum-v1.
 //! - [`rl`] (airis-rl): PPO, recurrent PPO, NECSA and EPPO on burn.
 //! - [`study`] (airis-study): runs, logs, figures and tables.
+//! - [`validate`] (airis-validate): the numeric and file-input checks every config shares.
 //!
-//! [`variants`] embeds the paper's algorithm variants (the files under `configs/`).
+//! [`variants`] embeds the paper's algorithm variants (the files under `configs/`);
+//! [`trace`] writes an env's steps as JSON lines for cross-checks.
 //!
 //! ```
 //! use airis::geom::{City, CityConfig};
@@ -26,6 +28,9 @@ pub use airis_env as env;
 pub use airis_geom as geom;
 pub use airis_rl as rl;
 pub use airis_study as study;
+pub use airis_validate as validate;
+
+pub mod trace;
 
 pub mod variants {
     //! The paper's algorithm variants, embedded from `configs/*.toml`.

@@ -298,15 +298,35 @@ impl City {
     }
 
     /// Parses a buildings JSON document (see [`BuildingsFile`]) and builds the city.
+    /// A parse error names the building and field (`buildings[3]: invalid length 2,
+    /// expected 3 ...`).
     pub fn from_json_str(config: &CityConfig, json: &str) -> Result<Self, GeomError> {
-        let file: BuildingsFile = serde_json::from_str(json).map_err(|e| GeomError::File(e.to_string()))?;
-        Self::from_buildings(config, file.buildings)
+        let v: serde_json::Value =
+            serde_json::from_str(json).map_err(|e| GeomError::File(format!("not valid JSON: {e}")))?;
+        let obj = v.as_object().ok_or_else(|| GeomError::File("expected an object {\"buildings\": [...]}".into()))?;
+        if let Some(k) = obj.keys().find(|k| *k != "buildings") {
+            return Err(GeomError::File(format!("unknown field `{k}`: expected only `buildings`")));
+        }
+        let list = obj
+            .get("buildings")
+            .and_then(|b| b.as_array())
+            .ok_or_else(|| GeomError::File("`buildings`: missing, or not an array of {min, max}".into()))?;
+        let buildings = list
+            .iter()
+            .enumerate()
+            .map(|(i, b)| {
+                serde_json::from_value::<Building>(b.clone())
+                    .map_err(|e| GeomError::File(format!("buildings[{i}]: {e}")))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Self::from_buildings(config, buildings)
     }
 
     /// Reads a buildings JSON file (see [`BuildingsFile`]) and builds the city.
     pub fn from_json_file(config: &CityConfig, path: impl AsRef<Path>) -> Result<Self, GeomError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| GeomError::File(format!("{}: {e}", path.display())))?;
+        let text =
+            airis_validate::read_input_file(path).map_err(|e| GeomError::File(format!("{}: {e}", path.display())))?;
         Self::from_json_str(config, &text)
     }
 

@@ -31,7 +31,7 @@ impl Variant {
     /// Reads a variant TOML file.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self, StudyError> {
         let p = path.as_ref();
-        let text = std::fs::read_to_string(p).map_err(|e| file_err(p, e))?;
+        let text = airis_validate::read_input_file(p).map_err(|e| file_err(p, e))?;
         Self::from_toml_str(&text).map_err(|e| match e {
             StudyError::Parse { reason } => file_err(p, reason),
             other => other,

@@ -76,3 +76,35 @@ pub fn count_in<'a>(
 ) -> Result<usize, Invalid<'a>> {
     check(field, value as f64, (lo..=hi).contains(&value), allowed).map(|_| value)
 }
+
+/// The largest input file airis reads, in bytes (256 MiB).
+pub const MAX_INPUT_BYTES: u64 = 256 << 20;
+
+/// Reads a config or data file as UTF-8, refusing anything that is not a regular file
+/// (a FIFO would block forever, a device never end) or is larger than
+/// [`MAX_INPUT_BYTES`], and dropping a leading UTF-8 byte-order mark.
+///
+/// ```
+/// let dir = std::env::temp_dir();
+/// assert!(airis_validate::read_input_file(&dir).unwrap_err().to_string().contains("not a regular file"));
+/// ```
+pub fn read_input_file(path: &std::path::Path) -> std::io::Result<String> {
+    let meta = std::fs::metadata(path)?;
+    if !meta.is_file() {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "not a regular file (a directory, FIFO, socket or device)",
+        ));
+    }
+    if meta.len() > MAX_INPUT_BYTES {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            format!("{} bytes: larger than the {MAX_INPUT_BYTES} bytes airis reads", meta.len()),
+        ));
+    }
+    let text = std::fs::read_to_string(path)?;
+    Ok(match text.strip_prefix('\u{feff}') {
+        Some(rest) => rest.to_string(),
+        None => text,
+    })
+}

@@ -128,7 +128,7 @@ impl UavIrsConfig {
     /// Reads a `.toml` or `.json` file (by extension; anything else is read as TOML).
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self, EnvError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path)
+        let text = airis_validate::read_input_file(path)
             .map_err(|e| EnvError::File { path: path.display().to_string(), reason: e.to_string() })?;
         let r = if path.extension().is_some_and(|e| e == "json") {
             Self::from_json_str(&text)
