@@ -16,7 +16,11 @@ struct Args {
     seed: u64,
 }
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
+fn main() -> std::process::ExitCode {
+    airis::cli::main(run_main)
+}
+
+fn run_main() -> Result<(), Box<dyn std::error::Error>> {
     let seed = Args::parse().seed;
     let cfg = CityConfig { seed, ..CityConfig::default() };
     let city = City::generate(&cfg)?;

@@ -24,7 +24,11 @@ fn weighted(base: &str, w: f64) -> Result<Variant, StudyError> {
     Ok(v)
 }
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
+fn main() -> std::process::ExitCode {
+    airis::cli::main(run_main)
+}
+
+fn run_main() -> Result<(), Box<dyn std::error::Error>> {
     let args = StudyArgs::parse();
     let mut variants = vec![airis::variants::get("ppo_pc_mogrifier")?];
     for w in [0.003, 0.01, 0.03] {

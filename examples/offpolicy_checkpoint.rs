@@ -38,7 +38,11 @@ fn dir_bytes(dir: &std::path::Path) -> std::io::Result<u64> {
     Ok(total)
 }
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
+fn main() -> std::process::ExitCode {
+    airis::cli::main(run_main)
+}
+
+fn run_main() -> Result<(), Box<dyn std::error::Error>> {
     let args = Args::parse();
     let variant = airis::variants::get(&args.variant)?;
     let base: OffPolicyConfig = match &variant.learner {

@@ -65,7 +65,11 @@ fn means(eps: &[EpisodeLog], names: &[String]) -> [f64; 6] {
     ]
 }
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
+fn main() -> std::process::ExitCode {
+    airis::cli::main(run_main)
+}
+
+fn run_main() -> Result<(), Box<dyn std::error::Error>> {
     let args = Args::parse();
     let variant = match &args.variant {
         Some(p) => Variant::from_file(p)?,

@@ -53,7 +53,11 @@ struct Args {
     ppo_episodes: usize,
 }
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
+fn main() -> std::process::ExitCode {
+    airis::cli::main(run_main)
+}
+
+fn run_main() -> Result<(), Box<dyn std::error::Error>> {
     let Args { env_steps: steps, ppo_episodes } = Args::parse();
     let mut env = UavIrsEnv::new(UavIrsConfig::multi_user(3)?)?;
     let mut rng = ChaCha8Rng::seed_from_u64(0);

@@ -83,7 +83,11 @@ where
     Ok(())
 }
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
+fn main() -> std::process::ExitCode {
+    airis::cli::main(run_main)
+}
+
+fn run_main() -> Result<(), Box<dyn std::error::Error>> {
     let args = Args::parse();
     match args.env {
         EnvKind::UavIrs => {

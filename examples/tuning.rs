@@ -22,7 +22,11 @@ fn setting(base: &str, name: &str, edit: impl Fn(&mut Variant)) -> Result<Varian
     Ok(v)
 }
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
+fn main() -> std::process::ExitCode {
+    airis::cli::main(run_main)
+}
+
+fn run_main() -> Result<(), Box<dyn std::error::Error>> {
     let args = StudyArgs::parse();
     let mut variants = Vec::new();
     for ls in [0.0, -1.0, -2.0] {

@@ -10,7 +10,11 @@ use clap::Parser;
 #[global_allocator]
 static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
+fn main() -> std::process::ExitCode {
+    airis::cli::main(run_main)
+}
+
+fn run_main() -> Result<(), Box<dyn std::error::Error>> {
     let args = StudyArgs::parse();
     let scenarios = (2..=5)
         .map(|n| Ok((format!("{n}_users"), UavIrsConfig::multi_user(n)?)))

@@ -67,3 +67,20 @@ pub mod variants {
         stems.iter().map(|s| get(s)).collect()
     }
 }
+
+pub mod cli {
+    //! The examples' entry point: errors print as their message (naming the field
+    //! and what is allowed) rather than as a debug dump, with exit status 2.
+
+    /// Runs `body`; on error prints `error: <message>` to stderr and returns exit
+    /// status 2, else 0.
+    pub fn main(body: impl FnOnce() -> Result<(), Box<dyn std::error::Error>>) -> std::process::ExitCode {
+        match body() {
+            Ok(()) => std::process::ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("error: {e}");
+                std::process::ExitCode::from(2)
+            }
+        }
+    }
+}

@@ -159,15 +159,20 @@ pub fn check_identity(dir: &Path, spec: &RunSpec) -> Result<bool, StudyError> {
     }
 }
 
+/// An error if `path` is a symlink: outputs are never written through one.
+pub fn refuse_symlink(path: &Path) -> Result<(), StudyError> {
+    if std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_symlink()) {
+        return Err(file_err(path, "is a symlink: outputs are never written through one"));
+    }
+    Ok(())
+}
+
 impl RunFolder {
     /// Creates `dir` if needed and takes its exclusive lock.
     pub fn lock(dir: &Path) -> Result<Self, StudyError> {
         std::fs::create_dir_all(dir).map_err(|e| file_err(dir, e))?;
         for name in OUTPUTS {
-            let p = dir.join(name);
-            if std::fs::symlink_metadata(&p).is_ok_and(|m| m.file_type().is_symlink()) {
-                return Err(file_err(&p, "is a symlink: run outputs are never written through one"));
-            }
+            refuse_symlink(&dir.join(name))?;
         }
         let path = dir.join(".lock");
         let lock = std::fs::OpenOptions::new()

@@ -34,6 +34,9 @@ use log::{EpisodeRow, read_trajectory};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+/// The most seeds a study runs per (variant, scenario).
+pub const MAX_SEEDS: u64 = 10_000;
+
 /// Flags every study example takes.
 #[derive(Debug, Clone, Parser)]
 pub struct StudyArgs {
@@ -172,8 +175,23 @@ pub fn run_cli(def: &StudyDef, args: &StudyArgs) -> Result<PathBuf, StudyError> 
     if episodes == 0 {
         return Err(crate::error::invalid("--episodes", 0, "at least 1"));
     }
-    if args.seeds == 0 {
-        return Err(crate::error::invalid("--seeds", 0, "at least 1"));
+    if args.seeds == 0 || args.seeds > MAX_SEEDS {
+        return Err(crate::error::invalid("--seeds", args.seeds, format!("in 1..={MAX_SEEDS}")));
+    }
+    if def.first_seed.checked_add(args.seeds - 1).is_none() {
+        return Err(crate::error::invalid("--seeds", args.seeds, format!("at most {} - first seed", u64::MAX)));
+    }
+    for (name, sc) in &def.scenarios {
+        if episodes.checked_mul(sc.horizon).is_none_or(|s| s > spec::MAX_RUN_STEPS) {
+            return Err(crate::error::invalid(
+                "--episodes",
+                episodes,
+                format!("episodes x horizon at most {} env steps (scenario {name} has horizon {})", spec::MAX_RUN_STEPS, sc.horizon),
+            ));
+        }
+    }
+    if args.jobs == 0 {
+        return Err(crate::error::invalid("--jobs", 0, "at least 1"));
     }
     let shard = parse_shard(&args.shard)?;
     let dir = args.out.join(&def.name);
@@ -245,6 +263,13 @@ fn series(groups: &[Group<'_>], metric: fn(&EpisodeRow) -> f64) -> Vec<plot::Ser
         .collect()
 }
 
+/// Refuses to draw into a path that is a symlink (it could point out of `--out`).
+fn figure_path(fig: &Path, name: String) -> Result<PathBuf, StudyError> {
+    let p = fig.join(name);
+    folder::refuse_symlink(&p)?;
+    Ok(p)
+}
+
 fn plot_err(fig: &Path) -> impl Fn(String) -> StudyError + '_ {
     move |e| StudyError::File { path: fig.display().to_string(), reason: e }
 }
@@ -261,7 +286,7 @@ fn scenario_report(
     let tag = slug(sname);
     let title = |what: &str| format!("{} ({sname}): {what}", def.name);
     for (c, _) in &CURVES {
-        let path = fig.join(format!("{tag}_{}.svg", c.file));
+        let path = figure_path(fig, format!("{tag}_{}.svg", c.file))?;
         plot::curves(&path, &title(c.what), c.unit, &series(groups, c.metric), window).map_err(plot_err(fig))?;
     }
     let users = scfg.users_m.len();
@@ -276,7 +301,7 @@ fn scenario_report(
                         .collect(),
                 })
                 .collect();
-            let path = fig.join(format!("{tag}_{}_user_rates.svg", slug(name)));
+            let path = figure_path(fig, format!("{tag}_{}_user_rates.svg", slug(name)))?;
             plot::curves(&path, &title(&format!("{name}: each user's rate")), "Mbit/s", &per_user, window)
                 .map_err(plot_err(fig))?;
         }
@@ -288,7 +313,7 @@ fn scenario_report(
         .filter_map(|(name, rs)| read_trajectory(&rs[0].dir.join("trajectory.csv")).ok().map(|t| (name.clone(), t)))
         .collect();
     let cc = env.city().config();
-    let path = fig.join(format!("{tag}_trajectory.svg"));
+    let path = figure_path(fig, format!("{tag}_trajectory.svg"))?;
     let (area, source) = ((cc.size_x_m, cc.size_y_m), scfg.source_m);
     plot::trajectory_3d(&path, &title("evaluation trajectories"), env.city().buildings(), area, source, &trajs)
         .map_err(plot_err(fig))?;
@@ -310,6 +335,7 @@ pub fn report(def: &StudyDef, dir: &Path) -> Result<(), StudyError> {
         return Err(StudyError::NoRuns { dir: dir.display().to_string() });
     }
     let fig = dir.join("figures");
+    folder::refuse_symlink(&fig)?;
     std::fs::create_dir_all(&fig).map_err(|e| error::file_err(&fig, e))?;
     let groups = group_runs(def, &runs);
     let window = (runs.iter().map(|r| r.rows.len()).max().unwrap_or(10) / 20).clamp(1, 100);
@@ -334,11 +360,12 @@ pub fn report(def: &StudyDef, dir: &Path) -> Result<(), StudyError> {
             .collect();
         for (c, _) in CURVES.iter().filter(|(_, a)| *a) {
             let title = format!("{}: {vname} {} across scenarios", def.name, c.what);
-            let path = fig.join(format!("across_{}.svg", c.file));
+            let path = figure_path(&fig, format!("across_{}.svg", c.file))?;
             plot::curves(&path, &title, c.unit, &series(&across, c.metric), window).map_err(plot_err(&fig))?;
         }
     }
     let p = dir.join("summary.md");
+    folder::refuse_symlink(&p)?;
     std::fs::write(&p, &md).map_err(|e| error::file_err(&p, e))?;
     println!("{md}");
     println!("figures in {}", fig.display());

@@ -262,6 +262,7 @@ fn evaluation_trajectory(
         Ok(())
     })?;
     let tpath = dir.join("trajectory.csv");
+    crate::folder::refuse_symlink(&tpath)?;
     write_trajectory(&tpath, &rows).map_err(|e| file_err(&tpath, e))?;
     Ok(out.ret)
 }
@@ -332,6 +333,9 @@ pub fn run_one(
 /// Returns `(run index, spec, result)` for the runs this call executed or found done.
 pub fn run_study(runs: &[RunSpec], opts: &RunOptions) -> Result<Vec<(RunSpec, RunDone)>, StudyError> {
     let (i, k) = opts.shard;
+    if opts.jobs == 0 {
+        return Err(crate::error::invalid("jobs", 0, "at least 1"));
+    }
     if k == 0 || i >= k {
         return Err(crate::error::invalid("shard", format!("{i}/{k}"), "i/k with k >= 1 and i < k"));
     }
@@ -359,7 +363,7 @@ pub fn run_study(runs: &[RunSpec], opts: &RunOptions) -> Result<Vec<(RunSpec, Ru
         opts,
     };
     std::thread::scope(|scope| {
-        for _ in 0..opts.jobs.max(1) {
+        for _ in 0..opts.jobs {
             scope.spawn(|| pool.work());
         }
     });
