@@ -21,6 +21,57 @@ fn tiny_pendulum_ppo() -> PpoConfig {
     PpoConfig { n_envs: 1, n_steps: 32, minibatch_size: 32, ..PpoConfig::pendulum() }
 }
 
+/// FNV-1a 64 over each part's length and bytes: the checkpoint checksum, recomputed
+/// here as a deliberate editor would.
+fn reseal(parts: &[&[u8]]) -> u64 {
+    let fnv = |h: u64, b: &[u8]| b.iter().fold(h, |h, x| (h ^ *x as u64).wrapping_mul(0x100_0000_01b3));
+    parts.iter().fold(0xcbf2_9ce4_8422_2325, |h, p| fnv(fnv(h, &(p.len() as u64).to_le_bytes()), p))
+}
+
+/// Saves a tiny Pendulum trainer checkpoint, edits its trainer state with `edit`,
+/// recomputes the checksum, and resumes it.
+fn edited_resume(tag: &str, edit: fn(&mut serde_json::Value)) -> Option<String> {
+    let cfg = tiny_pendulum_ppo();
+    let mut t = Trainer::new(vec![Pendulum::new()], cfg.clone()).unwrap();
+    t.rollout_and_update(&mut airis::rl::NoCallback).unwrap();
+    let dir = std::env::temp_dir().join(format!("airis-edit-{tag}-{}", std::process::id()));
+    t.save_checkpoint(&dir, serde_json::Value::Null).unwrap();
+    let p = dir.join("state.json");
+    let mut st: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
+    edit(&mut st["extra"]);
+    let config: PpoConfig = serde_json::from_value(st["config"].clone()).unwrap();
+    let (model, optim) = (std::fs::read(dir.join("model.bpk")).unwrap(), std::fs::read(dir.join("optim.bpk")).unwrap());
+    let (c, e) = (serde_json::to_string(&config).unwrap(), serde_json::to_string(&st["extra"]).unwrap());
+    st["checksum"] = serde_json::json!(reseal(&[&model, &optim, c.as_bytes(), e.as_bytes()]));
+    std::fs::write(&p, serde_json::to_string(&st).unwrap()).unwrap();
+    let r = err(Trainer::resume(vec![Pendulum::new()], cfg, &dir));
+    std::fs::remove_dir_all(&dir).ok();
+    r
+}
+
+/// A finished tiny run in a fresh folder, then `run_one` again with `seed`.
+fn rerun_with_seed(seed: u64) -> Option<String> {
+    let variant = Variant::from_toml_str(
+        "name = \"t\"\nphase_mode = \"control\"\n[learner]\nalgo = \"ppo\"\nn_envs = 1\nn_steps = 10\nminibatch_size = 10\n",
+    )
+    .unwrap();
+    let scenario = UavIrsConfig { horizon: 10, ..UavIrsConfig::single_user() };
+    let spec = |seed| airis::study::RunSpec {
+        variant: variant.clone(),
+        scenario_name: "s".into(),
+        scenario: scenario.clone(),
+        seed,
+        episodes: 1,
+    };
+    let dir = std::env::temp_dir().join(format!("airis-rerun-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let bar = indicatif::ProgressBar::hidden();
+    airis::study::run_one(&spec(1), &dir, &bar, None, Default::default()).unwrap();
+    let r = err(airis::study::run_one(&spec(seed), &dir, &bar, None, Default::default()));
+    std::fs::remove_dir_all(&dir).ok();
+    r
+}
+
 fn cases() -> Vec<Case> {
     let city = |f: fn(&mut CityConfig)| {
         let mut c = CityConfig::default();
@@ -230,6 +281,109 @@ fn cases() -> Vec<Case> {
                 err(env.restore(&s))
             }),
         ),
+        // Class 1: a run folder holds one run.
+        ("run folder of another seed", "`seed` is 1 there, 2 here", Box::new(|| rerun_with_seed(2))),
+        // Class 2: fields in range whose derived quantities overflow, and sizes.
+        ("mass 1e308", "hover power", Box::new(move || scen(|c| c.energy.mass_kg = 1e308))),
+        ("blade power 1e308", "episode energy", Box::new(move || scen(|c| c.energy.blade_profile_power_w = 1e308))),
+        ("tip speed 1e-200", "hover power", Box::new(move || scen(|c| c.energy.tip_speed_m_s = 1e-200))),
+        ("slot 1e-320", "slot energy", Box::new(move || scen(|c| c.slot_s = 1e-320))),
+        ("transmit power 1e308", "largest SNR", Box::new(move || scen(|c| c.channel.tx_power_w = 1e308))),
+        ("noise PSD -1e308 dBm/Hz", "noise power", Box::new(move || scen(|c| c.channel.noise_psd_dbm_hz = -1e308))),
+        ("city of 1e300 m", "size_x_m", Box::new(move || city(|c| c.size_x_m = 1e300))),
+        ("a billion buildings", "buildings_per_block", Box::new(move || city(|c| c.buildings_per_block = 1 << 30))),
+        (
+            "a thousand roads",
+            "road_x_m",
+            Box::new(move || city(|c| c.road_x_m = (0..1000).map(|i| i as f64 * 0.5).collect())),
+        ),
+        ("4096 x 4096 elements", "65536 elements", Box::new(move || chan(|c| (c.rows, c.cols) = (4096, 4096)))),
+        ("horizon usize::MAX", "horizon", Box::new(move || scen(|c| c.horizon = usize::MAX))),
+        ("PPO hidden 2^40", "hidden", Box::new(move || ppo(|c| c.hidden = vec![1 << 40]))),
+        ("PPO a million envs", "n_envs", Box::new(move || ppo(|c| c.n_envs = 1 << 20))),
+        (
+            "replay buffer of 1e8 x 100-wide transitions",
+            "buffer_size",
+            Box::new(|| {
+                let cfg = OffPolicyConfig {
+                    buffer_size: 100_000_000,
+                    total_steps: 100_000_000,
+                    ..OffPolicyConfig::pendulum()
+                };
+                let env = UavIrsEnv::new(UavIrsConfig {
+                    phase_mode: airis::env::PhaseMode::Learned,
+                    ..UavIrsConfig::single_user()
+                })
+                .unwrap();
+                err(airis::rl::OffPolicy::<_, airis::rl::Sac>::new(env, cfg))
+            }),
+        ),
+        (
+            "episodes x horizon overflow",
+            "episodes",
+            Box::new(|| {
+                let spec = airis::study::RunSpec {
+                    variant: airis::variants::get("ppo_pc").unwrap(),
+                    scenario_name: "s".into(),
+                    scenario: UavIrsConfig::single_user(),
+                    seed: 1,
+                    episodes: 922_337_203_685_477_581,
+                };
+                err(spec.learner_config())
+            }),
+        ),
+        (
+            "NECSA grid 1e9",
+            "necsa.grid_num",
+            Box::new(move || ppo(|c| c.necsa = Some(NecsaConfig { grid_num: 1 << 30, ..Default::default() }))),
+        ),
+        // Class 3: a checkpoint whose checksum was recomputed after an edit.
+        (
+            "checkpoint with a state of another length",
+            "another batch",
+            Box::new(|| edited_resume("len", |x| x["starts"] = serde_json::json!([true, false, true]))),
+        ),
+        (
+            "checkpoint with a counter past the budget",
+            "counters",
+            Box::new(|| edited_resume("ctr", |x| x["update"] = serde_json::json!(1_000_000))),
+        ),
+        (
+            "checkpoint with a NECSA trace of other lengths",
+            "NECSA trace",
+            Box::new(|| edited_resume("trace", |x| x["traces"][0]["rewards"] = serde_json::json!([1.0, 2.0]))),
+        ),
+        (
+            "checkpoint with a NaN normaliser",
+            "normaliser",
+            Box::new(|| edited_resume("nan", |x| x["obs_norm"]["stats"]["mean"] = serde_json::json!([0.0, 0.0]))),
+        ),
+        // Class 4: small inputs.
+        (
+            "--jobs 0",
+            "jobs",
+            Box::new(|| {
+                let opts = airis::study::RunOptions {
+                    out: std::env::temp_dir().join("airis-jobs0"),
+                    jobs: 0,
+                    shard: (0, 1),
+                    progress: false,
+                    checkpoint_every: 0,
+                    fresh: false,
+                };
+                err(airis::study::run_study(&[], &opts))
+            }),
+        ),
+        (
+            "buildings file with a short corner",
+            "buildings[0]",
+            Box::new(|| {
+                err(City::from_json_str(
+                    &CityConfig::default(),
+                    r#"{"buildings": [{"min": [0, 0], "max": [1, 1, 1]}]}"#,
+                ))
+            }),
+        ),
         (
             "pendulum snapshot past its time limit",
             "`t`",
@@ -247,7 +401,7 @@ fn cases() -> Vec<Case> {
 #[test]
 fn every_bad_input_gets_an_error_naming_its_field_and_none_panics() {
     let table = cases();
-    assert!(table.len() >= 30, "only {} cases", table.len());
+    assert!(table.len() >= 69, "only {} cases", table.len());
     let mut failures = Vec::new();
     for (name, needle, case) in &table {
         match std::panic::catch_unwind(std::panic::AssertUnwindSafe(case)) {

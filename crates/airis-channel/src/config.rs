@@ -7,6 +7,9 @@ use crate::pathloss::PathLoss;
 use crate::units::{SPEED_OF_LIGHT_M_S, dbm_to_w};
 use serde::{Deserialize, Serialize};
 
+/// The most IRS elements `M = rows x cols` a config may have.
+pub const MAX_ELEMENTS: usize = 65_536;
+
 /// Channel parameters. Defaults follow model.md.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -15,7 +18,8 @@ pub struct ChannelConfig {
     pub carrier_hz: f64,
     /// IRS element spacing l, in wavelengths (default 0.5).
     pub spacing_wavelengths: f64,
-    /// IRS rows M_r, along z (default 10).
+    /// IRS rows M_r, along z (default 10; 1 to 4096, and `rows x cols` at most
+    /// [`MAX_ELEMENTS`]).
     pub rows: usize,
     /// IRS columns M_c, along y (default 10).
     pub cols: usize,
@@ -71,6 +75,7 @@ impl ChannelConfig {
         pos("spacing_wavelengths", self.spacing_wavelengths)?;
         airis_validate::count_in("rows", self.rows, 1, 4096, "in 1..=4096")?;
         airis_validate::count_in("cols", self.cols, 1, 4096, "in 1..=4096")?;
+        airis_validate::count_in("rows", self.rows * self.cols, 1, MAX_ELEMENTS, "with cols, at most 65536 elements")?;
         self.pathloss.validate()?;
         self.fading.validate()?;
         pos("tx_power_w", self.tx_power_w)?;

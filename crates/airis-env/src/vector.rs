@@ -280,6 +280,9 @@ impl<E: Snapshot> VecEnv<E> {
         if s.obs.len() != n * self.obs_dim || s.obs.iter().any(|v| !v.is_finite()) {
             return Err(state_err("obs", format!("need {} finite values, got {}", n * self.obs_dim, s.obs.len())));
         }
+        if !self.metric_names.is_empty() && s.metric_names != self.metric_names {
+            return Err(state_err("metric_names", "written by an env with other info scalars"));
+        }
         let m = s.metric_names.len();
         if s.acc.iter().any(|a| a.sums.len() != m) {
             return Err(state_err("acc", format!("every accumulator needs {m} sums")));

@@ -25,6 +25,13 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
+/// The largest city side or flight ceiling, in metres (1000 km).
+pub const MAX_EXTENT_M: Real = 1e6;
+/// The most roads along one axis.
+pub const MAX_ROADS: usize = 256;
+/// The most buildings a city holds (drawn or loaded).
+pub const MAX_BUILDINGS: usize = 100_000;
+
 /// Parameters of a city: the area, the flight box, the street grid and how the
 /// buildings are drawn. Defaults follow model.md.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -104,6 +111,28 @@ impl CityConfig {
     pub fn validate(&self) -> Result<(), GeomError> {
         positive("size_x_m", self.size_x_m)?;
         positive("size_y_m", self.size_y_m)?;
+        for (field, v) in [("size_x_m", self.size_x_m), ("size_y_m", self.size_y_m), ("z_max_m", self.z_max_m)] {
+            if v > MAX_EXTENT_M {
+                return Err(GeomError::InvalidValue { field: field.into(), value: v, allowed: "at most 1e6 m" });
+            }
+        }
+        for (field, n) in [("road_x_m", self.road_x_m.len()), ("road_y_m", self.road_y_m.len())] {
+            if n > MAX_ROADS {
+                return Err(GeomError::InvalidValue {
+                    field: field.into(),
+                    value: n as Real,
+                    allowed: "at most 256 roads",
+                });
+            }
+        }
+        let blocks = (self.road_x_m.len() + 1) * (self.road_y_m.len() + 1);
+        if self.buildings_per_block.checked_mul(blocks).is_none_or(|n| n > MAX_BUILDINGS) {
+            return Err(GeomError::InvalidValue {
+                field: "buildings_per_block".into(),
+                value: self.buildings_per_block as Real,
+                allowed: "at most 100000 buildings in all (buildings_per_block x blocks)",
+            });
+        }
         non_negative("z_min_m", self.z_min_m)?;
         positive("z_max_m", self.z_max_m)?;
         if self.z_min_m > self.z_max_m {
@@ -261,6 +290,9 @@ impl City {
     /// (`seed`, heights, fill) are ignored.
     pub fn from_buildings(config: &CityConfig, buildings: Vec<Building>) -> Result<Self, GeomError> {
         config.validate()?;
+        if buildings.len() > MAX_BUILDINGS {
+            return Err(GeomError::File(format!("{} buildings: at most {MAX_BUILDINGS}", buildings.len())));
+        }
         let h = config.road_width_m / 2.0;
         for (index, b) in buildings.iter().enumerate() {
             b.check(index)?;

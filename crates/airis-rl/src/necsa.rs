@@ -101,6 +101,16 @@ impl NecsaConfig {
     pub fn validate(&self) -> Result<(), RlError> {
         at_least_one("necsa.grid_num", self.grid_num)?;
         at_least_one("necsa.step", self.step)?;
+        for (f, v, max) in [
+            ("necsa.grid_num", self.grid_num, 10_000),
+            ("necsa.step", self.step, 10_000),
+            ("necsa.max_patterns", self.max_patterns, 100_000_000),
+            ("necsa.proj_dim", self.proj_dim.unwrap_or(1), 4096),
+        ] {
+            if v > max {
+                return Err(cfg_err(f, v, format!("at most {max}")));
+            }
+        }
         finite("necsa.weight", self.weight)?;
         finite("necsa.low", self.low)?;
         finite("necsa.high", self.high)?;

@@ -40,6 +40,27 @@ use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
 use burn::tensor::{Device, Tensor};
 use serde::{Deserialize, Serialize};
 
+/// The widest hidden layer (and recurrent state) a config may ask for.
+pub const MAX_WIDTH: usize = 65_536;
+/// The most hidden layers.
+pub const MAX_LAYERS: usize = 16;
+/// The most env copies.
+pub const MAX_ENVS: usize = 4096;
+/// The most samples in one rollout (`n_envs x n_steps`).
+pub const MAX_ROLLOUT: usize = 100_000_000;
+
+/// Checks a list of hidden widths: 1 to [`MAX_LAYERS`] layers of 1 to [`MAX_WIDTH`].
+pub(crate) fn check_hidden(hidden: &[usize]) -> Result<(), RlError> {
+    if hidden.is_empty() || hidden.len() > MAX_LAYERS || hidden.iter().any(|w| *w == 0 || *w > MAX_WIDTH) {
+        return Err(cfg_err(
+            "hidden",
+            format!("{hidden:?}"),
+            format!("1 to {MAX_LAYERS} layers, each of width 1 to {MAX_WIDTH}"),
+        ));
+    }
+    Ok(())
+}
+
 /// PPO hyperparameters. Defaults follow CleanRL's `ppo_continuous_action`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -175,8 +196,24 @@ impl PpoConfig {
         non_negative("ent_coef", self.ent_coef)?;
         non_negative("vf_coef", self.vf_coef)?;
         finite("log_std_init", self.log_std_init)?;
-        if self.hidden.is_empty() || self.hidden.contains(&0) {
-            return Err(cfg_err("hidden", format!("{:?}", self.hidden), "at least one layer, each of width >= 1"));
+        check_hidden(&self.hidden)?;
+        for (f, v, max) in [
+            ("n_envs", self.n_envs, MAX_ENVS),
+            ("n_steps", self.n_steps, MAX_ROLLOUT),
+            ("epochs", self.epochs, 10_000),
+            ("rnn_hidden", self.rnn_hidden, MAX_WIDTH),
+            ("mogrifier_rounds", self.mogrifier_rounds, 64),
+        ] {
+            if v > max {
+                return Err(cfg_err(f, v, format!("at most {max}")));
+            }
+        }
+        if self.n_envs.checked_mul(self.n_steps).is_none_or(|b| b > MAX_ROLLOUT) {
+            return Err(cfg_err(
+                "n_steps",
+                self.n_steps,
+                format!("with n_envs, a rollout of at most {MAX_ROLLOUT} samples"),
+            ));
         }
         let batch = self.n_envs * self.n_steps;
         if self.minibatch_size > batch {

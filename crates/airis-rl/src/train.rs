@@ -473,14 +473,7 @@ impl<E: Snapshot> Trainer<E> {
         }
         let s: TrainerState<E::State> =
             serde_json::from_value(ck.extra).map_err(|e| bad(format!("trainer state: {e}")))?;
-        let n = t.ro.n_envs;
-        let hd = t.ro.hidden;
-        if s.h.len() != n * hd || s.c.len() != n * hd || s.starts.len() != n || s.traces.len() != n {
-            return Err(bad(format!("trainer state sized for another batch than {n} envs x {hd} hidden")));
-        }
-        if s.obs_norm.stats.mean.len() != t.ro.obs_dim || s.rew.ret.len() != n {
-            return Err(bad("normaliser state of another width".into()));
-        }
+        t.check_state(&s).map_err(bad)?;
         t.venv.restore(&s.venv)?;
         if let (Some(necsa), Some(ns)) = (&mut t.necsa, &s.necsa) {
             necsa.restore(ns)?;
@@ -496,10 +489,61 @@ impl<E: Snapshot> Trainer<E> {
         t.h = s.h;
         t.c = s.c;
         t.starts = s.starts;
-        if s.clip_counts.len() == n {
+        if s.clip_counts.len() == t.ro.n_envs {
             t.clip_counts = s.clip_counts;
         }
         Ok((t, s.user))
+    }
+
+    /// Checks a checkpoint's trainer state against this trainer's config: every
+    /// length, every counter against the budget, the normalisers' widths and values,
+    /// and each running episode's NECSA trace. A checksum only guards against
+    /// accidents; this guards the resume against a state of another shape.
+    fn check_state(&self, s: &TrainerState<E::State>) -> Result<(), String> {
+        let (n, hd, od, ad) = (self.ro.n_envs, self.ro.hidden, self.ro.obs_dim, self.ro.act_dim);
+        let cfg = &self.learner.cfg;
+        if s.h.len() != n * hd || s.c.len() != n * hd || s.starts.len() != n || s.traces.len() != n {
+            return Err(format!("trainer state sized for another batch than {n} envs x {hd} hidden"));
+        }
+        if !s.clip_counts.is_empty() && s.clip_counts.len() != n {
+            return Err(format!("clip_counts: {} entries, need {n}", s.clip_counts.len()));
+        }
+        if s.update > self.total_updates() || s.steps != s.update * n * cfg.n_steps {
+            return Err(format!(
+                "counters past the budget or inconsistent: update {} of {}, steps {} (need update x {})",
+                s.update,
+                self.total_updates(),
+                s.steps,
+                n * cfg.n_steps
+            ));
+        }
+        if s.log.updates.len() != s.update || s.log.episodes.len() > s.steps {
+            return Err(format!(
+                "log of {} updates and {} episodes for {} updates and {} steps",
+                s.log.updates.len(),
+                s.log.episodes.len(),
+                s.update,
+                s.steps
+            ));
+        }
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        let st = &s.obs_norm.stats;
+        if st.mean.len() != od || st.var.len() != od || !finite(&st.mean) || !finite(&st.var) {
+            return Err(format!("observation normaliser: need {od} finite means and variances"));
+        }
+        if s.rew.ret.len() != n || s.rew.stats.mean.len() != 1 || !finite(&s.rew.ret) {
+            return Err(format!("reward scaler: need {n} finite running returns"));
+        }
+        if s.h.iter().chain(&s.c).any(|v| !v.is_finite()) {
+            return Err("recurrent states: non-finite values".into());
+        }
+        for (e, tr) in s.traces.iter().enumerate() {
+            let k = tr.rewards.len();
+            if tr.obs.len() != k * od || tr.actions.len() != k * ad || tr.scale.len() != k || k > cfg.total_steps {
+                return Err(format!("NECSA trace of env {e}: {k} rewards, with obs/actions/scales of other lengths"));
+            }
+        }
+        Ok(())
     }
 }
 

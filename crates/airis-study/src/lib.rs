@@ -186,7 +186,11 @@ pub fn run_cli(def: &StudyDef, args: &StudyArgs) -> Result<PathBuf, StudyError> 
             return Err(crate::error::invalid(
                 "--episodes",
                 episodes,
-                format!("episodes x horizon at most {} env steps (scenario {name} has horizon {})", spec::MAX_RUN_STEPS, sc.horizon),
+                format!(
+                    "episodes x horizon at most {} env steps (scenario {name} has horizon {})",
+                    spec::MAX_RUN_STEPS,
+                    sc.horizon
+                ),
             ));
         }
     }

@@ -101,6 +101,15 @@ struct CsvLogger<'a> {
 impl Callback for CsvLogger<'_> {
     fn on_episode(&mut self, ep: &EpisodeLog, names: &[String]) -> Control {
         if self.written < self.target {
+            // A non-finite value never reaches the log: the run stops, naming it.
+            let bad = (!ep.ret.is_finite()).then(|| "return".to_string()).or_else(|| {
+                ep.metrics.iter().position(|m| !m.is_finite()).map(|i| names.get(i).cloned().unwrap_or_default())
+            });
+            if let Some(what) = bad {
+                let msg = format!("episode {}: non-finite `{what}`; nothing of it was written", ep.episode);
+                self.err = Some(std::io::Error::new(std::io::ErrorKind::InvalidData, msg));
+                return Control::Stop;
+            }
             let row = EpisodeRow::from_log(ep, names, self.penalty);
             if let Err(e) = row.write(&mut self.out).and_then(|_| self.out.flush()) {
                 self.err = Some(e);

@@ -33,6 +33,9 @@ pub const DEFAULT_USER_STARTS_M: [[f64; 2]; 8] = [
     [205.0, 505.0],
 ];
 
+/// The longest episode, in slots.
+pub const MAX_HORIZON: usize = 10_000_000;
+
 /// Most users a scenario may have.
 pub const MAX_USERS: usize = 8;
 
@@ -59,7 +62,8 @@ pub struct UavIrsConfig {
     pub max_displacement_m: f64,
     /// Slot length t_d, in seconds (default 1).
     pub slot_s: f64,
-    /// Episode length T, in slots, then truncation (default 300).
+    /// Episode length T, in slots, then truncation (default 300; at most
+    /// [`MAX_HORIZON`]).
     pub horizon: usize,
     /// Out-of-bounds penalty p_o, in reward units (default 0.04).
     pub penalty: f64,
@@ -176,11 +180,77 @@ impl UavIrsConfig {
         airis_validate::positive("slot_s", self.slot_s)?;
         airis_validate::non_negative("user_speed_m_s", self.user_speed_m_s)?;
         airis_validate::non_negative("penalty", self.penalty)?;
-        if self.horizon == 0 {
-            return Err(cfg_err("horizon", "0: must be at least 1 slot"));
+        if self.horizon == 0 || self.horizon > MAX_HORIZON {
+            return Err(cfg_err("horizon", format!("{}: must be 1 to {MAX_HORIZON} slots", self.horizon)));
         }
         if self.phase_mode == PhaseMode::Control && self.phase_control == PhaseControl::External {
             return Err(cfg_err("phase_control", "external needs phase_mode = \"learned\""));
+        }
+        self.check_derived()
+    }
+
+    /// The quantities the env derives from several fields, each of which may be in
+    /// range while their product overflows: the hover power, the power and slot
+    /// energy at the largest move and over a whole episode, the noise power, the
+    /// longest link's path loss and the largest SNR. A non-finite (or non-positive) one is an error naming the
+    /// fields it comes from.
+    pub fn check_derived(&self) -> Result<(), EnvError> {
+        let bad = |fields: &str, what: &str, v: f64| cfg_err(fields, format!("{what} = {v}: must be finite and > 0"));
+        let model = airis_energy::PropulsionModel::new(self.energy)?;
+        let hover = model.power_unchecked(0.0, 0.0);
+        if !(hover.is_finite() && hover > 0.0) {
+            return Err(bad("energy", "the hover power (W)", hover));
+        }
+        let v = self.max_displacement_m / self.slot_s;
+        for (vh, vv) in [(v, 0.0), (0.0, v), (v * std::f64::consts::FRAC_1_SQRT_2, v * std::f64::consts::FRAC_1_SQRT_2)]
+        {
+            let e = model.power_unchecked(vh, vv) * self.slot_s;
+            if !(e.is_finite() && e > 0.0) {
+                return Err(bad("energy, max_displacement_m, slot_s", "the slot energy at D_max (J)", e));
+            }
+            let episode = e * self.horizon as f64;
+            if !episode.is_finite() {
+                return Err(bad(
+                    "energy, max_displacement_m, slot_s, horizon",
+                    "the episode energy at D_max (J)",
+                    episode,
+                ));
+            }
+        }
+        let noise = self.channel.noise_w();
+        if !(noise.is_finite() && noise > 0.0) {
+            return Err(bad("channel.noise_psd_dbm_hz, channel.bandwidth_hz", "the noise power B sigma^2 (W)", noise));
+        }
+        // The longest link: the source or any corner of the flight box to the far corner.
+        let c = &self.city;
+        let span = [
+            c.size_x_m.max(self.source_m[0].abs()) + self.source_m[0].abs(),
+            c.size_y_m.max(self.source_m[1].abs()) + self.source_m[1].abs(),
+            c.z_max_m + self.source_m[2].abs(),
+        ];
+        let d_max = (span[0] * span[0] + span[1] * span[1] + span[2] * span[2]).sqrt();
+        let loss = self.channel.pathloss.loss_db(d_max, true, self.channel.carrier_hz).unwrap_or(0.0);
+        if !(d_max.is_finite() && loss.is_finite()) {
+            return Err(bad(
+                "city.size_x_m, city.size_y_m, city.z_max_m, source_m, channel.pathloss",
+                "the longest link's path loss (dB)",
+                loss,
+            ));
+        }
+        // The largest SNR: both hops at their shortest, every element aligned.
+        let a = airis_channel::ChannelModel::new(self.channel)?;
+        let mut link = a.link();
+        let near = airis_geom::Point3::new(0.0, 0.0, 0.0);
+        link.update_los(a.config(), a.upa(), &near, &airis_geom::Point3::new(1e-3, 0.0, 0.0));
+        let m = a.elements() as f64;
+        let snr = self.channel.tx_power_w * (link.amplitude() * link.amplitude() * m).powi(2) / noise;
+        let rate = a.rate_of_snr_bps(snr);
+        if !(snr.is_finite() && rate.is_finite()) {
+            return Err(bad(
+                "channel.tx_power_w, channel.rows, channel.cols, channel.pathloss, channel.noise_psd_dbm_hz",
+                "the largest SNR",
+                snr,
+            ));
         }
         Ok(())
     }

@@ -196,8 +196,15 @@ impl OffPolicyConfig {
         non_negative("exploration_noise", self.exploration_noise)?;
         non_negative("target_noise", self.target_noise)?;
         non_negative("noise_clip", self.noise_clip)?;
-        if self.hidden.is_empty() || self.hidden.contains(&0) {
-            return Err(cfg_err("hidden", format!("{:?}", self.hidden), "at least one layer, each of width >= 1"));
+        crate::ppo::check_hidden(&self.hidden)?;
+        for (f, v, max) in [
+            ("buffer_size", self.buffer_size, 100_000_000),
+            ("batch_size", self.batch_size, 1_000_000),
+            ("policy_delay", self.policy_delay, 1_000_000),
+        ] {
+            if v > max {
+                return Err(cfg_err(f, v, format!("at most {max}")));
+            }
         }
         Ok(())
     }

@@ -14,6 +14,9 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
+/// The largest replay buffer a learner allocates, in bytes (32 GiB).
+pub const MAX_BUFFER_BYTES: usize = 32 << 30;
+
 /// The off-policy checkpoint format version.
 pub const OFFPOLICY_FORMAT_VERSION: u32 = 1;
 
@@ -77,12 +80,21 @@ impl<E: Env, A: OffPolicyAlgorithm> OffPolicy<E, A> {
         cfg.validate()?;
         let mut venv = VecEnv::new(vec![env])?;
         let (od, ad) = (venv.observation_space().dim(), venv.action_space().dim());
+        let cap = cfg.buffer_size.min(cfg.total_steps.max(1));
+        let bytes = cap.saturating_mul(2 * od + ad + 2).saturating_mul(4);
+        if bytes > MAX_BUFFER_BYTES {
+            return Err(cfg_err(
+                "buffer_size",
+                cfg.buffer_size,
+                format!("a buffer of at most {} GiB for these widths ({bytes} bytes asked)", MAX_BUFFER_BYTES >> 30),
+            ));
+        }
         let dev = Devices { train: cfg.backend.train_device()?, inner: cfg.backend.device()? };
         let algo = A::new(&cfg, od, ad, &mut ChaCha8Rng::seed_from_u64(cfg.seed), &dev);
         let obs = venv.reset(cfg.seed).to_vec();
         let log = TrainLog { metric_names: venv.metric_names().to_vec(), ..Default::default() };
         Ok(Self {
-            buffer: ReplayBuffer::new(cfg.buffer_size.min(cfg.total_steps.max(1)), od, ad),
+            buffer: ReplayBuffer::new(cap, od, ad),
             batch: Batch::default(),
             rng: ChaCha8Rng::seed_from_u64(cfg.seed ^ 0x0ff),
             steps: 0,
