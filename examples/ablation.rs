@@ -5,7 +5,7 @@
 //!
 //! Quick default: `cargo run --release --example ablation`
 
-use airis::study::{StudyArgs, StudyDef, run_cli};
+use airis::study::{StudyArgs, run_cli};
 use clap::Parser;
 
 // mimalloc keeps freed tensor buffers for reuse (glibc unmaps and re-faults them).
@@ -18,17 +18,6 @@ fn main() -> std::process::ExitCode {
 
 fn run_main() -> Result<(), Box<dyn std::error::Error>> {
     let args = StudyArgs::parse();
-    let variants = airis::variants::many(&[
-        "ppo",
-        "ppo_lstm",
-        "ppo_gru",
-        "ppo_mogrifier",
-        "ppo_necsa",
-        "ppo_pc",
-        "ppo_pc_mogrifier",
-        "eppo",
-    ])?;
-    let def = StudyDef::single_user("ablation", variants, 100);
-    run_cli(&def, &args)?;
+    run_cli(&airis::studies::ablation()?, &args)?;
     Ok(())
 }

@@ -4,8 +4,7 @@
 //!
 //! Quick default: `cargo run --release --example multi_user`
 
-use airis::env::UavIrsConfig;
-use airis::study::{StudyArgs, StudyDef, run_cli};
+use airis::study::{StudyArgs, run_cli};
 use clap::Parser;
 
 // mimalloc keeps freed tensor buffers for reuse (glibc unmaps and re-faults them).
@@ -18,15 +17,6 @@ fn main() -> std::process::ExitCode {
 
 fn run_main() -> Result<(), Box<dyn std::error::Error>> {
     let args = StudyArgs::parse();
-    let scenarios = (2..=5)
-        .rev()
-        .map(|n| Ok((format!("{n}_users"), UavIrsConfig::multi_user(n)?)))
-        .collect::<Result<Vec<_>, airis::env::EnvError>>()?;
-    let variants = airis::variants::many(&["eppo", "ppo", "sac", "td3", "ddpg"])?;
-    // EPPO alone with 2 to 4 users; all five algorithms with 5.
-    let eppo = vec![variants[0].name.clone()];
-    let only = (2..=4).map(|n| (format!("{n}_users"), eppo.clone())).collect();
-    let def = StudyDef { name: "multi_user".into(), variants, scenarios, quick_episodes: 100, first_seed: 1, only };
-    run_cli(&def, &args)?;
+    run_cli(&airis::studies::multi_user()?, &args)?;
     Ok(())
 }

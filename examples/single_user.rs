@@ -5,7 +5,7 @@
 //! Quick default: `cargo run --release --example single_user`
 //! Paper budget:  `cargo run --release --example single_user -- --full --seeds 3`
 
-use airis::study::{StudyArgs, StudyDef, run_cli};
+use airis::study::{StudyArgs, run_cli};
 use clap::Parser;
 
 // mimalloc keeps freed tensor buffers for reuse (glibc unmaps and re-faults them).
@@ -18,8 +18,6 @@ fn main() -> std::process::ExitCode {
 
 fn run_main() -> Result<(), Box<dyn std::error::Error>> {
     let args = StudyArgs::parse();
-    let variants = airis::variants::many(&["eppo", "ppo", "ppo_pc", "ppo_necsa", "ddpg", "td3", "sac"])?;
-    let def = StudyDef::single_user("single_user", variants, 100);
-    run_cli(&def, &args)?;
+    run_cli(&airis::studies::single_user()?, &args)?;
     Ok(())
 }

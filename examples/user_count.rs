@@ -2,8 +2,7 @@
 //!
 //! Quick default: `cargo run --release --example user_count`
 
-use airis::env::UavIrsConfig;
-use airis::study::{StudyArgs, StudyDef, run_cli};
+use airis::study::{StudyArgs, run_cli};
 use clap::Parser;
 
 // mimalloc keeps freed tensor buffers for reuse (glibc unmaps and re-faults them).
@@ -16,17 +15,6 @@ fn main() -> std::process::ExitCode {
 
 fn run_main() -> Result<(), Box<dyn std::error::Error>> {
     let args = StudyArgs::parse();
-    let scenarios = (2..=5)
-        .map(|n| Ok((format!("{n}_users"), UavIrsConfig::multi_user(n)?)))
-        .collect::<Result<Vec<_>, airis::env::EnvError>>()?;
-    let def = StudyDef {
-        name: "user_count".into(),
-        variants: airis::variants::many(&["eppo"])?,
-        scenarios,
-        quick_episodes: 100,
-        first_seed: 1,
-        only: vec![],
-    };
-    run_cli(&def, &args)?;
+    run_cli(&airis::studies::user_count()?, &args)?;
     Ok(())
 }

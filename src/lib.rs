@@ -12,7 +12,8 @@
 //! - [`validate`] (airis-validate): the numeric and file-input checks every config shares.
 //!
 //! [`variants`] embeds the paper's algorithm variants (the files under `configs/`);
-//! [`trace`] writes an env's steps as JSON lines for cross-checks.
+//! [`trace`] writes an env's steps as JSON lines for cross-checks; [`studies`] defines
+//! the paper's studies.
 //!
 //! ```
 //! use airis::geom::{City, CityConfig};
@@ -30,6 +31,7 @@ pub use airis_rl as rl;
 pub use airis_study as study;
 pub use airis_validate as validate;
 
+pub mod studies;
 pub mod trace;
 
 pub mod variants {

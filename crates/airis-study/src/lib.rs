@@ -68,6 +68,10 @@ pub struct StudyArgs {
     /// study resumes mid-run.
     #[arg(long, default_value_t = 25)]
     pub checkpoint_every: usize,
+    /// After the study, export its finished runs to `DIR/<study>` as committed
+    /// results (compressed logs, configs, figures and summary; see [`export`]).
+    #[arg(long, value_name = "DIR")]
+    pub export: Option<PathBuf>,
     /// Retrain every run of this shard from scratch, replacing what its folder holds
     /// (without it, a folder that holds another run, e.g. another budget, is an error).
     #[arg(long)]
@@ -146,7 +150,8 @@ pub struct LoadedRun {
     pub dir: PathBuf,
 }
 
-/// Reads every finished run under `dir` (folders with `run.json` and `done.json`).
+/// Reads every finished run under `dir` (folders with `run.json` and `done.json`;
+/// the log is `episodes.csv` or, in committed results, `episodes.csv.gz`).
 pub fn load_runs(dir: &Path) -> Result<Vec<LoadedRun>, StudyError> {
     let mut out = Vec::new();
     let Ok(entries) = std::fs::read_dir(dir) else { return Ok(out) };
@@ -160,11 +165,39 @@ pub fn load_runs(dir: &Path) -> Result<Vec<LoadedRun>, StudyError> {
         };
         let spec: RunSpec = serde_json::from_str(&spec).map_err(|e| error::file_err(&p.join("run.json"), e))?;
         let done: RunDone = serde_json::from_str(&done).map_err(|e| error::file_err(&p.join("done.json"), e))?;
-        let rows =
-            EpisodeRow::read_all(&p.join("episodes.csv")).map_err(|e| error::file_err(&p.join("episodes.csv"), e))?;
+        let csv = [p.join("episodes.csv"), p.join("episodes.csv.gz")].into_iter().find(|c| c.exists());
+        let csv = csv.unwrap_or_else(|| p.join("episodes.csv"));
+        let rows = EpisodeRow::read_all(&csv).map_err(|e| error::file_err(&csv, e))?;
         out.push(LoadedRun { spec, done, rows, dir: p });
     }
     Ok(out)
+}
+
+/// Copies every finished run under `from` to `to` as committed results: per run
+/// `run.json`, `variant.toml`, `scenario.toml`, `done.json`, `trajectory.csv` and
+/// the log compressed as `episodes.csv.gz`; then draws the figures and the summary
+/// there. Unfinished runs are left out. Returns the number of runs exported.
+pub fn export(def: &StudyDef, from: &Path, to: &Path) -> Result<usize, StudyError> {
+    let runs = load_runs(from)?;
+    folder::refuse_symlink(to)?;
+    std::fs::create_dir_all(to).map_err(|e| error::file_err(to, e))?;
+    for r in &runs {
+        let name = r.dir.file_name().map(PathBuf::from).unwrap_or_default();
+        let dst = to.join(&name);
+        folder::refuse_symlink(&dst)?;
+        std::fs::create_dir_all(&dst).map_err(|e| error::file_err(&dst, e))?;
+        for f in ["run.json", "variant.toml", "scenario.toml", "done.json", "trajectory.csv"] {
+            let (a, b) = (r.dir.join(f), dst.join(f));
+            folder::refuse_symlink(&b)?;
+            std::fs::copy(&a, &b).map_err(|e| error::file_err(&a, e))?;
+        }
+        let csv = log::read_text(&r.dir.join("episodes.csv")).map_err(|e| error::file_err(&r.dir, e))?;
+        let gz = dst.join("episodes.csv.gz");
+        folder::refuse_symlink(&gz)?;
+        log::write_gz(&gz, &csv).map_err(|e| error::file_err(&gz, e))?;
+    }
+    report(def, to)?;
+    Ok(runs.len())
 }
 
 /// Runs a study from the command line: trains the missing runs of this shard, then
@@ -221,6 +254,10 @@ pub fn run_cli(def: &StudyDef, args: &StudyArgs) -> Result<PathBuf, StudyError> 
         );
     }
     report(def, &dir)?;
+    if let Some(to) = &args.export {
+        let n = export(def, &dir, &to.join(&def.name))?;
+        println!("exported {n} finished runs to {}", to.join(&def.name).display());
+    }
     Ok(dir)
 }
 
@@ -278,15 +315,14 @@ fn plot_err(fig: &Path) -> impl Fn(String) -> StudyError + '_ {
     move |e| StudyError::File { path: fig.display().to_string(), reason: e }
 }
 
-/// One scenario's figures (the curves, each user's rate, the trajectories) and its
-/// summary section.
+/// One scenario's figures (the curves, each user's rate, the trajectories).
 fn scenario_report(
     def: &StudyDef,
     (sname, scfg): (&str, &UavIrsConfig),
     groups: &[Group<'_>],
     fig: &Path,
     window: usize,
-) -> Result<String, StudyError> {
+) -> Result<(), StudyError> {
     let tag = slug(sname);
     let title = |what: &str| format!("{} ({sname}): {what}", def.name);
     for (c, _) in &CURVES {
@@ -321,6 +357,11 @@ fn scenario_report(
     let (area, source) = ((cc.size_x_m, cc.size_y_m), scfg.source_m);
     plot::trajectory_3d(&path, &title("evaluation trajectories"), env.city().buildings(), area, source, &trajs)
         .map_err(plot_err(fig))?;
+    Ok(())
+}
+
+/// One scenario's summary section.
+fn scenario_summary(sname: &str, groups: &[Group<'_>]) -> String {
     let inputs: Vec<summary::SummaryInput> = groups
         .iter()
         .map(|(name, rs)| summary::SummaryInput {
@@ -329,7 +370,27 @@ fn scenario_report(
             wall_s: rs.iter().map(|r| r.done.wall_s).collect(),
         })
         .collect();
-    Ok(format!("## {sname}\n\n{}\n", summary::table(&inputs, 100)))
+    format!("## {sname}\n\n{}\n", summary::table(&inputs, 100))
+}
+
+/// The runs of scenario `si`, one group per variant.
+fn in_scenario<'a>(groups: &BTreeMap<(usize, usize), Vec<&'a LoadedRun>>, si: usize) -> Vec<Group<'a>> {
+    groups.iter().filter(|((s, _), _)| *s == si).map(|(_, v)| (v[0].spec.variant.name.clone(), v.clone())).collect()
+}
+
+/// The study's `summary.md`: per scenario, the table of final-100-episode means over
+/// seeds. It depends only on the run folders' logs and `done.json`, so committed
+/// results can be checked against it ([`report`] writes it).
+pub fn summary_markdown(def: &StudyDef, runs: &[LoadedRun]) -> String {
+    let groups = group_runs(def, runs);
+    let mut md = format!("# {}\n\nFinal-{}-episode mean ± std over seeds (std across seeds).\n\n", def.name, 100);
+    for (si, (sname, _)) in def.scenarios.iter().enumerate() {
+        let in_sc = in_scenario(&groups, si);
+        if !in_sc.is_empty() {
+            md.push_str(&scenario_summary(sname, &in_sc));
+        }
+    }
+    md
 }
 
 /// Draws the standard figures and the summary of a study folder.
@@ -343,14 +404,10 @@ pub fn report(def: &StudyDef, dir: &Path) -> Result<(), StudyError> {
     std::fs::create_dir_all(&fig).map_err(|e| error::file_err(&fig, e))?;
     let groups = group_runs(def, &runs);
     let window = (runs.iter().map(|r| r.rows.len()).max().unwrap_or(10) / 20).clamp(1, 100);
-    let mut md = format!("# {}\n\nFinal-{}-episode mean ± std over seeds (std across seeds).\n\n", def.name, 100);
-    let in_scenario = |si: usize| -> Vec<Group<'_>> {
-        groups.iter().filter(|((s, _), _)| *s == si).map(|(_, v)| (v[0].spec.variant.name.clone(), v.clone())).collect()
-    };
     for (si, (sname, scfg)) in def.scenarios.iter().enumerate() {
-        let in_sc = in_scenario(si);
+        let in_sc = in_scenario(&groups, si);
         if !in_sc.is_empty() {
-            md.push_str(&scenario_report(def, (sname, scfg), &in_sc, &fig, window)?);
+            scenario_report(def, (sname, scfg), &in_sc, &fig, window)?;
         }
     }
     // One variant over several scenarios (IRS sizes, user counts): the scenarios side by side.
@@ -360,7 +417,9 @@ pub fn report(def: &StudyDef, dir: &Path) -> Result<(), StudyError> {
             .scenarios
             .iter()
             .enumerate()
-            .filter_map(|(si, (sname, _))| in_scenario(si).into_iter().next().map(|(_, rs)| (sname.clone(), rs)))
+            .filter_map(|(si, (sname, _))| {
+                in_scenario(&groups, si).into_iter().next().map(|(_, rs)| (sname.clone(), rs))
+            })
             .collect();
         for (c, _) in CURVES.iter().filter(|(_, a)| *a) {
             let title = format!("{}: {vname} {} across scenarios", def.name, c.what);
@@ -368,6 +427,7 @@ pub fn report(def: &StudyDef, dir: &Path) -> Result<(), StudyError> {
             plot::curves(&path, &title, c.unit, &series(&across, c.metric), window).map_err(plot_err(&fig))?;
         }
     }
+    let md = summary_markdown(def, &runs);
     let p = dir.join("summary.md");
     folder::refuse_symlink(&p)?;
     std::fs::write(&p, &md).map_err(|e| error::file_err(&p, e))?;

@@ -101,8 +101,10 @@ impl EpisodeRow {
     /// Reads an `episodes.csv`: the columns of [`FIXED_COLUMNS`] by name (files
     /// written before the action columns existed read them as NaN), then one
     /// `rate_u{k}_mbps` column per user.
+    ///
+    /// A path ending in `.gz` is read through gzip ([`read_text`]).
     pub fn read_all(path: &Path) -> Result<Vec<Self>, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
+        let text = read_text(path)?;
         let mut lines = text.lines().enumerate();
         let header: Vec<&str> = lines.next().map(|(_, h)| h.split(',').collect()).unwrap_or_default();
         let col = |name: &str| header.iter().position(|h| *h == name);
@@ -216,7 +218,7 @@ pub fn write_trajectory(path: &Path, rows: &[TrajectoryRow]) -> std::io::Result<
 
 /// Reads a trajectory CSV back.
 pub fn read_trajectory(path: &Path) -> Result<Vec<TrajectoryRow>, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
+    let text = read_text(path)?;
     let mut rows = Vec::new();
     for (n, line) in text.lines().enumerate().skip(1) {
         let v: Result<Vec<f64>, _> = line.split(',').map(str::parse::<f64>).collect();
@@ -235,4 +237,25 @@ pub fn read_trajectory(path: &Path) -> Result<Vec<TrajectoryRow>, String> {
         });
     }
     Ok(rows)
+}
+
+/// Reads a text file, decompressing it if its name ends in `.gz`.
+pub fn read_text(path: &Path) -> Result<String, String> {
+    let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
+    if path.extension().is_some_and(|e| e == "gz") {
+        let mut text = String::new();
+        std::io::Read::read_to_string(&mut flate2::read::GzDecoder::new(&bytes[..]), &mut text)
+            .map_err(|e| format!("gzip: {e}"))?;
+        Ok(text)
+    } else {
+        String::from_utf8(bytes).map_err(|e| e.to_string())
+    }
+}
+
+/// Writes `text` gzip-compressed (best compression) to `path`.
+pub fn write_gz(path: &Path, text: &str) -> std::io::Result<()> {
+    let file = std::fs::File::create(path)?;
+    let mut gz = flate2::write::GzEncoder::new(file, flate2::Compression::best());
+    gz.write_all(text.as_bytes())?;
+    gz.finish()?.sync_all()
 }
