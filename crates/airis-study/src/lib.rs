@@ -370,7 +370,11 @@ fn scenario_summary(sname: &str, groups: &[Group<'_>]) -> String {
             wall_s: rs.iter().map(|r| r.done.wall_s).collect(),
         })
         .collect();
-    format!("## {sname}\n\n{}\n", summary::table(&inputs, 100))
+    format!(
+        "## {sname}\n\n{}\nMeans and 95% intervals over seeds (Student's t), final 100 episodes:\n\n{}\n",
+        summary::table(&inputs, 100),
+        summary::ci_table(&inputs, 100)
+    )
 }
 
 /// The runs of scenario `si`, one group per variant.

@@ -107,3 +107,108 @@ pub fn table(inputs: &[SummaryInput], last: usize) -> String {
     }
     s
 }
+
+/// Student's t quantile `t_{0.975, df}` for a two-sided 95% interval (df 1 to 30,
+/// then the normal 1.96).
+fn t975(df: usize) -> f64 {
+    const T: [f64; 30] = [
+        12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160, 2.145, 2.131,
+        2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042,
+    ];
+    if df == 0 { f64::NAN } else { T.get(df - 1).copied().unwrap_or(1.96) }
+}
+
+/// The mean of `v` and the half-width of its 95% interval over seeds (Student's t
+/// with `n - 1` degrees of freedom and the sample standard deviation; NaN for one
+/// seed).
+///
+/// ```
+/// let (m, h) = airis_study::summary::mean_ci95(&[1.0, 2.0, 3.0]);
+/// assert_eq!(m, 2.0);
+/// assert!((h - 4.303 / 3f64.sqrt()).abs() < 1e-12); // sd 1, n 3
+/// ```
+pub fn mean_ci95(v: &[f64]) -> (f64, f64) {
+    let n = v.len();
+    let m = v.iter().sum::<f64>() / n.max(1) as f64;
+    if n < 2 {
+        return (m, f64::NAN);
+    }
+    let sd = (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt();
+    (m, t975(n - 1) * sd / (n as f64).sqrt())
+}
+
+/// The first episode at which the trailing `window`-episode mean return reaches
+/// `frac` of its final level (the mean of the last `window` episodes); `None` when
+/// the final level is not positive or the run is shorter than a window.
+///
+/// ```
+/// use airis_study::summary::level_episode;
+/// let r: Vec<f64> = (0..300).map(|e| (e as f64 / 10.0).min(10.0)).collect();
+/// // Window 10: the trailing mean first reaches 9 at episode 95 (mean of 8.6..=9.5).
+/// assert_eq!(level_episode(&r, 10, 0.9), Some(95));
+/// ```
+pub fn level_episode(returns: &[f64], window: usize, frac: f64) -> Option<usize> {
+    let w = window.max(1);
+    if returns.len() < w {
+        return None;
+    }
+    let mean = |s: &[f64]| s.iter().sum::<f64>() / s.len() as f64;
+    let level = frac * mean(&returns[returns.len() - w..]);
+    if level <= 0.0 {
+        return None;
+    }
+    (w - 1..returns.len()).find(|&e| mean(&returns[e + 1 - w..=e]) >= level)
+}
+
+/// The verdict statistics per variant: each seed's mean over its last `last`
+/// episodes, as the mean and 95% interval over seeds, for the return, the rate, the
+/// energy per slot and the violations; then the first episode at which the
+/// 50-episode smoothed return reaches 90% of its final level (mean and interval over
+/// the seeds that have one, and how many do).
+pub fn ci_table(inputs: &[SummaryInput], last: usize) -> String {
+    let metrics: [Metric; 4] = [
+        ("return", |r| r.ret),
+        ("rate (Mbit/s)", |r| r.rate_mbps),
+        ("energy (J/slot)", |r| r.energy_per_slot_j()),
+        ("violations/episode", |r| r.violations),
+    ];
+    let mut s = String::from("| variant | seeds |");
+    for (m, _) in &metrics {
+        s.push_str(&format!(" {m} [95% CI] |"));
+    }
+    s.push_str(" episode at 90% of the final return [95% CI] (seeds) |\n|---|---|");
+    for _ in 0..=metrics.len() {
+        s.push_str("---|");
+    }
+    s.push('\n');
+    let ci = |v: &[f64], p: usize| {
+        let (m, h) = mean_ci95(v);
+        format!("{m:.p$} [{:.p$}, {:.p$}]", m - h, m + h)
+    };
+    for inp in inputs {
+        s.push_str(&format!("| {} | {} |", inp.name, inp.seeds.len()));
+        for (_, f) in &metrics {
+            let per_seed: Vec<f64> = inp
+                .seeds
+                .iter()
+                .map(|rows| {
+                    let tail = &rows[rows.len().saturating_sub(last)..];
+                    tail.iter().map(f).sum::<f64>() / tail.len().max(1) as f64
+                })
+                .collect();
+            s.push_str(&format!(" {} |", ci(&per_seed, 3)));
+        }
+        let conv: Vec<f64> = inp
+            .seeds
+            .iter()
+            .filter_map(|rows| level_episode(&rows.iter().map(|r| r.ret).collect::<Vec<_>>(), 50, 0.9))
+            .map(|e| e as f64)
+            .collect();
+        if conv.is_empty() {
+            s.push_str(" - (0) |\n");
+        } else {
+            s.push_str(&format!(" {} ({}) |\n", ci(&conv, 0), conv.len()));
+        }
+    }
+    s
+}
