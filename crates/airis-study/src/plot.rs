@@ -98,15 +98,20 @@ pub fn curves(path: &Path, title: &str, y_label: &str, series: &[Series], window
         .build_cartesian_2d(0f64..(n - 1) as f64, (lo - pad)..(hi + pad))
         .map_err(draw_err)?;
     chart.configure_mesh().x_desc("episode").y_desc(y_label).draw().map_err(draw_err)?;
+    // At most about 600 points per curve: the curves are smoothed over `window`
+    // episodes already, and a 3000-episode SVG stays small.
+    let stride = n.div_ceil(600).max(1);
+    let keep = |i: &usize| i % stride == 0 || *i + 1 == n;
     for (k, (s, (m, sd))) in series.iter().zip(&stats).enumerate() {
         let c = COLORS[k % COLORS.len()];
+        let idx: Vec<usize> = (0..m.len()).filter(|i| keep(i) || *i + 1 == m.len()).collect();
         if s.seeds.len() > 1 {
-            let mut poly: Vec<(f64, f64)> = m.iter().zip(sd).enumerate().map(|(i, (a, b))| (i as f64, a + b)).collect();
-            poly.extend(m.iter().zip(sd).enumerate().rev().map(|(i, (a, b))| (i as f64, a - b)));
+            let mut poly: Vec<(f64, f64)> = idx.iter().map(|&i| (i as f64, m[i] + sd[i])).collect();
+            poly.extend(idx.iter().rev().map(|&i| (i as f64, m[i] - sd[i])));
             chart.draw_series(std::iter::once(Polygon::new(poly, c.mix(0.18).filled()))).map_err(draw_err)?;
         }
         chart
-            .draw_series(LineSeries::new(m.iter().enumerate().map(|(i, v)| (i as f64, *v)), c.stroke_width(2)))
+            .draw_series(LineSeries::new(idx.iter().map(|&i| (i as f64, m[i])), c.stroke_width(2)))
             .map_err(draw_err)?
             .label(format!("{} ({} seed{})", s.name, s.seeds.len(), if s.seeds.len() == 1 { "" } else { "s" }))
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
