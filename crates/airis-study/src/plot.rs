@@ -101,7 +101,7 @@ pub fn curves(path: &Path, title: &str, y_label: &str, series: &[Series], window
     // At most about 600 points per curve: the curves are smoothed over `window`
     // episodes already, and a 3000-episode SVG stays small.
     let stride = n.div_ceil(600).max(1);
-    let keep = |i: &usize| i % stride == 0 || *i + 1 == n;
+    let keep = |i: &usize| i.is_multiple_of(stride) || *i + 1 == n;
     for (k, (s, (m, sd))) in series.iter().zip(&stats).enumerate() {
         let c = COLORS[k % COLORS.len()];
         let idx: Vec<usize> = (0..m.len()).filter(|i| keep(i) || *i + 1 == m.len()).collect();

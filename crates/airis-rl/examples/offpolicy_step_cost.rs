@@ -1,0 +1,67 @@
+//! Benchmark: the per-env-step cost of DDPG, TD3 and SAC at the paper's sizes: the
+//! single-user UAV-IRS task with learned phases (observation 5, action 103), 64 x 64
+//! networks, batch 64, one gradient step per env step. Each algorithm first fills
+//! its buffer for `--warmup` random steps, then `--steps` timed steps follow; the
+//! median of `--repeats` timings is printed in ms per env step, with the time per
+//! 100 episodes of 300 slots.
+//!
+//! Run: `cargo run --release -p airis-rl --example offpolicy_step_cost -- [--steps 3000] [--repeats 3]`
+
+use airis_env::{PhaseMode, UavIrsConfig, UavIrsEnv};
+use airis_rl::{Ddpg, NoCallback, OffPolicy, OffPolicyAlgorithm, OffPolicyConfig, Sac, Td3};
+use clap::Parser;
+use std::time::Instant;
+
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
+/// Per-step cost of the off-policy learners at 64 x 64, batch 64.
+#[derive(Debug, Parser)]
+struct Args {
+    /// Timed env steps (each with one gradient step).
+    #[arg(long, default_value_t = 3000)]
+    steps: usize,
+    /// Random warm-up steps before the timed ones.
+    #[arg(long, default_value_t = 1000)]
+    warmup: usize,
+    /// Timings per algorithm; the median is printed.
+    #[arg(long, default_value_t = 3)]
+    repeats: usize,
+}
+
+fn cost<A: OffPolicyAlgorithm>(args: &Args) -> Result<f64, Box<dyn std::error::Error>> {
+    let mut times = Vec::new();
+    for r in 0..args.repeats.max(1) {
+        let cfg = OffPolicyConfig {
+            seed: 1 + r as u64,
+            total_steps: args.warmup + args.steps,
+            learning_starts: args.warmup,
+            buffer_size: 200_000,
+            batch_size: 64,
+            hidden: vec![64, 64],
+            actor_lr: 3e-4,
+            critic_lr: 3e-4,
+            gamma: 0.99,
+            steps_per_iteration: args.warmup,
+            ..OffPolicyConfig::pendulum()
+        };
+        let env = UavIrsEnv::new(UavIrsConfig { phase_mode: PhaseMode::Learned, ..UavIrsConfig::single_user() })?;
+        let mut l = OffPolicy::<_, A>::new(env, cfg)?;
+        l.iterate(&mut NoCallback)?; // the warm-up
+        let t0 = Instant::now();
+        l.run(&mut NoCallback)?;
+        times.push(t0.elapsed().as_secs_f64() * 1e3 / args.steps as f64);
+    }
+    times.sort_by(f64::total_cmp);
+    Ok(times[times.len() / 2])
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args = Args::parse();
+    println!("| algorithm | ms per env step (median of {}) | s per 100 episodes of 300 slots |", args.repeats);
+    println!("|---|---|---|");
+    for (name, ms) in [("SAC", cost::<Sac>(&args)?), ("TD3", cost::<Td3>(&args)?), ("DDPG", cost::<Ddpg>(&args)?)] {
+        println!("| {name} | {ms:.3} | {:.1} |", ms * 300.0 * 100.0 / 1e3);
+    }
+    Ok(())
+}
