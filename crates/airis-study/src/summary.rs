@@ -50,6 +50,17 @@ pub fn convergence_episode(returns: &[f64], window: usize) -> Option<usize> {
     (w - 1..returns.len()).find(|&e| mean(&returns[e + 1 - w..=e]) >= level)
 }
 
+/// Each seed's mean of `f` over its last `last` episodes.
+fn tail_means(seeds: &[Vec<EpisodeRow>], last: usize, f: fn(&EpisodeRow) -> f64) -> Vec<f64> {
+    seeds
+        .iter()
+        .map(|rows| {
+            let tail = &rows[rows.len().saturating_sub(last)..];
+            tail.iter().map(f).sum::<f64>() / tail.len().max(1) as f64
+        })
+        .collect()
+}
+
 /// The table: for each variant, over seeds, the mean of each metric over each
 /// seed's last `last` episodes, as `mean ± std` (std across seeds), then the
 /// [`convergence_episode`] of the return (window 50; `-` when a seed has none).
@@ -77,14 +88,7 @@ pub fn table(inputs: &[SummaryInput], last: usize) -> String {
         let eps = inp.seeds.iter().map(Vec::len).min().unwrap_or(0);
         s.push_str(&format!("| {} | {} | {} |", inp.name, inp.seeds.len(), eps));
         for (_, f) in &metrics {
-            let per_seed: Vec<f64> = inp
-                .seeds
-                .iter()
-                .map(|rows| {
-                    let tail = &rows[rows.len().saturating_sub(last)..];
-                    tail.iter().map(f).sum::<f64>() / tail.len().max(1) as f64
-                })
-                .collect();
+            let per_seed = tail_means(&inp.seeds, last, *f);
             let (m, sd) = mean_std(&per_seed);
             s.push_str(&format!(" {m:.4} ± {sd:.4} |"));
         }
@@ -188,14 +192,7 @@ pub fn ci_table(inputs: &[SummaryInput], last: usize) -> String {
     for inp in inputs {
         s.push_str(&format!("| {} | {} |", inp.name, inp.seeds.len()));
         for (_, f) in &metrics {
-            let per_seed: Vec<f64> = inp
-                .seeds
-                .iter()
-                .map(|rows| {
-                    let tail = &rows[rows.len().saturating_sub(last)..];
-                    tail.iter().map(f).sum::<f64>() / tail.len().max(1) as f64
-                })
-                .collect();
+            let per_seed = tail_means(&inp.seeds, last, *f);
             s.push_str(&format!(" {} |", ci(&per_seed, 3)));
         }
         let conv: Vec<f64> = inp
