@@ -1,0 +1,55 @@
+"""airis for Python: the UAV-IRS mmWave envs of the EPPO paper, in Rust.
+
+- :class:`UavIrsEnv`, :class:`PendulumEnv`: ``gymnasium.Env`` classes.
+- :class:`UavIrsVectorEnv`, :class:`PendulumVectorEnv`: native
+  ``gymnasium.vector.VectorEnv`` classes that step N copies in Rust.
+- :mod:`airis.physics`: the channel and energy models on numpy arrays.
+
+Registered on import (``gymnasium.make`` and ``gymnasium.make_vec``):
+
+- ``airis/UavIrs-v0``: one user, phase control (the paper's EPPO setting);
+- ``airis/UavIrsMulti-v0``: three users, phase control;
+- ``airis/UavIrsLearned-v0``: one user, learned phases (action 3 + M);
+- ``airis/Pendulum-v1``: airis's port of Pendulum-v1.
+
+Keyword arguments of ``gymnasium.make`` go to the env as config overrides, e.g.
+``gymnasium.make("airis/UavIrs-v0", horizon=100)``.
+"""
+
+from __future__ import annotations
+
+import gymnasium as _gym
+
+from . import physics
+from ._airis import __version__
+from .envs import PendulumEnv, UavIrsEnv
+from .vector import PendulumVectorEnv, UavIrsVectorEnv
+
+__all__ = ["UavIrsEnv", "PendulumEnv", "UavIrsVectorEnv", "PendulumVectorEnv", "physics", "__version__", "ENV_IDS"]
+
+#: The ids registered on import, with the env keyword arguments they stand for.
+ENV_IDS = {
+    "airis/UavIrs-v0": {},
+    "airis/UavIrsMulti-v0": {"users": 3},
+    "airis/UavIrsLearned-v0": {"phase_mode": "learned"},
+}
+
+
+def _register() -> None:
+    for env_id, kwargs in ENV_IDS.items():
+        if env_id not in _gym.registry:
+            _gym.register(
+                id=env_id,
+                entry_point="airis.envs:UavIrsEnv",
+                vector_entry_point="airis.vector:UavIrsVectorEnv",
+                kwargs=dict(kwargs),
+            )
+    if "airis/Pendulum-v1" not in _gym.registry:
+        _gym.register(
+            id="airis/Pendulum-v1",
+            entry_point="airis.envs:PendulumEnv",
+            vector_entry_point="airis.vector:PendulumVectorEnv",
+        )
+
+
+_register()

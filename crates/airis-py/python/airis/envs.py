@@ -1,0 +1,114 @@
+"""The airis envs as :class:`gymnasium.Env` classes.
+
+Both wrap :class:`airis._airis.EnvCore`, the Rust env itself: the same seed gives
+the same trajectory as the Rust ``trace`` example, bit for bit. Observations and
+actions are ``float64`` Box spaces, as in Rust.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Optional
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from . import _airis
+from ._config import split_config
+
+_MAX_SEED = 2**64 - 1
+
+
+def _seed_arg(seed: Optional[int]) -> Optional[int]:
+    if seed is None:
+        return None
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
+        raise ValueError(f"seed: {seed!r}: must be None or an integer from 0 to 2**64 - 1")
+    seed = int(seed)
+    if not 0 <= seed <= _MAX_SEED:
+        raise ValueError(f"seed: {seed}: must be from 0 to 2**64 - 1")
+    return seed
+
+
+def _box(bounds) -> spaces.Box:
+    low, high = bounds
+    return spaces.Box(low=low, high=high, dtype=np.float64)
+
+
+class _CoreEnv(gym.Env):
+    """A Gymnasium env over one native core."""
+
+    metadata = {"render_modes": []}
+
+    def __init__(self, core: "_airis.EnvCore") -> None:
+        self._core = core
+        self.observation_space = _box(core.observation_bounds())
+        self.action_space = _box(core.action_bounds())
+
+    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+        """Starts an episode: ``seed`` reseeds the env's RNG, ``None`` continues its
+        stream (the first reset without a seed uses seed 0's stream, as in Rust)."""
+        seed = _seed_arg(seed)
+        super().reset(seed=seed)
+        if options:
+            raise ValueError(f"options: {sorted(options)}: this env takes no reset options")
+        return self._core.reset(seed)
+
+    def step(self, action):
+        """Applies ``action``; entries outside the box are clipped, NaN or a wrong
+        length raise ``ValueError``."""
+        return self._core.step(np.asarray(action, dtype=np.float64))
+
+
+class UavIrsEnv(_CoreEnv):
+    """The UAV-IRS MDP of the EPPO paper (``airis_env::UavIrsEnv``).
+
+    ``config``: ``None`` (the paper's single-user scenario), a path to a TOML or JSON
+    scenario file, or a dict with the fields of the Rust ``UavIrsConfig``.
+    Keyword ``overrides`` are merged on top (nested dicts key by key); ``users=n``
+    starts from ``n`` users at the default starts. For example
+    ``UavIrsEnv(users=3, phase_mode="learned", channel={"rows": 4, "cols": 4})``.
+
+    The observation is the UAV's (x, y, z) and each user's (x, y), scaled to
+    [-1, 1] by the flight box. The action is the displacement in [-1, 1]^3 (times
+    ``max_displacement_m``), followed in learned-phase mode by M phases in [-1, 1]
+    (times pi). The reward is Jain's index times the sum rate over the energy, in
+    Mbit/s per joule, less the out-of-box penalty. Info: ``rates_mbps`` (per user),
+    ``rate_sum_mbps``, ``energy_j``, ``violation``, ``full_move``, ``speed_m_s``,
+    ``fairness``, ``rate_term``, ``user_los``, ``source_los``, ``uav_m``,
+    ``users_m`` and ``t``.
+    """
+
+    def __init__(self, config: Any = None, render_mode: Optional[str] = None, **overrides: Any) -> None:
+        if render_mode is not None:
+            raise ValueError(f"render_mode: {render_mode!r}: this env does not render")
+        path, users, config_json, overrides_json = split_config(config, overrides)
+        super().__init__(_airis.EnvCore("uav_irs", path, users, config_json, overrides_json))
+
+    @property
+    def config(self) -> dict:
+        """The scenario, every field, as a dict (as the Rust ``UavIrsConfig``)."""
+        import json
+
+        return json.loads(self._core.config_json())
+
+
+class PendulumEnv(_CoreEnv):
+    """airis's port of Gymnasium's Pendulum-v1 (``airis_env::Pendulum``), to check the
+    binding against Gymnasium's own. Its state can be set, as Gymnasium's
+    ``env.unwrapped.state``, through :attr:`state`."""
+
+    def __init__(self, render_mode: Optional[str] = None) -> None:
+        if render_mode is not None:
+            raise ValueError(f"render_mode: {render_mode!r}: this env does not render")
+        super().__init__(_airis.EnvCore("pendulum"))
+
+    @property
+    def state(self) -> np.ndarray:
+        """``(theta, theta_dot)`` in rad and rad/s."""
+        return np.array(self._core.pendulum_state())
+
+    @state.setter
+    def state(self, value) -> None:
+        theta, theta_dot = (float(v) for v in value)
+        self._core.set_pendulum_state(theta, theta_dot)

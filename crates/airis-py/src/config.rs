@@ -1,0 +1,121 @@
+//! Scenario configs from Python: a preset, a file, a dict and overrides.
+//!
+//! Implementation details:
+//! 1. The base is the paper's single-user scenario, or `users = n` of the default
+//!    starts ([`UavIrsConfig::multi_user`]), or a TOML or JSON file.
+//! 2. A dict config (sent as JSON text) and keyword overrides are merged into the
+//!    base's JSON form key by key: nested tables merge, everything else replaces.
+//! 3. The merged document is parsed with the config's own `deny_unknown_fields`
+//!    serde and validated, so an unknown or invalid field is a `ValueError` naming it.
+
+use crate::error::{arg_error, value_error};
+
+use airis_env::UavIrsConfig;
+use pyo3::prelude::*;
+use serde_json::Value;
+
+/// Merges `over` into `base`: objects key by key, anything else replaced.
+pub fn merge(base: &mut Value, over: Value) {
+    match (base, over) {
+        (Value::Object(b), Value::Object(o)) => {
+            for (k, v) in o {
+                match b.get_mut(&k) {
+                    Some(slot) => merge(slot, v),
+                    None => {
+                        b.insert(k, v);
+                    }
+                }
+            }
+        }
+        (b, o) => *b = o,
+    }
+}
+
+/// Parses `text` as a JSON object, naming `what` on error.
+fn object(text: &str, what: &str) -> PyResult<Value> {
+    let v: Value = serde_json::from_str(text).map_err(|e| arg_error(what, format!("not valid JSON: {e}")))?;
+    if !v.is_object() {
+        return Err(arg_error(what, "must be a dict (a JSON object)"));
+    }
+    Ok(v)
+}
+
+/// Builds a scenario: the base (a file at `path`, or `users` users, or the single-user
+/// default), then the JSON object `config`, then the JSON object `overrides`.
+pub fn scenario(
+    path: Option<&str>,
+    users: Option<usize>,
+    config: Option<&str>,
+    overrides: Option<&str>,
+) -> PyResult<UavIrsConfig> {
+    let base = match (path, users) {
+        (Some(p), _) => UavIrsConfig::from_file(p).map_err(value_error)?,
+        (None, Some(n)) => UavIrsConfig::multi_user(n).map_err(value_error)?,
+        (None, None) => UavIrsConfig::single_user(),
+    };
+    let mut doc = serde_json::to_value(&base).map_err(value_error)?;
+    if let Some(c) = config {
+        merge(&mut doc, object(c, "config")?);
+    }
+    if let Some(o) = overrides {
+        merge(&mut doc, object(o, "overrides")?);
+    }
+    parse(&doc)
+}
+
+/// Parses a merged document; a serde error names the field path at fault.
+fn parse(doc: &Value) -> PyResult<UavIrsConfig> {
+    match serde_json::from_value::<UavIrsConfig>(doc.clone()) {
+        Ok(c) => {
+            c.validate().map_err(value_error)?;
+            Ok(c)
+        }
+        Err(e) => {
+            let field = locate(&serde_json::to_value(UavIrsConfig::default()).unwrap_or_default(), doc, "");
+            let msg = e.to_string();
+            let msg = msg.split(" at line ").next().unwrap_or(&msg);
+            Err(arg_error(&field.unwrap_or_else(|| "config".into()), msg))
+        }
+    }
+}
+
+/// The deepest key path of `doc` whose value alone, merged into `base` (the
+/// default config's JSON), does not parse.
+fn locate(base: &Value, doc: &Value, prefix: &str) -> Option<String> {
+    let Value::Object(o) = doc else { return None };
+    for (k, v) in o {
+        let path = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
+        let mut probe = base.clone();
+        let mut one = serde_json::Map::new();
+        one.insert(k.clone(), v.clone());
+        merge(&mut probe, Value::Object(one));
+        if serde_json::from_value::<UavIrsConfig>(nest(prefix, probe)).is_err() {
+            let sub = base.get(k).cloned().unwrap_or(Value::Null);
+            return Some(locate(&sub, v, &path).unwrap_or(path));
+        }
+    }
+    None
+}
+
+/// `inner` put back at `prefix` (a dotted path) inside the default config `root`.
+fn nest(prefix: &str, inner: Value) -> Value {
+    let mut root = serde_json::to_value(UavIrsConfig::default()).unwrap_or_default();
+    if prefix.is_empty() {
+        return inner;
+    }
+    let mut slot = &mut root;
+    for key in prefix.split('.') {
+        match slot.get_mut(key) {
+            Some(s) => slot = s,
+            None => return inner,
+        }
+    }
+    *slot = inner;
+    root
+}
+
+/// The paper's single-user scenario as JSON text (every field with its default).
+#[pyfunction]
+pub fn default_config_json() -> String {
+    serde_json::to_string_pretty(&UavIrsConfig::single_user()).unwrap_or_default()
+}

@@ -1,0 +1,246 @@
+//! One env, reset and stepped from Python.
+//!
+//! Implementation details:
+//! 1. [`AnyEnv`] is the UAV-IRS env or Pendulum-v1; both keep their own
+//!    `ChaCha8Rng`, reseeded by `reset(seed)` and continued by `reset(None)`, exactly
+//!    as in Rust, so a Python trajectory equals the `trace` example's bit for bit.
+//! 2. Actions arrive as any float sequence or array, are copied into a reused
+//!    buffer as `f64`, and are checked by the env (length, finiteness); entries
+//!    outside the box are clipped by the env, as in Rust.
+//! 3. The info dict of a UAV-IRS step: `t`, `rates_mbps` (per user, Mbit/s),
+//!    `rate_sum_mbps`, `energy_j` (J), `violation`, `full_move`, `speed_m_s` (m/s),
+//!    `fairness` (Jain's index), `rate_term` (Mbit/s per J), `user_los` (per user),
+//!    `source_los`, `uav_m` and `users_m` (m). Pendulum's info is empty.
+
+use crate::config::scenario;
+use crate::error::{arg_error, value_error};
+use airis_env::{Env, EnvError, Pendulum, UavIrsEnv, UavIrsInfo};
+use numpy::{PyArray1, PyArray2};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// The envs the package exposes.
+#[derive(Debug, Clone)]
+pub enum AnyEnv {
+    /// The paper's MDP.
+    UavIrs(Box<UavIrsEnv>),
+    /// Gymnasium's Pendulum-v1, ported.
+    Pendulum(Box<Pendulum>),
+}
+
+/// What one step returned, copied out of the env's buffers.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Outcome {
+    /// The reward.
+    pub reward: f64,
+    /// Terminated.
+    pub terminated: bool,
+    /// Truncated by the time limit.
+    pub truncated: bool,
+}
+
+impl AnyEnv {
+    /// Builds the env `kind` ("uav_irs" or "pendulum"); the scenario arguments are
+    /// those of [`scenario`].
+    pub fn build(
+        kind: &str,
+        path: Option<&str>,
+        users: Option<usize>,
+        config: Option<&str>,
+        overrides: Option<&str>,
+    ) -> PyResult<Self> {
+        match kind {
+            "uav_irs" => {
+                let cfg = scenario(path, users, config, overrides)?;
+                Ok(Self::UavIrs(Box::new(UavIrsEnv::new(cfg).map_err(value_error)?)))
+            }
+            "pendulum" => {
+                if path.is_some() || users.is_some() || config.is_some() || overrides.is_some() {
+                    return Err(arg_error("config", "Pendulum-v1 takes no scenario config"));
+                }
+                Ok(Self::Pendulum(Box::new(Pendulum::new())))
+            }
+            other => Err(arg_error("kind", format!("{other:?}: must be \"uav_irs\" or \"pendulum\""))),
+        }
+    }
+
+    /// `(low, high)` of the observation space.
+    pub fn observation_bounds(&self) -> (&[f64], &[f64]) {
+        let s = match self {
+            Self::UavIrs(e) => e.observation_space(),
+            Self::Pendulum(e) => e.observation_space(),
+        };
+        (&s.low, &s.high)
+    }
+
+    /// `(low, high)` of the action space.
+    pub fn action_bounds(&self) -> (&[f64], &[f64]) {
+        let s = match self {
+            Self::UavIrs(e) => e.action_space(),
+            Self::Pendulum(e) => e.action_space(),
+        };
+        (&s.low, &s.high)
+    }
+
+    /// Resets; returns the first observation.
+    pub fn reset(&mut self, seed: Option<u64>) -> &[f64] {
+        match self {
+            Self::UavIrs(e) => e.reset(seed).0,
+            Self::Pendulum(e) => e.reset(seed).0,
+        }
+    }
+
+    /// Steps with `action`, writing the next observation into `obs`.
+    pub fn step(&mut self, action: &[f64], obs: &mut [f64]) -> Result<Outcome, EnvError> {
+        fn copy<I>(s: airis_env::Step<'_, I>, obs: &mut [f64]) -> Outcome {
+            obs.copy_from_slice(s.obs);
+            Outcome { reward: s.reward, terminated: s.terminated, truncated: s.truncated }
+        }
+        match self {
+            Self::UavIrs(e) => e.step(action).map(|s| copy(s, obs)),
+            Self::Pendulum(e) => e.step(action).map(|s| copy(s, obs)),
+        }
+    }
+
+    /// The UAV-IRS info of the last reset or step (`None` for Pendulum).
+    pub fn uav_info(&self) -> Option<&UavIrsInfo> {
+        match self {
+            Self::UavIrs(e) => Some(e.info()),
+            Self::Pendulum(_) => None,
+        }
+    }
+}
+
+/// The info dict of `info` (see the module docs).
+pub fn info_dict<'py>(py: Python<'py>, info: Option<&UavIrsInfo>) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let Some(i) = info else { return Ok(d) };
+    d.set_item("t", i.t)?;
+    d.set_item("rates_mbps", PyArray1::from_slice(py, &i.rates_mbps))?;
+    d.set_item("rate_sum_mbps", i.rates_mbps.iter().sum::<f64>())?;
+    d.set_item("energy_j", i.energy_j)?;
+    d.set_item("violation", i.violation)?;
+    d.set_item("full_move", i.full_move)?;
+    d.set_item("speed_m_s", i.speed_m_s)?;
+    d.set_item("fairness", i.fairness)?;
+    d.set_item("rate_term", i.rate_term)?;
+    d.set_item("user_los", PyArray1::from_slice(py, &i.user_los))?;
+    d.set_item("source_los", i.source_los)?;
+    d.set_item("uav_m", PyArray1::from_slice(py, &i.uav_m))?;
+    let users: Vec<Vec<f64>> = i.users_m.iter().map(|p| p.to_vec()).collect();
+    d.set_item("users_m", PyArray2::from_vec2(py, &users).map_err(value_error)?)?;
+    Ok(d)
+}
+
+/// Reads an action from any float sequence or array into `buf`.
+pub fn read_action(action: &Bound<'_, PyAny>, buf: &mut Vec<f64>) -> PyResult<()> {
+    buf.clear();
+    if let Ok(a) = action.extract::<numpy::PyReadonlyArrayDyn<'_, f64>>() {
+        buf.extend(a.as_array().iter());
+        return Ok(());
+    }
+    if let Ok(x) = action.extract::<f64>() {
+        buf.push(x);
+        return Ok(());
+    }
+    let v: Vec<f64> = action
+        .extract()
+        .map_err(|_| arg_error("action", "must be a float sequence or a numpy array of the action space's shape"))?;
+    buf.extend(v);
+    Ok(())
+}
+
+/// One env for Python: `EnvCore(kind, path=None, users=None, config=None, overrides=None)`.
+///
+/// `kind` is `"uav_irs"` or `"pendulum"`; `path` a TOML or JSON scenario file;
+/// `users` a number of users at the default starts; `config` and `overrides` JSON
+/// objects merged on top (see [`crate::config`]).
+#[pyclass(module = "airis._airis")]
+#[derive(Debug)]
+pub struct EnvCore {
+    env: AnyEnv,
+    action: Vec<f64>,
+    obs: Vec<f64>,
+}
+
+#[pymethods]
+impl EnvCore {
+    #[new]
+    #[pyo3(signature = (kind, path=None, users=None, config=None, overrides=None))]
+    fn new(
+        kind: &str,
+        path: Option<&str>,
+        users: Option<usize>,
+        config: Option<&str>,
+        overrides: Option<&str>,
+    ) -> PyResult<Self> {
+        let env = AnyEnv::build(kind, path, users, config, overrides)?;
+        let obs = vec![0.0; env.observation_bounds().0.len()];
+        Ok(Self { env, action: Vec::new(), obs })
+    }
+
+    /// `(low, high)` of the observation space, as float64 arrays.
+    fn observation_bounds<'py>(&self, py: Python<'py>) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
+        let (lo, hi) = self.env.observation_bounds();
+        (PyArray1::from_slice(py, lo), PyArray1::from_slice(py, hi))
+    }
+
+    /// `(low, high)` of the action space, as float64 arrays.
+    fn action_bounds<'py>(&self, py: Python<'py>) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
+        let (lo, hi) = self.env.action_bounds();
+        (PyArray1::from_slice(py, lo), PyArray1::from_slice(py, hi))
+    }
+
+    /// The scenario config as JSON text (`None` for Pendulum).
+    fn config_json(&self) -> Option<String> {
+        match &self.env {
+            AnyEnv::UavIrs(e) => serde_json::to_string(e.config()).ok(),
+            AnyEnv::Pendulum(_) => None,
+        }
+    }
+
+    /// Pendulum's internal state `(theta, theta_dot)`, in rad and rad/s.
+    fn pendulum_state(&self) -> PyResult<(f64, f64)> {
+        match &self.env {
+            AnyEnv::Pendulum(p) => Ok(p.state()),
+            AnyEnv::UavIrs(_) => Err(arg_error("pendulum_state", "only for the Pendulum env")),
+        }
+    }
+
+    /// Sets Pendulum's state (rad, rad/s); returns the observation.
+    fn set_pendulum_state<'py>(
+        &mut self,
+        py: Python<'py>,
+        theta: f64,
+        theta_dot: f64,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        match &mut self.env {
+            AnyEnv::Pendulum(p) => Ok(PyArray1::from_slice(py, p.set_state(theta, theta_dot))),
+            AnyEnv::UavIrs(_) => Err(arg_error("set_pendulum_state", "only for the Pendulum env")),
+        }
+    }
+
+    /// `reset(seed=None) -> (obs, info)`.
+    #[pyo3(signature = (seed=None))]
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        seed: Option<u64>,
+    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyDict>)> {
+        let obs = PyArray1::from_slice(py, self.env.reset(seed));
+        Ok((obs, info_dict(py, self.env.uav_info())?))
+    }
+
+    /// `step(action) -> (obs, reward, terminated, truncated, info)`.
+    #[allow(clippy::type_complexity)]
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        action: &Bound<'py, PyAny>,
+    ) -> PyResult<(Bound<'py, PyArray1<f64>>, f64, bool, bool, Bound<'py, PyDict>)> {
+        read_action(action, &mut self.action)?;
+        let out = self.env.step(&self.action, &mut self.obs).map_err(value_error)?;
+        let info = info_dict(py, self.env.uav_info())?;
+        Ok((PyArray1::from_slice(py, &self.obs), out.reward, out.terminated, out.truncated, info))
+    }
+}

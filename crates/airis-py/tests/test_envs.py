@@ -1,0 +1,115 @@
+"""The Gymnasium envs: the checker, determinism, configs and infos."""
+
+import json
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import airis
+
+IDS = ["airis/UavIrs-v0", "airis/UavIrsMulti-v0", "airis/UavIrsLearned-v0", "airis/Pendulum-v1"]
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_check_env_passes(env_id):
+    env = gym.make(env_id)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        # Gymnasium's own advice for Pendulum's [-2, 2] torque box, not an error.
+        warnings.filterwarnings("ignore", message=".*symmetric and normalized space")
+        check_env(env.unwrapped)
+
+
+def test_registered_shapes():
+    m = 100
+    shapes = {
+        "airis/UavIrs-v0": ((5,), (3,)),
+        "airis/UavIrsMulti-v0": ((3 + 2 * 3,), (3,)),
+        "airis/UavIrsLearned-v0": ((5,), (3 + m,)),
+        "airis/Pendulum-v1": ((3,), (1,)),
+    }
+    for env_id, (obs, act) in shapes.items():
+        env = gym.make(env_id)
+        assert env.observation_space.shape == obs
+        assert env.action_space.shape == act
+        assert env.observation_space.dtype == np.float64
+
+
+def rollout(env, seed, steps, action_seed):
+    rng = np.random.default_rng(action_seed)
+    obs, _ = env.reset(seed=seed)
+    out = [obs.copy()]
+    for _ in range(steps):
+        a = rng.uniform(-1.0, 1.0, env.action_space.shape)
+        obs, r, term, trunc, info = env.step(a)
+        out.append(np.concatenate([obs, [r, info["energy_j"], info["rate_sum_mbps"]]]))
+        if term or trunc:
+            obs, _ = env.reset()
+            out.append(obs.copy())
+    return out
+
+
+def test_same_seed_same_trajectory():
+    a = rollout(airis.UavIrsEnv(users=2, horizon=40), 7, 100, 1)
+    b = rollout(airis.UavIrsEnv(users=2, horizon=40), 7, 100, 1)
+    c = rollout(airis.UavIrsEnv(users=2, horizon=40), 8, 100, 1)
+    assert all(np.array_equal(x, y) for x, y in zip(a, b))
+    assert not all(np.array_equal(x, y) for x, y in zip(a, c))
+
+
+def test_step_returns_gymnasium_tuples_and_info():
+    env = gym.make("airis/UavIrsMulti-v0")
+    obs, info = env.reset(seed=3)
+    assert obs.shape == (9,) and info["t"] == 0
+    obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+    assert isinstance(reward, float) and isinstance(terminated, bool) and isinstance(truncated, bool)
+    for key in ["rates_mbps", "user_los"]:
+        assert info[key].shape == (3,)
+    assert info["users_m"].shape == (3, 3) and info["uav_m"].shape == (3,)
+    for key in ["energy_j", "fairness", "rate_term", "speed_m_s", "rate_sum_mbps"]:
+        assert np.isfinite(info[key])
+    assert isinstance(info["violation"], bool) and isinstance(info["source_los"], bool)
+    assert info["rate_sum_mbps"] == pytest.approx(info["rates_mbps"].sum())
+
+
+def test_hover_energy_matches_rust_doc_example():
+    env = airis.UavIrsEnv()
+    env.reset(seed=0)
+    _, _, _, _, info = env.step([0.0, 0.0, 0.0])
+    assert abs(info["energy_j"] - 288.06) < 1e-9
+
+
+def test_truncates_at_the_horizon():
+    env = airis.UavIrsEnv(horizon=5)
+    env.reset(seed=0)
+    flags = [env.step(np.zeros(3))[3] for _ in range(5)]
+    assert flags == [False, False, False, False, True]
+
+
+def test_config_from_dict_toml_and_json_files(tmp_path):
+    cfg = {"horizon": 25, "channel": {"rows": 4, "cols": 4}, "phase_mode": "learned"}
+    from_dict = airis.UavIrsEnv(cfg)
+    (tmp_path / "s.json").write_text(json.dumps(cfg))
+    (tmp_path / "s.toml").write_text('horizon = 25\nphase_mode = "learned"\n[channel]\nrows = 4\ncols = 4\n')
+    for env in [from_dict, airis.UavIrsEnv(tmp_path / "s.json"), airis.UavIrsEnv(str(tmp_path / "s.toml"))]:
+        assert env.action_space.shape == (3 + 16,)
+        assert env.config["horizon"] == 25
+        # Nested tables merge: the other channel fields keep their defaults.
+        assert env.config["channel"]["carrier_hz"] == 28e9
+    over = airis.UavIrsEnv(cfg, horizon=9)
+    assert over.config["horizon"] == 9 and over.config["channel"]["rows"] == 4
+
+
+def test_default_scenario_round_trips():
+    d = airis.physics.default_scenario()
+    assert d["horizon"] == 300 and d["channel"]["rows"] == 10
+    assert airis.UavIrsEnv(d).config == d
+
+
+def test_make_passes_overrides():
+    env = gym.make("airis/UavIrs-v0", horizon=12, users=2)
+    assert env.unwrapped.config["horizon"] == 12
+    assert env.observation_space.shape == (7,)
