@@ -21,6 +21,13 @@ for s in "${studies[@]}"; do
       done
     done
   fi
+  if [ "$s" = multi_user ] && [ -d "$OUT/user_count" ]; then
+    # EPPO with 2 to 5 users is user_count's grid (same config, scenarios and seeds).
+    mkdir -p "$OUT/multi_user"
+    for d in "$OUT"/user_count/eppo__*_users__s*; do
+      [ -f "$d/done.json" ] && [ ! -e "$OUT/multi_user/$(basename "$d")" ] && cp -r "$d" "$OUT/multi_user/"
+    done
+  fi
   echo "== $s ($(date -u +%FT%TZ))"
   "target/release/examples/$s" --full --seeds 3 --jobs "$JOBS" --out "$OUT" --quiet --export results
 done

@@ -27,6 +27,9 @@ struct Args {
     /// Timings per algorithm; the median is printed.
     #[arg(long, default_value_t = 3)]
     repeats: usize,
+    /// Only these algorithms (sac, td3, ddpg; default all three), e.g. for a profiler.
+    #[arg(long, value_delimiter = ',')]
+    only: Vec<String>,
 }
 
 fn cost<A: OffPolicyAlgorithm>(args: &Args) -> Result<f64, Box<dyn std::error::Error>> {
@@ -60,7 +63,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args = Args::parse();
     println!("| algorithm | ms per env step (median of {}) | s per 100 episodes of 300 slots |", args.repeats);
     println!("|---|---|---|");
-    for (name, ms) in [("SAC", cost::<Sac>(&args)?), ("TD3", cost::<Td3>(&args)?), ("DDPG", cost::<Ddpg>(&args)?)] {
+    let run: [(&str, fn(&Args) -> Result<f64, Box<dyn std::error::Error>>); 3] =
+        [("SAC", cost::<Sac>), ("TD3", cost::<Td3>), ("DDPG", cost::<Ddpg>)];
+    for (name, f) in run {
+        if !args.only.is_empty() && !args.only.iter().any(|o| o.eq_ignore_ascii_case(name)) {
+            continue;
+        }
+        let ms = f(&args)?;
         println!("| {name} | {ms:.3} | {:.1} |", ms * 300.0 * 100.0 / 1e3);
     }
     Ok(())
