@@ -59,12 +59,14 @@ fn cost<A: OffPolicyAlgorithm>(args: &Args) -> Result<f64, Box<dyn std::error::E
     Ok(times[times.len() / 2])
 }
 
+/// One algorithm's timing.
+type CostFn = fn(&Args) -> Result<f64, Box<dyn std::error::Error>>;
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args = Args::parse();
     println!("| algorithm | ms per env step (median of {}) | s per 100 episodes of 300 slots |", args.repeats);
     println!("|---|---|---|");
-    let run: [(&str, fn(&Args) -> Result<f64, Box<dyn std::error::Error>>); 3] =
-        [("SAC", cost::<Sac>), ("TD3", cost::<Td3>), ("DDPG", cost::<Ddpg>)];
+    let run: [(&str, CostFn); 3] = [("SAC", cost::<Sac>), ("TD3", cost::<Td3>), ("DDPG", cost::<Ddpg>)];
     for (name, f) in run {
         if !args.only.is_empty() && !args.only.iter().any(|o| o.eq_ignore_ascii_case(name)) {
             continue;
