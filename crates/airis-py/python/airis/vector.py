@@ -44,8 +44,10 @@ class _CoreVectorEnv(gym.vector.VectorEnv):
 
     def _infos(self) -> dict:
         infos = self._core.infos()
-        for k in list(infos):
-            infos["_" + k] = np.ones(self.num_envs, dtype=bool)
+        if infos:
+            # Every copy has every key: one all-true mask, shared by the keys.
+            mask = np.ones(self.num_envs, dtype=bool)
+            infos.update({"_" + k: mask for k in list(infos)})
         return infos
 
     def reset(
