@@ -62,13 +62,15 @@ pub struct RunDone {
     /// Return of the deterministic evaluation episode.
     pub eval_return: f64,
     /// The git commit the running binary was built from (`git rev-parse HEAD` in the
-    /// working directory, with `-dirty` when the tree had uncommitted changes to
-    /// tracked files), or `None` outside a git checkout.
+    /// working directory when the study or run started, with `-dirty` when the tree
+    /// had uncommitted changes to tracked files), or `None` outside a git checkout.
     #[serde(default)]
     pub commit: Option<String>,
 }
 
-/// The current git commit of the working directory, as [`RunDone::commit`] records it.
+/// The git commit of the working directory, as [`RunDone::commit`] records it: read
+/// once, at the first call, which [`run_study`] makes before any run starts, so that
+/// commits made while a long study runs are not recorded as its source.
 pub fn source_commit() -> Option<String> {
     static COMMIT: std::sync::OnceLock<Option<String>> = std::sync::OnceLock::new();
     COMMIT
@@ -341,6 +343,7 @@ pub fn run_one(
 /// Runs every spec of this shard that has no `done.json` yet, `jobs` at a time.
 /// Returns `(run index, spec, result)` for the runs this call executed or found done.
 pub fn run_study(runs: &[RunSpec], opts: &RunOptions) -> Result<Vec<(RunSpec, RunDone)>, StudyError> {
+    source_commit();
     let (i, k) = opts.shard;
     if opts.jobs == 0 {
         return Err(crate::error::invalid("jobs", 0, "at least 1"));

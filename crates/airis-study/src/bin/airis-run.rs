@@ -52,6 +52,8 @@ struct Args {
 
 fn main() {
     let args = Args::parse();
+    // The commit the run records is the one at its start.
+    airis_study::runner::source_commit();
     match run(&args) {
         Ok(()) => {}
         Err(e) => {
