@@ -13,7 +13,8 @@
 //!      action is ignored) and returns reward 0, not terminated, not truncated.
 //!    - `same_step`: a copy whose episode ended is reset at once; the returned
 //!      observation is the reset one and the final observation is written to
-//!      `final_obs`, flagged in the returned mask.
+//!      `final_obs`, flagged in `ended`; the final step's info is kept apart
+//!      (`final_infos`), as Gymnasium's `final_info`.
 //! 4. Infos of the UAV-IRS env are kept as arrays (`[N]` or `[N, U]`), the info of
 //!    each copy's last step or reset, for Gymnasium's vector info dict.
 
@@ -89,6 +90,7 @@ pub struct VectorCore {
     act_dim: usize,
     pending_reset: Vec<bool>,
     info: InfoArrays,
+    final_info: InfoArrays,
 }
 
 /// Borrows a writable 1-D array of length `n` as a slice.
@@ -147,6 +149,7 @@ impl VectorCore {
             act_dim,
             pending_reset: vec![false; n],
             info: InfoArrays::new(n, n_users),
+            final_info: InfoArrays::new(n, n_users),
         })
     }
 
@@ -215,7 +218,8 @@ impl VectorCore {
         let term = slice_mut(&mut terminated, n, "terminated")?;
         let trunc = slice_mut(&mut truncated, n, "truncated")?;
         let ended = slice_mut(&mut ended, n, "ended")?;
-        let (envs, pending, info, mode) = (&mut self.envs, &mut self.pending_reset, &mut self.info, self.mode);
+        let (envs, pending, mode) = (&mut self.envs, &mut self.pending_reset, self.mode);
+        let (info, final_info) = (&mut self.info, &mut self.final_info);
         py.detach(move || {
             for (i, e) in envs.iter_mut().enumerate() {
                 let o = &mut obs[i * od..(i + 1) * od];
@@ -235,7 +239,9 @@ impl VectorCore {
                         Autoreset::NextStep => pending[i] = true,
                         Autoreset::SameStep => {
                             final_obs[i * od..(i + 1) * od].copy_from_slice(o);
+                            final_info.write(i, e);
                             o.copy_from_slice(e.reset(None));
+                            info.write(i, e);
                             ended[i] = true;
                         }
                     }
@@ -250,26 +256,33 @@ impl VectorCore {
     /// `rates_mbps` and `user_los` `[N, U]`; `energy_j`, `violation`, `fairness`,
     /// `source_los`, `speed_m_s` and `rate_term` `[N]`; `uav_m` `[N, 3]`.
     fn infos<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let d = PyDict::new(py);
-        if self.info.users == 0 {
-            return Ok(d);
-        }
-        let (n, u) = (self.envs.len(), self.info.users);
-        let i = &self.info;
-        d.set_item("rates_mbps", PyArray1::from_slice(py, &i.rates_mbps).reshape([n, u])?)?;
-        d.set_item("user_los", PyArray1::from_slice(py, &i.user_los).reshape([n, u])?)?;
-        for (k, v) in [
-            ("energy_j", &i.energy_j),
-            ("fairness", &i.fairness),
-            ("speed_m_s", &i.speed_m_s),
-            ("rate_term", &i.rate_term),
-        ] {
-            d.set_item(k, PyArray1::from_slice(py, v))?;
-        }
-        for (k, v) in [("violation", &i.violation), ("source_los", &i.source_los)] {
-            d.set_item(k, PyArray1::from_slice(py, v))?;
-        }
-        d.set_item("uav_m", PyArray1::from_slice(py, &i.uav_m).reshape([n, 3])?)?;
-        Ok(d)
+        info_dict(py, &self.info, self.envs.len())
     }
+
+    /// The same arrays for the final steps of the copies that `same_step` autoreset
+    /// reset in the last step (the other rows are stale).
+    fn final_infos<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        info_dict(py, &self.final_info, self.envs.len())
+    }
+}
+
+/// The dict of info arrays (see `VectorCore.infos`).
+fn info_dict<'py>(py: Python<'py>, i: &InfoArrays, n: usize) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    if i.users == 0 {
+        return Ok(d);
+    }
+    let u = i.users;
+    d.set_item("rates_mbps", PyArray1::from_slice(py, &i.rates_mbps).reshape([n, u])?)?;
+    d.set_item("user_los", PyArray1::from_slice(py, &i.user_los).reshape([n, u])?)?;
+    for (k, v) in
+        [("energy_j", &i.energy_j), ("fairness", &i.fairness), ("speed_m_s", &i.speed_m_s), ("rate_term", &i.rate_term)]
+    {
+        d.set_item(k, PyArray1::from_slice(py, v))?;
+    }
+    for (k, v) in [("violation", &i.violation), ("source_los", &i.source_los)] {
+        d.set_item(k, PyArray1::from_slice(py, v))?;
+    }
+    d.set_item("uav_m", PyArray1::from_slice(py, &i.uav_m).reshape([n, 3])?)?;
+    Ok(d)
 }

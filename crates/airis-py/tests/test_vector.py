@@ -60,15 +60,28 @@ def test_same_step_autoreset_equals_single_envs():
     assert ends == 2 * N  # 40 steps of 17-slot episodes: two ends per copy
 
 
-def test_matches_gymnasium_sync_vector_env():
-    native = gym.make_vec("airis/UavIrs-v0", num_envs=N, vectorization_mode="vector_entry_point", horizon=17)
-    sync = gym.make_vec("airis/UavIrs-v0", num_envs=N, vectorization_mode="sync", horizon=17)
+@pytest.mark.parametrize("mode", [AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP])
+def test_matches_gymnasium_sync_vector_env(mode):
+    kw = dict(num_envs=N, horizon=17, vector_kwargs={"autoreset_mode": mode})
+    native = gym.make_vec("airis/UavIrs-v0", vectorization_mode="vector_entry_point", num_envs=N, horizon=17, autoreset_mode=mode)
+    sync = gym.make_vec("airis/UavIrs-v0", vectorization_mode="sync", **kw)
     a0, b0 = native.reset(seed=9)[0], sync.reset(seed=9)[0]
     assert np.array_equal(a0, b0)
+    finals = 0
     for a in actions(45, 3, seed=4):
         x, y = native.step(a), sync.step(a)
         for k in range(4):
             assert np.array_equal(x[k], y[k]), k
+        xi, yi = x[4], y[4]
+        assert np.array_equal(xi["energy_j"], yi["energy_j"]) and np.array_equal(xi["rates_mbps"], yi["rates_mbps"])
+        if "final_obs" in yi:
+            finals += 1
+            assert np.array_equal(xi["_final_obs"], yi["_final_obs"])
+            for i in np.flatnonzero(yi["_final_obs"]):
+                assert np.array_equal(xi["final_obs"][i], yi["final_obs"][i])
+                assert xi["final_info"]["energy_j"][i] == yi["final_info"]["energy_j"][i]
+                assert xi["final_info"]["fairness"][i] == yi["final_info"]["fairness"][i]
+    assert finals == (2 if mode == AutoresetMode.SAME_STEP else 0)
 
 
 def test_pendulum_vector_and_copy_flag():

@@ -85,7 +85,12 @@ class _CoreVectorEnv(gym.vector.VectorEnv):
             final = np.full(self.num_envs, None, dtype=object)
             for i in np.flatnonzero(self._ended):
                 final[i] = self._final_obs[i].copy()
-            infos["final_obs"], infos["_final_obs"] = final, self._ended.copy()
+            ended = self._ended.copy()
+            infos["final_obs"], infos["_final_obs"] = final, ended
+            fin = self._core.final_infos()
+            if fin:
+                fin.update({"_" + k: ended for k in list(fin)})
+            infos["final_info"], infos["_final_info"] = fin, ended
         return (
             self._out(self._obs),
             self._out(self._rewards),
