@@ -74,6 +74,68 @@ struct AdamMapper<'a> {
     eps_hat: f32,
 }
 
+/// One fused Adam pass over a parameter `w` with gradient `g` and moments `m`, `v`:
+/// `c = [beta_1, beta_2, lr, step_size, eps_hat]` (see the module docs). Moments
+/// below 1e-30 are flushed to 0.
+pub fn adam_pass(w: &mut [f32], g: &[f32], m: &mut [f32], v: &mut [f32], c: [f32; 5]) {
+    let [b1, b2, lr, step, eps] = c;
+    for (((w, g), m), v) in w.iter_mut().zip(g).zip(m.iter_mut()).zip(v.iter_mut()) {
+        let mm = b1 * *m + (1.0 - b1) * g;
+        let vv = b2 * *v + (1.0 - b2) * g * g;
+        *m = if mm.abs() < 1e-30 { 0.0 } else { mm };
+        *v = if vv < 1e-30 { 0.0 } else { vv };
+        *w -= lr * (*m * step) / (v.sqrt() + eps);
+    }
+}
+
+/// [`FusedAdam`] on parameters held as plain slices (the hand-written networks of
+/// [`crate::nn::dense`]): the same arithmetic, pass for pass.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct SliceAdam {
+    /// Betas, epsilon and the step count (as [`FusedAdam`]).
+    pub cfg: FusedAdam,
+}
+
+impl SliceAdam {
+    /// Adam with betas (0.9, 0.999) and the given epsilon.
+    pub fn new(epsilon: f32) -> Self {
+        Self { cfg: FusedAdam::new(epsilon) }
+    }
+
+    /// One step with learning rate `lr` of every parameter `params[k]` by `grads[k]`.
+    pub fn step(&mut self, lr: f64, params: &mut [Vec<f32>], grads: &[Vec<f32>]) {
+        let a = &mut self.cfg;
+        a.t += 1;
+        let t = a.t.min(i32::MAX as u64) as i32;
+        let s = (1.0 - a.beta_2.powi(t)).sqrt();
+        let c = [a.beta_1, a.beta_2, lr as f32, s / (1.0 - a.beta_1.powi(t)), a.epsilon * s];
+        if a.moments.len() < params.len() {
+            a.moments.resize_with(params.len(), Moments::default);
+        }
+        for ((w, g), mo) in params.iter_mut().zip(grads).zip(a.moments.iter_mut()) {
+            if mo.m.len() != w.len() {
+                mo.m = vec![0.0; w.len()];
+                mo.v = vec![0.0; w.len()];
+            }
+            adam_pass(w, g, &mut mo.m, &mut mo.v, c);
+        }
+    }
+}
+
+/// `target <- tau online + (1 - tau) target` over one parameter.
+fn polyak_pass(target: &mut [f32], online: &[f32], tau: f32) {
+    for (t, o) in target.iter_mut().zip(online) {
+        *t = tau * o + (1.0 - tau) * *t;
+    }
+}
+
+/// [`polyak`] on parameters held as plain slices, parameter by parameter.
+pub fn polyak_slices(target: &mut [Vec<f32>], online: &[Vec<f32>], tau: f64) {
+    for (t, o) in target.iter_mut().zip(online) {
+        polyak_pass(t, o, tau as f32);
+    }
+}
+
 impl ModuleMapper for AdamMapper<'_> {
     fn map_float<const D: usize>(&mut self, param: Param<Tensor<D>>) -> Param<Tensor<D>> {
         let k = self.index;
@@ -96,14 +158,7 @@ impl ModuleMapper for AdamMapper<'_> {
             mo.m = vec![0.0; w.len()];
             mo.v = vec![0.0; w.len()];
         }
-        let (b1, b2, lr, step, eps) = (self.b1, self.b2, self.lr, self.step_size, self.eps_hat);
-        for (((w, g), m), v) in w.iter_mut().zip(&g).zip(mo.m.iter_mut()).zip(mo.v.iter_mut()) {
-            let mm = b1 * *m + (1.0 - b1) * g;
-            let vv = b2 * *v + (1.0 - b2) * g * g;
-            *m = if mm.abs() < 1e-30 { 0.0 } else { mm };
-            *v = if vv < 1e-30 { 0.0 } else { vv };
-            *w -= lr * (*m * step) / (v.sqrt() + eps);
-        }
+        adam_pass(&mut w, &g, &mut mo.m, &mut mo.v, [self.b1, self.b2, self.lr, self.step_size, self.eps_hat]);
         let updated = Tensor::<D>::from_inner(Tensor::from_data(TensorData::new(w, shape), &device));
         let updated = if require_grad { updated.require_grad() } else { updated };
         Param::from_mapped_value(id, updated, mapper)
@@ -154,9 +209,7 @@ pub fn polyak<M: Module>(target: M, online: &M, tau: f64) -> M {
             p.map(|t| {
                 let (device, shape) = (t.device(), t.shape());
                 let mut w = data_f32(t.into_data());
-                for (w, s) in w.iter_mut().zip(&src) {
-                    *w = tau * s + (1.0 - tau) * *w;
-                }
+                polyak_pass(&mut w, &src, tau);
                 Tensor::from_data(TensorData::new(w, shape), &device)
             })
         }

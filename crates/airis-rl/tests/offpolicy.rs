@@ -174,3 +174,84 @@ fn sac_td3_and_ddpg_learn_pendulum_on_a_short_budget() {
         assert!(mean > random + 400.0, "{name}: eval {mean} vs random {random}");
     }
 }
+
+/// Every float of a burn tensor.
+fn values<const D: usize>(t: Tensor<D>) -> Vec<f32> {
+    t.into_data().convert::<f32>().try_into_vec::<f32>().unwrap()
+}
+
+/// Largest relative difference between two vectors, scaled by their largest entry.
+fn rel_diff(a: &[f32], b: &[f32]) -> f32 {
+    assert_eq!(a.len(), b.len());
+    let scale = a.iter().chain(b).fold(1e-6f32, |m, v| m.max(v.abs()));
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f32::max) / scale
+}
+
+#[test]
+fn dense_mlp_matches_burn_forward_and_gradients() {
+    use airis_rl::nn::{DenseCache, DenseMlp};
+    let d = Device::flex().autodiff();
+    // The paper's critic shape: [obs 5 + action 103] -> 64 -> 64 -> 1, batch 64, and a
+    // wide actor output.
+    for sizes in [vec![108, 64, 64, 1], vec![5, 64, 64, 206], vec![3, 7, 2]] {
+        let m = ReluMlp::new(&sizes, 1.0, &mut ChaCha8Rng::seed_from_u64(11), &d);
+        let dense = DenseMlp::from_relu_mlp(&m);
+        assert_eq!(dense.sizes(), &sizes[..]);
+        let rows = 64;
+        let x: Vec<f32> = (0..rows * sizes[0]).map(|i| ((i * 13) as f32 * 0.173).sin()).collect();
+        let w: Vec<f32> = (0..rows * sizes[sizes.len() - 1]).map(|i| ((i * 5) as f32 * 0.29).cos()).collect();
+        // burn: loss = sum(y * w), so dL/dy = w.
+        let xt = tensor2(x.clone(), rows, sizes[0], &d).require_grad();
+        let y = m.forward(xt.clone());
+        let out = values(y.clone().inner());
+        let grads = (y * tensor2(w.clone(), rows, sizes[sizes.len() - 1], &d)).sum().backward();
+        let mut cache = DenseCache::default();
+        dense.forward(&x, &mut cache);
+        assert!(rel_diff(cache.output(), &out) < 1e-5, "forward differs for {sizes:?}");
+        let mut g = dense.zero_grads();
+        dense.backward(&mut cache, &w, Some(&mut g), true);
+        for (l, layer) in m.layers.iter().enumerate() {
+            let gw = values(layer.weight.val().grad(&grads).unwrap());
+            let gb = values(layer.bias.as_ref().unwrap().val().grad(&grads).unwrap());
+            assert!(rel_diff(&g[2 * l], &gw) < 1e-5, "weight gradient of layer {l} differs for {sizes:?}");
+            assert!(rel_diff(&g[2 * l + 1], &gb) < 1e-5, "bias gradient of layer {l} differs for {sizes:?}");
+        }
+        let gx = values(xt.grad(&grads).unwrap());
+        assert!(rel_diff(cache.input_grad(), &gx) < 1e-5, "input gradient differs for {sizes:?}");
+        // The round trip to burn keeps every parameter.
+        let back = dense.to_relu_mlp(ReluMlp::new(&sizes, 1.0, &mut ChaCha8Rng::seed_from_u64(0), &d)).unwrap();
+        assert_eq!(flat(&back), flat(&m));
+    }
+}
+
+#[test]
+fn slice_adam_and_polyak_equal_the_module_versions_bit_for_bit() {
+    use airis_rl::optim::{SliceAdam, polyak_slices};
+    let d = Device::flex().autodiff();
+    let mut m = ReluMlp::new(&[3, 16, 2], 1.0, &mut ChaCha8Rng::seed_from_u64(4), &d);
+    let mut p = airis_rl::nn::params::flatten(&m);
+    let mut fused = airis_rl::optim::FusedAdam::new(1e-8);
+    let mut slice = SliceAdam::new(1e-8);
+    for k in 0..30 {
+        let grads = regression_loss(&m, &d, k).backward();
+        let g: Vec<Vec<f32>> = m
+            .layers
+            .iter()
+            .flat_map(|l| {
+                [
+                    values(l.weight.val().grad(&grads).unwrap()),
+                    values(l.bias.as_ref().unwrap().val().grad(&grads).unwrap()),
+                ]
+            })
+            .collect();
+        let gp = burn::optim::GradientsParams::from_grads(grads, &m);
+        m = fused.step(3e-3, m, gp);
+        slice.step(3e-3, &mut p, &g);
+        assert_eq!(airis_rl::nn::params::flatten(&m), p, "step {k}");
+    }
+    let other = ReluMlp::new(&[3, 16, 2], 1.0, &mut ChaCha8Rng::seed_from_u64(9), &Device::flex());
+    let mut q = airis_rl::nn::params::flatten(&other);
+    let blended = polyak(other, &m.valid(), 0.005);
+    polyak_slices(&mut q, &p, 0.005);
+    assert_eq!(airis_rl::nn::params::flatten(&blended), q);
+}

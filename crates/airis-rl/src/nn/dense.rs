@@ -1,0 +1,209 @@
+//! A ReLU MLP on plain `f32` slices, with its forward and backward pass written by
+//! hand: the off-policy networks without a tensor framework's per-op overhead.
+//!
+//! At the paper's off-policy sizes (64 x 64, batch 64) a burn step spends about half
+//! its time outside the matrix products (`docs/performance.md`, "The floor at the
+//! paper's sizes"); this module is the building block that removes that half. It
+//! holds exactly the parameters of a [`ReluMlp`], in the order
+//! [`crate::nn::params::flatten`] gives them, so the two convert both ways and a
+//! test checks that they compute the same outputs and gradients.
+//!
+//! Implementation details:
+//! 1. Parameters `[W_0, b_0, W_1, b_1, ...]`, `W_l` row-major `[in, out]` (burn's
+//!    `Linear` layout), `b_l` `[out]`; `y = x W + b`, ReLU between layers, none
+//!    after the last.
+//! 2. Forward keeps every layer's output in a [`DenseCache`] (reused between calls:
+//!    no allocation once it has grown to the batch).
+//! 3. Backward from `dL/dy`: `dW_l = a_l^T d_l`, `db_l = sum_rows d_l`,
+//!    `d_{l-1} = (d_l W_l^T) * 1[a_l > 0]`; the input gradient `d_0 = d_1 W_0^T` only
+//!    on request (the actor losses that run through a critic need it, the critic
+//!    losses do not).
+//! 4. Products run on gemm, the kernels burn-flex calls, through [`matmul`], the
+//!    one `unsafe` call, behind length checks.
+
+use crate::nn::{ReluMlp, params};
+
+/// `c = a' b'` (`acc`: `c += a' b'`) for row-major `a` (`[m, k]`, or `[k, m]` read
+/// transposed when `a_t`) and `b` (`[k, n]`, or `[n, k]` when `b_t`), `c` `[m, n]`.
+///
+/// # Panics
+/// If a slice is shorter than its shape.
+#[allow(clippy::too_many_arguments)]
+pub fn matmul(m: usize, k: usize, n: usize, a: &[f32], a_t: bool, b: &[f32], b_t: bool, c: &mut [f32], acc: bool) {
+    assert!(a.len() >= m * k && b.len() >= k * n && c.len() >= m * n, "matmul: a slice is shorter than its shape");
+    if m == 0 || n == 0 {
+        return;
+    }
+    let (a_rs, a_cs) = if a_t { (1, m as isize) } else { (k as isize, 1) };
+    let (b_rs, b_cs) = if b_t { (1, k as isize) } else { (n as isize, 1) };
+    #[allow(unsafe_code)]
+    // SAFETY: the assert above bounds every element the strides address by the
+    // slices' lengths; `c` is a unique borrow, so it aliases neither `a` nor `b`.
+    unsafe {
+        gemm::gemm(
+            m,
+            n,
+            k,
+            c.as_mut_ptr(),
+            1,
+            n as isize,
+            acc,
+            a.as_ptr(),
+            a_cs,
+            a_rs,
+            b.as_ptr(),
+            b_cs,
+            b_rs,
+            if acc { 1.0 } else { 0.0 },
+            1.0,
+            false,
+            false,
+            false,
+            gemm::Parallelism::None,
+        );
+    }
+}
+
+/// A ReLU MLP `sizes[0] -> ... -> sizes[L]` as plain parameter vectors.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DenseMlp {
+    sizes: Vec<usize>,
+    params: Vec<Vec<f32>>,
+}
+
+/// The activations and backward deltas of one batch, reused between calls.
+#[derive(Debug, Clone, Default)]
+pub struct DenseCache {
+    rows: usize,
+    /// `acts[0]` the input, `acts[l + 1]` layer `l`'s output (after its ReLU).
+    acts: Vec<Vec<f32>>,
+    /// `deltas[l]`: the loss gradient with respect to `acts[l]`'s pre-activation
+    /// (for `l = 0`, the input).
+    deltas: Vec<Vec<f32>>,
+}
+
+impl DenseCache {
+    /// The network output of the last forward, `[rows, sizes[L]]`.
+    pub fn output(&self) -> &[f32] {
+        self.acts.last().map_or(&[], |v| &v[..])
+    }
+
+    /// The input gradient of the last backward that asked for it, `[rows, sizes[0]]`.
+    pub fn input_grad(&self) -> &[f32] {
+        self.deltas.first().map_or(&[], |v| &v[..])
+    }
+
+    /// Rows of the last forward.
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+}
+
+impl DenseMlp {
+    /// The parameters of `m`, copied.
+    pub fn from_relu_mlp(m: &ReluMlp) -> Self {
+        let params = params::flatten(m);
+        let mut sizes = Vec::with_capacity(m.layers.len() + 1);
+        for (i, l) in m.layers.iter().enumerate() {
+            let [d_in, d_out] = l.weight.val().shape().dims();
+            if i == 0 {
+                sizes.push(d_in);
+            }
+            sizes.push(d_out);
+        }
+        Self { sizes, params }
+    }
+
+    /// `template` (a [`ReluMlp`] of the same sizes) with these parameters.
+    pub fn to_relu_mlp(&self, template: ReluMlp) -> Result<ReluMlp, String> {
+        params::load(template, self.params.clone())
+    }
+
+    /// Layer widths, input first.
+    pub fn sizes(&self) -> &[usize] {
+        &self.sizes
+    }
+
+    /// The parameters `[W_0, b_0, W_1, b_1, ...]`.
+    pub fn params(&self) -> &[Vec<f32>] {
+        &self.params
+    }
+
+    /// The parameters, to update in place (an optimiser, Polyak averaging).
+    pub fn params_mut(&mut self) -> &mut [Vec<f32>] {
+        &mut self.params
+    }
+
+    /// Zeroed gradient buffers shaped like the parameters.
+    pub fn zero_grads(&self) -> Vec<Vec<f32>> {
+        self.params.iter().map(|p| vec![0.0; p.len()]).collect()
+    }
+
+    /// Forward of the rows of `x` (`[rows, sizes[0]]`); the output is
+    /// `cache.output()`.
+    ///
+    /// # Panics
+    /// If `x.len()` is not a multiple of the input width.
+    pub fn forward(&self, x: &[f32], cache: &mut DenseCache) {
+        let n = self.sizes.len() - 1;
+        let rows = x.len() / self.sizes[0];
+        assert_eq!(rows * self.sizes[0], x.len(), "forward: input is not a whole number of rows");
+        cache.rows = rows;
+        cache.acts.resize_with(n + 1, Vec::new);
+        cache.deltas.resize_with(n + 1, Vec::new);
+        for (l, w) in self.sizes.iter().enumerate() {
+            cache.acts[l].resize(rows * w, 0.0);
+            cache.deltas[l].resize(rows * w, 0.0);
+        }
+        cache.acts[0].copy_from_slice(x);
+        for l in 0..n {
+            let (i, o) = (self.sizes[l], self.sizes[l + 1]);
+            let (w, b) = (&self.params[2 * l], &self.params[2 * l + 1]);
+            let (lo, hi) = cache.acts.split_at_mut(l + 1);
+            let y = &mut hi[0];
+            for row in y.chunks_exact_mut(o) {
+                row.copy_from_slice(b);
+            }
+            matmul(rows, i, o, &lo[l], false, w, false, y, true);
+            if l + 1 < n {
+                y.iter_mut().for_each(|v| *v = v.max(0.0));
+            }
+        }
+    }
+
+    /// Backward of the last forward from `dout = dL/d output` (`[rows, sizes[L]]`):
+    /// writes the parameter gradients into `grads` (as [`DenseMlp::zero_grads`]) if
+    /// given, and the input gradient into `cache.input_grad()` if `input`.
+    ///
+    /// # Panics
+    /// If `dout` or `grads` do not fit the last forward.
+    pub fn backward(&self, cache: &mut DenseCache, dout: &[f32], mut grads: Option<&mut [Vec<f32>]>, input: bool) {
+        let n = self.sizes.len() - 1;
+        let rows = cache.rows;
+        cache.deltas[n].copy_from_slice(dout);
+        for l in (0..n).rev() {
+            let (i, o) = (self.sizes[l], self.sizes[l + 1]);
+            if let Some(g) = grads.as_deref_mut() {
+                let (gw, gb) = g.split_at_mut(2 * l + 1);
+                matmul(i, rows, o, &cache.acts[l], true, &cache.deltas[l + 1], false, &mut gw[2 * l], false);
+                let gb = &mut gb[0];
+                gb.fill(0.0);
+                for row in cache.deltas[l + 1].chunks_exact(o) {
+                    gb.iter_mut().zip(row).for_each(|(g, d)| *g += d);
+                }
+            }
+            if l > 0 || input {
+                let (lo, hi) = cache.deltas.split_at_mut(l + 1);
+                matmul(rows, o, i, &hi[0], false, &self.params[2 * l], true, &mut lo[l], false);
+                if l > 0 {
+                    // Through the ReLU that produced acts[l].
+                    lo[l].iter_mut().zip(&cache.acts[l]).for_each(|(d, a)| {
+                        if *a <= 0.0 {
+                            *d = 0.0;
+                        }
+                    });
+                }
+            }
+        }
+    }
+}
