@@ -88,9 +88,13 @@ pub fn adam_pass(w: &mut [f32], g: &[f32], m: &mut [f32], v: &mut [f32], c: [f32
     }
 }
 
+/// A network's parameters and their gradients, for [`SliceAdam::step_groups`].
+pub type ParamGroup<'a> = (&'a mut [Vec<f32>], &'a [Vec<f32>]);
+
 /// [`FusedAdam`] on parameters held as plain slices (the hand-written networks of
-/// [`crate::nn::dense`]): the same arithmetic, pass for pass.
+/// [`crate::nn::dense`]): the same arithmetic, pass for pass, and the same JSON.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(transparent)]
 pub struct SliceAdam {
     /// Betas, epsilon and the step count (as [`FusedAdam`]).
     pub cfg: FusedAdam,
@@ -104,15 +108,23 @@ impl SliceAdam {
 
     /// One step with learning rate `lr` of every parameter `params[k]` by `grads[k]`.
     pub fn step(&mut self, lr: f64, params: &mut [Vec<f32>], grads: &[Vec<f32>]) {
+        self.step_groups(lr, &mut [(params, grads)]);
+    }
+
+    /// One step of several networks as one optimiser (the moments run through the
+    /// groups in order, as [`FusedAdam`] runs through a module of several networks).
+    pub fn step_groups(&mut self, lr: f64, groups: &mut [ParamGroup<'_>]) {
         let a = &mut self.cfg;
         a.t += 1;
         let t = a.t.min(i32::MAX as u64) as i32;
         let s = (1.0 - a.beta_2.powi(t)).sqrt();
         let c = [a.beta_1, a.beta_2, lr as f32, s / (1.0 - a.beta_1.powi(t)), a.epsilon * s];
-        if a.moments.len() < params.len() {
-            a.moments.resize_with(params.len(), Moments::default);
+        let n: usize = groups.iter().map(|(p, _)| p.len()).sum();
+        if a.moments.len() < n {
+            a.moments.resize_with(n, Moments::default);
         }
-        for ((w, g), mo) in params.iter_mut().zip(grads).zip(a.moments.iter_mut()) {
+        let pairs = groups.iter_mut().flat_map(|(p, g)| p.iter_mut().zip(g.iter()));
+        for ((w, g), mo) in pairs.zip(a.moments.iter_mut()) {
             if mo.m.len() != w.len() {
                 mo.m = vec![0.0; w.len()];
                 mo.v = vec![0.0; w.len()];

@@ -155,22 +155,26 @@ fn random_return() -> f64 {
 }
 
 /// Short CI versions: small networks and budgets, asserting clear learning.
-/// `examples/offpolicy_pendulum.rs` runs the full rl-zoo settings.
+/// TD3 updates its actor every second step and gets 10k steps: at 6k its evaluation
+/// spread from -883 to -231 over seeds 1 to 6 (the burn networks before the
+/// hand-written ones: -812 to -207 over seeds 1 to 4), at 10k from -231 to -159 over
+/// seeds 1 to 4. `examples/offpolicy_pendulum.rs` runs the full rl-zoo settings.
 #[test]
 fn sac_td3_and_ddpg_learn_pendulum_on_a_short_budget() {
     let random = random_return();
-    let small = |c: OffPolicyConfig| OffPolicyConfig { total_steps: 6000, hidden: vec![64, 64], batch_size: 64, ..c };
+    let small =
+        |c: OffPolicyConfig, total_steps| OffPolicyConfig { total_steps, hidden: vec![64, 64], batch_size: 64, ..c };
     for algo in [
-        AlgoConfig::Sac(small(OffPolicyConfig::pendulum())),
-        AlgoConfig::Td3(small(OffPolicyConfig::pendulum_td3())),
-        AlgoConfig::Ddpg(small(OffPolicyConfig::pendulum_td3())),
+        AlgoConfig::Sac(small(OffPolicyConfig::pendulum(), 6000)),
+        AlgoConfig::Td3(small(OffPolicyConfig::pendulum_td3(), 10_000)),
+        AlgoConfig::Ddpg(small(OffPolicyConfig::pendulum_td3(), 6000)),
     ] {
         let mut l = algo.build(vec![Pendulum::new()]).unwrap();
         airis_rl::learner::run(l.as_mut(), &mut NoCallback).unwrap();
         let eval = evaluate(l.policy().as_mut(), &mut Pendulum::new(), 5, 10_000).unwrap();
         let mean = eval.iter().sum::<f64>() / 5.0;
         let name = algo.name();
-        println!("{name} 6k: eval {mean:.1}, random {random:.1}");
+        println!("{name}: eval {mean:.1}, random {random:.1}");
         assert!(mean > random + 400.0, "{name}: eval {mean} vs random {random}");
     }
 }

@@ -12,7 +12,8 @@
 //! 1. Parameters `[W_0, b_0, W_1, b_1, ...]`, `W_l` row-major `[in, out]` (burn's
 //!    `Linear` layout), `b_l` `[out]`; `y = x W + b`, ReLU between layers, none
 //!    after the last.
-//! 2. Forward keeps every layer's output in a [`DenseCache`] (reused between calls:
+//! 2. `y = x W` on gemm, then `+ b` and the ReLU in one pass (burn's order of
+//!    operations, so the outputs equal burn's). Forward keeps every layer's output in a [`DenseCache`] (reused between calls:
 //!    no allocation once it has grown to the batch).
 //! 3. Backward from `dL/dy`: `dW_l = a_l^T d_l`, `db_l = sum_rows d_l`,
 //!    `d_{l-1} = (d_l W_l^T) * 1[a_l > 0]`; the input gradient `d_0 = d_1 W_0^T` only
@@ -80,6 +81,8 @@ pub struct DenseCache {
     /// `deltas[l]`: the loss gradient with respect to `acts[l]`'s pre-activation
     /// (for `l = 0`, the input).
     deltas: Vec<Vec<f32>>,
+    /// A transposed activation, for the weight gradients.
+    scratch: Vec<f32>,
 }
 
 impl DenseCache {
@@ -161,12 +164,14 @@ impl DenseMlp {
             let (w, b) = (&self.params[2 * l], &self.params[2 * l + 1]);
             let (lo, hi) = cache.acts.split_at_mut(l + 1);
             let y = &mut hi[0];
+            // `x W`, then `+ b` (and the ReLU) in one pass, in burn's order.
+            matmul(rows, i, o, &lo[l], false, w, false, y, false);
+            let relu = l + 1 < n;
             for row in y.chunks_exact_mut(o) {
-                row.copy_from_slice(b);
-            }
-            matmul(rows, i, o, &lo[l], false, w, false, y, true);
-            if l + 1 < n {
-                y.iter_mut().for_each(|v| *v = v.max(0.0));
+                for (v, b) in row.iter_mut().zip(b) {
+                    let z = *v + b;
+                    *v = if relu { z.max(0.0) } else { z };
+                }
             }
         }
     }
@@ -185,7 +190,16 @@ impl DenseMlp {
             let (i, o) = (self.sizes[l], self.sizes[l + 1]);
             if let Some(g) = grads.as_deref_mut() {
                 let (gw, gb) = g.split_at_mut(2 * l + 1);
-                matmul(i, rows, o, &cache.acts[l], true, &cache.deltas[l + 1], false, &mut gw[2 * l], false);
+                // dW = a^T d with `a^T` written out contiguous (gemm runs a row-major
+                // left operand faster than a transposed view).
+                let a = &cache.acts[l];
+                cache.scratch.resize(i * rows, 0.0);
+                for (r, row) in a.chunks_exact(i).enumerate() {
+                    for (c, v) in row.iter().enumerate() {
+                        cache.scratch[c * rows + r] = *v;
+                    }
+                }
+                matmul(i, rows, o, &cache.scratch, false, &cache.deltas[l + 1], false, &mut gw[2 * l], false);
                 let gb = &mut gb[0];
                 gb.fill(0.0);
                 for row in cache.deltas[l + 1].chunks_exact(o) {
@@ -196,12 +210,9 @@ impl DenseMlp {
                 let (lo, hi) = cache.deltas.split_at_mut(l + 1);
                 matmul(rows, o, i, &hi[0], false, &self.params[2 * l], true, &mut lo[l], false);
                 if l > 0 {
-                    // Through the ReLU that produced acts[l].
-                    lo[l].iter_mut().zip(&cache.acts[l]).for_each(|(d, a)| {
-                        if *a <= 0.0 {
-                            *d = 0.0;
-                        }
-                    });
+                    // Through the ReLU that produced acts[l]; a select, not a
+                    // branch (a branch mispredicts on about half the units).
+                    lo[l].iter_mut().zip(&cache.acts[l]).for_each(|(d, a)| *d = if *a > 0.0 { *d } else { 0.0 });
                 }
             }
         }

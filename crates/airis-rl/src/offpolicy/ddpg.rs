@@ -10,14 +10,10 @@
 //!    then both targets by Polyak averaging.
 
 use super::deterministic::DeterministicActorCritic;
-use super::{
-    AlgoState, Devices, OffPolicyAlgorithm, OffPolicyConfig, critic_step, deterministic_actor_step, td_targets,
-};
+use super::{AlgoState, Devices, OffPolicyAlgorithm, OffPolicyConfig, td_targets};
 use crate::error::RlError;
 use crate::nn::ReluMlp;
-use crate::nn::activation::tanh;
 use crate::replay::Batch;
-use crate::tensor::{tensor2, to_vec};
 use rand_chacha::ChaCha8Rng;
 
 /// DDPG's networks and optimisers.
@@ -31,8 +27,8 @@ impl OffPolicyAlgorithm for Ddpg {
         Self(DeterministicActorCritic::new(cfg, obs_dim, act_dim, 1, init, dev))
     }
 
-    fn explore(&mut self, cfg: &OffPolicyConfig, obs: &[f64], rng: &mut ChaCha8Rng, dev: &Devices, out: &mut [f64]) {
-        self.0.explore(cfg, obs, rng, dev, out);
+    fn explore(&mut self, cfg: &OffPolicyConfig, obs: &[f64], rng: &mut ChaCha8Rng, _dev: &Devices, out: &mut [f64]) {
+        self.0.explore(cfg, obs, rng, out);
     }
 
     fn episode_start(&mut self) {
@@ -44,25 +40,24 @@ impl OffPolicyAlgorithm for Ddpg {
         cfg: &OffPolicyConfig,
         batch: &Batch,
         _rng: &mut ChaCha8Rng,
-        dev: &Devices,
+        _dev: &Devices,
         update: usize,
     ) -> Result<(), RlError> {
         let n = &mut self.0;
         let b = batch.rew.len();
-        let od = batch.obs.len() / b.max(1);
-        let o2 = tensor2(batch.next_obs.clone(), b, od, &dev.inner);
-        let a2 = tanh(n.actor_target.forward(o2.clone()));
-        let q_next = to_vec(n.critics_target.min(o2, a2));
-        let y = td_targets(batch, cfg.gamma, &q_next, update)?;
-        critic_step(&mut n.critics, &mut n.critic_opt, cfg.critic_lr, batch, y, &dev.train);
-        deterministic_actor_step(&mut n.actor, &mut n.actor_opt, cfg.actor_lr, &n.critics, batch, &dev.train);
+        let (od, ad) = (batch.obs.len() / b.max(1), batch.act.len() / b.max(1));
+        n.target_actions(batch);
+        let q_next = n.target_q_unsmoothed(batch, od, ad);
+        let y = td_targets(batch, cfg.gamma, q_next, update)?;
+        n.critic_step(batch, &y, cfg.critic_lr, od, ad);
+        n.actor_step(batch, cfg.actor_lr, od, ad);
         n.update_actor_target(cfg.tau);
         n.update_critics_target(cfg.tau);
         Ok(())
     }
 
-    fn actor(&self) -> &ReluMlp {
-        &self.0.actor
+    fn actor(&self) -> ReluMlp {
+        self.0.actor.to_burn()
     }
 
     fn save(&self) -> AlgoState {

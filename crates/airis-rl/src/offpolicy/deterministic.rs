@@ -1,11 +1,18 @@
 //! The deterministic actor-critic that DDPG and TD3 share: a tanh actor `mu`, one
 //! or two critics, a target copy of each, their Adam states and the exploration
 //! noise. The algorithms differ only in their update ([`super::ddpg`], [`super::td3`]).
+//!
+//! Implementation details:
+//! 1. The networks are hand-written dense nets ([`super::nets`]); the actor step is
+//!    `-mean Q_1(s, tanh(mu(s)))` through the frozen critic: `dL/da` from the
+//!    critic's input gradient, times `1 - tanh^2`, back through the actor.
+//! 2. Target actions `tanh(mu'(s'))`, and the critic inputs, are built in reused
+//!    buffers.
 
-use super::{AlgoState, Devices, ExplorationNoise, OffPolicyConfig, actor_output};
-use crate::nn::{Critics, ReluMlp, params};
-use crate::optim::{FusedAdam, polyak};
-use burn::module::Module;
+use super::nets::{DenseCritics, Net, tanh};
+use super::{AlgoState, Devices, ExplorationNoise, OffPolicyConfig};
+use crate::optim::SliceAdam;
+use crate::replay::Batch;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
@@ -13,25 +20,29 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug)]
 pub struct DeterministicActorCritic {
     /// The actor `mu` (its output goes through tanh).
-    pub actor: ReluMlp,
+    pub actor: Net,
     /// The actor's target `mu'`.
-    pub actor_target: ReluMlp,
-    /// The critics.
-    pub critics: Critics,
+    pub actor_target: Net,
+    /// The critics, with their Adam.
+    pub critics: DenseCritics,
     /// The critics' targets.
-    pub critics_target: Critics,
+    pub critics_target: DenseCritics,
     /// The actor's Adam.
-    pub actor_opt: FusedAdam,
-    /// The critics' Adam.
-    pub critic_opt: FusedAdam,
+    pub actor_opt: SliceAdam,
     /// The exploration noise.
     pub noise: ExplorationNoise,
+    /// Buffers: actions `[B, A]`, their gradients, per-row values, one observation.
+    act: Vec<f32>,
+    dact: Vec<f32>,
+    rows: Vec<f32>,
+    pick: Vec<usize>,
+    one: Vec<f32>,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 struct OptimState {
-    actor_opt: FusedAdam,
-    critic_opt: FusedAdam,
+    actor_opt: SliceAdam,
+    critic_opt: SliceAdam,
     noise: ExplorationNoise,
 }
 
@@ -49,53 +60,100 @@ impl DeterministicActorCritic {
         let mut sizes = vec![obs_dim];
         sizes.extend(&cfg.hidden);
         sizes.push(act_dim);
-        let actor = ReluMlp::new(&sizes, 1.0, init, &dev.train);
-        let critics = Critics::new(n_critics, obs_dim, act_dim, &cfg.hidden, init, &dev.train);
+        let actor = Net::new(&sizes, init, &dev.inner);
+        let critics = DenseCritics::new(n_critics, obs_dim, act_dim, &cfg.hidden, init, &dev.inner);
         Self {
-            actor_target: actor.valid(),
-            critics_target: critics.valid(),
+            actor_target: actor.clone(),
+            critics_target: critics.clone(),
             actor,
             critics,
-            actor_opt: FusedAdam::new(1e-8),
-            critic_opt: FusedAdam::new(1e-8),
+            actor_opt: SliceAdam::new(1e-8),
             noise: ExplorationNoise { ou: vec![0.0; act_dim] },
+            act: Vec::new(),
+            dact: Vec::new(),
+            rows: Vec::new(),
+            pick: Vec::new(),
+            one: Vec::new(),
         }
     }
 
     /// `clip(tanh(mu(s)) + noise, -1, 1)`.
-    pub fn explore(
-        &mut self,
-        cfg: &OffPolicyConfig,
-        obs: &[f64],
-        rng: &mut ChaCha8Rng,
-        dev: &Devices,
-        out: &mut [f64],
-    ) {
-        let mu = actor_output(&self.actor, obs, &dev.inner);
-        self.noise.apply(cfg, &mu, rng, out);
+    pub fn explore(&mut self, cfg: &OffPolicyConfig, obs: &[f64], rng: &mut ChaCha8Rng, out: &mut [f64]) {
+        let mu = self.actor.forward_one(obs, &mut self.one);
+        self.noise.apply(cfg, mu, rng, out);
+    }
+
+    /// `tanh(mu'(s'))` for the batch's next observations, in `[B, A]` (the target
+    /// actor's actions before any smoothing).
+    pub fn target_actions(&mut self, batch: &Batch) -> &[f32] {
+        self.actor_target.forward(&batch.next_obs);
+        self.act.clear();
+        self.act.extend(self.actor_target.cache.output().iter().map(|v| tanh(*v)));
+        &self.act
+    }
+
+    /// `min_k Q'_k(s', a')` per row for the next observations and `a2`.
+    pub fn target_q(&mut self, batch: &Batch, a2: &[f32], od: usize, ad: usize) -> &[f32] {
+        self.critics_target.set_input(&batch.next_obs, a2, od, ad);
+        self.critics_target.forward();
+        self.critics_target.min_into(&mut self.rows);
+        &self.rows
+    }
+
+    /// [`DeterministicActorCritic::target_q`] of the actions that
+    /// [`DeterministicActorCritic::target_actions`] left (DDPG: no smoothing).
+    pub fn target_q_unsmoothed(&mut self, batch: &Batch, od: usize, ad: usize) -> &[f32] {
+        self.critics_target.set_input(&batch.next_obs, &self.act, od, ad);
+        self.critics_target.forward();
+        self.critics_target.min_into(&mut self.rows);
+        &self.rows
+    }
+
+    /// One Adam step of the critics towards `y`.
+    pub fn critic_step(&mut self, batch: &Batch, y: &[f32], lr: f64, od: usize, ad: usize) {
+        self.critics.set_input(&batch.obs, &batch.act, od, ad);
+        self.critics.step(y, lr);
+    }
+
+    /// One Adam step of the actor by `-mean Q_1(s, tanh(mu(s)))`.
+    pub fn actor_step(&mut self, batch: &Batch, lr: f64, od: usize, ad: usize) {
+        let b = batch.rew.len();
+        self.actor.forward(&batch.obs);
+        self.act.clear();
+        self.act.extend(self.actor.cache.output().iter().map(|v| tanh(*v)));
+        self.critics.set_input(&batch.obs, &self.act, od, ad);
+        self.critics.forward_critic(0);
+        self.pick.clear();
+        self.pick.resize(b, 0);
+        self.dact.resize(b * ad, 0.0);
+        self.critics.action_grad(-1.0 / b as f32, &self.pick, od, ad, &mut self.dact);
+        for (d, t) in self.dact.iter_mut().zip(&self.act) {
+            *d *= 1.0 - t * t;
+        }
+        self.actor.backward(&self.dact, true, false);
+        self.actor_opt.step(lr, self.actor.mlp.params_mut(), &self.actor.grads);
     }
 
     /// Polyak-averages the actor's target towards the actor.
     pub fn update_actor_target(&mut self, tau: f64) {
-        self.actor_target = polyak(std::mem::replace(&mut self.actor_target, self.actor.valid()), &self.actor, tau);
+        self.actor_target.polyak_from(&self.actor, tau);
     }
 
     /// Polyak-averages the critics' targets towards the critics.
     pub fn update_critics_target(&mut self, tau: f64) {
-        self.critics_target =
-            polyak(std::mem::replace(&mut self.critics_target, self.critics.valid()), &self.critics, tau);
+        self.critics_target.polyak_from(&self.critics, tau);
     }
 
     /// The checkpoint state: actor, actor target, critics and critic targets as flat
     /// tensors; the Adam moments and the noise as JSON.
     pub fn save(&self) -> AlgoState {
-        let mut tensors = params::flatten(&self.actor);
-        tensors.extend(params::flatten(&self.actor_target));
-        tensors.extend(params::flatten(&self.critics));
-        tensors.extend(params::flatten(&self.critics_target));
+        let mut tensors = self.actor.flatten();
+        tensors.extend(self.actor_target.flatten());
+        tensors.extend(self.critics.flatten());
+        tensors.extend(self.critics_target.flatten());
         let state = OptimState {
             actor_opt: self.actor_opt.clone(),
-            critic_opt: self.critic_opt.clone(),
+            critic_opt: self.critics.adam.clone(),
             noise: self.noise.clone(),
         };
         AlgoState { tensors, state: serde_json::to_value(state).unwrap_or_default() }
@@ -104,14 +162,14 @@ impl DeterministicActorCritic {
     /// Restores what [`DeterministicActorCritic::save`] wrote.
     pub fn load(&mut self, st: AlgoState) -> Result<(), String> {
         let s: OptimState = serde_json::from_value(st.state).map_err(|e| e.to_string())?;
-        let (na, nc) = (params::flatten(&self.actor).len(), params::flatten(&self.critics).len());
-        let mut g = params::split(st.tensors, &[na, na, nc, nc])?.into_iter();
+        let (na, nc) = (self.actor.tensors(), self.critics.tensors());
+        let mut g = crate::nn::params::split(st.tensors, &[na, na, nc, nc])?.into_iter();
         let mut next = || g.next().unwrap_or_default();
-        self.actor = params::load(self.actor.take(), next())?;
-        self.actor_target = params::load(self.actor_target.take(), next())?;
-        self.critics = params::load(self.critics.take(), next())?;
-        self.critics_target = params::load(self.critics_target.take(), next())?;
-        (self.actor_opt, self.critic_opt, self.noise) = (s.actor_opt, s.critic_opt, s.noise);
+        self.actor.load(next())?;
+        self.actor_target.load(next())?;
+        self.critics.load(next())?;
+        self.critics_target.load(next())?;
+        (self.actor_opt, self.critics.adam, self.noise) = (s.actor_opt, s.critic_opt, s.noise);
         Ok(())
     }
 }

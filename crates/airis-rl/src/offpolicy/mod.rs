@@ -28,8 +28,10 @@
 //! 5. Networks: ReLU MLPs (rl-zoo: 256 x 256 for SAC, 400 x 300 for TD3 and DDPG),
 //!    initialised from the seeded RNG like the PPO networks: the actor first, then
 //!    the critics ([`crate::nn::ReluMlp`], [`crate::nn::Critics`]).
-//! 6. Critic targets are computed on the inner (graph-free) device with the target
-//!    networks; only the losses build an autodiff graph.
+//! 6. The networks are hand-written dense nets ([`nets`], [`crate::nn::DenseMlp`]):
+//!    forward and backward by hand, the products on gemm, no autodiff graph. At the
+//!    paper's sizes burn's per-op overhead was about half of a step
+//!    (`docs/performance.md`); the nets convert to burn [`ReluMlp`]s for inference.
 //! 7. Randomness: the networks are drawn from `ChaCha8Rng::seed_from_u64(seed)`;
 //!    warm-up actions, exploration noise, minibatch indices and the SAC and TD3
 //!    target noise from one stream `seed ^ 0x0ff`, in that order within a step; the
@@ -42,15 +44,13 @@
 use crate::device::BackendKind;
 use crate::error::{RlError, cfg_err};
 use crate::learner::Policy;
-use crate::nn::{Critics, ReluMlp, RnnState};
-use crate::optim::FusedAdam;
+use crate::nn::{ReluMlp, RnnState};
 use crate::policy::LN_2PI;
 use crate::replay::Batch;
 use crate::tensor::{tensor2, to_vec};
 use airis_env::BoxSpace;
 use airis_validate::{at_least_one, finite, fraction, non_negative, positive, unit_interval};
 use burn::module::Module;
-use burn::optim::GradientsParams;
 use burn::tensor::activation::softplus;
 use burn::tensor::{Device, Tensor};
 use rand_chacha::ChaCha8Rng;
@@ -59,6 +59,7 @@ use serde::{Deserialize, Serialize};
 
 pub mod ddpg;
 pub mod deterministic;
+pub mod nets;
 pub mod sac;
 pub mod td3;
 mod trainer;
@@ -90,7 +91,8 @@ pub enum NoiseKind {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct OffPolicyConfig {
-    /// Backend (default flex).
+    /// Backend of the inference copy of the actor (default flex); the training
+    /// networks are the hand-written dense nets of [`nets`], on the CPU.
     pub backend: BackendKind,
     /// Seed of init, exploration, sampling and env resets.
     pub seed: u64,
@@ -283,8 +285,9 @@ pub trait OffPolicyAlgorithm: Sized {
         update: usize,
     ) -> Result<(), RlError>;
 
-    /// The deterministic actor: its first `A` outputs, through tanh, are the action.
-    fn actor(&self) -> &ReluMlp;
+    /// The deterministic actor as a burn network on the inner device: its first `A`
+    /// outputs, through tanh, are the action.
+    fn actor(&self) -> ReluMlp;
 
     /// The state to checkpoint.
     fn save(&self) -> AlgoState;
@@ -341,53 +344,6 @@ pub(crate) fn td_targets(batch: &Batch, gamma: f64, q_next: &[f32], update: usiz
         return Err(RlError::NonFinite { what: "critic target", update });
     }
     Ok(y)
-}
-
-/// One Adam step of every critic towards `y`: loss `sum_k mean((Q_k(o, a) - y)^2)`.
-pub(crate) fn critic_step(
-    critics: &mut Critics,
-    opt: &mut FusedAdam,
-    lr: f64,
-    batch: &Batch,
-    y: Vec<f32>,
-    dev: &Device,
-) {
-    let b = y.len();
-    let (od, ad) = (batch.obs.len() / b.max(1), batch.act.len() / b.max(1));
-    let o = tensor2(batch.obs.clone(), b, od, dev);
-    let a = tensor2(batch.act.clone(), b, ad, dev);
-    let yt = tensor2(y, b, 1, dev);
-    let mut loss = None;
-    for q in critics.forward(o, a) {
-        let l = (q - yt.clone()).square().mean();
-        loss = Some(match loss {
-            Some(acc) => acc + l,
-            None => l,
-        });
-    }
-    let Some(loss) = loss else { return };
-    let grads = GradientsParams::from_grads(loss.backward(), &*critics);
-    *critics = opt.step(lr, critics.take(), grads);
-}
-
-/// One Adam step of a deterministic actor (DDPG, TD3): loss `-mean(Q_1(o, tanh(mu(o))))`
-/// through frozen critics.
-pub(crate) fn deterministic_actor_step(
-    actor: &mut ReluMlp,
-    opt: &mut FusedAdam,
-    lr: f64,
-    critics: &Critics,
-    batch: &Batch,
-    dev: &Device,
-) {
-    let b = batch.rew.len();
-    let od = batch.obs.len() / b.max(1);
-    let o = tensor2(batch.obs.clone(), b, od, dev);
-    let act = crate::nn::activation::tanh(actor.forward(o.clone()));
-    let q = critics.clone().no_grad().forward(o, act).swap_remove(0);
-    let loss = q.mean().neg();
-    let grads = GradientsParams::from_grads(loss.backward(), &*actor);
-    *actor = opt.step(lr, actor.take(), grads);
 }
 
 /// Maps entry `i` of a `[-1, 1]` action affinely into the box (unbounded entries pass).

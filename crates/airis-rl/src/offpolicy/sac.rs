@@ -2,29 +2,34 @@
 //!
 //! Implementation details:
 //! 1. A tanh-squashed Gaussian actor: outputs `(mean, log_std)`, log-std clamped to
-//!    `[-5, 2]`; `a = tanh(u)`, `u ~ N(mean, exp(log_std))`.
+//!    `[-5, 2]`; `a = tanh(u)`, `u = mean + exp(log_std) eps`, `eps ~ N(0, 1)`.
 //! 2. Log-probability with the stable tanh correction
 //!    `log pi(a) = log N(u) - sum 2 (ln 2 - u - softplus(-2 u))`
-//!    ([`super::tanh_gaussian_log_prob`]).
+//!    ([`super::tanh_gaussian_log_prob`] is its tensor form); `tanh(u)` and
+//!    `softplus(-2u)` share one exponential `e = exp(-2|u|)`.
 //! 3. Twin critics with targets (no actor target): next actions from the current actor,
 //!    `y = r + gamma (1 - term) (min(Q1', Q2')(s', a') - alpha log pi(a'|s'))`.
 //! 4. Every step: the critics towards `y`; the actor by
 //!    `mean(alpha log pi(a|s) - min(Q1, Q2)(s, a))` through frozen critics; the
 //!    critic targets by Polyak averaging.
-//! 5. Automatic entropy tuning (`autotune`): `alpha = exp(log_alpha)`, `log_alpha`
+//! 5. The actor's gradient by hand (reparameterised): with `z = (u - mean) / std`,
+//!    `d log pi / du = -z / std + 2 tanh(u)`, `d log pi / d mean = z / std`,
+//!    `d log pi / d log_std = z^2 - 1`, `du/d mean = 1`, `du/d log_std = std eps`;
+//!    `d min Q / da` flows to the critic that is the minimum of each row, times
+//!    `1 - a^2`; no gradient where the log-std is clamped.
+//! 6. Automatic entropy tuning (`autotune`): `alpha = exp(log_alpha)`, `log_alpha`
 //!    stepped by a scalar Adam at the critic learning rate on
 //!    `-mean(log_alpha (log pi + A x target_entropy_per_dim))`.
+//! 7. Randomness: the target's `eps` (`B x A` normal draws, row-major), then the
+//!    actor step's, from the learner's stream; exploration draws one per entry.
 
-use super::{AlgoState, Devices, OffPolicyAlgorithm, OffPolicyConfig, actor_output, critic_step, td_targets};
+use super::nets::{DenseCritics, Net};
+use super::{AlgoState, Devices, OffPolicyAlgorithm, OffPolicyConfig, td_targets};
 use crate::error::RlError;
-use crate::nn::activation::tanh;
-use crate::nn::{Critics, ReluMlp, params};
-use crate::optim::{FusedAdam, ScalarAdam, polyak};
+use crate::nn::ReluMlp;
+use crate::optim::{ScalarAdam, SliceAdam};
+use crate::policy::LN_2PI;
 use crate::replay::Batch;
-use crate::tensor::{tensor2, to_vec};
-use burn::module::Module;
-use burn::optim::GradientsParams;
-use burn::tensor::{Device, Tensor};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
@@ -32,40 +37,103 @@ use serde::{Deserialize, Serialize};
 /// SAC's networks, optimisers and temperature.
 #[derive(Debug)]
 pub struct Sac {
-    actor: ReluMlp,
-    critics: Critics,
-    critics_target: Critics,
-    actor_opt: FusedAdam,
-    critic_opt: FusedAdam,
+    actor: Net,
+    critics: DenseCritics,
+    critics_target: DenseCritics,
+    actor_opt: SliceAdam,
     log_alpha: f64,
     alpha_opt: ScalarAdam,
+    head: Head,
+    rows: Vec<f32>,
+    one: Vec<f32>,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 struct SacState {
-    actor_opt: FusedAdam,
-    critic_opt: FusedAdam,
+    actor_opt: SliceAdam,
+    critic_opt: SliceAdam,
     log_alpha: f64,
     alpha_opt: ScalarAdam,
 }
 
-/// `(mean, log_std)` of the actor output, log-std clamped to `[-5, 2]`.
-fn head(out: Tensor<2>, ad: usize) -> (Tensor<2>, Tensor<2>) {
-    (out.clone().narrow(1, 0, ad), out.narrow(1, ad, ad).clamp(-5.0, 2.0))
+/// A reparameterised tanh-Gaussian sample of a batch and what its gradient needs.
+#[derive(Debug, Clone, Default)]
+struct Head {
+    /// `eps`, `a = tanh(u)`, `std`, `z` and whether the log-std was inside its
+    /// clamp, `[B, A]`; `log pi(a)`, `[B]`.
+    eps: Vec<f32>,
+    a: Vec<f32>,
+    std: Vec<f32>,
+    z: Vec<f32>,
+    free: Vec<bool>,
+    logp: Vec<f32>,
+    /// The gradient with respect to the actor output `[B, 2A]`.
+    dout: Vec<f32>,
+    /// `dL/da`, `[B, A]`.
+    da: Vec<f32>,
+    pick: Vec<usize>,
 }
 
-/// `n` standard normal draws.
-fn normal(n: usize, rng: &mut ChaCha8Rng) -> Vec<f32> {
-    (0..n).map(|_| <StandardNormal as Distribution<f64>>::sample(&StandardNormal, rng) as f32).collect()
+/// `(tanh(u), softplus(-2u))` from one exponential: with `e = exp(-2|u|)`,
+/// `tanh(u) = sign(u) (1 - e) / (1 + e)` and `softplus(-2u) = max(-2u, 0) + ln(1 + e)`
+/// (glibc's `log1pf` took a quarter of a SAC step; `e` lies in `(0, 1]`, where
+/// `ln(1 + e)` is accurate to the f32 rounding of its sum).
+fn tanh_softplus(u: f32) -> (f32, f32) {
+    let e = (-2.0 * u.abs()).exp();
+    let t = (1.0 - e) / (1.0 + e);
+    (if u < 0.0 { -t } else { t }, (-2.0 * u).max(0.0) + (1.0 + e).ln())
 }
 
-/// A reparameterised sample `a = tanh(mean + std eps)` and its log-probability `[B, 1]`.
-fn sample(out: Tensor<2>, b: usize, ad: usize, rng: &mut ChaCha8Rng, dev: &Device) -> (Tensor<2>, Tensor<2>) {
-    let (m, ls) = head(out, ad);
-    let eps = tensor2(normal(b * ad, rng), b, ad, dev);
-    let u = m.clone() + ls.clone().exp() * eps;
-    let logp = super::tanh_gaussian_log_prob(u.clone(), m, ls);
-    (tanh(u), logp)
+impl Head {
+    /// Samples from the actor output `out` (`[B, 2A]`), drawing `eps` from `rng`.
+    fn sample(&mut self, out: &[f32], ad: usize, rng: &mut ChaCha8Rng) {
+        let b = out.len() / (2 * ad);
+        self.eps.clear();
+        self.eps
+            .extend((0..b * ad).map(|_| <StandardNormal as Distribution<f64>>::sample(&StandardNormal, rng) as f32));
+        for v in [&mut self.a, &mut self.std, &mut self.z] {
+            v.resize(b * ad, 0.0);
+        }
+        self.free.resize(b * ad, false);
+        self.logp.resize(b, 0.0);
+        let c = 0.5 * LN_2PI as f32;
+        let ln2 = std::f32::consts::LN_2;
+        for i in 0..b {
+            let row = &out[i * 2 * ad..(i + 1) * 2 * ad];
+            let mut lp = 0.0f32;
+            for j in 0..ad {
+                let k = i * ad + j;
+                let (m, raw) = (row[j], row[ad + j]);
+                let ls = raw.clamp(-5.0, 2.0);
+                self.free[k] = (-5.0..=2.0).contains(&raw);
+                let std = ls.exp();
+                let u = m + std * self.eps[k];
+                let z = (u - m) / std;
+                let (a, sp) = tanh_softplus(u);
+                lp += -0.5 * z * z - ls - c - 2.0 * (ln2 - u - sp);
+                (self.a[k], self.std[k], self.z[k]) = (a, std, z);
+            }
+            self.logp[i] = lp;
+        }
+    }
+
+    /// The gradient of `mean(alpha log pi - min Q)` with respect to the actor output,
+    /// given `da` (the `- min Q / B` part's gradient with respect to `a`).
+    fn backward(&mut self, alpha: f32, ad: usize) {
+        let b = self.logp.len();
+        let w = alpha / b as f32;
+        self.dout.resize(b * 2 * ad, 0.0);
+        for i in 0..b {
+            for j in 0..ad {
+                let k = i * ad + j;
+                let (a, std, z) = (self.a[k], self.std[k], self.z[k]);
+                let du = w * (-z / std + 2.0 * a) + self.da[k] * (1.0 - a * a);
+                self.dout[i * 2 * ad + j] = du + w * z / std;
+                self.dout[i * 2 * ad + ad + j] =
+                    if self.free[k] { du * std * self.eps[k] + w * (z * z - 1.0) } else { 0.0 };
+            }
+        }
+    }
 }
 
 impl Sac {
@@ -74,21 +142,26 @@ impl Sac {
         self.log_alpha.exp()
     }
 
-    fn actor_step(&mut self, cfg: &OffPolicyConfig, batch: &Batch, rng: &mut ChaCha8Rng, dev: &Device) {
+    fn actor_step(&mut self, cfg: &OffPolicyConfig, batch: &Batch, rng: &mut ChaCha8Rng, od: usize, ad: usize) {
         let b = batch.rew.len();
-        let (od, ad) = (batch.obs.len() / b.max(1), batch.act.len() / b.max(1));
-        let o = tensor2(batch.obs.clone(), b, od, dev);
-        let (act, logp) = sample(self.actor.forward(o.clone()), b, ad, rng, dev);
-        // Frozen critics: the actor loss needs no critic weight gradients.
-        let q = self.critics.clone().no_grad().min(o, act);
-        let lp = to_vec(logp.clone().detach());
-        let loss = (logp.mul_scalar(self.alpha()) - q).mean();
-        let grads = GradientsParams::from_grads(loss.backward(), &self.actor);
-        self.actor = self.actor_opt.step(cfg.actor_lr, self.actor.take(), grads);
+        self.actor.forward(&batch.obs);
+        self.head.sample(self.actor.cache.output(), ad, rng);
+        // Frozen critics: the actor loss needs only their input gradients.
+        self.critics.set_input(&batch.obs, &self.head.a, od, ad);
+        self.critics.forward();
+        let (q1, q2) = (self.critics.q[0].cache.output(), self.critics.q[1].cache.output());
+        self.head.pick.clear();
+        self.head.pick.extend(q1.iter().zip(q2).map(|(a, b)| usize::from(b < a)));
+        self.head.da.resize(b * ad, 0.0);
+        self.critics.action_grad(-1.0 / b as f32, &self.head.pick, od, ad, &mut self.head.da);
+        let alpha = self.alpha();
+        self.head.backward(alpha as f32, ad);
+        self.actor.backward(&self.head.dout, true, false);
+        self.actor_opt.step(cfg.actor_lr, self.actor.mlp.params_mut(), &self.actor.grads);
         if cfg.autotune {
             // d/d log_alpha of -(log_alpha (log pi + target_entropy)).mean()
             let target = cfg.target_entropy_per_dim * ad as f64;
-            let g = -lp.iter().map(|l| *l as f64 + target).sum::<f64>() / lp.len() as f64;
+            let g = -self.head.logp.iter().map(|l| *l as f64 + target).sum::<f64>() / b as f64;
             self.alpha_opt.step(&mut self.log_alpha, g, cfg.critic_lr);
         }
     }
@@ -101,22 +174,24 @@ impl OffPolicyAlgorithm for Sac {
         let mut sizes = vec![obs_dim];
         sizes.extend(&cfg.hidden);
         sizes.push(2 * act_dim);
-        let actor = ReluMlp::new(&sizes, 1.0, init, &dev.train);
-        let critics = Critics::new(2, obs_dim, act_dim, &cfg.hidden, init, &dev.train);
+        let actor = Net::new(&sizes, init, &dev.inner);
+        let critics = DenseCritics::new(2, obs_dim, act_dim, &cfg.hidden, init, &dev.inner);
         Self {
-            critics_target: critics.valid(),
+            critics_target: critics.clone(),
             actor,
             critics,
-            actor_opt: FusedAdam::new(1e-8),
-            critic_opt: FusedAdam::new(1e-8),
+            actor_opt: SliceAdam::new(1e-8),
             log_alpha: cfg.alpha_init.ln(),
             alpha_opt: ScalarAdam::default(),
+            head: Head::default(),
+            rows: Vec::new(),
+            one: Vec::new(),
         }
     }
 
-    fn explore(&mut self, _cfg: &OffPolicyConfig, obs: &[f64], rng: &mut ChaCha8Rng, dev: &Devices, out: &mut [f64]) {
+    fn explore(&mut self, _cfg: &OffPolicyConfig, obs: &[f64], rng: &mut ChaCha8Rng, _dev: &Devices, out: &mut [f64]) {
         let ad = out.len();
-        let o = actor_output(&self.actor, obs, &dev.inner);
+        let o = self.actor.forward_one(obs, &mut self.one);
         for (i, a) in out.iter_mut().enumerate() {
             let ls = (o[ad + i] as f64).clamp(-5.0, 2.0);
             let eps: f64 = StandardNormal.sample(rng);
@@ -129,48 +204,53 @@ impl OffPolicyAlgorithm for Sac {
         cfg: &OffPolicyConfig,
         batch: &Batch,
         rng: &mut ChaCha8Rng,
-        dev: &Devices,
+        _dev: &Devices,
         update: usize,
     ) -> Result<(), RlError> {
         let b = batch.rew.len();
         let (od, ad) = (batch.obs.len() / b.max(1), batch.act.len() / b.max(1));
-        let o2 = tensor2(batch.next_obs.clone(), b, od, &dev.inner);
-        let (a2, logp) = sample(self.actor.valid().forward(o2.clone()), b, ad, rng, &dev.inner);
-        let q_next = to_vec(self.critics_target.min(o2, a2) - logp.mul_scalar(self.alpha()));
-        let y = td_targets(batch, cfg.gamma, &q_next, update)?;
-        critic_step(&mut self.critics, &mut self.critic_opt, cfg.critic_lr, batch, y, &dev.train);
-        self.actor_step(cfg, batch, rng, &dev.train);
-        self.critics_target =
-            polyak(std::mem::replace(&mut self.critics_target, self.critics.valid()), &self.critics, cfg.tau);
+        // Target: next actions from the current actor.
+        self.actor.forward(&batch.next_obs);
+        self.head.sample(self.actor.cache.output(), ad, rng);
+        self.critics_target.set_input(&batch.next_obs, &self.head.a, od, ad);
+        self.critics_target.forward();
+        self.critics_target.min_into(&mut self.rows);
+        let alpha = self.alpha() as f32;
+        self.rows.iter_mut().zip(&self.head.logp).for_each(|(q, lp)| *q -= alpha * lp);
+        let y = td_targets(batch, cfg.gamma, &self.rows, update)?;
+        self.critics.set_input(&batch.obs, &batch.act, od, ad);
+        self.critics.step(&y, cfg.critic_lr);
+        self.actor_step(cfg, batch, rng, od, ad);
+        self.critics_target.polyak_from(&self.critics, cfg.tau);
         Ok(())
     }
 
-    fn actor(&self) -> &ReluMlp {
-        &self.actor
+    fn actor(&self) -> ReluMlp {
+        self.actor.to_burn()
     }
 
     fn save(&self) -> AlgoState {
         let state = SacState {
             actor_opt: self.actor_opt.clone(),
-            critic_opt: self.critic_opt.clone(),
+            critic_opt: self.critics.adam.clone(),
             log_alpha: self.log_alpha,
             alpha_opt: self.alpha_opt,
         };
-        let mut tensors = params::flatten(&self.actor);
-        tensors.extend(params::flatten(&self.critics));
-        tensors.extend(params::flatten(&self.critics_target));
+        let mut tensors = self.actor.flatten();
+        tensors.extend(self.critics.flatten());
+        tensors.extend(self.critics_target.flatten());
         AlgoState { tensors, state: serde_json::to_value(state).unwrap_or_default() }
     }
 
     fn load(&mut self, st: AlgoState) -> Result<(), String> {
         let s: SacState = serde_json::from_value(st.state).map_err(|e| e.to_string())?;
-        let (na, nc) = (params::flatten(&self.actor).len(), params::flatten(&self.critics).len());
-        let mut g = params::split(st.tensors, &[na, nc, nc])?.into_iter();
+        let (na, nc) = (self.actor.tensors(), self.critics.tensors());
+        let mut g = crate::nn::params::split(st.tensors, &[na, nc, nc])?.into_iter();
         let mut next = || g.next().unwrap_or_default();
-        self.actor = params::load(self.actor.take(), next())?;
-        self.critics = params::load(self.critics.take(), next())?;
-        self.critics_target = params::load(self.critics_target.take(), next())?;
-        (self.actor_opt, self.critic_opt, self.log_alpha, self.alpha_opt) =
+        self.actor.load(next())?;
+        self.critics.load(next())?;
+        self.critics_target.load(next())?;
+        (self.actor_opt, self.critics.adam, self.log_alpha, self.alpha_opt) =
             (s.actor_opt, s.critic_opt, s.log_alpha, s.alpha_opt);
         Ok(())
     }

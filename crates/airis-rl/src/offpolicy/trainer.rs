@@ -8,7 +8,6 @@ use crate::learner::{Learner, Policy};
 use crate::log::{Callback, Control, EpisodeLog, TrainLog};
 use crate::replay::{Batch, ReplayBuffer};
 use airis_env::{Env, Snapshot, VecEnv, VecEnvState};
-use burn::module::Module;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -17,8 +16,9 @@ use std::path::Path;
 /// The largest replay buffer a learner allocates, in bytes (32 GiB).
 pub const MAX_BUFFER_BYTES: usize = 32 << 30;
 
-/// The off-policy checkpoint format version.
-pub const OFFPOLICY_FORMAT_VERSION: u32 = 1;
+/// The off-policy checkpoint format version (2: the hand-written networks, whose
+/// runs continue differently from version 1's burn networks in the last bits).
+pub const OFFPOLICY_FORMAT_VERSION: u32 = 2;
 
 /// The off-policy learner `A` and its training loop over one env (a [`VecEnv`] of one
 /// copy, so that auto-reset, episode statistics and snapshots are the PPO trainer's).
@@ -118,7 +118,7 @@ impl<E: Env, A: OffPolicyAlgorithm> OffPolicy<E, A> {
 
     /// The current deterministic policy.
     pub fn agent(&self) -> OffPolicyAgent {
-        OffPolicyAgent::new(self.algo.actor().valid(), self.venv.action_space().clone(), self.dev.inner.clone())
+        OffPolicyAgent::new(self.algo.actor(), self.venv.action_space().clone(), self.dev.inner.clone())
     }
 
     /// Env steps done.
