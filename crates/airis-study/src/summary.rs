@@ -187,7 +187,8 @@ pub fn ci_table(inputs: &[SummaryInput], last: usize) -> String {
     s.push('\n');
     let ci = |v: &[f64], p: usize| {
         let (m, h) = mean_ci95(v);
-        format!("{m:.p$} [{:.p$}, {:.p$}]", m - h, m + h)
+        // One seed has no interval: say so rather than print NaN.
+        if h.is_finite() { format!("{m:.p$} [{:.p$}, {:.p$}]", m - h, m + h) } else { format!("{m:.p$} [one seed]") }
     };
     for inp in inputs {
         s.push_str(&format!("| {} | {} |", inp.name, inp.seeds.len()));
