@@ -231,15 +231,8 @@ pub fn tanh_gaussian_log_prob_scalar(u: &[f64], mean: &[f64], log_std: &[f64]) -
     s
 }
 
-/// TD3's smoothed target actions: `clip(mu + clip(N(0, sigma), -c, c), -1, 1)`.
-pub fn td3_target_actions<R: rand::Rng + ?Sized>(mu: &[f32], sigma: f64, clip: f64, rng: &mut R) -> Vec<f32> {
-    mu.iter()
-        .map(|m| {
-            let eps: f64 = StandardNormal.sample(rng);
-            (*m as f64 + (eps * sigma).clamp(-clip, clip)).clamp(-1.0, 1.0) as f32
-        })
-        .collect()
-}
+/// TD3's smoothed target actions (defined in [`td3`]).
+pub use td3::td3_target_actions;
 
 /// The training and inference devices of a learner.
 #[derive(Debug, Clone)]
