@@ -25,6 +25,8 @@ def seed_means(study, variant, scenario):
         runs = [p for p in runs if p.name.split("__")[1] == scenario]
     if not runs:
         sys.exit(f"no finished runs of variant {variant!r} in {study}")
+    if len(runs) < 2:
+        sys.exit(f"variant {variant!r} in {study} has {len(runs)} finished run; an interval needs 2 or more seeds")
     out = {"return": [], "rate": [], "energy/slot": [], "violations": []}
     for run in runs:
         rows = list(csv.DictReader(gzip.open(run / "episodes.csv.gz", "rt")))[-LAST:]
