@@ -6,7 +6,7 @@ use std::io::Write;
 use std::path::Path;
 
 /// One training episode, as `episodes.csv` stores it.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct EpisodeRow {
     /// Episode index.
     pub episode: usize,

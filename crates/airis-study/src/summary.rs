@@ -14,7 +14,17 @@ pub struct SummaryInput {
 }
 
 /// A metric column: its header and how to read it from a row.
-type Metric = (&'static str, fn(&EpisodeRow) -> f64);
+pub type Metric = (&'static str, fn(&EpisodeRow) -> f64);
+
+/// The four measures of the verdicts ([`ci_table`], and the pairwise differences of
+/// the `compare` example): return, rate in Mbit/s, energy in J per slot, violations
+/// per episode.
+pub const VERDICT_METRICS: [Metric; 4] = [
+    ("return", |r| r.ret),
+    ("rate (Mbit/s)", |r| r.rate_mbps),
+    ("energy (J/slot)", |r| r.energy_per_slot_j()),
+    ("violations/episode", |r| r.violations),
+];
 
 fn mean_std(v: &[f64]) -> (f64, f64) {
     let n = v.len().max(1) as f64;
@@ -50,8 +60,16 @@ pub fn convergence_episode(returns: &[f64], window: usize) -> Option<usize> {
     (w - 1..returns.len()).find(|&e| mean(&returns[e + 1 - w..=e]) >= level)
 }
 
-/// Each seed's mean of `f` over its last `last` episodes.
-fn tail_means(seeds: &[Vec<EpisodeRow>], last: usize, f: fn(&EpisodeRow) -> f64) -> Vec<f64> {
+/// Each seed's mean of `f` over its last `last` episodes (all of them when a seed
+/// has fewer).
+///
+/// ```
+/// use airis_study::log::EpisodeRow;
+/// let row = |ret| EpisodeRow { ret, ..EpisodeRow::default() };
+/// let seeds = vec![vec![row(1.0), row(3.0), row(5.0)], vec![row(2.0)]];
+/// assert_eq!(airis_study::summary::tail_means(&seeds, 2, |r| r.ret), vec![4.0, 2.0]);
+/// ```
+pub fn tail_means(seeds: &[Vec<EpisodeRow>], last: usize, f: fn(&EpisodeRow) -> f64) -> Vec<f64> {
     seeds
         .iter()
         .map(|rows| {
@@ -122,6 +140,70 @@ fn t975(df: usize) -> f64 {
     if df == 0 { f64::NAN } else { T.get(df - 1).copied().unwrap_or(1.96) }
 }
 
+/// `t_{0.975, df}` for real `df >= 1` (Welch's degrees of freedom; NaN below 1).
+/// With `x = sqrt(df) tan(theta)`, Student's density becomes `cos(theta)^(df - 1)` on
+/// `[0, pi/2)`, so `P(0 < T < t)` is a ratio of two integrals (Simpson, 4096
+/// intervals), and the quantile is found by bisection on `theta`.
+fn t975_real(df: f64) -> f64 {
+    if df.is_nan() || df < 1.0 {
+        return f64::NAN;
+    }
+    let integral = |b: f64| {
+        const N: usize = 4096;
+        let h = b / N as f64;
+        let weight = |i: usize| {
+            if i == 0 || i == N {
+                1.0
+            } else if i % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            }
+        };
+        let f = |i: usize| weight(i) * (i as f64 * h).cos().powf(df - 1.0);
+        (0..=N).map(f).sum::<f64>() * h / 3.0
+    };
+    let total = integral(std::f64::consts::FRAC_PI_2);
+    let (mut lo, mut hi) = (0.0, std::f64::consts::FRAC_PI_2);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        // P(|T| < t) = 0.95 for the two-sided 95% quantile.
+        if integral(mid) / total < 0.95 { lo = mid } else { hi = mid }
+    }
+    df.sqrt() * (0.5 * (lo + hi)).tan()
+}
+
+/// The difference of the means of `a` and `b` (`mean a - mean b`) and the
+/// half-width of its 95% Welch interval: unequal variances, Welch-Satterthwaite
+/// degrees of freedom. The statistic of `docs/reproduction.md`'s pairwise verdicts;
+/// NaN for fewer than 2 values on a side, 0 when both sides have no spread.
+///
+/// ```
+/// use airis_study::summary::welch_ci95;
+/// // Equal variances 1 and sizes 3: se^2 = 2/3 and df = 4, t = 2.776.
+/// let (d, h) = welch_ci95(&[1.0, 2.0, 3.0], &[4.0, 5.0, 6.0]);
+/// assert_eq!(d, -3.0);
+/// assert!((h - 2.7764 * (2.0f64 / 3.0).sqrt()).abs() < 1e-4);
+/// ```
+pub fn welch_ci95(a: &[f64], b: &[f64]) -> (f64, f64) {
+    let stats = |v: &[f64]| {
+        let n = v.len() as f64;
+        let m = v.iter().sum::<f64>() / n;
+        (m, v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0) / n, n)
+    };
+    if a.len() < 2 || b.len() < 2 {
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
+        return (mean(a) - mean(b), f64::NAN);
+    }
+    let ((ma, qa, na), (mb, qb, nb)) = (stats(a), stats(b));
+    let se2 = qa + qb;
+    if se2 == 0.0 {
+        return (ma - mb, 0.0);
+    }
+    let df = se2 * se2 / (qa * qa / (na - 1.0) + qb * qb / (nb - 1.0));
+    (ma - mb, t975_real(df) * se2.sqrt())
+}
+
 /// The mean of `v` and the half-width of its 95% interval over seeds (Student's t
 /// with `n - 1` degrees of freedom and the sample standard deviation; NaN for one
 /// seed).
@@ -170,12 +252,7 @@ pub fn level_episode(returns: &[f64], window: usize, frac: f64) -> Option<usize>
 /// 50-episode smoothed return reaches 90% of its final level (mean and interval over
 /// the seeds that have one, and how many do).
 pub fn ci_table(inputs: &[SummaryInput], last: usize) -> String {
-    let metrics: [Metric; 4] = [
-        ("return", |r| r.ret),
-        ("rate (Mbit/s)", |r| r.rate_mbps),
-        ("energy (J/slot)", |r| r.energy_per_slot_j()),
-        ("violations/episode", |r| r.violations),
-    ];
+    let metrics = VERDICT_METRICS;
     let mut s = String::from("| variant | seeds |");
     for (m, _) in &metrics {
         s.push_str(&format!(" {m} [95% CI] |"));
@@ -209,4 +286,21 @@ pub fn ci_table(inputs: &[SummaryInput], last: usize) -> String {
         }
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{t975, t975_real};
+
+    #[test]
+    fn the_real_t_quantile_meets_the_table_and_known_values() {
+        for df in 1..=30 {
+            assert!((t975_real(df as f64) - t975(df)).abs() < 1.5e-3, "df {df}");
+        }
+        // scipy.stats.t.ppf(0.975, df)
+        for (df, t) in [(1.5, 6.01666), (2.5, 3.57465), (3.3, 3.02487), (5.7, 2.47847), (45.0, 2.01410)] {
+            assert!((t975_real(df) - t).abs() < 1e-4, "df {df}: {}", t975_real(df));
+        }
+        assert!(t975_real(0.5).is_nan());
+    }
 }
