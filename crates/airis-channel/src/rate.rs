@@ -9,6 +9,12 @@
 //!    direct SU-user link.
 //! 4. TDMA: each slot serves the users in a fixed order; the phases are set per
 //!    served user, and `R_u` is that user's rate when served.
+//! 5. The mean-gain rate of a planner ([`ChannelModel::mean_aligned_rate_bps`]):
+//!    with phases that align the LoS parts (geometric control) and hops
+//!    `a (w_l g_los + w_n g_nlos)`, `E|c|^2 = a_g^2 a_h^2 (M^2 w_lg^2 w_lh^2 +
+//!    M (w_lg^2 w_nh^2 + w_ng^2 w_lh^2 + w_ng^2 w_nh^2))`, and the rate is
+//!    `B log2(1 + P E|c|^2 / (B sigma^2))` (Jensen: at least the mean rate). It draws
+//!    nothing and costs two path losses.
 
 use crate::array::Upa;
 use crate::config::ChannelConfig;
@@ -131,6 +137,51 @@ impl ChannelModel {
     #[inline]
     pub fn rate_of_snr_bps(&self, snr: f64) -> f64 {
         self.cfg.bandwidth_hz * (1.0 + snr).log2()
+    }
+
+    /// The mean power gain `E|c|^2` (linear) of a cascade whose phases align the LoS
+    /// parts of both hops (module docs, item 5): the SU-IRS hop of `d_g_m` metres with
+    /// line of sight `los_g`, the IRS-user hop of `d_h_m` metres with `los_h`. `None`
+    /// when the path-loss model rules either hop out.
+    ///
+    /// ```
+    /// use airis_channel::{ChannelConfig, ChannelModel, Fading};
+    /// // Deterministic LoS hops: exactly (M a_g a_h)^2, M = 100.
+    /// let det = ChannelModel::new(ChannelConfig { fading: Fading::LosOnly, ..Default::default() })?;
+    /// let a = |d: f64| 10f64.powf(-(30.0 + 22.0 * d.log10()) / 20.0);
+    /// let want = (100.0 * a(500.0) * a(100.0)).powi(2);
+    /// assert!((det.mean_aligned_gain(500.0, true, 100.0, true).unwrap() / want - 1.0).abs() < 1e-12);
+    /// assert_eq!(det.mean_aligned_gain(500.0, true, 100.0, false), None); // blocked: no hop
+    /// # Ok::<(), airis_channel::ChannelError>(())
+    /// ```
+    pub fn mean_aligned_gain(&self, d_g_m: f64, los_g: bool, d_h_m: f64, los_h: bool) -> Option<f64> {
+        let fc = self.cfg.carrier_hz;
+        let a_g = crate::units::loss_db_to_amplitude(self.cfg.pathloss.loss_db(d_g_m, los_g, fc)?);
+        let a_h = crate::units::loss_db_to_amplitude(self.cfg.pathloss.loss_db(d_h_m, los_h, fc)?);
+        let (lg, ng) = self.cfg.fading.weights(los_g).unwrap_or((1.0, 0.0));
+        let (lh, nh) = self.cfg.fading.weights(los_h).unwrap_or((1.0, 0.0));
+        let m = self.elements() as f64;
+        let (lg2, ng2, lh2, nh2) = (lg * lg, ng * ng, lh * lh, nh * nh);
+        Some(a_g * a_g * a_h * a_h * (m * m * lg2 * lh2 + m * (lg2 * nh2 + ng2 * lh2 + ng2 * nh2)))
+    }
+
+    /// The rate in bit/s of [`ChannelModel::mean_aligned_gain`]'s mean SNR, 0 when
+    /// either hop is absent.
+    ///
+    /// ```
+    /// use airis_channel::{ChannelConfig, ChannelModel, Fading};
+    /// // The paper's geometry of the crate example, deterministic: 18.9 Mbit/s.
+    /// let det = ChannelModel::new(ChannelConfig { fading: Fading::LosOnly, ..Default::default() })?;
+    /// let d_g = (505.0f64.powi(2) + 205.0f64.powi(2) + 75.0f64.powi(2)).sqrt();
+    /// assert!((det.mean_aligned_rate_bps(d_g, true, 100.0, true) / 1e6 - 18.9).abs() < 0.3);
+    /// // Rician k = 10 adds the scattered power: a little more.
+    /// let ric = ChannelModel::new(ChannelConfig::default())?;
+    /// assert!(ric.mean_aligned_rate_bps(d_g, true, 100.0, true) > det.mean_aligned_rate_bps(d_g, true, 100.0, true) * 0.95);
+    /// # Ok::<(), airis_channel::ChannelError>(())
+    /// ```
+    pub fn mean_aligned_rate_bps(&self, d_g_m: f64, los_g: bool, d_h_m: f64, los_h: bool) -> f64 {
+        self.mean_aligned_gain(d_g_m, los_g, d_h_m, los_h)
+            .map_or(0.0, |g| self.rate_of_snr_bps(self.cfg.tx_power_w * g / self.noise_w))
     }
 
     /// The rate in bit/s of the cascade, or 0 when either hop is absent.

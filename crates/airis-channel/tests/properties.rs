@@ -254,3 +254,32 @@ fn umi_street_canyon_gives_a_blocked_hop_an_nlos_link_weaker_than_los() {
         Err(ChannelError::InvalidValue { field: "pathloss.min_distance_m", .. })
     ));
 }
+
+#[test]
+fn mean_aligned_gain_is_the_monte_carlo_mean_of_the_geometric_cascade() {
+    // Rician hops (both in LoS), and the UMi model with a blocked (NLoS, Rayleigh) user
+    // hop: the closed form the planner uses equals the sample mean of |c|^2 under
+    // geometric control to within the Monte Carlo error.
+    let su = Point3::new(-200.0, 0.0, 25.0);
+    let irs = Point3::new(300.0, 190.0, 95.0);
+    let user = Point3::new(305.0, 230.0, 0.0);
+    let umi = ChannelConfig { pathloss: PathLoss::umi_street_canyon(), ..ChannelConfig::default() };
+    for (cfg, los_h) in
+        [(ChannelConfig::default(), true), (umi, false), (ChannelConfig { rows: 4, cols: 6, ..umi }, true)]
+    {
+        let m = ChannelModel::new(cfg).unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let (mut g, mut h, mut theta) = (m.link(), m.link(), m.phases());
+        let n = 20_000;
+        let mut sum = 0.0;
+        for _ in 0..n {
+            m.update_link(&mut g, &irs, &su, true, &mut rng);
+            m.update_link(&mut h, &irs, &user, los_h, &mut rng);
+            theta.apply(PhaseControl::Geometric, &g, &h, m.upa().cols, &mut rng);
+            sum += cascaded_gain(g.channel(), theta.unit(), h.channel()).norm_sqr();
+        }
+        let mc = sum / n as f64;
+        let want = m.mean_aligned_gain((irs - su).norm(), true, (user - irs).norm(), los_h).unwrap();
+        assert!((mc / want - 1.0).abs() < 0.03, "{cfg:?}: Monte Carlo {mc:e}, closed form {want:e}");
+    }
+}

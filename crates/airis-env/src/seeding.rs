@@ -7,6 +7,10 @@
 //! finaliser (a bijection of 64-bit words), in the spirit of NumPy's `SeedSequence`:
 //! children of different roots, purposes or indices are distinct in practice, and a
 //! test checks that no two `(run, purpose, index)` triples of a large grid share a seed.
+//!
+//! Within one episode the UAV-IRS env splits its reset seed again into three streams
+//! (start state, user mobility, fading), so that the users' paths are fixed by the
+//! seed whatever the UAV does.
 
 /// What a child seed is for; each purpose has its own family of streams.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -17,7 +21,22 @@ pub enum SeedPurpose {
     Evaluation,
     /// Episode `index` of a random-policy baseline.
     Baseline,
+    /// An episode's start state (the UAV's start and the users' first headings),
+    /// derived from the episode's reset seed (index 0).
+    EpisodeStart,
+    /// An episode's user mobility (the users' turns at road nodes).
+    UserMobility,
+    /// An episode's fading draws (and random IRS phases).
+    Fading,
+    /// Held-out evaluation episode `index`, shared by every run and planner (root
+    /// [`HELD_OUT_ROOT`]).
+    HeldOut,
 }
+
+/// The root of the held-out evaluation episodes: episode `k` of the evaluation
+/// protocol is reset with `child_seed(HELD_OUT_ROOT, HeldOut, k)`, the same for
+/// every run, variant and planner, and disjoint from the training streams.
+pub const HELD_OUT_ROOT: u64 = 0x6865_6c64_2d6f_7574;
 
 impl SeedPurpose {
     fn tag(self) -> u64 {
@@ -25,6 +44,10 @@ impl SeedPurpose {
             Self::TrainEnv => 0x7472_6169_6e00_0001,
             Self::Evaluation => 0x6576_616c_0000_0002,
             Self::Baseline => 0x6261_7365_0000_0003,
+            Self::EpisodeStart => 0x7374_6172_7400_0004,
+            Self::UserMobility => 0x6d6f_6269_6c00_0005,
+            Self::Fading => 0x6661_6469_6e00_0006,
+            Self::HeldOut => 0x6865_6c64_0000_0007,
         }
     }
 }

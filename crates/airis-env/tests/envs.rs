@@ -360,7 +360,15 @@ fn seed_sequence_gives_every_run_copy_and_evaluation_its_own_stream() {
     // No two (run seed, purpose, index) triples of a large study grid share a seed.
     let mut seen = std::collections::HashSet::new();
     for run in 0..200u64 {
-        for purpose in [SeedPurpose::TrainEnv, SeedPurpose::Evaluation, SeedPurpose::Baseline] {
+        for purpose in [
+            SeedPurpose::TrainEnv,
+            SeedPurpose::Evaluation,
+            SeedPurpose::Baseline,
+            SeedPurpose::EpisodeStart,
+            SeedPurpose::UserMobility,
+            SeedPurpose::Fading,
+            SeedPurpose::HeldOut,
+        ] {
             for index in 0..32u64 {
                 assert!(seen.insert(child_seed(run, purpose, index)), "run {run}, {purpose:?} {index} collides");
             }
@@ -410,4 +418,36 @@ fn umi_pathloss_gives_blocked_slots_a_positive_rate_and_the_default_gives_zero()
     }
     assert_eq!(rates[0].0, 0.0, "log-distance: a blocked slot has rate 0");
     assert!(rates[1].0 > 0.0 && rates[1].0 < rates[1].1, "UMi: blocked {:?}", rates[1]);
+}
+
+#[test]
+fn user_paths_are_exogenous_two_policies_meet_the_same_users() {
+    // A hovering UAV and one that flies about at random (so its blockage, and the
+    // fading draws it takes, differ) see the same users at every slot of a seed,
+    // over several episodes of one stream (`reset(None)` after the first).
+    for users in [1, 3] {
+        let cfg = UavIrsConfig::multi_user(users).unwrap();
+        let mut hover = UavIrsEnv::new(cfg.clone()).unwrap();
+        let mut wander = UavIrsEnv::new(cfg).unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        let mut served = [0usize; 2];
+        for episode in 0..3 {
+            let seed = (episode == 0).then_some(17);
+            let start = hover.reset(seed).1.users_m.clone();
+            assert_eq!(wander.reset(seed).1.users_m, start);
+            let future = hover.future_user_paths(300);
+            for t in 0..300 {
+                let a = [rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)];
+                let sh = hover.step(&[0.0, 0.0, 0.0]).unwrap();
+                served[0] += sh.info.rates_mbps.iter().filter(|r| **r > 0.0).count();
+                let hu = sh.info.users_m.clone();
+                let sw = wander.step(&a).unwrap();
+                served[1] += sw.info.rates_mbps.iter().filter(|r| **r > 0.0).count();
+                assert_eq!(hu, sw.info.users_m, "{users} users, episode {episode}, slot {t}");
+                let f: Vec<[f64; 3]> = future[t].iter().map(|p| [p.x, p.y, 0.0]).collect();
+                assert_eq!(hu, f, "future_user_paths, slot {t}");
+            }
+        }
+        assert_ne!(served[0], served[1], "the two flights should meet different blockage");
+    }
 }

@@ -16,6 +16,8 @@
 //!    default log-distance model: a blocked hop gives rate 0, and its fading is not
 //!    drawn, so the RNG stream depends on blockage, deterministically; the 3GPP UMi
 //!    model: a blocked hop is NLoS, with its own loss and Rayleigh fading).
+//!    The fading has its own stream, so how many draws it takes changes nothing
+//!    else.
 //! 6. TDMA rates with the phases set per served user (control) or the learned
 //!    phases for everyone.
 //! 7. Reward `r_t = xi_t sum_u R_{u,t} / E_t - p_o 1[violation]` in Mbit/s per joule
@@ -23,13 +25,19 @@
 //!    a link.
 //! 8. The episode truncates after T slots and never terminates.
 //! 9. Reset: the UAV starts uniformly in the flight box, users at their starts with
-//!    random headings, all from the episode RNG (`ChaCha8Rng`), which also draws the
-//!    fading and the users' turns. The city has its own seed and stays fixed.
+//!    random headings. Three seeded streams (`ChaCha8Rng`) drive an episode, each
+//!    from `child_seed(reset seed, purpose, 0)`: the start state
+//!    ([`SeedPurpose::EpisodeStart`]), the users' turns ([`SeedPurpose::UserMobility`])
+//!    and the fading and random phases ([`SeedPurpose::Fading`]). The users'
+//!    paths are therefore exogenous: fixed by the seed, whatever the UAV does
+//!    ([`UavIrsEnv::future_user_paths`] reads them ahead). `reset(None)` continues
+//!    all three streams. The city has its own seed and stays fixed.
 
 use super::config::{PhaseMode, UavIrsConfig};
 use super::fairness::jain_index;
 use crate::env::{Env, Step, StepInfo};
 use crate::error::{EnvError, check_action};
+use crate::seeding::{SeedPurpose, child_seed};
 use crate::snapshot::{Snapshot, state_err};
 use crate::space::BoxSpace;
 use airis_channel::{ChannelModel, Link, PhaseControl, PhaseShifts};
@@ -100,6 +108,25 @@ impl StepInfo for UavIrsInfo {
     }
 }
 
+/// The three random streams of an episode (module docs, item 9).
+#[derive(Debug, Clone)]
+struct Streams {
+    start: ChaCha8Rng,
+    mobility: ChaCha8Rng,
+    fading: ChaCha8Rng,
+}
+
+impl Streams {
+    fn from_seed(seed: u64) -> Self {
+        let rng = |p| ChaCha8Rng::seed_from_u64(child_seed(seed, p, 0));
+        Self {
+            start: rng(SeedPurpose::EpisodeStart),
+            mobility: rng(SeedPurpose::UserMobility),
+            fading: rng(SeedPurpose::Fading),
+        }
+    }
+}
+
 /// The UAV-IRS environment.
 ///
 /// ```
@@ -122,7 +149,7 @@ pub struct UavIrsEnv {
     box_hi: Point3,
     obs_space: BoxSpace,
     act_space: BoxSpace,
-    rng: ChaCha8Rng,
+    streams: Streams,
     uav: Point3,
     walkers: Vec<Walker>,
     g: Link,
@@ -158,11 +185,11 @@ impl UavIrsEnv {
         let m = channel.elements();
         let obs_dim = 3 + 2 * n + cfg.time_in_obs as usize;
         let act_dim = 3 + if cfg.phase_mode == PhaseMode::Learned { m } else { 0 };
-        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let mut streams = Streams::from_seed(0);
         let walkers = cfg
             .users_m
             .iter()
-            .map(|u| city.roads().spawn(Point2::new(u[0], u[1]), &mut rng))
+            .map(|u| city.roads().spawn(Point2::new(u[0], u[1]), &mut streams.start))
             .collect::<Result<Vec<_>, _>>()?;
         let info = UavIrsInfo {
             t: 0,
@@ -183,7 +210,7 @@ impl UavIrsEnv {
             source: Point3::from(cfg.source_m),
             obs_space: BoxSpace::uniform(obs_dim, -1.0, 1.0),
             act_space: BoxSpace::uniform(act_dim, -1.0, 1.0),
-            rng,
+            streams,
             uav: box_lo,
             walkers,
             g: channel.link(),
@@ -238,6 +265,45 @@ impl UavIrsEnv {
         &self.info
     }
 
+    /// The users' ground positions (metres) over the next `slots` slots, as the env
+    /// will move them: entry `[t][u]` is user `u` after `t + 1` more steps. The
+    /// paths are exogenous (module docs, item 9), so this is exact whatever the UAV
+    /// does; it reads a copy of the mobility stream and changes nothing. The
+    /// clairvoyant planner uses it; a causal policy must not.
+    ///
+    /// ```
+    /// use airis_env::{Env, UavIrsConfig, UavIrsEnv};
+    /// let mut env = UavIrsEnv::new(UavIrsConfig::single_user())?;
+    /// env.reset(Some(4));
+    /// let ahead = env.future_user_paths(3);
+    /// env.step(&[1.0, 0.0, 0.0])?;
+    /// env.step(&[0.0, -1.0, 0.0])?;
+    /// let u = env.info().users_m[0];
+    /// assert_eq!([u[0], u[1]], [ahead[1][0].x, ahead[1][0].y]);
+    /// # Ok::<(), airis_env::EnvError>(())
+    /// ```
+    pub fn future_user_paths(&self, slots: usize) -> Vec<Vec<Point2>> {
+        let mut rng = self.streams.mobility.clone();
+        let mut walkers = self.walkers.clone();
+        let walk = self.cfg.user_speed_m_s * self.cfg.slot_s;
+        (0..slots)
+            .map(|_| {
+                walkers
+                    .iter_mut()
+                    .map(|w| {
+                        self.city.roads().advance(w, walk, &mut rng);
+                        w.position
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// The users' ground positions now, in metres.
+    pub fn user_positions(&self) -> impl Iterator<Item = Point2> + '_ {
+        self.walkers.iter().map(|w| w.position)
+    }
+
     /// Puts the UAV at `p` (clipped to the flight box), for hand-built scenarios
     /// and tests; returns the new observation.
     pub fn set_uav(&mut self, p: Point3) -> &[f64] {
@@ -288,17 +354,15 @@ impl Env for UavIrsEnv {
 
     fn reset(&mut self, seed: Option<u64>) -> (&[f64], &UavIrsInfo) {
         if let Some(s) = seed {
-            self.rng = ChaCha8Rng::seed_from_u64(s);
+            self.streams = Streams::from_seed(s);
         }
         let (lo, hi) = (self.box_lo, self.box_hi);
-        self.uav = Point3::new(
-            self.rng.random_range(lo.x..=hi.x),
-            self.rng.random_range(lo.y..=hi.y),
-            self.rng.random_range(lo.z..=hi.z),
-        );
+        let rng = &mut self.streams.start;
+        self.uav =
+            Point3::new(rng.random_range(lo.x..=hi.x), rng.random_range(lo.y..=hi.y), rng.random_range(lo.z..=hi.z));
         for (w, u) in self.walkers.iter_mut().zip(&self.cfg.users_m) {
             // The starts were checked in `new`, so spawn cannot fail here.
-            if let Ok(nw) = self.city.roads().spawn(Point2::new(u[0], u[1]), &mut self.rng) {
+            if let Ok(nw) = self.city.roads().spawn(Point2::new(u[0], u[1]), &mut self.streams.start) {
                 *w = nw;
             }
         }
@@ -346,7 +410,7 @@ impl Env for UavIrsEnv {
         // 2. Users walk.
         let walk = cfg.user_speed_m_s * cfg.slot_s;
         for w in &mut self.walkers {
-            self.city.roads().advance(w, walk, &mut self.rng);
+            self.city.roads().advance(w, walk, &mut self.streams.mobility);
         }
         // 3. Line of sight on both hops.
         let los = self.city.los();
@@ -359,7 +423,7 @@ impl Env for UavIrsEnv {
         let ch = &self.channel;
         let any_link = ch.link_exists(!source_blocked) && self.user_blocked.iter().any(|b| ch.link_exists(!b));
         if any_link {
-            self.channel.update_link(&mut self.g, &self.uav, &self.source, !source_blocked, &mut self.rng);
+            self.channel.update_link(&mut self.g, &self.uav, &self.source, !source_blocked, &mut self.streams.fading);
         } else {
             self.g.mark_absent();
         }
@@ -380,8 +444,9 @@ impl Env for UavIrsEnv {
             let los = !self.user_blocked[k];
             if any_link && self.channel.link_exists(los) {
                 let user = Point3::new(w.position.x, w.position.y, 0.0);
-                self.channel.update_link(&mut self.h[k], &self.uav, &user, los, &mut self.rng);
-                self.info.phases[k].apply(control, &self.g, &self.h[k], self.channel.upa().cols, &mut self.rng);
+                let rng = &mut self.streams.fading;
+                self.channel.update_link(&mut self.h[k], &self.uav, &user, los, rng);
+                self.info.phases[k].apply(control, &self.g, &self.h[k], self.channel.upa().cols, rng);
             } else {
                 self.h[k].mark_absent();
             }
@@ -416,8 +481,12 @@ impl Env for UavIrsEnv {
 /// The dynamic state of a [`UavIrsEnv`] (see [`Snapshot`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct UavIrsState {
-    /// The episode RNG (seed, stream and word position).
-    pub rng: ChaCha8Rng,
+    /// The episode's start-state stream (seed, stream and word position).
+    pub start_rng: ChaCha8Rng,
+    /// The users' mobility stream.
+    pub mobility_rng: ChaCha8Rng,
+    /// The fading stream.
+    pub fading_rng: ChaCha8Rng,
     /// Slots done in this episode.
     pub t: usize,
     /// Whether `step` needs a `reset` first.
@@ -434,7 +503,9 @@ impl Snapshot for UavIrsEnv {
 
     fn snapshot(&self) -> UavIrsState {
         UavIrsState {
-            rng: self.rng.clone(),
+            start_rng: self.streams.start.clone(),
+            mobility_rng: self.streams.mobility.clone(),
+            fading_rng: self.streams.fading.clone(),
             t: self.t,
             needs_reset: self.needs_reset,
             walkers: self.walkers.clone(),
@@ -470,7 +541,8 @@ impl Snapshot for UavIrsEnv {
         if [i.energy_j, i.fairness, i.rate_term].iter().chain(&i.rates_mbps).any(|v| !v.is_finite()) {
             return Err(state_err("info", "rates, energy, fairness and rate term must be finite"));
         }
-        self.rng = s.rng.clone();
+        self.streams =
+            Streams { start: s.start_rng.clone(), mobility: s.mobility_rng.clone(), fading: s.fading_rng.clone() };
         self.uav = Point3::new(u[0], u[1], u[2]);
         self.walkers.copy_from_slice(&s.walkers);
         self.t = s.t;
