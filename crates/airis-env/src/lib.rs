@@ -28,7 +28,8 @@
 //! - [`pendulum`] — Pendulum-v1.
 //! - [`seeding`] — child seeds from a run seed (no colliding `seed + i` streams).
 //! - [`snapshot`] — exact save and restore of an env's state, for resumable runs.
-//! - [`uav_irs`] — the paper's MDP, its config and Jain fairness.
+//! - [`uav_irs`] — the paper's MDP, its config, Jain fairness, the evaluation metrics
+//!   of an episode ([`uav_irs::metrics`]) and the reference planners ([`uav_irs::planner`]).
 
 pub mod baseline;
 pub mod check;

@@ -436,7 +436,7 @@ fn user_paths_are_exogenous_two_policies_meet_the_same_users() {
             let start = hover.reset(seed).1.users_m.clone();
             assert_eq!(wander.reset(seed).1.users_m, start);
             let future = hover.future_user_paths(300);
-            for t in 0..300 {
+            for (t, ahead) in future.iter().enumerate() {
                 let a = [rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)];
                 let sh = hover.step(&[0.0, 0.0, 0.0]).unwrap();
                 served[0] += sh.info.rates_mbps.iter().filter(|r| **r > 0.0).count();
@@ -444,7 +444,7 @@ fn user_paths_are_exogenous_two_policies_meet_the_same_users() {
                 let sw = wander.step(&a).unwrap();
                 served[1] += sw.info.rates_mbps.iter().filter(|r| **r > 0.0).count();
                 assert_eq!(hu, sw.info.users_m, "{users} users, episode {episode}, slot {t}");
-                let f: Vec<[f64; 3]> = future[t].iter().map(|p| [p.x, p.y, 0.0]).collect();
+                let f: Vec<[f64; 3]> = ahead.iter().map(|p| [p.x, p.y, 0.0]).collect();
                 assert_eq!(hu, f, "future_user_paths, slot {t}");
             }
         }

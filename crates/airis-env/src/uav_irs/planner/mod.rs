@@ -1,0 +1,175 @@
+//! Reference planners: what is achievable on an episode, by search on the model.
+//!
+//! Two planners fly the UAV through the env with closed-form phase control; their
+//! returns are the env's own rewards for the actions they take (the search only
+//! chooses the actions). Implementation details (model.md, "Reference planners"):
+//! Both plan by receding horizon: at each slot a [`BeamSearch`] on the
+//! [`SlotModel`] over the next `horizon` slots (fewer near the end), then the first
+//! move is flown. They differ in what they know of the users:
+//! 1. [`Foresight::Clairvoyant`]: the city and the users' true future paths
+//!    ([`UavIrsEnv::future_user_paths`]; the paths are exogenous). The upper
+//!    reference.
+//! 2. [`Foresight::Causal`]: only what a learner sees at each slot: the (fixed)
+//!    city and the positions observed so far. It predicts each user at constant
+//!    velocity (the last observed step; at rest before the first). The fair
+//!    reference.
+//! 3. An action is the planned displacement over `D_max` (norm at most 1, so never
+//!    rescaled), taken from the UAV's actual position each slot.
+//! 4. The planners need `phase_mode = "control"`: the env sets the phases.
+
+pub mod model;
+pub mod search;
+
+pub use model::SlotModel;
+pub use search::{BeamSearch, SearchConfig};
+
+use crate::env::Env;
+use crate::error::EnvError;
+use crate::uav_irs::config::PhaseMode;
+use crate::uav_irs::env::{UavIrsEnv, UavIrsInfo};
+use airis_geom::Point2;
+use serde::{Deserialize, Serialize};
+
+/// What a planner knows of the users' future.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Foresight {
+    /// The users' true future paths (module docs, item 1).
+    Clairvoyant,
+    /// Only the past (item 2).
+    Causal,
+}
+
+impl Foresight {
+    /// The name used in tables and files: `clairvoyant` or `causal`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Clairvoyant => "clairvoyant",
+            Self::Causal => "causal",
+        }
+    }
+}
+
+/// One planned episode: the actions taken and the env's return for them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannedEpisode {
+    /// The actions, one per slot, in the env's action space.
+    pub actions: Vec<[f64; 3]>,
+    /// The env's undiscounted return.
+    pub ret: f64,
+    /// The sum of the flown slots' modelled rewards (with the planner's view of
+    /// the users).
+    pub modelled_ret: f64,
+    /// Slot evaluations of the model the search took.
+    pub evals: usize,
+}
+
+/// A reference planner: a foresight and a search effort.
+///
+/// ```
+/// use airis_env::{UavIrsConfig, UavIrsEnv};
+/// use airis_env::uav_irs::planner::{Foresight, Planner, SearchConfig};
+/// let cfg = UavIrsConfig { horizon: 40, ..UavIrsConfig::single_user() };
+/// let mut env = UavIrsEnv::new(cfg)?;
+/// let search = SearchConfig { beam: 8, headings: 8, horizon: 4, ..SearchConfig::default() };
+/// let planner = Planner::new(Foresight::Clairvoyant, search)?;
+/// let ep = planner.fly(&mut env, 3, |_, _| {})?;
+/// assert_eq!(ep.actions.len(), 40);
+/// assert!(ep.ret > 0.0);
+/// # Ok::<(), airis_env::EnvError>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Planner {
+    foresight: Foresight,
+    search: SearchConfig,
+}
+
+fn bad(field: &str, reason: impl Into<String>) -> EnvError {
+    EnvError::Config { field: field.into(), reason: reason.into() }
+}
+
+impl Planner {
+    /// Checks the effort: `beam`, `headings` and `horizon` at least 1,
+    /// `cell_m` positive and finite, `climb_m_s` finite and non-negative.
+    pub fn new(foresight: Foresight, search: SearchConfig) -> Result<Self, EnvError> {
+        if search.beam == 0 {
+            return Err(bad("planner.beam", "0: must be at least 1"));
+        }
+        if search.headings == 0 {
+            return Err(bad("planner.headings", "0: must be at least 1"));
+        }
+        if !(search.cell_m.is_finite() && search.cell_m > 0.0) {
+            return Err(bad("planner.cell_m", format!("{}: must be positive and finite", search.cell_m)));
+        }
+        if !(search.climb_m_s.is_finite() && search.climb_m_s >= 0.0) {
+            return Err(bad("planner.climb_m_s", format!("{}: must be finite and non-negative", search.climb_m_s)));
+        }
+        if search.horizon == 0 {
+            return Err(bad("planner.horizon", "0: must be at least 1"));
+        }
+        Ok(Self { foresight, search })
+    }
+
+    /// The foresight.
+    pub fn foresight(&self) -> Foresight {
+        self.foresight
+    }
+
+    /// The search effort.
+    pub fn search(&self) -> SearchConfig {
+        self.search
+    }
+
+    /// Flies one episode of `env` reset with `seed`; `observe` sees the reset
+    /// (`None`) and each step's reward and info, as [`crate::run_episode`]'s does.
+    pub fn fly(
+        &self,
+        env: &mut UavIrsEnv,
+        seed: u64,
+        mut observe: impl FnMut(Option<f64>, &UavIrsInfo),
+    ) -> Result<PlannedEpisode, EnvError> {
+        if env.config().phase_mode != PhaseMode::Control {
+            return Err(bad("phase_mode", "the planners need phase_mode = \"control\" (the env sets the phases)"));
+        }
+        let horizon = env.config().horizon;
+        let d_max = env.config().max_displacement_m;
+        observe(None, env.reset(Some(seed)).1);
+        let mut ep = PlannedEpisode { actions: Vec::with_capacity(horizon), ret: 0.0, modelled_ret: 0.0, evals: 0 };
+        let mut path = Vec::new();
+        let mut search = BeamSearch::new(&SlotModel::new(env), self.search);
+        let mut last: Vec<Point2> = env.user_positions().collect();
+        let mut ahead: Vec<Vec<Point2>> = Vec::new();
+        let mut rates = vec![0.0; env.users()];
+        for t in 0..horizon {
+            let here = env.uav();
+            let h = self.search.horizon.min(horizon - t);
+            match self.foresight {
+                Foresight::Clairvoyant => ahead = env.future_user_paths(h),
+                Foresight::Causal => {
+                    let now: Vec<Point2> = env.user_positions().collect();
+                    ahead.resize_with(h, Vec::new);
+                    for (k, slot) in ahead.iter_mut().enumerate() {
+                        slot.clear();
+                        slot.extend(now.iter().zip(&last).map(|(p, q)| p + (p - q) * (k + 1) as f64));
+                    }
+                    last = now;
+                }
+            }
+            let model = SlotModel::new(env);
+            let (_, evals) = search.plan(&model, here, &ahead, &mut path);
+            ep.evals += evals;
+            ep.modelled_ret += model.reward(&here, &path[0], &ahead[0], &mut rates);
+            let target = path[0];
+            let d = target - here;
+            let a = [d.x / d_max, d.y / d_max, d.z / d_max];
+            let s = env.step(&a)?;
+            ep.ret += s.reward;
+            observe(Some(s.reward), s.info);
+            ep.actions.push(a);
+            if s.done() {
+                break;
+            }
+        }
+        Ok(ep)
+    }
+}

@@ -1,0 +1,81 @@
+//! The planner's model of one slot: the env's step without its randomness.
+//!
+//! Implementation details (model.md, "Reference planners"; the env's module docs):
+//! 1. The UAV flies from `from` to `to` (inside the flight box, so no violation);
+//!    the energy is the propulsion power at the flown horizontal and vertical speeds
+//!    times `t_d` (Eq. E2).
+//! 2. Line of sight on both hops from the city, as the env computes it, with the
+//!    users at their positions after the slot's walk.
+//! 3. Each user's rate is the mean-gain rate of the LoS-aligned cascade
+//!    ([`airis_channel::ChannelModel::mean_aligned_rate_bps`]): the env's fading is
+//!    replaced by its mean power, and the phases by geometric control.
+//! 4. The reward is `xi sum R / E` (Eq. M1), 0 when no user has a link.
+
+use crate::uav_irs::env::UavIrsEnv;
+use crate::uav_irs::fairness::jain_index;
+use airis_geom::{Point2, Point3};
+
+/// The deterministic slot reward of a [`UavIrsEnv`]'s scenario (module docs).
+#[derive(Debug, Clone, Copy)]
+pub struct SlotModel<'a> {
+    env: &'a UavIrsEnv,
+    source: Point3,
+}
+
+impl<'a> SlotModel<'a> {
+    /// The model of `env`'s scenario (city, channel, propulsion, source).
+    pub fn new(env: &'a UavIrsEnv) -> Self {
+        Self { env, source: Point3::from(env.config().source_m) }
+    }
+
+    /// The env.
+    pub fn env(&self) -> &'a UavIrsEnv {
+        self.env
+    }
+
+    /// Propulsion energy, in joules, of flying from `from` to `to` in one slot.
+    pub fn energy_j(&self, from: &Point3, to: &Point3) -> f64 {
+        let cfg = self.env.config();
+        let d = to - from;
+        let v_h = (d.x * d.x + d.y * d.y).sqrt() / cfg.slot_s;
+        let v_v = d.z.abs() / cfg.slot_s;
+        self.env.energy().power_unchecked(v_h, v_v) * cfg.slot_s
+    }
+
+    /// The modelled reward of the slot that flies `from -> to` with the users at
+    /// `users` (ground positions after the walk, metres); `rates` (one per user)
+    /// receives each user's modelled rate in Mbit/s.
+    ///
+    /// ```
+    /// use airis_env::{Env, UavIrsConfig, UavIrsEnv};
+    /// use airis_env::uav_irs::planner::SlotModel;
+    /// use airis_geom::{Point2, Point3};
+    /// let env = UavIrsEnv::new(UavIrsConfig::single_user())?;
+    /// let m = SlotModel::new(&env);
+    /// let mut rates = [0.0];
+    /// // Hovering over a user with a clear view of the source: about 19 Mbit/s for 288 J.
+    /// let p = Point3::new(305.0, 205.0, 100.0);
+    /// let r = m.reward(&p, &p, &[Point2::new(305.0, 205.0)], &mut rates);
+    /// assert!((m.energy_j(&p, &p) - 288.06).abs() < 0.01);
+    /// assert!(rates[0] > 15.0 && (r - rates[0] / m.energy_j(&p, &p)).abs() < 1e-12);
+    /// # Ok::<(), airis_env::EnvError>(())
+    /// ```
+    pub fn reward(&self, from: &Point3, to: &Point3, users: &[Point2], rates: &mut [f64]) -> f64 {
+        let energy = self.energy_j(from, to);
+        let ch = self.env.channel();
+        let los = self.env.city().los();
+        let src_los = !los.is_blocked(&self.source, to);
+        let d_g = (to - self.source).norm();
+        let mut any = false;
+        for (r, u) in rates.iter_mut().zip(users) {
+            let user = Point3::new(u.x, u.y, 0.0);
+            let user_los = !los.is_blocked(&user, to);
+            *r = ch.mean_aligned_rate_bps(d_g, src_los, (user - to).norm(), user_los) / 1e6;
+            any |= ch.link_exists(src_los) && ch.link_exists(user_los);
+        }
+        if !any {
+            return 0.0;
+        }
+        jain_index(rates) * rates.iter().sum::<f64>() / energy
+    }
+}

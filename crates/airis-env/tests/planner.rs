@@ -1,0 +1,102 @@
+//! The reference planners: their return is the env's reward for their actions, they
+//! are deterministic, they beat hovering, and bad efforts are typed errors.
+
+use airis_env::seeding::{HELD_OUT_ROOT, SeedPurpose, child_seed};
+use airis_env::uav_irs::planner::{Foresight, Planner, SearchConfig};
+use airis_env::{EnvError, PhaseMode, UavIrsConfig, UavIrsEnv, UavIrsInfo, run_episode};
+
+fn short() -> UavIrsConfig {
+    UavIrsConfig { horizon: 80, ..UavIrsConfig::single_user() }
+}
+
+fn effort() -> SearchConfig {
+    SearchConfig { beam: 8, headings: 8, horizon: 5, ..SearchConfig::default() }
+}
+
+#[test]
+fn planner_return_is_the_env_reward_of_its_replayed_actions() {
+    for cfg in [short(), UavIrsConfig { horizon: 60, ..UavIrsConfig::multi_user(3).unwrap() }] {
+        for foresight in [Foresight::Clairvoyant, Foresight::Causal] {
+            let p = Planner::new(foresight, effort()).unwrap();
+            let mut env = UavIrsEnv::new(cfg.clone()).unwrap();
+            let seed = child_seed(HELD_OUT_ROOT, SeedPurpose::HeldOut, 2);
+            let mut flown: Vec<UavIrsInfo> = Vec::new();
+            let ep = p
+                .fly(&mut env, seed, |r, i| {
+                    if r.is_some() {
+                        flown.push(i.clone())
+                    }
+                })
+                .unwrap();
+            assert_eq!(ep.actions.len(), cfg.horizon);
+            // Replay the actions on a fresh env through the workspace's episode loop.
+            let mut fresh = UavIrsEnv::new(cfg.clone()).unwrap();
+            let mut k = 0;
+            let mut replayed: Vec<UavIrsInfo> = Vec::new();
+            let out = run_episode(
+                &mut fresh,
+                Some(seed),
+                |_, a| {
+                    a.copy_from_slice(&ep.actions[k]);
+                    k += 1;
+                },
+                |r, i| {
+                    if r.is_some() {
+                        replayed.push(i.clone());
+                    }
+                    Ok::<(), EnvError>(())
+                },
+            )
+            .unwrap();
+            assert_eq!(out.ret, ep.ret, "{foresight:?}: the return is the env's");
+            assert_eq!(flown, replayed);
+            assert!(flown.iter().all(|i| !i.violation), "the planner never leaves the flight box");
+            // The model's view is close to what the env paid (fading aside).
+            assert!(
+                (ep.modelled_ret - ep.ret).abs() < 0.15 * ep.ret.abs().max(1.0),
+                "{} vs {}",
+                ep.modelled_ret,
+                ep.ret
+            );
+        }
+    }
+}
+
+#[test]
+fn planners_are_deterministic_and_beat_hovering() {
+    let cfg = short();
+    for foresight in [Foresight::Clairvoyant, Foresight::Causal] {
+        let p = Planner::new(foresight, effort()).unwrap();
+        let mut env = UavIrsEnv::new(cfg.clone()).unwrap();
+        for k in 0..3 {
+            let seed = child_seed(HELD_OUT_ROOT, SeedPurpose::HeldOut, k);
+            let a = p.fly(&mut env, seed, |_, _| {}).unwrap();
+            let b = p.fly(&mut env, seed, |_, _| {}).unwrap();
+            assert_eq!(a, b);
+            let hover = run_episode(&mut env, Some(seed), |_, a| a.fill(0.0), |_, _| Ok::<(), EnvError>(())).unwrap();
+            assert!(a.ret > hover.ret + 1.0, "{foresight:?} episode {k}: {} against hovering {}", a.ret, hover.ret);
+        }
+    }
+}
+
+#[test]
+fn bad_efforts_and_learned_phases_are_typed_errors() {
+    let field = |e: EnvError| match e {
+        EnvError::Config { field, .. } => field,
+        other => panic!("{other:?}"),
+    };
+    let cases = [
+        (SearchConfig { beam: 0, ..effort() }, "planner.beam"),
+        (SearchConfig { headings: 0, ..effort() }, "planner.headings"),
+        (SearchConfig { horizon: 0, ..effort() }, "planner.horizon"),
+        (SearchConfig { cell_m: f64::NAN, ..effort() }, "planner.cell_m"),
+        (SearchConfig { climb_m_s: -1.0, ..effort() }, "planner.climb_m_s"),
+    ];
+    for (s, want) in cases {
+        assert_eq!(field(Planner::new(Foresight::Causal, s).unwrap_err()), want);
+    }
+    let learned = UavIrsConfig { phase_mode: PhaseMode::Learned, ..short() };
+    let mut env = UavIrsEnv::new(learned).unwrap();
+    let p = Planner::new(Foresight::Causal, effort()).unwrap();
+    assert_eq!(field(p.fly(&mut env, 1, |_, _| {}).unwrap_err()), "phase_mode");
+}
