@@ -1,5 +1,6 @@
 //! The reference planners: their return is the env's reward for their actions, they
-//! are deterministic, they beat hovering, and bad efforts are typed errors.
+//! are deterministic, they beat hovering, bad efforts are typed errors, and their slot
+//! model is the env's reward when the fading is deterministic.
 
 use airis_env::seeding::{HELD_OUT_ROOT, SeedPurpose, child_seed};
 use airis_env::uav_irs::planner::{Foresight, Planner, SearchConfig};
@@ -99,4 +100,43 @@ fn bad_efforts_and_learned_phases_are_typed_errors() {
     let mut env = UavIrsEnv::new(learned).unwrap();
     let p = Planner::new(Foresight::Causal, effort()).unwrap();
     assert_eq!(field(p.fly(&mut env, 1, |_, _| {}).unwrap_err()), "phase_mode");
+}
+
+#[test]
+fn slot_model_is_the_env_reward_under_deterministic_fading() {
+    use airis_env::Env;
+    use airis_env::uav_irs::planner::SlotModel;
+    use rand::{RngExt, SeedableRng};
+    // Random flights of 1 and 3 users: whatever the blockage, the model's reward and
+    // rates are the env's, to rounding, when the fading is deterministic.
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+    for users in [1, 3] {
+        let mut cfg = UavIrsConfig::multi_user(users).unwrap();
+        cfg.channel.fading = airis_channel::Fading::LosOnly;
+        let mut env = UavIrsEnv::new(cfg).unwrap();
+        env.reset(Some(8));
+        let (mut served, mut blocked) = (0, 0);
+        for _ in 0..300 {
+            // Seek the first user, with noise, so that some slots are served.
+            let from = env.uav();
+            let d = env.config().max_displacement_m;
+            let u = env.info().users_m[0];
+            let mut seek = |v: f64| (v / d).clamp(-0.4, 0.4) + rng.random_range(-0.2..0.2);
+            let a = [seek(u[0] - from.x), seek(u[1] - from.y), rng.random_range(-0.3..0.3)];
+            let to = from + airis_geom::Vector3::new(a[0], a[1], a[2]) * d;
+            let ahead = env.future_user_paths(1).remove(0);
+            let mut rates = vec![0.0; users];
+            let modelled = SlotModel::new(&env).reward(&from, &to, &ahead, &mut rates);
+            let s = env.step(&a).unwrap();
+            if s.info.violation {
+                continue;
+            }
+            assert!((s.reward - modelled).abs() < 1e-12, "{} vs {modelled}", s.reward);
+            for (r, m) in s.info.rates_mbps.iter().zip(&rates) {
+                assert!((r - m).abs() < 1e-9 * r.max(1.0));
+                if *r > 0.0 { served += 1 } else { blocked += 1 }
+            }
+        }
+        assert!(served > 0 && blocked > 0, "the flight should meet both: {served} served, {blocked} blocked");
+    }
 }

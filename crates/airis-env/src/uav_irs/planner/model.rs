@@ -46,18 +46,21 @@ impl<'a> SlotModel<'a> {
     /// `users` (ground positions after the walk, metres); `rates` (one per user)
     /// receives each user's modelled rate in Mbit/s.
     ///
+    /// With deterministic fading the model is the env's reward exactly:
+    ///
     /// ```
+    /// use airis_channel::Fading;
     /// use airis_env::{Env, UavIrsConfig, UavIrsEnv};
     /// use airis_env::uav_irs::planner::SlotModel;
-    /// use airis_geom::{Point2, Point3};
-    /// let env = UavIrsEnv::new(UavIrsConfig::single_user())?;
-    /// let m = SlotModel::new(&env);
+    /// let mut cfg = UavIrsConfig::single_user();
+    /// cfg.channel.fading = Fading::LosOnly;
+    /// let mut env = UavIrsEnv::new(cfg)?;
+    /// env.reset(Some(5));
+    /// let (from, users) = (env.uav(), env.future_user_paths(1).remove(0));
     /// let mut rates = [0.0];
-    /// // Hovering over a user with a clear view of the source: about 19 Mbit/s for 288 J.
-    /// let p = Point3::new(305.0, 205.0, 100.0);
-    /// let r = m.reward(&p, &p, &[Point2::new(305.0, 205.0)], &mut rates);
-    /// assert!((m.energy_j(&p, &p) - 288.06).abs() < 0.01);
-    /// assert!(rates[0] > 15.0 && (r - rates[0] / m.energy_j(&p, &p)).abs() < 1e-12);
+    /// let modelled = SlotModel::new(&env).reward(&from, &from, &users, &mut rates);
+    /// let s = env.step(&[0.0, 0.0, 0.0])?; // hover
+    /// assert!((s.reward - modelled).abs() < 1e-12 && (s.info.rates_mbps[0] - rates[0]).abs() < 1e-9);
     /// # Ok::<(), airis_env::EnvError>(())
     /// ```
     pub fn reward(&self, from: &Point3, to: &Point3, users: &[Point2], rates: &mut [f64]) -> f64 {
