@@ -8,6 +8,7 @@
 //! | `multi_user` | Figs. 7-8 | all five algorithms with 5 users; EPPO alone with 2 to 4 |
 //! | `irs_elements` | Fig. 9 | EPPO with M = 16, 36, 64, 100, 144 |
 //! | `user_count` | Fig. 10 | EPPO with 2 to 5 users |
+//! | `planner_gap` | (ours) | EPPO and PPO+PC on one user, beside the reference planners on the held-out episodes |
 
 use airis_env::UavIrsConfig;
 use airis_study::StudyDef;
@@ -73,7 +74,14 @@ pub fn user_count() -> Study {
     Ok(StudyDef { name: "user_count".into(), variants, scenarios, quick_episodes: 100, first_seed: 1, only: vec![] })
 }
 
-/// Every study, in the paper's order.
+/// The gap to the reference planners: the two best learners of Fig. 4, evaluated by
+/// the protocol on the held-out episodes the planners fly.
+pub fn planner_gap() -> Study {
+    let variants = crate::variants::many(&["eppo", "ppo_pc"])?;
+    Ok(StudyDef::single_user("planner_gap", variants, 100))
+}
+
+/// Every study, in the paper's order, then ours.
 pub fn all() -> Result<Vec<StudyDef>, Box<dyn std::error::Error>> {
-    [single_user, ablation, multi_user, irs_elements, user_count].iter().map(|f| f()).collect()
+    [single_user, ablation, multi_user, irs_elements, user_count, planner_gap].iter().map(|f| f()).collect()
 }

@@ -62,6 +62,7 @@ fn rerun_with_seed(seed: u64) -> Option<String> {
         scenario: scenario.clone(),
         seed,
         episodes: 1,
+        eval: Default::default(),
     };
     let dir = std::env::temp_dir().join(format!("airis-rerun-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
@@ -328,6 +329,7 @@ fn cases() -> Vec<Case> {
                     scenario: UavIrsConfig::single_user(),
                     seed: 1,
                     episodes: 922_337_203_685_477_581,
+                    eval: Default::default(),
                 };
                 err(spec.learner_config())
             }),

@@ -22,7 +22,12 @@ fn committed_summaries_equal_what_the_committed_logs_give() {
             assert_eq!(r.rows.len(), r.done.episodes, "{}: the log has every episode", r.dir.display());
             assert!(r.done.commit.is_some(), "{}: done.json names its commit", r.dir.display());
         }
-        assert_eq!(summary_markdown(&def, &runs), want, "{}: summary.md drifted from its logs", def.name);
+        assert_eq!(
+            summary_markdown(&def, &dir, &runs).unwrap(),
+            want,
+            "{}: summary.md drifted from its logs",
+            def.name
+        );
         checked += 1;
     }
     assert!(checked >= 1, "no committed study under results/");
@@ -91,13 +96,15 @@ fn three_shards_merged_give_the_unsharded_tables() {
         assert_eq!(done.len(), 2, "shard {i} of 6 runs");
         copy_runs(&out, &merged);
     }
-    let (whole, merged) = (load_runs(&root.join("whole")).unwrap(), load_runs(&merged).unwrap());
+    let (whole_dir, merged_dir) = (root.join("whole"), merged);
+    let (whole, merged) = (load_runs(&whole_dir).unwrap(), load_runs(&merged_dir).unwrap());
     assert_eq!(whole.len(), 6);
     assert_eq!(merged.len(), 6);
     for (a, b) in whole.iter().zip(&merged) {
         assert_eq!(a.rows, b.rows, "{}: the shard's log differs", a.dir.display());
     }
-    let (a, b) = (summary_markdown(&def, &whole), summary_markdown(&def, &merged));
+    let a = summary_markdown(&def, &whole_dir, &whole).unwrap();
+    let b = summary_markdown(&def, &merged_dir, &merged).unwrap();
     assert!(a.contains("| A |") && a.contains("| B |"), "{a}");
     assert_eq!(without_wall_time(&a), without_wall_time(&b));
     let _ = std::fs::remove_dir_all(&root);

@@ -17,11 +17,14 @@
 //! - [`summary`] — tables.
 
 pub mod error;
+pub mod eval;
 pub mod folder;
 pub mod log;
+pub mod planners;
 pub mod plot;
 pub mod runner;
 pub mod spec;
+pub mod stats;
 pub mod summary;
 
 pub use error::StudyError;
@@ -146,6 +149,8 @@ pub struct LoadedRun {
     pub done: RunDone,
     /// Its episode rows.
     pub rows: Vec<EpisodeRow>,
+    /// Its evaluation rows (`eval.csv`; empty for runs made before the protocol).
+    pub eval: Vec<eval::EvalRow>,
     /// Its folder.
     pub dir: PathBuf,
 }
@@ -168,7 +173,8 @@ pub fn load_runs(dir: &Path) -> Result<Vec<LoadedRun>, StudyError> {
         let csv = [p.join("episodes.csv"), p.join("episodes.csv.gz")].into_iter().find(|c| c.exists());
         let csv = csv.unwrap_or_else(|| p.join("episodes.csv"));
         let rows = EpisodeRow::read_all(&csv).map_err(|e| error::file_err(&csv, e))?;
-        out.push(LoadedRun { spec, done, rows, dir: p });
+        let eval = eval::EvalRow::read_dir(&p)?;
+        out.push(LoadedRun { spec, done, rows, eval, dir: p });
     }
     Ok(out)
 }
@@ -186,8 +192,11 @@ pub fn export(def: &StudyDef, from: &Path, to: &Path) -> Result<usize, StudyErro
         let dst = to.join(&name);
         folder::refuse_symlink(&dst)?;
         std::fs::create_dir_all(&dst).map_err(|e| error::file_err(&dst, e))?;
-        for f in ["run.json", "variant.toml", "scenario.toml", "done.json", "trajectory.csv"] {
+        for f in ["run.json", "variant.toml", "scenario.toml", "done.json", "trajectory.csv", "eval.csv"] {
             let (a, b) = (r.dir.join(f), dst.join(f));
+            if f == "eval.csv" && !a.exists() {
+                continue;
+            }
             folder::refuse_symlink(&b)?;
             std::fs::copy(&a, &b).map_err(|e| error::file_err(&a, e))?;
         }
@@ -195,6 +204,19 @@ pub fn export(def: &StudyDef, from: &Path, to: &Path) -> Result<usize, StudyErro
         let gz = dst.join("episodes.csv.gz");
         folder::refuse_symlink(&gz)?;
         log::write_gz(&gz, &csv).map_err(|e| error::file_err(&gz, e))?;
+    }
+    let planners = from.join("planners");
+    if planners.is_dir() {
+        let dst = to.join("planners");
+        folder::refuse_symlink(&dst)?;
+        std::fs::create_dir_all(&dst).map_err(|e| error::file_err(&dst, e))?;
+        for e in std::fs::read_dir(&planners).map_err(|e| error::file_err(&planners, e))?.flatten() {
+            let (a, b) = (e.path(), dst.join(e.file_name()));
+            if a.extension().is_some_and(|x| x == "csv" || x == "json") {
+                folder::refuse_symlink(&b)?;
+                std::fs::copy(&a, &b).map_err(|e| error::file_err(&a, e))?;
+            }
+        }
     }
     report(def, to)?;
     Ok(runs.len())
@@ -252,6 +274,15 @@ pub fn run_cli(def: &StudyDef, args: &StudyArgs) -> Result<PathBuf, StudyError> 
             shard.0,
             shard.1
         );
+        // The reference planners on the held-out episodes, once per scenario (shard 0).
+        if shard.0 == 0 {
+            for (name, sc) in &def.scenarios {
+                let s = planners::run_planners(&dir, name, sc, eval::EvalProtocol::default(), args.jobs)?;
+                if s > 0.0 {
+                    println!("{}: planners on {name}'s held-out episodes in {s:.1} s", def.name);
+                }
+            }
+        }
     }
     report(def, &dir)?;
     if let Some(to) = &args.export {
@@ -360,8 +391,8 @@ fn scenario_report(
     Ok(())
 }
 
-/// One scenario's summary section.
-fn scenario_summary(sname: &str, groups: &[Group<'_>]) -> String {
+/// One scenario's summary section; `planners` are the planners' rows on it.
+fn scenario_summary(sname: &str, groups: &[Group<'_>], planners: &[planners::PlannerRows]) -> String {
     let inputs: Vec<summary::SummaryInput> = groups
         .iter()
         .map(|(name, rs)| summary::SummaryInput {
@@ -370,11 +401,27 @@ fn scenario_summary(sname: &str, groups: &[Group<'_>]) -> String {
             wall_s: rs.iter().map(|r| r.done.wall_s).collect(),
         })
         .collect();
-    format!(
+    let mut md = format!(
         "## {sname}\n\n{}\nMeans and 95% intervals over seeds (Student's t), final 100 episodes:\n\n{}\n",
         summary::table(&inputs, 100),
         summary::ci_table(&inputs, 100)
-    )
+    );
+    let evals: Vec<summary::EvalInput> = groups
+        .iter()
+        .filter(|(_, rs)| rs.iter().all(|r| !r.eval.is_empty()))
+        .map(|(name, rs)| summary::EvalInput {
+            name: name.clone(),
+            seeds: rs.iter().map(|r| eval::final_rows(&r.eval).to_vec()).collect(),
+        })
+        .collect();
+    if !evals.is_empty() || !planners.is_empty() {
+        md.push_str(&format!(
+            "Held-out evaluation (the final deterministic policy on the protocol's held-out episodes; \
+             means and 95% intervals over seeds, planners over episodes):\n\n{}\n",
+            summary::eval_table(&evals, planners)
+        ));
+    }
+    md
 }
 
 /// The runs of scenario `si`, one group per variant.
@@ -383,18 +430,21 @@ fn in_scenario<'a>(groups: &BTreeMap<(usize, usize), Vec<&'a LoadedRun>>, si: us
 }
 
 /// The study's `summary.md`: per scenario, the table of final-100-episode means over
-/// seeds. It depends only on the run folders' logs and `done.json`, so committed
-/// results can be checked against it ([`report`] writes it).
-pub fn summary_markdown(def: &StudyDef, runs: &[LoadedRun]) -> String {
+/// seeds, and the held-out evaluation table where the runs have `eval.csv` or the
+/// study folder `dir` has planners. It depends only on the run folders' logs,
+/// `done.json` and the planners' files, so committed results can be checked against
+/// it ([`report`] writes it).
+pub fn summary_markdown(def: &StudyDef, dir: &Path, runs: &[LoadedRun]) -> Result<String, StudyError> {
     let groups = group_runs(def, runs);
     let mut md = format!("# {}\n\nFinal-{}-episode mean ± std over seeds (std across seeds).\n\n", def.name, 100);
     for (si, (sname, _)) in def.scenarios.iter().enumerate() {
         let in_sc = in_scenario(&groups, si);
         if !in_sc.is_empty() {
-            md.push_str(&scenario_summary(sname, &in_sc));
+            let planners = planners::load_planners(dir, sname)?;
+            md.push_str(&scenario_summary(sname, &in_sc, &planners));
         }
     }
-    md
+    Ok(md)
 }
 
 /// Draws the standard figures and the summary of a study folder.
@@ -431,7 +481,7 @@ pub fn report(def: &StudyDef, dir: &Path) -> Result<(), StudyError> {
             plot::curves(&path, &title, c.unit, &series(&across, c.metric), window).map_err(plot_err(&fig))?;
         }
     }
-    let md = summary_markdown(def, &runs);
+    let md = summary_markdown(def, dir, &runs)?;
     let p = dir.join("summary.md");
     folder::refuse_symlink(&p)?;
     std::fs::write(&p, &md).map_err(|e| error::file_err(&p, e))?;

@@ -5,8 +5,10 @@
 //! - `run.json`: the exact [`RunSpec`] (variant, scenario, seed, episodes);
 //! - `variant.toml` and `scenario.toml`: the configs used, readable by the loaders;
 //! - `episodes.csv`: one line per training episode, flushed as it finishes;
+//! - `eval.csv`: the evaluation protocol's rows ([`crate::eval`]): the deterministic
+//!   policy on the held-out episodes every `eval.every` episodes and at the end;
 //! - `trajectory.csv`: one deterministic evaluation episode of the final policy;
-//! - `done.json`: written last, with the wall time and the evaluation return.
+//! - `done.json`: written last, with the wall time and the evaluation returns.
 //!
 //! - `checkpoint/`: the learner checkpoint of an unfinished run (any algorithm).
 //!
@@ -59,8 +61,12 @@ pub struct RunDone {
     pub episodes: usize,
     /// Env steps trained.
     pub steps: usize,
-    /// Return of the deterministic evaluation episode.
+    /// Return of the deterministic evaluation episode (`trajectory.csv`).
     pub eval_return: f64,
+    /// Mean return of the final policy on the protocol's held-out episodes
+    /// (`None` for runs made before the protocol).
+    #[serde(default)]
+    pub held_out_return: Option<f64>,
     /// The git commit the running binary was built from (`git rev-parse HEAD` in the
     /// working directory when the study or run started, with `-dirty` when the tree
     /// had uncommitted changes to tracked files), or `None` outside a git checkout.
@@ -140,16 +146,44 @@ struct CsvMark {
     /// was recorded).
     #[serde(default)]
     fnv: Option<u64>,
+    /// Length of `eval.csv` at the checkpoint, in bytes.
+    #[serde(default)]
+    eval_bytes: Option<u64>,
 }
 
 fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ *b as u64).wrapping_mul(0x100_0000_01b3))
 }
 
-/// The mark of `episodes.csv` as it is now, holding `rows` rows.
-fn csv_mark(path: &Path, rows: usize, wall_s: f64) -> Result<CsvMark, StudyError> {
+/// The mark of `episodes.csv` as it is now, holding `rows` rows, and of `eval.csv`.
+fn csv_mark(path: &Path, eval: &Path, rows: usize, wall_s: f64) -> Result<CsvMark, StudyError> {
     let bytes = std::fs::read(path).map_err(|e| file_err(path, e))?;
-    Ok(CsvMark { rows, bytes: bytes.len() as u64, wall_s, fnv: Some(fnv1a(&bytes)) })
+    let eval_bytes = std::fs::metadata(eval).map_err(|e| file_err(eval, e))?.len();
+    Ok(CsvMark { rows, bytes: bytes.len() as u64, wall_s, fnv: Some(fnv1a(&bytes)), eval_bytes: Some(eval_bytes) })
+}
+
+/// Opens `eval.csv` for appending: new, with its header, for a fresh run; cut back to
+/// the `mark`'s length for a resumed one (evaluations after the checkpoint are run
+/// again, identically).
+fn open_eval(path: &Path, mark: Option<CsvMark>) -> Result<std::fs::File, StudyError> {
+    crate::folder::refuse_symlink(path)?;
+    let Some(mark) = mark else {
+        let mut f = std::fs::File::create(path).map_err(|e| file_err(path, e))?;
+        writeln!(f, "{}", crate::eval::EVAL_HEADER).map_err(|e| file_err(path, e))?;
+        return Ok(f);
+    };
+    let file = std::fs::OpenOptions::new().write(true).open(path).map_err(|e| file_err(path, e))?;
+    let len = file.metadata().map_err(|e| file_err(path, e))?.len();
+    let want = mark.eval_bytes.unwrap_or(0);
+    if mark.eval_bytes.is_none() || len < want {
+        return Err(file_err(
+            path,
+            format!("{len} bytes, its checkpoint covers {want}: delete the run folder to restart"),
+        ));
+    }
+    file.set_len(want).map_err(|e| file_err(path, e))?;
+    drop(file);
+    std::fs::OpenOptions::new().append(true).open(path).map_err(|e| file_err(path, e))
 }
 
 /// Opens `episodes.csv` for a resumed run: cuts it back to the `mark` the
@@ -187,32 +221,47 @@ fn reopen_csv(path: &Path, mark: CsvMark) -> Result<std::fs::File, StudyError> {
     std::fs::OpenOptions::new().append(true).open(path).map_err(|e| file_err(path, e))
 }
 
-/// The run's learner, resumed from `ckpt` when `resume`, else fresh (with a new
-/// CSV); with the CSV open for appending, the rows it already holds and the training
-/// wall time before this attempt.
+/// A run's learner and its open logs.
+struct Opened {
+    learner: Box<dyn Learner>,
+    csv: std::fs::File,
+    eval: std::fs::File,
+    /// Rows `episodes.csv` already holds.
+    written: usize,
+    /// Training wall time before this attempt, in seconds.
+    wall_before: f64,
+}
+
+/// The run's learner, resumed from `ckpt` when `resume`, else fresh (with new
+/// logs); with the logs open for appending.
 fn open_learner(
     spec: &RunSpec,
     env_cfg: &UavIrsConfig,
-    csv_path: &Path,
+    (csv_path, eval_path): (&Path, &Path),
     ckpt: &Path,
     resume: bool,
-) -> Result<(Box<dyn Learner>, std::fs::File, usize, f64), StudyError> {
+) -> Result<Opened, StudyError> {
     let algo = spec.learner_config()?;
     let envs = (0..algo.n_envs()).map(|_| UavIrsEnv::new(env_cfg.clone())).collect::<Result<Vec<_>, _>>()?;
     if resume {
         let (learner, user) = algo.resume(envs, ckpt)?;
         let mark: CsvMark = serde_json::from_value(user).map_err(|e| file_err(ckpt, e))?;
-        return Ok((learner, reopen_csv(csv_path, mark)?, mark.rows, mark.wall_s));
+        let eval = open_eval(eval_path, Some(mark))?;
+        let csv = reopen_csv(csv_path, mark)?;
+        return Ok(Opened { learner, csv, eval, written: mark.rows, wall_before: mark.wall_s });
     }
     let _ = std::fs::remove_dir_all(ckpt);
-    let mut f = std::fs::File::create(csv_path).map_err(|e| file_err(csv_path, e))?;
-    EpisodeRow::write_header(&mut f, env_cfg.users_m.len()).map_err(|e| file_err(csv_path, e))?;
-    Ok((algo.build(envs)?, f, 0, 0.0))
+    let mut csv = std::fs::File::create(csv_path).map_err(|e| file_err(csv_path, e))?;
+    EpisodeRow::write_header(&mut csv, env_cfg.users_m.len()).map_err(|e| file_err(csv_path, e))?;
+    let eval = open_eval(eval_path, None)?;
+    Ok(Opened { learner: algo.build(envs)?, csv, eval, written: 0, wall_before: 0.0 })
 }
 
-/// Where a run's training writes: its CSV, its checkpoint, and how often.
+/// Where a run's training writes: its CSV, its evaluations, its checkpoint, and how
+/// often.
 struct TrainTarget<'a> {
     csv_path: &'a Path,
+    eval_path: &'a Path,
     ckpt: &'a Path,
     checkpoint_every: usize,
     /// Training wall time before this attempt, in seconds.
@@ -220,9 +269,37 @@ struct TrainTarget<'a> {
     t0: std::time::Instant,
 }
 
+/// The protocol's evaluation of `learner`'s current policy, appended to `eval.csv`.
+/// Returns the mean held-out return.
+fn evaluate_into(learner: &dyn Learner, ev: &mut Evaluator<'_>, written: usize) -> Result<f64, StudyError> {
+    let rows = crate::eval::evaluate_policy(learner.policy().as_mut(), ev.env_cfg, ev.protocol.episodes, written)?;
+    for r in &rows {
+        r.write(&mut ev.out).map_err(|e| file_err(ev.path, e))?;
+    }
+    ev.out.flush().map_err(|e| file_err(ev.path, e))?;
+    ev.done = written.checked_div(ev.protocol.every).unwrap_or(0);
+    Ok(rows.iter().map(|r| r.m.ret).sum::<f64>() / rows.len().max(1) as f64)
+}
+
+/// The evaluation protocol's state in a run.
+struct Evaluator<'a> {
+    protocol: crate::eval::EvalProtocol,
+    env_cfg: &'a UavIrsConfig,
+    out: std::io::BufWriter<std::fs::File>,
+    path: &'a Path,
+    /// Multiples of `every` evaluated so far.
+    done: usize,
+}
+
 /// Iterates `learner` until the logger has its episodes or the budget is spent,
-/// saving a checkpoint every `checkpoint_every` iterations.
-fn train(learner: &mut dyn Learner, logger: &mut CsvLogger<'_>, t: &TrainTarget<'_>) -> Result<(), StudyError> {
+/// evaluating by the protocol and saving a checkpoint every `checkpoint_every`
+/// iterations.
+fn train(
+    learner: &mut dyn Learner,
+    logger: &mut CsvLogger<'_>,
+    ev: &mut Evaluator<'_>,
+    t: &TrainTarget<'_>,
+) -> Result<(), StudyError> {
     while logger.written < logger.target && learner.iterations() < learner.total_iterations() {
         let control = learner.iterate(logger)?;
         if let Some(e) = logger.err.take() {
@@ -231,9 +308,13 @@ fn train(learner: &mut dyn Learner, logger: &mut CsvLogger<'_>, t: &TrainTarget<
         if control == Control::Stop {
             break;
         }
+        let every = ev.protocol.every;
+        if every > 0 && logger.written < logger.target && logger.written / every > ev.done {
+            evaluate_into(learner, ev, logger.written)?;
+        }
         if t.checkpoint_every > 0 && learner.iterations().is_multiple_of(t.checkpoint_every) {
             let wall_s = t.wall_before + t.t0.elapsed().as_secs_f64();
-            let mark = csv_mark(t.csv_path, logger.written, wall_s)?;
+            let mark = csv_mark(t.csv_path, t.eval_path, logger.written, wall_s)?;
             learner.save_checkpoint(t.ckpt, serde_json::to_value(mark).map_err(|e| file_err(t.ckpt, e))?)?;
             let marker = t.ckpt.with_file_name(crate::folder::CHECKPOINTED);
             if !marker.exists() {
@@ -315,25 +396,38 @@ pub fn run_one(
         bar.inc(done.episodes as u64);
         return Ok(done);
     }
+    spec.eval.validate()?;
     let env_cfg = spec.env_config();
     let t0 = std::time::Instant::now();
-    let (csv_path, ckpt) = (dir.join("episodes.csv"), dir.join("checkpoint"));
+    let (csv_path, eval_path, ckpt) = (dir.join("episodes.csv"), dir.join("eval.csv"), dir.join("checkpoint"));
     let resume = state == FolderState::Resume;
-    let (mut learner, file, written, wall_before) = open_learner(spec, &env_cfg, &csv_path, &ckpt, resume)?;
+    let o = open_learner(spec, &env_cfg, (&csv_path, &eval_path), &ckpt, resume)?;
+    let (mut learner, written, wall_before) = (o.learner, o.written, o.wall_before);
     bar.inc(written as u64);
     if let Some(o) = overall {
         o.inc(written as u64);
     }
-    let out = std::io::BufWriter::new(file);
+    let out = std::io::BufWriter::new(o.csv);
     let mut logger =
         CsvLogger { out, target: spec.episodes, written, penalty: env_cfg.penalty, bar, overall, err: None };
+    let done_evals = written.checked_div(spec.eval.every).unwrap_or(0);
+    let mut ev = Evaluator {
+        protocol: spec.eval,
+        env_cfg: &env_cfg,
+        out: std::io::BufWriter::new(o.eval),
+        path: &eval_path,
+        done: done_evals,
+    };
     let checkpoint_every = mode.checkpoint_every;
-    let target = TrainTarget { csv_path: &csv_path, ckpt: &ckpt, checkpoint_every, wall_before, t0 };
-    train(learner.as_mut(), &mut logger, &target)?;
+    let target =
+        TrainTarget { csv_path: &csv_path, eval_path: &eval_path, ckpt: &ckpt, checkpoint_every, wall_before, t0 };
+    train(learner.as_mut(), &mut logger, &mut ev, &target)?;
     let wall_s = wall_before + t0.elapsed().as_secs_f64();
+    let held_out_return = Some(evaluate_into(learner.as_ref(), &mut ev, logger.written)?);
     let eval_return = evaluation_trajectory(learner.policy().as_mut(), &env_cfg, spec.seed, dir)?;
     let steps = learner.steps();
-    let done = RunDone { wall_s, episodes: logger.written, steps, eval_return, commit: source_commit() };
+    let commit = source_commit();
+    let done = RunDone { wall_s, episodes: logger.written, steps, eval_return, held_out_return, commit };
     write_atomic(&dir.join("done.json"), &serde_json::to_string_pretty(&done).unwrap_or_default())?;
     let _ = std::fs::remove_dir_all(&ckpt);
     let _ = std::fs::remove_file(dir.join(crate::folder::CHECKPOINTED));

@@ -65,6 +65,10 @@ pub struct RunSpec {
     pub seed: u64,
     /// Training episodes.
     pub episodes: usize,
+    /// The evaluation protocol of the run ([`crate::eval`]); runs made before it
+    /// read as the default.
+    #[serde(default)]
+    pub eval: crate::eval::EvalProtocol,
 }
 
 impl RunSpec {
@@ -113,6 +117,7 @@ pub fn grid(
                     scenario: sc.clone(),
                     seed,
                     episodes,
+                    eval: crate::eval::EvalProtocol::default(),
                 });
             }
         }

@@ -140,39 +140,6 @@ fn t975(df: usize) -> f64 {
     if df == 0 { f64::NAN } else { T.get(df - 1).copied().unwrap_or(1.96) }
 }
 
-/// `t_{0.975, df}` for real `df >= 1` (Welch's degrees of freedom; NaN below 1).
-/// With `x = sqrt(df) tan(theta)`, Student's density becomes `cos(theta)^(df - 1)` on
-/// `[0, pi/2)`, so `P(0 < T < t)` is a ratio of two integrals (Simpson, 4096
-/// intervals), and the quantile is found by bisection on `theta`.
-fn t975_real(df: f64) -> f64 {
-    if df.is_nan() || df < 1.0 {
-        return f64::NAN;
-    }
-    let integral = |b: f64| {
-        const N: usize = 4096;
-        let h = b / N as f64;
-        let weight = |i: usize| {
-            if i == 0 || i == N {
-                1.0
-            } else if i % 2 == 1 {
-                4.0
-            } else {
-                2.0
-            }
-        };
-        let f = |i: usize| weight(i) * (i as f64 * h).cos().powf(df - 1.0);
-        (0..=N).map(f).sum::<f64>() * h / 3.0
-    };
-    let total = integral(std::f64::consts::FRAC_PI_2);
-    let (mut lo, mut hi) = (0.0, std::f64::consts::FRAC_PI_2);
-    for _ in 0..60 {
-        let mid = 0.5 * (lo + hi);
-        // P(|T| < t) = 0.95 for the two-sided 95% quantile.
-        if integral(mid) / total < 0.95 { lo = mid } else { hi = mid }
-    }
-    df.sqrt() * (0.5 * (lo + hi)).tan()
-}
-
 /// The difference of the means of `a` and `b` (`mean a - mean b`) and the
 /// half-width of its 95% Welch interval: unequal variances, Welch-Satterthwaite
 /// degrees of freedom. The statistic of `docs/reproduction.md`'s pairwise verdicts;
@@ -186,22 +153,8 @@ fn t975_real(df: f64) -> f64 {
 /// assert!((h - 2.7764 * (2.0f64 / 3.0).sqrt()).abs() < 1e-4);
 /// ```
 pub fn welch_ci95(a: &[f64], b: &[f64]) -> (f64, f64) {
-    let stats = |v: &[f64]| {
-        let n = v.len() as f64;
-        let m = v.iter().sum::<f64>() / n;
-        (m, v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0) / n, n)
-    };
-    if a.len() < 2 || b.len() < 2 {
-        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
-        return (mean(a) - mean(b), f64::NAN);
-    }
-    let ((ma, qa, na), (mb, qb, nb)) = (stats(a), stats(b));
-    let se2 = qa + qb;
-    if se2 == 0.0 {
-        return (ma - mb, 0.0);
-    }
-    let df = se2 * se2 / (qa * qa / (na - 1.0) + qb * qb / (nb - 1.0));
-    (ma - mb, t975_real(df) * se2.sqrt())
+    let w = crate::stats::welch(a, b, 0.95);
+    (w.estimate, 0.5 * (w.hi - w.lo))
 }
 
 /// The mean of `v` and the half-width of its 95% interval over seeds (Student's t
@@ -288,9 +241,109 @@ pub fn ci_table(inputs: &[SummaryInput], last: usize) -> String {
     s
 }
 
+/// One variant's held-out evaluations: each seed's final-policy rows.
+#[derive(Debug, Clone)]
+pub struct EvalInput {
+    /// Variant name.
+    pub name: String,
+    /// Each seed's rows of its last evaluation point ([`crate::eval::final_rows`]).
+    pub seeds: Vec<Vec<crate::eval::EvalRow>>,
+}
+
+/// An evaluation column: its header and how to read it from an episode's figures.
+pub type EvalMetric = (&'static str, fn(&airis_env::uav_irs::metrics::EvalEpisode) -> f64);
+
+/// The columns of [`eval_table`].
+pub const EVAL_METRICS: [EvalMetric; 6] = [
+    ("return", |m| m.ret),
+    ("rate (Mbit/s)", |m| m.rate_mbps),
+    ("energy (J/slot)", |m| m.energy_j),
+    ("speed (m/s)", |m| m.speed_m_s),
+    ("blocked", |m| m.blocked),
+    ("violations", |m| m.violations),
+];
+
+/// The fraction `sum_k ret_k / sum_k planner_k` of a planner's return that `rows`
+/// reach, over the episodes both have (NaN when the planner's sum is not positive).
+///
+/// ```
+/// use airis_study::eval::EvalRow;
+/// use airis_study::summary::fraction_of;
+/// let row = |k, ret| EvalRow { episode: k, m: airis_env::uav_irs::metrics::EvalEpisode { ret, ..Default::default() }, ..Default::default() };
+/// let learner = [row(0, 5.0), row(1, 10.0)];
+/// let planner = [row(0, 20.0), row(1, 10.0), row(2, 99.0)];
+/// assert_eq!(fraction_of(&learner, &planner), 0.5); // 15 / 30; episode 2 is not shared
+/// ```
+pub fn fraction_of(rows: &[crate::eval::EvalRow], planner: &[crate::eval::EvalRow]) -> f64 {
+    let (mut a, mut b) = (0.0, 0.0);
+    for r in rows {
+        if let Some(p) = planner.iter().find(|p| p.episode == r.episode) {
+            a += r.m.ret;
+            b += p.m.ret;
+        }
+    }
+    if b > 0.0 { a / b } else { f64::NAN }
+}
+
+/// The held-out evaluation table: for each variant, the mean and 95% interval over
+/// seeds of each seed's mean over the held-out episodes, and its fraction of each
+/// planner's return on the same episodes ([`fraction_of`]); then one row per planner
+/// (mean and 95% interval over the episodes).
+pub fn eval_table(inputs: &[EvalInput], planners: &[crate::planners::PlannerRows]) -> String {
+    let mut s = String::from("| policy | seeds | episodes |");
+    for (m, _) in &EVAL_METRICS {
+        s.push_str(&format!(" {m} [95% CI] |"));
+    }
+    for p in planners {
+        s.push_str(&format!(" fraction of {} [95% CI] |", p.name));
+    }
+    s.push_str("\n|---|---|---|");
+    for _ in 0..EVAL_METRICS.len() + planners.len() {
+        s.push_str("---|");
+    }
+    s.push('\n');
+    let ci = |v: &[f64], p: usize| {
+        let (m, h) = mean_ci95(v);
+        if h.is_finite() { format!("{m:.p$} [{:.p$}, {:.p$}]", m - h, m + h) } else { format!("{m:.p$} [one value]") }
+    };
+    let mean = |rows: &[crate::eval::EvalRow], f: fn(&airis_env::uav_irs::metrics::EvalEpisode) -> f64| {
+        rows.iter().map(|r| f(&r.m)).sum::<f64>() / rows.len().max(1) as f64
+    };
+    for inp in inputs {
+        let eps = inp.seeds.iter().map(Vec::len).min().unwrap_or(0);
+        s.push_str(&format!("| {} | {} | {eps} |", inp.name, inp.seeds.len()));
+        for (_, f) in &EVAL_METRICS {
+            let per_seed: Vec<f64> = inp.seeds.iter().map(|rows| mean(rows, *f)).collect();
+            s.push_str(&format!(" {} |", ci(&per_seed, 3)));
+        }
+        for p in planners {
+            let per_seed: Vec<f64> = inp.seeds.iter().map(|rows| fraction_of(rows, &p.rows)).collect();
+            s.push_str(&format!(" {} |", ci(&per_seed, 3)));
+        }
+        s.push('\n');
+    }
+    for p in planners {
+        s.push_str(&format!("| planner: {} | - | {} |", p.name, p.rows.len()));
+        for (_, f) in &EVAL_METRICS {
+            let v: Vec<f64> = p.rows.iter().map(|r| f(&r.m)).collect();
+            s.push_str(&format!(" {} |", ci(&v, 3)));
+        }
+        for q in planners {
+            s.push_str(&format!(" {:.3} |", fraction_of(&p.rows, &q.rows)));
+        }
+        s.push('\n');
+    }
+    s
+}
+
 #[cfg(test)]
 mod tests {
-    use super::{t975, t975_real};
+    use super::t975;
+    use crate::stats::t_quantile;
+
+    fn t975_real(df: f64) -> f64 {
+        t_quantile(0.95, df)
+    }
 
     #[test]
     fn the_real_t_quantile_meets_the_table_and_known_values() {

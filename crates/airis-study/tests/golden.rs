@@ -66,6 +66,7 @@ fn cases() -> Vec<(String, RunSpec)> {
             scenario: short.clone(),
             seed: SEED,
             episodes: EPISODES,
+            eval: Default::default(),
         };
         out.push((stem, spec));
     }
@@ -74,7 +75,14 @@ fn cases() -> Vec<(String, RunSpec)> {
     let scenario = UavIrsConfig { horizon: HORIZON, ..open };
     out.push((
         "open_city_ppo_pc".into(),
-        RunSpec { variant, scenario_name: "open".into(), scenario, seed: SEED, episodes: EPISODES },
+        RunSpec {
+            variant,
+            scenario_name: "open".into(),
+            scenario,
+            seed: SEED,
+            episodes: EPISODES,
+            eval: Default::default(),
+        },
     ));
     out
 }

@@ -78,7 +78,8 @@ fn run(args: &Args) -> Result<(), StudyError> {
         }
         None => ("single_user".to_string(), UavIrsConfig::single_user()),
     };
-    let spec = RunSpec { variant, scenario_name, scenario, seed: args.seed, episodes: args.episodes };
+    let eval = airis_study::eval::EvalProtocol::default();
+    let spec = RunSpec { variant, scenario_name, scenario, seed: args.seed, episodes: args.episodes, eval };
     let bar = if args.progress { ProgressBar::new(args.episodes as u64) } else { ProgressBar::hidden() };
     let mode = RunMode { checkpoint_every: args.checkpoint_every, fresh: args.fresh };
     let done = run_one(&spec, &args.out, &bar, None, mode)?;

@@ -23,10 +23,12 @@
 
 use super::model::SlotModel;
 use airis_geom::{Point2, Point3, Vector3};
+use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 
 /// The search effort: how wide, how fine, and how far.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SearchConfig {
     /// Cells kept per depth (at least 1).
     pub beam: usize,
@@ -42,7 +44,7 @@ pub struct SearchConfig {
 
 impl Default for SearchConfig {
     fn default() -> Self {
-        Self { beam: 32, headings: 12, climb_m_s: 5.0, cell_m: 4.0, horizon: 10 }
+        Self { beam: 16, headings: 12, climb_m_s: 5.0, cell_m: 4.0, horizon: 10 }
     }
 }
 
