@@ -9,7 +9,7 @@
 //!    direct SU-user link.
 //! 4. TDMA: each slot serves the users in a fixed order; the phases are set per
 //!    served user, and `R_u` is that user's rate when served.
-//! 5. The mean-gain rate of a planner ([`ChannelModel::mean_aligned_rate_bps`]):
+//! 5. The mean-gain rate of a planner (model.md Eq. C7, [`ChannelModel::mean_aligned_rate_bps`]):
 //!    with phases that align the LoS parts (geometric control) and hops
 //!    `a (w_l g_los + w_n g_nlos)`, `E|c|^2 = a_g^2 a_h^2 (M^2 w_lg^2 w_lh^2 +
 //!    M (w_lg^2 w_nh^2 + w_ng^2 w_lh^2 + w_ng^2 w_nh^2))`, and the rate is

@@ -79,6 +79,13 @@ pub struct StudyArgs {
     /// (without it, a folder that holds another run, e.g. another budget, is an error).
     #[arg(long)]
     pub fresh: bool,
+    /// Evaluate each run on the held-out episodes every N training episodes (0: at the
+    /// end only; [`eval`]).
+    #[arg(long, default_value_t = 300)]
+    pub eval_every: usize,
+    /// Held-out episodes per evaluation, and the planners' episodes.
+    #[arg(long, default_value_t = 20)]
+    pub eval_episodes: usize,
 }
 
 /// A study: its name, variants, scenarios and quick budget.
@@ -254,7 +261,12 @@ pub fn run_cli(def: &StudyDef, args: &StudyArgs) -> Result<PathBuf, StudyError> 
     }
     let shard = parse_shard(&args.shard)?;
     let dir = args.out.join(&def.name);
-    let runs = def.runs(args.seeds, episodes);
+    let protocol = eval::EvalProtocol { every: args.eval_every, episodes: args.eval_episodes };
+    protocol.validate()?;
+    let mut runs = def.runs(args.seeds, episodes);
+    for r in &mut runs {
+        r.eval = protocol;
+    }
     if !args.plot_only {
         let opts = RunOptions {
             out: dir.clone(),
@@ -277,7 +289,7 @@ pub fn run_cli(def: &StudyDef, args: &StudyArgs) -> Result<PathBuf, StudyError> 
         // The reference planners on the held-out episodes, once per scenario (shard 0).
         if shard.0 == 0 {
             for (name, sc) in &def.scenarios {
-                let s = planners::run_planners(&dir, name, sc, eval::EvalProtocol::default(), args.jobs)?;
+                let s = planners::run_planners(&dir, name, sc, protocol, args.jobs)?;
                 if s > 0.0 {
                     println!("{}: planners on {name}'s held-out episodes in {s:.1} s", def.name);
                 }

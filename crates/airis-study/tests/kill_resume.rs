@@ -1,7 +1,8 @@
 //! Interruption: `airis-run` is killed with SIGKILL at random points, resumed from
 //! its checkpoint each time, and must finish with the same `episodes.csv` (no lost
-//! or duplicated episode), the same evaluation trajectory and the same `done.json`
-//! result as an uninterrupted run of the same seed.
+//! or duplicated episode), the same evaluations (`eval.csv`, every 20 episodes), the
+//! same evaluation trajectory and the same `done.json` result as an uninterrupted run
+//! of the same seed.
 //!
 //! Kill points are drawn from a ChaCha RNG (seed `AIRIS_KILL_SEED`, default 7):
 //! eight target numbers of logged episodes spread over the run, each followed by a
@@ -65,6 +66,7 @@ fn command(root: &Path, out: &Path) -> Command {
     c.arg("--variant").arg(root.join("variant.toml"));
     c.arg("--scenario").arg(root.join("scenario.toml"));
     c.args(["--seed", "3", "--episodes", &EPISODES.to_string(), "--checkpoint-every", "1"]);
+    c.args(["--eval-every", "20", "--eval-episodes", "2"]);
     c.arg("--out").arg(out).stdout(Stdio::null()).stderr(Stdio::piped());
     c
 }
@@ -78,9 +80,10 @@ fn run_to_end(root: &Path, out: &Path) {
     assert!(o.status.success(), "airis-run failed: {}", String::from_utf8_lossy(&o.stderr));
 }
 
-fn done_result(out: &Path) -> (u64, u64, u64) {
+fn done_result(out: &Path) -> (u64, u64, u64, u64) {
     let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("done.json")).unwrap()).unwrap();
-    (v["episodes"].as_u64().unwrap(), v["steps"].as_u64().unwrap(), v["eval_return"].as_f64().unwrap().to_bits())
+    let bits = |k: &str| v[k].as_f64().unwrap().to_bits();
+    (v["episodes"].as_u64().unwrap(), v["steps"].as_u64().unwrap(), bits("eval_return"), bits("held_out_return"))
 }
 
 #[test]
@@ -163,6 +166,11 @@ fn kill_and_resume(tag: &str, variant: &str, corrupt: &str) {
         std::fs::read_to_string(whole.join("trajectory.csv")).unwrap(),
         "the final policy's evaluation differs"
     );
+    let eval = std::fs::read_to_string(whole.join("eval.csv")).unwrap();
+    // Evaluations at 20, 40, 60 and 80 episodes (the first iteration boundary past
+    // each) and at the end, two held-out episodes each.
+    assert_eq!(eval.lines().count(), 1 + 5 * 2, "{eval}");
+    assert_eq!(std::fs::read_to_string(cut.join("eval.csv")).unwrap(), eval, "eval.csv differs");
     assert_eq!(done_result(&cut), done_result(&whole));
     assert!(!cut.join("checkpoint").exists(), "a finished run keeps no checkpoint");
     let _ = std::fs::remove_dir_all(&root);

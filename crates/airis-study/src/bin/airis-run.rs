@@ -48,6 +48,12 @@ struct Args {
     /// Retrain from scratch, replacing what the folder holds (even a finished run).
     #[arg(long)]
     fresh: bool,
+    /// Evaluate on the held-out episodes every N training episodes (0: at the end only).
+    #[arg(long, default_value_t = 300)]
+    eval_every: usize,
+    /// Held-out episodes per evaluation.
+    #[arg(long, default_value_t = 20)]
+    eval_episodes: usize,
 }
 
 fn main() {
@@ -78,7 +84,7 @@ fn run(args: &Args) -> Result<(), StudyError> {
         }
         None => ("single_user".to_string(), UavIrsConfig::single_user()),
     };
-    let eval = airis_study::eval::EvalProtocol::default();
+    let eval = airis_study::eval::EvalProtocol { every: args.eval_every, episodes: args.eval_episodes };
     let spec = RunSpec { variant, scenario_name, scenario, seed: args.seed, episodes: args.episodes, eval };
     let bar = if args.progress { ProgressBar::new(args.episodes as u64) } else { ProgressBar::hidden() };
     let mode = RunMode { checkpoint_every: args.checkpoint_every, fresh: args.fresh };

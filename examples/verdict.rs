@@ -1,0 +1,96 @@
+//! The statistics rule of `docs/reproduction.md` applied to two variants of a study,
+//! on the protocol's held-out evaluations of their final policies (`eval.csv`).
+//!
+//! Each seed contributes its mean over the held-out episodes. For each figure it
+//! prints `A - B` with Welch's 95% interval, the stratified bootstrap 95% interval of
+//! the IQM difference (rliable's, 10,000 resamples, seed 0), the probability that A
+//! improves on B with its bootstrap interval, and the TOST 90% interval against the
+//! margin (a fraction of B's mean); then the rule's verdict: **A above B** or **A
+//! below B** (Welch and the bootstrap both exclude 0), **equivalent** (TOST), or
+//! **undecided** (with the smallest difference the data exclude).
+//!
+//! `cargo run --release --example verdict -- results/planner_gap eppo ppo_pc --margin 0.1`
+
+use airis::study::eval::final_rows;
+use airis::study::stats::{iqm, probability_of_improvement, stratified_bootstrap_ci, tost, welch};
+use airis::study::summary::EVAL_METRICS;
+use airis::study::{load_runs, slug};
+use clap::Parser;
+use std::path::PathBuf;
+
+#[derive(Debug, Parser)]
+struct Args {
+    /// A study folder of finished runs with `eval.csv`, e.g. `results/planner_gap`.
+    study: PathBuf,
+    /// Variant A (its slug, e.g. `eppo`).
+    a: String,
+    /// Variant B.
+    b: String,
+    /// Only the runs of this scenario (its slug).
+    #[arg(long)]
+    scenario: Option<String>,
+    /// The equivalence margin, as a fraction of |mean B|.
+    #[arg(long, default_value_t = 0.1)]
+    margin: f64,
+}
+
+fn main() -> std::process::ExitCode {
+    airis::cli::main(run_main)
+}
+
+fn run_main() -> Result<(), Box<dyn std::error::Error>> {
+    let args = Args::parse();
+    if !(args.margin.is_finite() && args.margin > 0.0) {
+        return Err(format!("--margin {}: must be positive and finite", args.margin).into());
+    }
+    let runs = load_runs(&args.study)?;
+    let per_seed = |variant: &str, f: fn(&airis::env::uav_irs::metrics::EvalEpisode) -> f64| {
+        let v: Vec<f64> = runs
+            .iter()
+            .filter(|r| r.spec.variant.slug() == variant)
+            .filter(|r| args.scenario.as_ref().is_none_or(|s| slug(&r.spec.scenario_name) == *s))
+            .map(|r| {
+                let last = final_rows(&r.eval);
+                last.iter().map(|e| f(&e.m)).sum::<f64>() / last.len().max(1) as f64
+            })
+            .collect();
+        v
+    };
+    for (variant, n) in [(&args.a, per_seed(&args.a, |m| m.ret)), (&args.b, per_seed(&args.b, |m| m.ret))] {
+        let with_eval = runs.iter().filter(|r| r.spec.variant.slug() == *variant && !r.eval.is_empty()).count();
+        if n.len() < 2 || with_eval < n.len() {
+            return Err(format!(
+                "variant `{variant}`: {} run(s), {with_eval} with eval.csv in {}; the rule needs 2 or more evaluated seeds",
+                n.len(),
+                args.study.display()
+            )
+            .into());
+        }
+    }
+    println!("{} - {} on the held-out evaluations (margin {} of |mean B|):", args.a, args.b, args.margin);
+    for (label, f) in EVAL_METRICS {
+        let (a, b) = (per_seed(&args.a, f), per_seed(&args.b, f));
+        let col = |v: &[f64]| v.iter().map(|x| vec![*x]).collect::<Vec<_>>();
+        let (ca, cb) = (col(&a), col(&b));
+        let w = welch(&a, &b, 0.95);
+        let boot = stratified_bootstrap_ci(&[&ca, &cb], |s| iqm(s[0]) - iqm(s[1]), 10_000, 0.95, 0);
+        let poi = stratified_bootstrap_ci(&[&ca, &cb], |s| probability_of_improvement(s[0], s[1]), 10_000, 0.95, 0);
+        let mb = b.iter().sum::<f64>() / b.len() as f64;
+        let margin = args.margin * mb.abs();
+        let (t, equivalent) = tost(&a, &b, margin);
+        let verdict = if w.lo > 0.0 && boot.lo > 0.0 {
+            "A above B".to_string()
+        } else if w.hi < 0.0 && boot.hi < 0.0 {
+            "A below B".to_string()
+        } else if equivalent {
+            format!("equivalent within ±{margin:.3}")
+        } else {
+            format!("undecided: |A - B| > {:.3} excluded", w.lo.abs().max(w.hi.abs()))
+        };
+        println!(
+            "  {label:<16} Welch {:+.3} [{:+.3}, {:+.3}]  IQM diff {:+.3} [{:+.3}, {:+.3}]  P(A>B) {:.2} [{:.2}, {:.2}]  TOST90 [{:+.3}, {:+.3}]  {verdict}",
+            w.estimate, w.lo, w.hi, boot.estimate, boot.lo, boot.hi, poi.estimate, poi.lo, poi.hi, t.lo, t.hi
+        );
+    }
+    Ok(())
+}
