@@ -194,6 +194,15 @@ pub fn export(def: &StudyDef, from: &Path, to: &Path) -> Result<usize, StudyErro
     let runs = load_runs(from)?;
     folder::refuse_symlink(to)?;
     std::fs::create_dir_all(to).map_err(|e| error::file_err(to, e))?;
+    // Copying a folder onto itself (directly or through a link) would truncate every
+    // file it copies: refuse before touching anything.
+    if same_file(from, to) {
+        return Err(crate::error::invalid(
+            "--export",
+            format!("`{}`", to.display()),
+            format!("a folder other than the study folder `{}` itself", from.display()),
+        ));
+    }
     for r in &runs {
         let name = r.dir.file_name().map(PathBuf::from).unwrap_or_default();
         let dst = to.join(&name);
@@ -204,8 +213,7 @@ pub fn export(def: &StudyDef, from: &Path, to: &Path) -> Result<usize, StudyErro
             if f == "eval.csv" && !a.exists() {
                 continue;
             }
-            folder::refuse_symlink(&b)?;
-            std::fs::copy(&a, &b).map_err(|e| error::file_err(&a, e))?;
+            copy_file(&a, &b)?;
         }
         let csv = log::read_text(&r.dir.join("episodes.csv")).map_err(|e| error::file_err(&r.dir, e))?;
         let gz = dst.join("episodes.csv.gz");
@@ -220,13 +228,27 @@ pub fn export(def: &StudyDef, from: &Path, to: &Path) -> Result<usize, StudyErro
         for e in std::fs::read_dir(&planners).map_err(|e| error::file_err(&planners, e))?.flatten() {
             let (a, b) = (e.path(), dst.join(e.file_name()));
             if a.extension().is_some_and(|x| x == "csv" || x == "json") {
-                folder::refuse_symlink(&b)?;
-                std::fs::copy(&a, &b).map_err(|e| error::file_err(&a, e))?;
+                copy_file(&a, &b)?;
             }
         }
     }
     report(def, to)?;
     Ok(runs.len())
+}
+
+/// Whether `a` and `b` name the same existing file or folder.
+fn same_file(a: &Path, b: &Path) -> bool {
+    matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y)
+}
+
+/// Copies `a` to `b`, refusing a link at `b` and a copy of a file onto itself.
+fn copy_file(a: &Path, b: &Path) -> Result<(), StudyError> {
+    folder::refuse_symlink(b)?;
+    if same_file(a, b) {
+        return Err(error::file_err(b, format!("is `{}` itself: a copy onto itself would empty it", a.display())));
+    }
+    std::fs::copy(a, b).map_err(|e| error::file_err(a, e))?;
+    Ok(())
 }
 
 /// Runs a study from the command line: trains the missing runs of this shard, then

@@ -240,3 +240,44 @@ fn a_study_rerun_with_another_budget_names_the_runs_and_changes_nothing() {
     assert!(done.iter().all(|(_, d)| d.episodes == 5));
     let _ = std::fs::remove_dir_all(&root);
 }
+
+#[test]
+fn exporting_a_study_onto_itself_or_through_a_link_to_it_is_refused_and_changes_nothing() {
+    let root = scratch("export-self");
+    let variant = airis_study::Variant::from_toml_str(VARIANT).unwrap();
+    let scenario = airis_env::UavIrsConfig { horizon: 30, ..airis_env::UavIrsConfig::single_user() };
+    let def = airis_study::StudyDef {
+        name: "s".into(),
+        variants: vec![variant.clone()],
+        scenarios: vec![("one".into(), scenario.clone())],
+        quick_episodes: 2,
+        first_seed: 1,
+        only: vec![],
+    };
+    let opts = airis_study::RunOptions {
+        out: root.join("study"),
+        jobs: 1,
+        shard: (0, 1),
+        progress: false,
+        checkpoint_every: 0,
+        fresh: false,
+    };
+    airis_study::run_study(&def.runs(1, 2), &opts).unwrap();
+    let before = snapshot(&opts.out);
+    let err = airis_study::export(&def, &opts.out, &opts.out).unwrap_err().to_string();
+    assert!(err.contains("--export") && err.contains("other than the study folder"), "{err}");
+    assert_eq!(snapshot(&opts.out), before, "nothing changed");
+    #[cfg(unix)]
+    {
+        let link = root.join("link");
+        std::os::unix::fs::symlink(&opts.out, &link).unwrap();
+        let err = airis_study::export(&def, &opts.out, &root.join("link/.")).unwrap_err().to_string();
+        assert!(err.contains("other than the study folder"), "{err}");
+        assert_eq!(snapshot(&opts.out), before, "nothing changed through the link");
+    }
+    // A real export elsewhere still works, and holds the evaluations.
+    assert_eq!(airis_study::export(&def, &opts.out, &root.join("exported")).unwrap(), 1);
+    let run = std::fs::read_dir(root.join("exported")).unwrap().flatten().find(|e| e.path().join("run.json").exists());
+    assert!(run.unwrap().path().join("eval.csv").exists());
+    let _ = std::fs::remove_dir_all(&root);
+}
