@@ -104,10 +104,18 @@ fn json(v: &impl Serialize) -> serde_json::Value {
     serde_json::to_value(v).unwrap_or_default()
 }
 
-/// Writes `text` to `path` atomically: a temporary file in the same folder, then a rename.
+/// Writes `text` to `path` atomically: a temporary file in the same folder, then a
+/// rename. Whatever stood at the temporary path (a file, or a link planted there) is
+/// removed first, and the file is created new (`O_EXCL`), so the write never follows a
+/// link out of the folder.
 pub(crate) fn write_atomic(path: &Path, text: &str) -> Result<(), StudyError> {
     let tmp = path.with_extension("tmp-write");
-    std::fs::write(&tmp, text).map_err(|e| file_err(&tmp, e))?;
+    if std::fs::symlink_metadata(&tmp).is_ok() {
+        std::fs::remove_file(&tmp).map_err(|e| file_err(&tmp, e))?;
+    }
+    let mut f = std::fs::OpenOptions::new().write(true).create_new(true).open(&tmp).map_err(|e| file_err(&tmp, e))?;
+    std::io::Write::write_all(&mut f, text.as_bytes()).map_err(|e| file_err(&tmp, e))?;
+    drop(f);
     std::fs::rename(&tmp, path).map_err(|e| file_err(path, e))
 }
 

@@ -214,6 +214,27 @@ fn outputs_are_never_written_through_a_symlink() {
     let _ = std::fs::remove_dir_all(&root);
 }
 
+#[cfg(unix)]
+#[test]
+fn a_link_planted_at_an_atomic_writes_temporary_file_is_not_followed() {
+    // `run.json` and `done.json` are written through `run.tmp-write` and
+    // `done.tmp-write`: links planted there must be replaced, not written through.
+    let root = scratch("tmp-link");
+    let out = root.join("run");
+    std::fs::create_dir_all(&out).unwrap();
+    let outside = root.join("outside.json");
+    std::fs::write(&outside, "keep me").unwrap();
+    for tmp in ["run.tmp-write", "done.tmp-write"] {
+        std::os::unix::fs::symlink(&outside, out.join(tmp)).unwrap();
+    }
+    let o = run(&root, &out, &["--episodes", "2"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(&outside).unwrap(), "keep me");
+    assert!(std::fs::read_to_string(out.join("run.json")).unwrap().contains("\"seed\""));
+    assert!(out.join("done.json").exists() && !out.join("run.tmp-write").exists());
+    let _ = std::fs::remove_dir_all(&root);
+}
+
 #[test]
 fn a_study_rerun_with_another_budget_names_the_runs_and_changes_nothing() {
     let root = scratch("budget");
