@@ -13,7 +13,8 @@
 //!    [`StudyError::Locked`]. The OS drops the lock when the process dies, so a killed
 //!    run can be resumed at once.
 //! 3. **State.** A folder with `done.json` is finished: rerunning it is a no-op,
-//!    unless `fresh` asks for a new run (every output is then removed first). A
+//!    unless `fresh` asks for a new run (every output is then removed first, in a
+//!    folder with `run.json` only: `fresh` never removes what airis did not write). A
 //!    folder without it is interrupted: it resumes from `checkpoint/`. A piece that
 //!    an interrupted run needs and lacks (the checkpoint once one was written, its
 //!    `state.json`, or `episodes.csv` beside a checkpoint) is
@@ -30,11 +31,12 @@ use std::fs::File;
 use std::path::{Path, PathBuf};
 
 /// Every file or folder a run writes in its folder.
-pub const OUTPUTS: [&str; 11] = [
+pub const OUTPUTS: [&str; 12] = [
     "run.json",
     "variant.toml",
     "scenario.toml",
     "episodes.csv",
+    "eval.csv",
     "trajectory.csv",
     "done.json",
     "checkpoint",
@@ -203,17 +205,23 @@ impl RunFolder {
 
     /// Checks the folder against `spec` and says what it holds; a new folder gets
     /// its identity files (`run.json`, `variant.toml`, `scenario.toml`). With `fresh`,
-    /// every output is removed first, whatever run the folder held.
+    /// every output is removed first, whatever run the folder held, in a folder with a
+    /// `run.json`; a folder that holds outputs without one (airis did not create it) is
+    /// [`StudyError::Incomplete`], with or without `fresh`, and is left as it was.
     pub fn open(&self, spec: &RunSpec, fresh: bool) -> Result<FolderState, StudyError> {
         let dir = &self.dir;
-        if fresh {
+        // `fresh` removes only what airis wrote: a folder with its `run.json`.
+        if fresh && dir.join("run.json").exists() {
             self.clear()?;
-        } else if check_identity(dir, spec)? {
+        } else if !fresh && check_identity(dir, spec)? {
             return self.state();
-        } else if let Some(name) = OUTPUTS[3..10].iter().find(|n| dir.join(n).exists()) {
+        }
+        if let Some(name) = OUTPUTS[3..11].iter().find(|n| dir.join(n).exists()) {
             return Err(StudyError::Incomplete {
                 dir: dir.display().to_string(),
-                reason: format!("`{name}` without `run.json`: not a run folder this command created"),
+                reason: format!(
+                    "`{name}` without `run.json`: not a run folder this command created (`--fresh` removes only what airis wrote)"
+                ),
             });
         }
         let id = Identity { spec: spec.clone(), airis_version: Some(env!("CARGO_PKG_VERSION").into()) };
@@ -249,7 +257,7 @@ impl RunFolder {
 
     /// Removes every output except the lock.
     fn clear(&self) -> Result<(), StudyError> {
-        for name in &OUTPUTS[..10] {
+        for name in &OUTPUTS[..11] {
             let p = self.dir.join(name);
             let r = if p.is_dir() { std::fs::remove_dir_all(&p) } else { std::fs::remove_file(&p) };
             match r {

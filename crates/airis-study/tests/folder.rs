@@ -302,3 +302,27 @@ fn exporting_a_study_onto_itself_or_through_a_link_to_it_is_refused_and_changes_
     assert!(run.unwrap().path().join("eval.csv").exists());
     let _ = std::fs::remove_dir_all(&root);
 }
+
+#[test]
+fn fresh_on_a_folder_airis_did_not_create_is_refused_and_changes_nothing() {
+    // A user's folder with a `checkpoint/` and an `episodes.csv` of its own, and no
+    // `run.json`: `--fresh` must not remove them.
+    let root = scratch("fresh-foreign");
+    let out = root.join("mine");
+    std::fs::create_dir_all(out.join("checkpoint")).unwrap();
+    std::fs::write(out.join("checkpoint/precious.bin"), "data").unwrap();
+    std::fs::write(out.join("episodes.csv"), "my own log").unwrap();
+    let before = snapshot(&out);
+    for extra in [&["--episodes", "2", "--fresh"][..], &["--episodes", "2"][..]] {
+        let o = run(&root, &out, extra);
+        assert_eq!(o.status.code(), Some(2), "{extra:?}");
+        assert!(stderr(&o).contains("without `run.json`"), "{}", stderr(&o));
+        assert_eq!(snapshot(&out), before, "{extra:?} changed the folder");
+    }
+    // A folder airis wrote is still retrained from scratch by `--fresh`.
+    let ours = root.join("ours");
+    assert!(run(&root, &ours, &["--episodes", "2"]).status.success());
+    assert!(run(&root, &ours, &["--episodes", "3", "--fresh"]).status.success());
+    assert!(std::fs::read_to_string(ours.join("done.json")).unwrap().contains("\"episodes\": 3"));
+    let _ = std::fs::remove_dir_all(&root);
+}
