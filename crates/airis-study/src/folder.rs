@@ -17,8 +17,9 @@
 //!    folder with `run.json` only: `fresh` never removes what airis did not write). A
 //!    folder without it is interrupted: it resumes from `checkpoint/`. A piece that
 //!    an interrupted run needs and lacks (the checkpoint once one was written, its
-//!    `state.json`, or `episodes.csv` beside a checkpoint) is
-//!    [`StudyError::Incomplete`], never a silent restart. A run killed before its
+//!    `state.json`, or `episodes.csv` beside a checkpoint), or a finished run's lost
+//!    `done.json` (its `trajectory.csv` is there), is [`StudyError::Incomplete`], never
+//!    a silent restart. A run killed before its
 //!    first checkpoint restarts from its first episode (no checkpoint was promised).
 //! 4. **No symlinks.** Outputs are never written through a symlink: an output path in
 //!    the folder that is a symlink is an error.
@@ -251,6 +252,10 @@ impl RunFolder {
             (false, _) if dir.join(CHECKPOINTED).exists() => {
                 Err(incomplete("the checkpoint this run wrote is gone (`checkpointed` is there, `checkpoint/` not)"))
             }
+            // `trajectory.csv` is written after training, just before `done.json`.
+            (false, _) if dir.join("trajectory.csv").exists() => Err(incomplete(
+                "`trajectory.csv` without `done.json`: a finished run lost its `done.json` (restore it, or retrain with `--fresh`)",
+            )),
             (false, _) => Ok(FolderState::Restart),
         }
     }

@@ -326,3 +326,18 @@ fn fresh_on_a_folder_airis_did_not_create_is_refused_and_changes_nothing() {
     assert!(std::fs::read_to_string(ours.join("done.json")).unwrap().contains("\"episodes\": 3"));
     let _ = std::fs::remove_dir_all(&root);
 }
+
+#[test]
+fn a_finished_run_that_lost_its_done_json_is_an_error_not_a_silent_retrain() {
+    let root = scratch("lost-done");
+    let out = root.join("run");
+    assert!(run(&root, &out, &["--episodes", "2"]).status.success());
+    std::fs::remove_file(out.join("done.json")).unwrap();
+    let before = snapshot(&out);
+    let o = run(&root, &out, &["--episodes", "2"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("lost its `done.json`"), "{}", stderr(&o));
+    assert_eq!(snapshot(&out), before, "nothing changed");
+    assert!(run(&root, &out, &["--episodes", "2", "--fresh"]).status.success(), "--fresh retrains it");
+    let _ = std::fs::remove_dir_all(&root);
+}
