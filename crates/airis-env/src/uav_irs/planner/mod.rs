@@ -138,13 +138,15 @@ impl Planner {
         let mut path = Vec::new();
         let mut search = BeamSearch::new(&SlotModel::new(env), self.search);
         let mut last: Vec<Point2> = env.user_positions().collect();
+        // The clairvoyant's whole future, read once (the paths are exogenous).
+        let future = if self.foresight == Foresight::Clairvoyant { env.future_user_paths(horizon) } else { Vec::new() };
         let mut ahead: Vec<Vec<Point2>> = Vec::new();
         let mut rates = vec![0.0; env.users()];
         for t in 0..horizon {
             let here = env.uav();
             let h = self.search.horizon.min(horizon - t);
-            match self.foresight {
-                Foresight::Clairvoyant => ahead = env.future_user_paths(h),
+            let view: &[Vec<Point2>] = match self.foresight {
+                Foresight::Clairvoyant => &future[t..t + h],
                 Foresight::Causal => {
                     let now: Vec<Point2> = env.user_positions().collect();
                     ahead.resize_with(h, Vec::new);
@@ -153,12 +155,13 @@ impl Planner {
                         slot.extend(now.iter().zip(&last).map(|(p, q)| p + (p - q) * (k + 1) as f64));
                     }
                     last = now;
+                    &ahead
                 }
-            }
+            };
             let model = SlotModel::new(env);
-            let (_, evals) = search.plan(&model, here, &ahead, &mut path);
+            let (_, evals) = search.plan(&model, here, view, &mut path);
             ep.evals += evals;
-            ep.modelled_ret += model.reward(&here, &path[0], &ahead[0], &mut rates);
+            ep.modelled_ret += model.reward(&here, &path[0], &view[0], &mut rates);
             let target = path[0];
             let d = target - here;
             let a = [d.x / d_max, d.y / d_max, d.z / d_max];

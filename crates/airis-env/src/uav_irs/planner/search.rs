@@ -72,6 +72,10 @@ pub struct BeamSearch {
     spots: Vec<Vec<Vec<Point3>>>,
     /// The ring the clear spots are taken from, relative to the user.
     ring: Vec<Vector3>,
+    /// Pruning buffers, reused across depths: each node's rank, their order, the kept.
+    rank: Vec<f64>,
+    order: Vec<usize>,
+    kept: Vec<Node>,
 }
 
 impl BeamSearch {
@@ -120,6 +124,9 @@ impl BeamSearch {
             d_max,
             spots: Vec::new(),
             ring,
+            rank: Vec::new(),
+            order: Vec::new(),
+            kept: Vec::new(),
             cfg,
             moves,
             lo: lo + eps,
@@ -184,13 +191,17 @@ impl BeamSearch {
             if next.len() > self.cfg.beam {
                 let (r_ref, d_max) = (self.r_ref, self.d_max);
                 let spots = &self.spots[t];
-                let rank: Vec<f64> = next.iter().map(|n| guided(n, spots, r_ref, d_max)).collect();
-                let mut order: Vec<usize> = (0..next.len()).collect();
+                let (rank, order) = (&mut self.rank, &mut self.order);
+                rank.clear();
+                rank.extend(next.iter().map(|n| guided(n, spots, r_ref, d_max)));
+                order.clear();
+                order.extend(0..next.len());
                 order.sort_by(|&a, &b| rank[b].total_cmp(&rank[a]).then(a.cmp(&b)));
                 order.truncate(self.cfg.beam);
                 order.sort_unstable();
-                let kept: Vec<Node> = order.iter().map(|&i| next[i]).collect();
-                *next = kept;
+                self.kept.clear();
+                self.kept.extend(order.iter().map(|&i| next[i]));
+                std::mem::swap(next, &mut self.kept);
             }
         }
         let last = &self.layers[depth];
