@@ -5,7 +5,6 @@
 //!
 //! `cargo run --release --example eval_cost -- --variants eppo,ppo_pc`
 
-use airis::env::uav_irs::planner::Planner;
 use airis::env::{UavIrsConfig, UavIrsEnv};
 use airis::study::eval::{EvalProtocol, evaluate_policy, held_out_seed};
 use airis::study::planners::reference_planners;
@@ -55,7 +54,6 @@ fn run_main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let mut env = UavIrsEnv::new(scenario)?;
     for p in reference_planners() {
-        let p: Planner = p;
         let times: Vec<f64> = (0..repeats)
             .map(|k| {
                 let t0 = std::time::Instant::now();

@@ -4,19 +4,10 @@
 //!
 //! Quick default: `cargo run --release --example multi_user`
 
-use airis::study::{StudyArgs, run_cli};
-use clap::Parser;
-
 // mimalloc keeps freed tensor buffers for reuse (glibc unmaps and re-faults them).
 #[global_allocator]
 static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 fn main() -> std::process::ExitCode {
-    airis::cli::main(run_main)
-}
-
-fn run_main() -> Result<(), Box<dyn std::error::Error>> {
-    let args = StudyArgs::parse();
-    run_cli(&airis::studies::multi_user()?, &args)?;
-    Ok(())
+    airis::cli::study(airis::studies::multi_user)
 }

@@ -85,4 +85,14 @@ pub mod cli {
             }
         }
     }
+
+    /// The study examples' `main`: parses [`airis_study::StudyArgs`] and runs
+    /// [`airis_study::run_cli`] on the study `def` builds, through [`main`].
+    pub fn study(def: fn() -> crate::studies::Study) -> std::process::ExitCode {
+        main(|| {
+            let args = <airis_study::StudyArgs as clap::Parser>::parse();
+            airis_study::run_cli(&def()?, &args)?;
+            Ok(())
+        })
+    }
 }
