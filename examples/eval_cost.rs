@@ -47,7 +47,8 @@ fn run_main() -> Result<(), Box<dyn std::error::Error>> {
         let times: Vec<f64> = (0..repeats)
             .map(|_| {
                 let t0 = std::time::Instant::now();
-                evaluate_policy(learner.policy().as_mut(), &cfg, episodes, 0).map(|_| t0.elapsed().as_secs_f64())
+                let mut policy = learner.policy()?;
+                evaluate_policy(policy.as_mut(), &cfg, episodes, 0).map(|_| t0.elapsed().as_secs_f64())
             })
             .collect::<Result<_, _>>()?;
         println!("{stem}: one evaluation pass ({episodes} episodes x 300 slots): {:.3} s", median(times));

@@ -4,8 +4,9 @@
 //! Format, one JSON object per line:
 //! - a **reset line** `{"t": 0, "reset": true, "obs": [...], "info": {...}}` first and
 //!   after every episode's end: the start state (for the UAV-IRS env the info holds
-//!   the UAV's and the users' positions), so an episode whose first move is clipped
-//!   still has a known start;
+//!   the UAV's and the users' positions and the start's line-of-sight flags; its rates
+//!   and energy are 0, since no slot has been served yet), so an episode whose first
+//!   move is clipped still has a known start;
 //! - a **step line** `{"t", "action", "obs", "reward", "terminated", "truncated",
 //!   "info"}` per step, `t` counting from 1 within the episode; `action` is the action
 //!   as given (the env clips it).
@@ -28,7 +29,9 @@ pub enum Actions {
     Rows(Vec<Vec<f64>>),
     /// All zeros (the UAV hovers; learned phases zero; Pendulum zero torque).
     Zero,
-    /// Uniform over the action space, from `ChaCha8Rng::seed_from_u64(seed)`.
+    /// Uniform over the action space, from its own stream
+    /// `child_seed(seed, Baseline, 0)`, disjoint from every stream of the env's
+    /// episode (so the first action is not the env's start draw).
     Random,
 }
 
@@ -116,7 +119,7 @@ where
     E::Info: Serialize,
 {
     let dim = env.action_space().dim();
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut rng = ChaCha8Rng::seed_from_u64(airis_env::child_seed(seed, airis_env::SeedPurpose::Baseline, 0));
     let space = env.action_space().clone();
     let mut action = vec![0.0; dim];
     let (obs, info) = env.reset(Some(seed));

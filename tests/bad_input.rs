@@ -49,6 +49,59 @@ fn edited_resume(tag: &str, edit: fn(&mut serde_json::Value)) -> Option<String> 
     r
 }
 
+/// A small SAC learner on Pendulum for checkpoint edits: two episodes of 200 steps.
+fn tiny_offpolicy() -> (OffPolicyConfig, airis::rl::OffPolicy<Pendulum, airis::rl::Sac>) {
+    let cfg = OffPolicyConfig {
+        total_steps: 1000,
+        learning_starts: 50,
+        buffer_size: 1000,
+        batch_size: 16,
+        hidden: vec![8, 8],
+        steps_per_iteration: 200,
+        ..OffPolicyConfig::pendulum()
+    };
+    let mut t = airis::rl::OffPolicy::new(Pendulum::new(), cfg.clone()).unwrap();
+    for _ in 0..2 {
+        t.iterate(&mut airis::rl::NoCallback).unwrap();
+    }
+    (cfg, t)
+}
+
+/// Saves [`tiny_offpolicy`]'s checkpoint, lets `edit` change its loop state (the JSON
+/// `extra`) and its `buffer.bin` bytes, recomputes the checksum as a deliberate
+/// editor would, and resumes it.
+fn edited_offpolicy_resume(tag: &str, edit: fn(&mut serde_json::Value, &mut Vec<u8>)) -> Option<String> {
+    let (cfg, t) = tiny_offpolicy();
+    let dir = std::env::temp_dir().join(format!("airis-offedit-{tag}-{}", std::process::id()));
+    t.save_checkpoint(&dir, serde_json::Value::Null).unwrap();
+    let p = dir.join("state.json");
+    let mut st: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
+    let mut buffer = std::fs::read(dir.join("buffer.bin")).unwrap();
+    edit(&mut st["extra"], &mut buffer);
+    std::fs::write(dir.join("buffer.bin"), &buffer).unwrap();
+    let nets = std::fs::read(dir.join("nets.bin")).unwrap();
+    let config: OffPolicyConfig = serde_json::from_value(st["config"].clone()).unwrap();
+    let (c, e) = (serde_json::to_string(&config).unwrap(), serde_json::to_string(&st["extra"]).unwrap());
+    st["checksum"] = serde_json::json!(reseal(&[&nets, &buffer, c.as_bytes(), e.as_bytes()]));
+    std::fs::write(&p, serde_json::to_string(&st).unwrap()).unwrap();
+    let r = err(airis::rl::OffPolicy::<_, airis::rl::Sac>::resume(Pendulum::new(), cfg, &dir));
+    std::fs::remove_dir_all(&dir).ok();
+    r
+}
+
+/// [`tiny_offpolicy`]'s checkpoint with `buffer.bin` replaced by a link to `target`.
+#[cfg(unix)]
+fn linked_buffer_resume(target: &str) -> Option<String> {
+    let (cfg, t) = tiny_offpolicy();
+    let dir = std::env::temp_dir().join(format!("airis-offlink-{}", std::process::id()));
+    t.save_checkpoint(&dir, serde_json::Value::Null).unwrap();
+    std::fs::remove_file(dir.join("buffer.bin")).unwrap();
+    std::os::unix::fs::symlink(target, dir.join("buffer.bin")).unwrap();
+    let r = err(airis::rl::OffPolicy::<_, airis::rl::Sac>::resume(Pendulum::new(), cfg, &dir));
+    std::fs::remove_dir_all(&dir).ok();
+    r
+}
+
 /// A finished tiny run in a fresh folder, then `run_one` again with `seed`.
 fn rerun_with_seed(seed: u64) -> Option<String> {
     let variant = Variant::from_toml_str(
@@ -360,6 +413,137 @@ fn cases() -> Vec<Case> {
             "normaliser",
             Box::new(|| edited_resume("nan", |x| x["obs_norm"]["stats"]["mean"] = serde_json::json!([0.0, 0.0]))),
         ),
+        // Data safety II, class 3: forged or damaged state, validated beyond its checksum.
+        (
+            "checkpoint with an empty normaliser variance",
+            "`var` has 0 entries",
+            Box::new(|| edited_resume("var0", |x| x["obs_norm"]["stats"]["var"] = serde_json::json!([]))),
+        ),
+        (
+            "checkpoint with a negative normaliser variance",
+            "`var[1]`",
+            Box::new(|| {
+                edited_resume("varneg", |x| x["obs_norm"]["stats"]["var"] = serde_json::json!([1.0, -1.0, 1.0]))
+            }),
+        ),
+        (
+            "checkpoint with an empty reward-scaler variance",
+            "reward scaler",
+            Box::new(|| edited_resume("rew0", |x| x["rew"]["stats"]["var"] = serde_json::json!([]))),
+        ),
+        (
+            "off-policy checkpoint with duplicate episode numbers",
+            "numbered episode 0",
+            Box::new(|| {
+                edited_offpolicy_resume("dup", |x, _| x["log"]["episodes"][1]["episode"] = serde_json::json!(0))
+            }),
+        ),
+        (
+            "off-policy checkpoint with steps that disagree with its log",
+            "counters disagree",
+            Box::new(|| edited_offpolicy_resume("steps", |x, _| x["steps"] = serde_json::json!(300))),
+        ),
+        (
+            "off-policy checkpoint with more steps than its buffer holds",
+            "400 transitions after 550 steps",
+            Box::new(|| {
+                edited_offpolicy_resume("more", |x, _| {
+                    x["steps"] = serde_json::json!(550);
+                    x["updates"] = serde_json::json!(501);
+                })
+            }),
+        ),
+        (
+            "off-policy checkpoint with too many updates",
+            "updates after",
+            Box::new(|| edited_offpolicy_resume("upd", |x, _| x["updates"] = serde_json::json!(1))),
+        ),
+        (
+            "off-policy checkpoint with a NaN in buffer.bin",
+            "not finite",
+            Box::new(|| {
+                edited_offpolicy_resume("nan", |_, b| {
+                    // The first stored observation value, after the 5 header words and
+                    // the first array's length.
+                    b[48..52].copy_from_slice(&f32::NAN.to_le_bytes());
+                })
+            }),
+        ),
+        (
+            "off-policy checkpoint with a terminated flag of 7",
+            "terminated flag",
+            Box::new(|| {
+                edited_offpolicy_resume("term", |_, b| {
+                    let n = b.len();
+                    b[n - 4..].copy_from_slice(&7.0f32.to_le_bytes());
+                })
+            }),
+        ),
+        #[cfg(unix)]
+        ("buffer.bin linked to /dev/zero", "not a regular file", Box::new(|| linked_buffer_resume("/dev/zero"))),
+        // Data safety II, class 4: bounds that bound.
+        (
+            "element spacing 1e308 wavelengths",
+            "spacing_wavelengths",
+            Box::new(move || chan(|c| c.spacing_wavelengths = 1e308)),
+        ),
+        (
+            "reference loss 1e4 dB",
+            "no link can ever exist",
+            Box::new(move || {
+                scen(|c| {
+                    c.channel.pathloss =
+                        airis::channel::PathLoss::LogDistance { ref_db: 1e4, ref_distance_m: 1.0, exponent: 2.2 }
+                })
+            }),
+        ),
+        (
+            "path-loss exponent 1e300",
+            "no link can ever exist",
+            Box::new(move || {
+                scen(|c| {
+                    c.channel.pathloss =
+                        airis::channel::PathLoss::LogDistance { ref_db: 30.0, ref_distance_m: 1.0, exponent: 1e300 }
+                })
+            }),
+        ),
+        (
+            "UMi minimum distance 1e308",
+            "no link can ever exist",
+            Box::new(move || {
+                scen(|c| {
+                    c.channel.pathloss =
+                        airis::channel::PathLoss::UmiStreetCanyon { ut_height_m: 1.5, min_distance_m: 1e308 }
+                })
+            }),
+        ),
+        (
+            "transmit power 5e-324 W",
+            "no link can ever exist",
+            Box::new(move || scen(|c| c.channel.tx_power_w = 5e-324)),
+        ),
+        (
+            "tiny slot with tiny blade and induced powers",
+            "largest episode return",
+            Box::new(move || {
+                scen(|c| {
+                    (c.slot_s, c.max_displacement_m) = (1e-300, 1e-299);
+                    c.energy.blade_profile_power_w = 1e-10;
+                    c.energy.induced_power_w = 1e-10;
+                })
+            }),
+        ),
+        ("buildings drawn above the flight ceiling", "z_max_m", Box::new(move || city(|c| c.height_max_m = 500.0))),
+        (
+            "a buildings file with a roof above the flight ceiling",
+            "flight ceiling",
+            Box::new(|| {
+                err(City::from_json_str(
+                    &CityConfig::default(),
+                    r#"{"buildings": [{"min": [10, 10, 0], "max": [40, 40, 500]}]}"#,
+                ))
+            }),
+        ),
         // Class 4: small inputs.
         (
             "--jobs 0",
@@ -403,7 +587,7 @@ fn cases() -> Vec<Case> {
 #[test]
 fn every_bad_input_gets_an_error_naming_its_field_and_none_panics() {
     let table = cases();
-    assert!(table.len() >= 69, "only {} cases", table.len());
+    assert!(table.len() >= 87, "only {} cases", table.len());
     let mut failures = Vec::new();
     for (name, needle, case) in &table {
         match std::panic::catch_unwind(std::panic::AssertUnwindSafe(case)) {
@@ -415,4 +599,19 @@ fn every_bad_input_gets_an_error_naming_its_field_and_none_panics() {
     }
     assert!(failures.is_empty(), "{} of {} cases failed:\n{}", failures.len(), table.len(), failures.join("\n"));
     println!("{} bad inputs checked", table.len());
+}
+
+#[test]
+fn long_values_are_clipped_in_error_messages() {
+    // A 1 MB path and a 1 MB value: each message echoes at most a few hundred bytes.
+    let long = "x".repeat(1_000_000);
+    let msgs = [
+        err(UavIrsConfig::from_file(&long)).unwrap(),
+        err(Variant::from_file(&long)).unwrap(),
+        err(parse_shard(&long)).unwrap(),
+        err(City::from_json_file(&CityConfig::default(), &long)).unwrap(),
+    ];
+    for m in &msgs {
+        assert!(m.len() < 1000 && m.contains("more characters"), "{} bytes: {}", m.len(), &m[..m.len().min(300)]);
+    }
 }

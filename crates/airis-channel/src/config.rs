@@ -7,6 +7,10 @@ use crate::pathloss::PathLoss;
 use crate::units::{SPEED_OF_LIGHT_M_S, dbm_to_w};
 use serde::{Deserialize, Serialize};
 
+/// The largest element spacing, in wavelengths: beyond it the steering phases of
+/// a large array lose their meaning (and at 1e308 overflow into NaN).
+pub const MAX_SPACING_WAVELENGTHS: f64 = 1e3;
+
 /// The most IRS elements `M = rows x cols` a config may have.
 pub const MAX_ELEMENTS: usize = 65_536;
 
@@ -16,7 +20,8 @@ pub const MAX_ELEMENTS: usize = 65_536;
 pub struct ChannelConfig {
     /// Carrier frequency f, in Hz (default 28e9).
     pub carrier_hz: f64,
-    /// IRS element spacing l, in wavelengths (default 0.5).
+    /// IRS element spacing l, in wavelengths (default 0.5; at most
+    /// [`MAX_SPACING_WAVELENGTHS`]).
     pub spacing_wavelengths: f64,
     /// IRS rows M_r, along z (default 10; 1 to 4096, and `rows x cols` at most
     /// [`MAX_ELEMENTS`]).
@@ -73,6 +78,14 @@ impl ChannelConfig {
         let pos = airis_validate::positive;
         pos("carrier_hz", self.carrier_hz)?;
         pos("spacing_wavelengths", self.spacing_wavelengths)?;
+        if self.spacing_wavelengths > MAX_SPACING_WAVELENGTHS {
+            // The steering phases 2 pi d k u would overflow into NaN.
+            return Err(ChannelError::InvalidValue {
+                field: "spacing_wavelengths",
+                value: self.spacing_wavelengths,
+                allowed: "at most 1e3 wavelengths",
+            });
+        }
         airis_validate::count_in("rows", self.rows, 1, 4096, "in 1..=4096")?;
         airis_validate::count_in("cols", self.cols, 1, 4096, "in 1..=4096")?;
         airis_validate::count_in("rows", self.rows * self.cols, 1, MAX_ELEMENTS, "with cols, at most 65536 elements")?;

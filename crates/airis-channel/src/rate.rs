@@ -3,7 +3,8 @@
 //! Implementation details (model.md, "mmWave channel and IRS"):
 //! 1. Cascaded gain `c = sum_i g_i exp(j omega_i) h_{u,i}` (paper Eq. 4).
 //! 2. `SNR = P |c|^2 / (B sigma^2)` and `R = B log2(1 + SNR)` bit/s (paper Eq. 5,
-//!    with its missing modulus squared restored).
+//!    with its missing modulus squared restored), computed as `B ln_1p(SNR) / ln 2`
+//!    so that it stays exact at the tiny SNRs of blocked or far 3GPP links.
 //! 3. A cascade over an absent hop ([`crate::Link::exists`], decided by the
 //!    path-loss model from the hop's line of sight) gives `R = 0`. There is no
 //!    direct SU-user link.
@@ -133,10 +134,23 @@ impl ChannelModel {
         self.cfg.tx_power_w * c.norm_sqr() / self.noise_w
     }
 
-    /// The achievable rate `B log2(1 + SNR)` in bit/s of a linear SNR.
+    /// The achievable rate `B log2(1 + SNR)` in bit/s of a linear SNR, computed as
+    /// `B ln_1p(SNR) / ln 2` (module docs, item 2): exact to a few ulps at any SNR,
+    /// where `(1 + SNR).log2()` loses the digits of a small SNR (6.9e-6 relative off
+    /// at 1.4e-11) and is exactly 0 below about 1e-16 while the link exists.
+    ///
+    /// ```
+    /// use airis_channel::{ChannelConfig, ChannelModel};
+    /// let m = ChannelModel::new(ChannelConfig::default())?;
+    /// let b = m.config().bandwidth_hz;
+    /// // log2(1 + x) = x / ln 2 (1 - x/2 + ...) at tiny x: still positive and exact.
+    /// let r = m.rate_of_snr_bps(1e-30);
+    /// assert!((r / (b * 1e-30 / std::f64::consts::LN_2) - 1.0).abs() < 1e-15);
+    /// # Ok::<(), airis_channel::ChannelError>(())
+    /// ```
     #[inline]
     pub fn rate_of_snr_bps(&self, snr: f64) -> f64 {
-        self.cfg.bandwidth_hz * (1.0 + snr).log2()
+        self.cfg.bandwidth_hz * (snr.ln_1p() / std::f64::consts::LN_2)
     }
 
     /// The mean power gain `E|c|^2` (linear) of a cascade whose phases align the LoS

@@ -283,3 +283,40 @@ fn mean_aligned_gain_is_the_monte_carlo_mean_of_the_geometric_cascade() {
         assert!((mc / want - 1.0).abs() < 0.03, "{cfg:?}: Monte Carlo {mc:e}, closed form {want:e}");
     }
 }
+
+/// `log2(1 + x)` by an independent route: `u = 1 + x` rounded, then Goldberg's
+/// correction `ln(1 + x) = ln(u) + (x - (u - 1)) / u` for the rounding of `u`, with
+/// the series `x - x^2/2 + x^3/3` where `u` rounds to exactly 1.
+fn exact_log2_1p(x: f64) -> f64 {
+    let u = 1.0 + x;
+    let ln = if u == 1.0 { x - x * x / 2.0 + x * x * x / 3.0 } else { u.ln() + (x - (u - 1.0)) / u };
+    ln / std::f64::consts::LN_2
+}
+
+proptest! {
+    /// The rate is exact (1e-14 relative) at every SNR from 1e-30 to 1e6, positive
+    /// wherever the SNR is, and monotone.
+    #[test]
+    fn the_rate_is_exact_at_tiny_snr(log_snr in -30.0f64..6.0, dlog in 0.0f64..0.1) {
+        let m = model(10, 10, Fading::LosOnly);
+        let b = m.config().bandwidth_hz;
+        let snr = 10f64.powf(log_snr);
+        let r = m.rate_of_snr_bps(snr);
+        let want = b * exact_log2_1p(snr);
+        prop_assert!(r > 0.0);
+        prop_assert!((r / want - 1.0).abs() < 1e-14, "snr {snr:e}: rate {r:e}, exact {want:e}");
+        prop_assert!(m.rate_of_snr_bps(10f64.powf(log_snr + dlog)) >= r);
+    }
+}
+
+#[test]
+fn the_rate_keeps_its_digits_where_one_plus_snr_rounds_them_away() {
+    let m = model(10, 10, Fading::LosOnly);
+    let b = m.config().bandwidth_hz;
+    // The case: 1.4e-11 was 6.9e-6 relative off with (1 + snr).log2().
+    for snr in [1.4e-11, 1e-16, 1e-20, 1e-30] {
+        let r = m.rate_of_snr_bps(snr);
+        assert!((r / (b * exact_log2_1p(snr)) - 1.0).abs() < 1e-15, "snr {snr:e}");
+    }
+    assert_eq!(m.rate_of_snr_bps(0.0), 0.0);
+}

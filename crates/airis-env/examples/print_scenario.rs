@@ -30,16 +30,20 @@ struct Args {
 
 fn main() {
     let args = Args::parse();
-    let cfg = match UavIrsConfig::multi_user(args.users) {
-        Ok(c) => c,
+    let text = UavIrsConfig::multi_user(args.users).and_then(|cfg| {
+        let cfg = if args.learned { UavIrsConfig { phase_mode: PhaseMode::Learned, ..cfg } } else { cfg };
+        match args.format {
+            Format::Json => serde_json::to_string_pretty(&cfg)
+                .map(|t| t + "\n")
+                .map_err(|e| airis_env::EnvError::File { path: "<json>".into(), reason: e.to_string() }),
+            Format::Toml => cfg.to_toml(),
+        }
+    });
+    match text {
+        Ok(t) => print!("{t}"),
         Err(e) => {
             eprintln!("print_scenario: {e}");
             std::process::exit(2);
         }
-    };
-    let cfg = if args.learned { UavIrsConfig { phase_mode: PhaseMode::Learned, ..cfg } } else { cfg };
-    match args.format {
-        Format::Json => println!("{}", serde_json::to_string_pretty(&cfg).unwrap_or_default()),
-        Format::Toml => print!("{}", cfg.to_toml()),
     }
 }

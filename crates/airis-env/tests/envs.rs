@@ -204,7 +204,7 @@ fn configs_round_trip_through_toml_and_json_files() {
     let dir = std::env::temp_dir().join(format!("airis-env-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let c = UavIrsConfig { horizon: 123, phase_mode: PhaseMode::Learned, ..UavIrsConfig::multi_user(4).unwrap() };
-    std::fs::write(dir.join("s.toml"), c.to_toml()).unwrap();
+    std::fs::write(dir.join("s.toml"), c.to_toml().unwrap()).unwrap();
     std::fs::write(dir.join("s.json"), serde_json::to_string(&c).unwrap()).unwrap();
     assert_eq!(UavIrsConfig::from_file(dir.join("s.toml")).unwrap(), c);
     assert_eq!(UavIrsConfig::from_file(dir.join("s.json")).unwrap(), c);

@@ -248,11 +248,20 @@ pub struct City {
 }
 
 impl City {
-    /// Draws the buildings from `config.seed` (see the module docs) and indexes them.
+    /// Draws the buildings from `config.seed` (see the module docs) and indexes them;
+    /// `height_max_m` may not exceed the flight ceiling `z_max_m`.
     pub fn generate(config: &CityConfig) -> Result<Self, GeomError> {
         config.validate()?;
         if config.buildings_per_block == 0 {
             return Self::from_buildings(config, Vec::new());
+        }
+        if config.height_max_m > config.z_max_m {
+            return Err(GeomError::BoundsOrder {
+                min_field: "height_max_m",
+                min: config.height_max_m,
+                max_field: "z_max_m",
+                max: config.z_max_m,
+            });
         }
         let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
         let s = config.setback_m;
@@ -286,7 +295,8 @@ impl City {
     }
 
     /// Builds a city from explicit buildings. The buildings must be valid boxes,
-    /// inside the area and clear of every road strip; `config`'s generation fields
+    /// inside the area, below the flight ceiling `z_max_m` and clear of every road
+    /// strip; `config`'s generation fields
     /// (`seed`, heights, fill) are ignored.
     pub fn from_buildings(config: &CityConfig, buildings: Vec<Building>) -> Result<Self, GeomError> {
         config.validate()?;
@@ -301,6 +311,15 @@ impl City {
                 return Err(GeomError::BadBuilding {
                     index,
                     reason: "the building leaves the area (or goes below ground)".into(),
+                });
+            }
+            if b.max.z > config.z_max_m {
+                return Err(GeomError::BadBuilding {
+                    index,
+                    reason: format!(
+                        "its roof at {} m is above the flight ceiling `z_max_m` = {} m",
+                        b.max.z, config.z_max_m
+                    ),
                 });
             }
             for &c in &config.road_x_m {
@@ -357,8 +376,8 @@ impl City {
     /// Reads a buildings JSON file (see [`BuildingsFile`]) and builds the city.
     pub fn from_json_file(config: &CityConfig, path: impl AsRef<Path>) -> Result<Self, GeomError> {
         let path = path.as_ref();
-        let text =
-            airis_validate::read_input_file(path).map_err(|e| GeomError::File(format!("{}: {e}", path.display())))?;
+        let text = airis_validate::read_input_file(path)
+            .map_err(|e| GeomError::File(format!("{}: {e}", airis_validate::clip(&path.display().to_string()))))?;
         Self::from_json_str(config, &text)
     }
 

@@ -62,6 +62,10 @@ pub struct LineOfSight {
 
 const INSERT_MARGIN: Real = 1e-6;
 
+/// The most (cell, building) entries plus cells the grid index may hold (16 Mi,
+/// 64 MiB of `u32`): overlapping buildings make the grid coarser, never larger.
+pub const MAX_INDEX_ENTRIES: u64 = 1 << 24;
+
 impl LineOfSight {
     /// Indexes `buildings` (which must be valid boxes; [`crate::City`] checks them).
     pub fn new(buildings: Vec<Building>) -> Self {
@@ -90,12 +94,18 @@ impl LineOfSight {
             max_height = max_height.max(b.max.z);
         }
         let (w, h) = ((x1 - x0).max(1e-3), (y1 - y0).max(1e-3));
-        let cell = (w * h / n as Real).sqrt().max(1e-3);
-        let nx = ((w / cell).ceil() as usize).max(1);
-        let ny = ((h / cell).ceil() as usize).max(1);
-        let inv_cell = 1.0 / cell;
+        // About one building per cell; coarser (doubling the cell) while overlapping
+        // buildings would put more than MAX_INDEX_ENTRIES entries in the index, so
+        // its memory stays bounded and its u32 offsets cannot wrap. One cell over the
+        // whole city holds each building once, so the loop ends.
+        let mut cell = (w * h / n as Real).sqrt().max(1e-3);
+        let grid = |cell: Real| {
+            let nx = ((w / cell).ceil() as usize).max(1);
+            let ny = ((h / cell).ceil() as usize).max(1);
+            (nx, ny, 1.0 / cell)
+        };
         let clampi = |v: Real, n: usize| (v.floor().max(0.0) as usize).min(n - 1);
-        let span = |b: &Building| {
+        let span = |b: &Building, nx: usize, ny: usize, inv_cell: Real| {
             (
                 clampi((b.min.x - INSERT_MARGIN - x0) * inv_cell, nx),
                 clampi((b.max.x + INSERT_MARGIN - x0) * inv_cell, nx),
@@ -103,6 +113,22 @@ impl LineOfSight {
                 clampi((b.max.y + INSERT_MARGIN - y0) * inv_cell, ny),
             )
         };
+        loop {
+            let (nx, ny, inv_cell) = grid(cell);
+            let entries: u64 = buildings
+                .iter()
+                .map(|b| {
+                    let (i0, i1, j0, j1) = span(b, nx, ny, inv_cell);
+                    (i1 - i0 + 1) as u64 * (j1 - j0 + 1) as u64
+                })
+                .sum();
+            if entries + (nx * ny) as u64 <= MAX_INDEX_ENTRIES || nx * ny == 1 {
+                break;
+            }
+            cell *= 2.0;
+        }
+        let (nx, ny, inv_cell) = grid(cell);
+        let span = |b: &Building| span(b, nx, ny, inv_cell);
         let mut count = vec![0u32; nx * ny];
         let mut top = vec![Real::NEG_INFINITY; nx * ny];
         for b in &buildings {

@@ -204,3 +204,32 @@ fn buildings_round_trip_through_json() {
     let back = City::from_json_str(c.config(), &c.to_json()).unwrap();
     assert!(back.buildings() == c.buildings(), "buildings changed in the JSON round trip");
 }
+
+#[test]
+fn seventy_thousand_overlapping_buildings_are_indexed_within_bounds_and_answer_exactly() {
+    // Every box spans most of the area: a grid of one building per cell would hold
+    // about 70,000 x 70,000 entries and wrap its u32 offsets. The index coarsens
+    // instead, within its bound, and still answers as the brute force does.
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let buildings: Vec<Building> = (0..70_000)
+        .map(|_| {
+            let (x, y) = (rng.random_range(0.0..50.0), rng.random_range(0.0..50.0));
+            Building {
+                min: Point3::new(x, y, 0.0),
+                max: Point3::new(x + 900.0, y + 900.0, rng.random_range(5.0..60.0)),
+            }
+        })
+        .collect();
+    let los = LineOfSight::new(buildings);
+    for (a, b) in [
+        (Point3::new(-10.0, -10.0, 30.0), Point3::new(990.0, 990.0, 30.0)),
+        (Point3::new(500.0, 500.0, 70.0), Point3::new(600.0, 400.0, 100.0)),
+        (Point3::new(-5.0, 500.0, 2.0), Point3::new(-5.0, 100.0, 200.0)),
+    ] {
+        let (h, hb) = (los.first_hit(&a, &b), los.first_hit_brute_force(&a, &b));
+        assert_eq!(h.is_some(), hb.is_some(), "{a:?} -> {b:?}");
+        if let (Some(h), Some(hb)) = (h, hb) {
+            assert!((h.t - hb.t).abs() < 1e-12, "{a:?} -> {b:?}: t {} against {}", h.t, hb.t);
+        }
+    }
+}

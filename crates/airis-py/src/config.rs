@@ -4,7 +4,14 @@
 //! 1. The base is the paper's single-user scenario, or `users = n` of the default
 //!    starts ([`UavIrsConfig::multi_user`]), or a TOML or JSON file.
 //! 2. A dict config (sent as JSON text) and keyword overrides are merged into the
-//!    base's JSON form key by key: nested tables merge, everything else replaces.
+//!    base's JSON form key by key: nested tables merge, everything else replaces; a
+//!    table that names another variant of a tagged model (`{"model": ...}` under
+//!    `channel.pathloss` or `channel.fading`) replaces the old variant whole, so the
+//!    new one starts from its own defaults.
+//! 4. Precedence: file or `users` base < dict config < keyword overrides. `users = n`
+//!    (a keyword, or the one a registered id such as `airis/UavIrsMulti-v0` passes)
+//!    only picks the base; with a file or a dict that sets its own users it must
+//!    agree with them, or it is a `ValueError` naming both (docs/python.md).
 //! 3. The merged document is parsed with the config's own `deny_unknown_fields`
 //!    serde and validated, so an unknown or invalid field is a `ValueError` naming it.
 
@@ -14,8 +21,22 @@ use airis_env::UavIrsConfig;
 use pyo3::prelude::*;
 use serde_json::Value;
 
-/// Merges `over` into `base`: objects key by key, anything else replaced.
+/// The key that names the variant of a tagged model (`channel.pathloss`,
+/// `channel.fading`).
+const TAG: &str = "model";
+
+/// Merges `over` into `base`: objects key by key, anything else replaced. An object
+/// that names another variant of a tagged model (its `model` differs from the
+/// base's) replaces the base object whole: the new variant starts from its own
+/// defaults, not from the old variant's fields.
 pub fn merge(base: &mut Value, over: Value) {
+    let tag = |v: &Value| v.as_object().and_then(|o| o.get(TAG)).cloned();
+    if let (Some(now), Some(new)) = (tag(base), tag(&over))
+        && now != new
+    {
+        *base = over;
+        return;
+    }
     match (base, over) {
         (Value::Object(b), Value::Object(o)) => {
             for (k, v) in o {
@@ -60,7 +81,26 @@ pub fn scenario(
     if let Some(o) = overrides {
         merge(&mut doc, object(o, "overrides")?);
     }
-    parse(&doc)
+    let cfg = parse(&doc)?;
+    // `users = n` (an id's, or a keyword) must agree with the users a file, a dict or
+    // a `users_m` keyword sets: a conflict is an error, never silently one or the other.
+    if let Some(n) = users
+        && cfg.users_m.len() != n
+    {
+        let from = match (path, config) {
+            (Some(p), _) => format!("the config file `{}`", airis_validate::clip(p)),
+            _ => "the config's `users_m`".to_string(),
+        };
+        return Err(arg_error(
+            "users",
+            format!(
+                "users={n} (a keyword, or the id's, e.g. airis/UavIrsMulti-v0) conflicts with {from}, which has {} \
+                 users: drop `users`, or make them agree",
+                cfg.users_m.len()
+            ),
+        ));
+    }
+    Ok(cfg)
 }
 
 /// Parses a merged document; a serde error names the field path at fault.

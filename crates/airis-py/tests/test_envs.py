@@ -113,3 +113,36 @@ def test_make_passes_overrides():
     env = gym.make("airis/UavIrs-v0", horizon=12, users=2)
     assert env.unwrapped.config["horizon"] == 12
     assert env.observation_space.shape == (7,)
+
+
+UMI = {"pathloss": {"model": "umi_street_canyon"}}
+
+
+def test_a_tagged_model_switched_from_a_dict_starts_from_its_own_defaults():
+    # The default path loss is log-distance: naming UMi must replace the variant,
+    # not merge log-distance's `exponent` into it.
+    env = airis.UavIrsEnv(channel=UMI)
+    assert env.config["channel"]["pathloss"] == {"model": "umi_street_canyon", "ut_height_m": 1.5, "min_distance_m": 10.0}
+    assert airis.UavIrsEnv({"channel": UMI}).config["channel"]["pathloss"]["model"] == "umi_street_canyon"
+    env = gym.make("airis/UavIrs-v0", channel=UMI)
+    assert env.unwrapped.config["channel"]["pathloss"]["model"] == "umi_street_canyon"
+    env.reset(seed=0)
+    env.step(np.zeros(3))
+    # The same variant still merges key by key.
+    env = airis.UavIrsEnv(channel={"pathloss": {"model": "log_distance", "exponent": 3.0}})
+    assert env.config["channel"]["pathloss"] == {"model": "log_distance", "ref_db": 30.0, "ref_distance_m": 1.0, "exponent": 3.0}
+    g = airis.physics.links(np.array([300.0, 200.0, 100.0]), np.array([[300.0, 200.0, 0.0]]), channel=UMI)
+    assert np.all(np.isfinite(g))
+
+
+def test_users_that_conflict_with_a_config_file_or_dict_raise(tmp_path):
+    path = tmp_path / "one.toml"
+    path.write_text("horizon = 30\n")
+    # The multi-user id passes users=3; the file has one user: a conflict, not a silent pick.
+    with pytest.raises(ValueError, match="users=3.*conflicts with the config file"):
+        gym.make("airis/UavIrsMulti-v0", config=str(path))
+    with pytest.raises(ValueError, match="users=2.*conflicts"):
+        airis.UavIrsEnv({"users_m": [[305.0, 205.0]]}, users=2)
+    # Agreeing users are fine, and the single-user id takes a file as it is.
+    assert len(airis.UavIrsEnv(str(path), users=1).config["users_m"]) == 1
+    assert len(gym.make("airis/UavIrs-v0", config=str(path)).unwrapped.config["users_m"]) == 1

@@ -56,7 +56,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let wall = t0.elapsed().as_secs_f64();
     let steps = learner.steps();
     let updates = steps.saturating_sub(cfg.learning_starts.saturating_sub(1));
-    let eval = evaluate(learner.policy().as_mut(), &mut Pendulum::new(), 10, 10_000)?;
+    let eval = evaluate(learner.policy()?.as_mut(), &mut Pendulum::new(), 10, 10_000)?;
     let mean = eval.iter().sum::<f64>() / eval.len() as f64;
     println!(
         "{} pendulum: backend {:?} seed {} steps {} (gradient steps {}) wall {:.1} s => {:.0} env steps/s, {:.0} gradient steps/s; eval mean (10 eps, deterministic) {:.1}",

@@ -25,10 +25,17 @@ pub struct Agent {
 }
 
 impl Agent {
-    /// Builds an agent from a model, its normaliser and its action squashing.
-    pub fn new(model: ActorCritic, obs_norm: ObsNormalizer, action_space: BoxSpace, squash: Squash) -> Self {
-        let device = model.devices().first().cloned().unwrap_or_else(Device::flex);
-        Self { model: model.valid(), obs_norm, action_space, squash, device }
+    /// Builds an agent from a model, its normaliser and its action squashing, acting
+    /// on `device` (the model is moved there if it lives elsewhere).
+    pub fn new(
+        model: ActorCritic,
+        obs_norm: ObsNormalizer,
+        action_space: BoxSpace,
+        squash: Squash,
+        device: Device,
+    ) -> Self {
+        let model = model.valid().to_device(&device);
+        Self { model, obs_norm, action_space, squash, device }
     }
 
     /// The zero recurrent state, to start an episode with.

@@ -11,8 +11,15 @@
 //!
 //! Writes go to `<dir>.tmp` first, then a rename replaces `<dir>`: a crash never
 //! leaves a half-written checkpoint in place, and the previous good checkpoint stays
-//! readable until the rename. Loading checks the version, the checksum and that the
-//! config matches, and names what failed.
+//! readable until the rename. Every file of the new copy and the folder itself are
+//! flushed to the disk (`fsync`) before the rename, and the parent folder after it,
+//! so the promise holds across a power loss, not only a killed process.
+//!
+//! Loading checks the version, the checksum and that the config matches, and names
+//! what failed. Each file is read only if it is a regular file (not a link, a device or
+//! a pipe) of at most the size its config allows ([`read_bounded`]), and every loaded
+//! value is checked for shape, range and finiteness, not only its checksum: a
+//! checksum guards against accidents, not against a forged or damaged state.
 
 use crate::error::RlError;
 use crate::policy::ActorCritic;
@@ -46,7 +53,7 @@ fn fnv1a(h: u64, bytes: &[u8]) -> u64 {
 }
 
 pub(crate) fn err(path: &Path, reason: impl Into<String>) -> RlError {
-    RlError::Checkpoint { path: path.display().to_string(), reason: reason.into() }
+    RlError::Checkpoint { path: airis_validate::clip(&path.display().to_string()), reason: reason.into() }
 }
 
 fn checksum(model: &[u8], optim: &[u8], cfg: &str, extra: &str) -> u64 {
@@ -65,7 +72,8 @@ pub(crate) fn checksum_parts(parts: &[&[u8]]) -> u64 {
 
 /// Writes a checkpoint directory atomically: `write` fills `<dir>.tmp`, which then
 /// replaces `dir` by two renames (the old copy is `<dir>.old` in between), so one
-/// complete checkpoint always exists.
+/// complete checkpoint always exists. The new copy's files and folder are synced to
+/// the disk before the renames, and the parent folder after them.
 pub(crate) fn write_atomic(dir: &Path, write: impl FnOnce(&Path) -> Result<(), RlError>) -> Result<(), RlError> {
     let tmp = PathBuf::from(format!("{}.tmp", dir.display()));
     let old = PathBuf::from(format!("{}.old", dir.display()));
@@ -77,13 +85,60 @@ pub(crate) fn write_atomic(dir: &Path, write: impl FnOnce(&Path) -> Result<(), R
     let _ = std::fs::remove_dir_all(&tmp);
     std::fs::create_dir_all(&tmp).map_err(|e| err(&tmp, e.to_string()))?;
     write(&tmp)?;
+    sync_tree(&tmp).map_err(|e| err(&tmp, format!("sync: {e}")))?;
     let _ = std::fs::remove_dir_all(&old);
     if dir.exists() {
         std::fs::rename(dir, &old).map_err(|e| err(dir, e.to_string()))?;
     }
     std::fs::rename(&tmp, dir).map_err(|e| err(dir, e.to_string()))?;
     let _ = std::fs::remove_dir_all(&old);
+    if let Some(parent) = dir.parent().filter(|p| !p.as_os_str().is_empty()) {
+        airis_validate::sync_dir(parent).map_err(|e| err(parent, format!("sync: {e}")))?;
+    }
     Ok(())
+}
+
+/// Flushes every regular file directly in `dir`, then `dir` itself, to the disk.
+fn sync_tree(dir: &Path) -> std::io::Result<()> {
+    for entry in std::fs::read_dir(dir)? {
+        let entry = entry?;
+        if entry.file_type()?.is_file() {
+            std::fs::File::open(entry.path())?.sync_all()?;
+        }
+    }
+    airis_validate::sync_dir(dir)
+}
+
+/// Reads `dir/name` whole, if it is a regular file (not a link, a device or a pipe) of
+/// at most `max_bytes` bytes; otherwise a [`RlError::Checkpoint`] that says which.
+/// A checkpoint file linked to `/dev/zero` or an oversized file is refused before a
+/// byte is read, so a damaged checkpoint cannot exhaust the memory.
+pub fn read_bounded(dir: &Path, name: &str, max_bytes: u64) -> Result<Vec<u8>, RlError> {
+    use std::io::Read;
+    let path = dir.join(name);
+    let meta = std::fs::symlink_metadata(&path).map_err(|e| err(dir, format!("{name}: {e}")))?;
+    if !meta.file_type().is_file() {
+        return Err(err(dir, format!("{name} is not a regular file (a link, a device or a folder)")));
+    }
+    if meta.len() > max_bytes {
+        return Err(err(dir, format!("{name} has {} bytes, more than the {max_bytes} its config allows", meta.len())));
+    }
+    let file = std::fs::File::open(&path).map_err(|e| err(dir, format!("{name}: {e}")))?;
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    file.take(max_bytes + 1).read_to_end(&mut bytes).map_err(|e| err(dir, format!("{name}: {e}")))?;
+    if bytes.len() as u64 > max_bytes {
+        return Err(err(dir, format!("{name} grew past {max_bytes} bytes while it was read")));
+    }
+    Ok(bytes)
+}
+
+/// The largest `state.json` a checkpoint may have, in bytes (1 GiB): the log of a run
+/// at the largest allowed budget fits many times over.
+pub const MAX_STATE_BYTES: u64 = 1 << 30;
+
+/// Whether every value is finite.
+pub(crate) fn all_finite(xs: &[f32]) -> bool {
+    xs.iter().all(|x| x.is_finite())
 }
 
 /// Appends `xs` as a little-endian `u64` length and `f32` values.
@@ -151,18 +206,11 @@ pub fn latest(dir: &Path) -> PathBuf {
 /// stored config must equal it. Returns the learner and the state.
 pub fn load(dir: impl AsRef<Path>, expect: Option<&PpoConfig>) -> Result<(PpoLearner, CheckpointState), RlError> {
     let dir = dir.as_ref();
-    let text = std::fs::read_to_string(dir.join("state.json")).map_err(|e| err(dir, format!("state.json: {e}")))?;
+    let text = read_bounded(dir, "state.json", MAX_STATE_BYTES)?;
     let state: CheckpointState =
-        serde_json::from_str(&text).map_err(|e| err(dir, format!("state.json is corrupt: {e}")))?;
+        serde_json::from_slice(&text).map_err(|e| err(dir, format!("state.json is corrupt: {e}")))?;
     if state.version != FORMAT_VERSION {
         return Err(err(dir, format!("format version {} (this build reads {FORMAT_VERSION})", state.version)));
-    }
-    let model_bytes = std::fs::read(dir.join("model.bpk")).map_err(|e| err(dir, format!("model.bpk: {e}")))?;
-    let optim_bytes = std::fs::read(dir.join("optim.bpk")).map_err(|e| err(dir, format!("optim.bpk: {e}")))?;
-    let cfg_json = serde_json::to_string(&state.config).map_err(|e| err(dir, e.to_string()))?;
-    let extra_json = serde_json::to_string(&state.extra).map_err(|e| err(dir, e.to_string()))?;
-    if checksum(&model_bytes, &optim_bytes, &cfg_json, &extra_json) != state.checksum {
-        return Err(err(dir, "checksum mismatch: the checkpoint is corrupt or truncated"));
     }
     if let Some(c) = expect
         && c != &state.config
@@ -170,8 +218,21 @@ pub fn load(dir: impl AsRef<Path>, expect: Option<&PpoConfig>) -> Result<(PpoLea
         return Err(err(dir, "the checkpoint was written by another config"));
     }
     let mut learner = PpoLearner::new(state.config.clone(), state.obs_dim, state.act_dim)?;
+    // burnpack stores each float once (4 bytes), Adam two moments per float; the
+    // allowance covers the headers and names.
+    let floats = learner.model.num_params() as u64;
+    let model_bytes = read_bounded(dir, "model.bpk", (1 << 20) + 8 * floats)?;
+    let optim_bytes = read_bounded(dir, "optim.bpk", (1 << 20) + 16 * floats)?;
+    let cfg_json = serde_json::to_string(&state.config).map_err(|e| err(dir, e.to_string()))?;
+    let extra_json = serde_json::to_string(&state.extra).map_err(|e| err(dir, e.to_string()))?;
+    if checksum(&model_bytes, &optim_bytes, &cfg_json, &extra_json) != state.checksum {
+        return Err(err(dir, "checksum mismatch: the checkpoint is corrupt or truncated"));
+    }
     let model: ActorCritic = learner.model.clone();
     learner.model = model.try_load_file(dir.join("model.bpk")).map_err(|e| err(dir, format!("model.bpk: {e:?}")))?;
+    if let Some(i) = crate::nn::params::flatten(&learner.model).iter().position(|t| !all_finite(t)) {
+        return Err(err(dir, format!("model.bpk: parameter tensor {i} holds a non-finite value")));
+    }
     let optim = PpoLearner::make_optim(&state.config);
     learner.optim = optim.load(dir.join("optim.bpk")).map_err(|e| err(dir, format!("optim.bpk: {e:?}")))?;
     Ok((learner, state))

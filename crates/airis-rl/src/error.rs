@@ -23,13 +23,20 @@ pub enum RlError {
     #[error(transparent)]
     Env(#[from] EnvError),
     /// Training produced a non-finite value.
-    #[error("non-finite {what} at update {update}")]
+    #[error("non-finite {what} at update {update}; the config values that can cause it: {causes}")]
     NonFinite {
         /// What went non-finite (loss, action, ...).
         what: &'static str,
         /// The update index.
         update: usize,
+        /// The config fields whose values can drive it there, e.g. a learning rate that
+        /// is too large, or the env's reward scale.
+        causes: &'static str,
     },
+    /// A learner's state does not fit its own networks, or cannot be serialised (an
+    /// internal invariant broke: it is never silently replaced by a default).
+    #[error("learner state: {0}")]
+    State(String),
     /// A checkpoint could not be written or read, or does not match this config.
     #[error("checkpoint {path}: {reason}")]
     Checkpoint {
@@ -42,7 +49,11 @@ pub enum RlError {
 
 /// The error for `field` = `value`, which must be `allowed`.
 pub(crate) fn cfg_err(field: &str, value: impl std::fmt::Display, allowed: impl Into<String>) -> RlError {
-    RlError::Config { field: field.to_string(), value: value.to_string(), allowed: allowed.into() }
+    RlError::Config {
+        field: field.to_string(),
+        value: airis_validate::clip(&value.to_string()),
+        allowed: allowed.into(),
+    }
 }
 
 impl From<airis_validate::Invalid<'_>> for RlError {

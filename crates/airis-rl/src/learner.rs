@@ -86,8 +86,9 @@ pub trait Learner {
     /// The log so far.
     fn log(&self) -> &TrainLog;
 
-    /// The current deterministic policy, detached from training.
-    fn policy(&self) -> Box<dyn Policy>;
+    /// The current deterministic policy, detached from training, or an error if the
+    /// learner's networks cannot be read back (never a default in their place).
+    fn policy(&self) -> Result<Box<dyn Policy>, RlError>;
 
     /// Saves everything needed to continue exactly (networks, optimisers, buffers,
     /// RNGs, env snapshots, the log and the caller's `user` data) to the checkpoint

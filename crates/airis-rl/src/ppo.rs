@@ -40,6 +40,12 @@ use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
 use burn::tensor::{Device, Tensor};
 use serde::{Deserialize, Serialize};
 
+/// The config values that can make a PPO loss or action non-finite (named in
+/// [`RlError::NonFinite`]).
+pub const PPO_CAUSES: &str = "`learning_rate` too large, `max_grad_norm`, `adam_eps` too small, `log_std_init`, \
+    `vf_coef`/`ent_coef`, `norm_reward` off with a large reward, or the env's reward scale \
+    (`reward` and `energy` sections of the scenario)";
+
 /// The widest hidden layer (and recurrent state) a config may ask for.
 pub const MAX_WIDTH: usize = 65_536;
 /// The most hidden layers.
@@ -445,7 +451,7 @@ impl PpoLearner {
         let lr_v: Vec<f32> = to_vec(log_ratio.detach());
         let (pg, vl, en): (f32, f32, f32) = (pg_loss.into_scalar(), v_loss.into_scalar(), entropy.into_scalar());
         if !(pg.is_finite() && vl.is_finite()) {
-            return Err(RlError::NonFinite { what: "loss", update });
+            return Err(RlError::NonFinite { what: "loss", update, causes: PPO_CAUSES });
         }
         let n = lr_v.len() as f64;
         let kl = lr_v.iter().map(|l| ((*l as f64).exp() - 1.0) - *l as f64).sum::<f64>() / n;

@@ -59,6 +59,18 @@ impl ReplayBuffer {
         }
     }
 
+    /// The capacity in transitions.
+    pub fn capacity(&self) -> usize {
+        self.cap
+    }
+
+    /// The size in bytes of [`ReplayBuffer::to_bytes`] for a full buffer: the most a
+    /// checkpoint's `buffer.bin` for this buffer can hold.
+    pub fn max_bytes(&self) -> u64 {
+        let (o, a, c) = (self.obs_dim as u64, self.act_dim as u64, self.cap as u64);
+        5 * 8 + 5 * 8 + 4 * c * (2 * o + a + 2)
+    }
+
     /// Bytes held by the storage.
     pub fn memory_bytes(&self) -> usize {
         4 * (self.obs.len() + self.next_obs.len() + self.act.len() + self.rew.len() + self.term.len())
@@ -134,7 +146,8 @@ impl ReplayBuffer {
     }
 
     /// Restores what [`ReplayBuffer::to_bytes`] wrote from a buffer of the same widths
-    /// and capacity, or says what does not fit; `self` is unchanged on error.
+    /// and capacity, or says what does not fit; `self` is unchanged on error. Every
+    /// value must be finite and every `terminated` flag 0 or 1.
     pub fn restore_bytes(&mut self, bytes: &[u8]) -> Result<(), String> {
         let mut pos = 0;
         let mut head = [0usize; 5];
@@ -157,7 +170,13 @@ impl ReplayBuffer {
             if v.len() != len * w {
                 return Err(format!("replay buffer array of {} values, expected {}", v.len(), len * w));
             }
+            if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+                return Err(format!("replay buffer: value {i} of an array of width {w} is not finite"));
+            }
             arrays.push(v);
+        }
+        if let Some(i) = arrays[4].iter().position(|t| *t != 0.0 && *t != 1.0) {
+            return Err(format!("replay buffer: terminated flag {i} is {}, not 0 or 1", arrays[4][i]));
         }
         for (dst, src) in
             [&mut self.obs, &mut self.next_obs, &mut self.act, &mut self.rew, &mut self.term].into_iter().zip(arrays)

@@ -161,7 +161,8 @@ impl<E: Env> Trainer<E> {
     /// The current policy as an inference agent.
     pub fn agent(&self) -> Agent {
         let space = self.venv.action_space().clone();
-        Agent::new(self.learner.model.valid(), self.obs_norm.clone(), space, self.learner.cfg.squash)
+        let (model, squash) = (self.learner.model.valid(), self.learner.cfg.squash);
+        Agent::new(model, self.obs_norm.clone(), space, squash, self.infer_device.clone())
     }
 
     /// The env copies.
@@ -276,7 +277,7 @@ impl<E: Env> Trainer<E> {
             let eps: f64 = StandardNormal.sample(&mut self.rng);
             let a = mean[i] as f64 + (log_std[i] as f64).exp() * eps;
             if !a.is_finite() {
-                return Err(RlError::NonFinite { what: "action", update: self.update });
+                return Err(RlError::NonFinite { what: "action", update: self.update, causes: crate::ppo::PPO_CAUSES });
             }
             self.ro.actions.push(a as f32);
             sc.actions[i] = a;
@@ -527,12 +528,13 @@ impl<E: Snapshot> Trainer<E> {
             ));
         }
         let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
-        let st = &s.obs_norm.stats;
-        if st.mean.len() != od || st.var.len() != od || !finite(&st.mean) || !finite(&st.var) {
-            return Err(format!("observation normaliser: need {od} finite means and variances"));
-        }
-        if s.rew.ret.len() != n || s.rew.stats.mean.len() != 1 || !finite(&s.rew.ret) {
+        s.obs_norm.stats.check(od).map_err(|e| format!("observation normaliser: {e}"))?;
+        s.rew.stats.check(1).map_err(|e| format!("reward scaler: {e}"))?;
+        if s.rew.ret.len() != n || !finite(&s.rew.ret) {
             return Err(format!("reward scaler: need {n} finite running returns"));
+        }
+        if s.obs_norm.enabled != cfg.norm_obs || s.rew.enabled != cfg.norm_reward || s.rew.gamma != cfg.gamma {
+            return Err("normalisers: switched on or off, or another gamma, than the config's".into());
         }
         if s.h.iter().chain(&s.c).any(|v| !v.is_finite()) {
             return Err("recurrent states: non-finite values".into());
@@ -572,8 +574,8 @@ impl<E: Snapshot> Learner for Trainer<E> {
         &self.log
     }
 
-    fn policy(&self) -> Box<dyn Policy> {
-        Box::new(self.agent())
+    fn policy(&self) -> Result<Box<dyn Policy>, RlError> {
+        Ok(Box::new(self.agent()))
     }
 
     fn save_checkpoint(&self, dir: &Path, user: serde_json::Value) -> Result<(), RlError> {

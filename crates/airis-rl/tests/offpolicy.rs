@@ -171,7 +171,7 @@ fn sac_td3_and_ddpg_learn_pendulum_on_a_short_budget() {
     ] {
         let mut l = algo.build(vec![Pendulum::new()]).unwrap();
         airis_rl::learner::run(l.as_mut(), &mut NoCallback).unwrap();
-        let eval = evaluate(l.policy().as_mut(), &mut Pendulum::new(), 5, 10_000).unwrap();
+        let eval = evaluate(l.policy().unwrap().as_mut(), &mut Pendulum::new(), 5, 10_000).unwrap();
         let mean = eval.iter().sum::<f64>() / 5.0;
         let name = algo.name();
         println!("{name}: eval {mean:.1}, random {random:.1}");

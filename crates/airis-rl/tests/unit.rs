@@ -300,3 +300,17 @@ fn exp_based_activations_match_tanh_and_sigmoid() {
         assert!(a.is_finite() && b.is_finite());
     }
 }
+
+#[test]
+fn a_matmul_shape_whose_products_overflow_is_refused_not_wrapped() {
+    // m k wraps to 0 in release builds without checked products: gemm would then
+    // address far outside the slices.
+    let (a, b, mut c) = ([0.0f32; 4], [0.0f32; 4], [0.0f32; 4]);
+    let big = usize::MAX / 2 + 1;
+    let r = std::panic::catch_unwind(move || {
+        airis_rl::nn::dense::matmul(big, 2, 1, &a, false, &b, false, &mut c, false);
+    });
+    let msg = r.unwrap_err();
+    let msg = msg.downcast_ref::<&str>().map(|s| s.to_string()).or_else(|| msg.downcast_ref::<String>().cloned());
+    assert!(msg.unwrap_or_default().contains("overflows"));
+}

@@ -57,8 +57,9 @@ pub enum StudyError {
         /// The requested value, as JSON.
         requested: String,
     },
-    /// Several run folders of a study hold other runs (another budget, scenario or variant).
-    #[error("{} run folders hold other runs (nothing was changed; use another --out, or --fresh to retrain them):\n{}", .runs.len(), .runs.join("\n"))]
+    /// Several run folders of a study hold other runs (another budget, scenario or
+    /// variant, or another shard's grid).
+    #[error("{} run folders hold other runs (nothing was changed; use another --out, the folder's own --episodes and --seeds, or --fresh to retrain this shard's runs):\n{}", .runs.len(), .runs.join("\n"))]
     Mismatch {
         /// One line per folder: its identity error.
         runs: Vec<String>,
@@ -89,10 +90,17 @@ pub enum StudyError {
 }
 
 pub(crate) fn file_err(path: &std::path::Path, e: impl std::fmt::Display) -> StudyError {
-    StudyError::File { path: path.display().to_string(), reason: e.to_string() }
+    StudyError::File {
+        path: airis_validate::clip(&path.display().to_string()),
+        reason: airis_validate::clip(&e.to_string()),
+    }
 }
 
 /// The error for `field` = `value`, which must be `allowed`.
 pub(crate) fn invalid(field: &str, value: impl std::fmt::Display, allowed: impl Into<String>) -> StudyError {
-    StudyError::Invalid { field: field.to_string(), value: value.to_string(), allowed: allowed.into() }
+    StudyError::Invalid {
+        field: field.to_string(),
+        value: airis_validate::clip(&value.to_string()),
+        allowed: allowed.into(),
+    }
 }

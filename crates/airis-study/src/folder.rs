@@ -59,6 +59,28 @@ struct Identity {
     /// The airis version that created the folder.
     #[serde(default)]
     airis_version: Option<String>,
+    /// FNV-1a 64 (16 hex digits) of the scenario's buildings file, when it has one:
+    /// the city is identified by its content, not by its path.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    buildings_fnv: Option<String>,
+}
+
+/// FNV-1a 64 of `bytes`.
+pub(crate) fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ *b as u64).wrapping_mul(0x100_0000_01b3))
+}
+
+/// The digest of `spec`'s buildings file (FNV-1a 64 of its bytes, as 16 hex digits),
+/// `None` when its scenario draws its buildings.
+fn buildings_digest(spec: &RunSpec) -> Result<Option<String>, StudyError> {
+    let Some(path) = &spec.scenario.buildings_file else { return Ok(None) };
+    let bytes = airis_validate::read_input_file(path).map_err(|e| file_err(path, e))?;
+    Ok(Some(format!("{:016x}", fnv1a(bytes.as_bytes()))))
+}
+
+/// `v` as pretty JSON, or an error naming `path` (never an empty file in its place).
+pub(crate) fn to_json_text(path: &Path, v: &impl Serialize) -> Result<String, StudyError> {
+    serde_json::to_string_pretty(v).map_err(|e| file_err(path, e))
 }
 
 /// What a locked folder holds.
@@ -104,13 +126,16 @@ fn first_diff(a: &serde_json::Value, b: &serde_json::Value, path: &str) -> Optio
 }
 
 fn json(v: &impl Serialize) -> serde_json::Value {
-    serde_json::to_value(v).unwrap_or_default()
+    // A RunSpec is plain data with string keys: it always has a JSON form.
+    serde_json::to_value(v).unwrap_or(serde_json::Value::Null)
 }
 
 /// Writes `text` to `path` atomically: a temporary file in the same folder, then a
 /// rename. Whatever stood at the temporary path (a file, or a link planted there) is
 /// removed first, and the file is created new (`O_EXCL`), so the write never follows a
-/// link out of the folder.
+/// link out of the folder. The file is synced to the disk before the rename and the
+/// folder after it, so that after a power loss `path` holds the old text or the new,
+/// whole (docs/architecture.md, "Crash consistency").
 pub(crate) fn write_atomic(path: &Path, text: &str) -> Result<(), StudyError> {
     let tmp = path.with_extension("tmp-write");
     if std::fs::symlink_metadata(&tmp).is_ok() {
@@ -118,8 +143,13 @@ pub(crate) fn write_atomic(path: &Path, text: &str) -> Result<(), StudyError> {
     }
     let mut f = std::fs::OpenOptions::new().write(true).create_new(true).open(&tmp).map_err(|e| file_err(&tmp, e))?;
     std::io::Write::write_all(&mut f, text.as_bytes()).map_err(|e| file_err(&tmp, e))?;
+    f.sync_all().map_err(|e| file_err(&tmp, e))?;
     drop(f);
-    std::fs::rename(&tmp, path).map_err(|e| file_err(path, e))
+    std::fs::rename(&tmp, path).map_err(|e| file_err(path, e))?;
+    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        airis_validate::sync_dir(parent).map_err(|e| file_err(parent, e))?;
+    }
+    Ok(())
 }
 
 /// Compares the identity stored in `dir/run.json` with `spec`, without locking or
@@ -142,7 +172,24 @@ pub fn check_identity(dir: &Path, spec: &RunSpec) -> Result<bool, StudyError> {
             requested: env!("CARGO_PKG_VERSION").into(),
         });
     }
-    let (a, b) = (json(&stored.spec), json(spec));
+    let (mut a, mut b) = (json(&stored.spec), json(spec));
+    if let Some(stored_fnv) = &stored.buildings_fnv {
+        let now = buildings_digest(spec)?;
+        if now.as_ref() != Some(stored_fnv) {
+            return Err(StudyError::Identity {
+                dir: dir.display().to_string(),
+                field: "scenario.buildings_file (its content, FNV-1a 64)".into(),
+                stored: stored_fnv.clone(),
+                requested: now.unwrap_or_else(|| "no buildings file".into()),
+            });
+        }
+        // The same city: its path may be spelt differently (another working directory).
+        for v in [&mut a, &mut b] {
+            if let Some(s) = v.get_mut("scenario").and_then(|s| s.as_object_mut()) {
+                s.remove("buildings_file");
+            }
+        }
+    }
     match first_diff(&a, &b, "") {
         None => Ok(true),
         Some(field) => {
@@ -161,10 +208,10 @@ pub fn check_identity(dir: &Path, spec: &RunSpec) -> Result<bool, StudyError> {
                 cur.to_string()
             };
             Err(StudyError::Identity {
-                dir: dir.display().to_string(),
+                dir: airis_validate::clip(&dir.display().to_string()),
                 field: field.clone(),
-                stored: pick(&a),
-                requested: pick(&b),
+                stored: airis_validate::clip(&pick(&a)),
+                requested: airis_validate::clip(&pick(&b)),
             })
         }
     }
@@ -225,10 +272,17 @@ impl RunFolder {
                 ),
             });
         }
-        let id = Identity { spec: spec.clone(), airis_version: Some(env!("CARGO_PKG_VERSION").into()) };
-        write_atomic(&dir.join("variant.toml"), &toml::to_string_pretty(&spec.variant).unwrap_or_default())?;
-        write_atomic(&dir.join("scenario.toml"), &spec.env_config().to_toml())?;
-        write_atomic(&dir.join("run.json"), &serde_json::to_string_pretty(&id).unwrap_or_default())?;
+        let id = Identity {
+            spec: spec.clone(),
+            airis_version: Some(env!("CARGO_PKG_VERSION").into()),
+            buildings_fnv: buildings_digest(spec)?,
+        };
+        let (variant, run) = (dir.join("variant.toml"), dir.join("run.json"));
+        let variant_text = toml::to_string_pretty(&spec.variant).map_err(|e| file_err(&variant, e))?;
+        let run_text = to_json_text(&run, &id)?;
+        write_atomic(&variant, &variant_text)?;
+        write_atomic(&dir.join("scenario.toml"), &spec.env_config().to_toml()?)?;
+        write_atomic(&run, &run_text)?;
         Ok(FolderState::New)
     }
 

@@ -128,7 +128,7 @@ pub fn run_planners(
     refuse_symlink(&dir)?;
     std::fs::create_dir_all(&dir).map_err(|e| file_err(&dir, e))?;
     write_atomic(&csv, &text)?;
-    write_atomic(&json, &serde_json::to_string_pretty(&identity).unwrap_or_default())?;
+    write_atomic(&json, &crate::folder::to_json_text(&json, &identity)?)?;
     Ok(t0.elapsed().as_secs_f64())
 }
 

@@ -74,26 +74,13 @@ pub struct RunDone {
     pub commit: Option<String>,
 }
 
-/// The git commit of the working directory, as [`RunDone::commit`] records it: read
-/// once, at the first call, which [`run_study`] makes before any run starts, so that
-/// commits made while a long study runs are not recorded as its source.
+/// The git commit of the code this binary was built from, as [`RunDone::commit`]
+/// records it, with `-dirty` when tracked files differed from it: fixed at build time
+/// by the build script (`build.rs`), so neither the working directory of the run nor
+/// commits made while a long study runs change it. `None` for a build outside a git
+/// checkout (e.g. from crates.io, whose version then names the code).
 pub fn source_commit() -> Option<String> {
-    static COMMIT: std::sync::OnceLock<Option<String>> = std::sync::OnceLock::new();
-    COMMIT
-        .get_or_init(|| {
-            let git = |args: &[&str]| {
-                std::process::Command::new("git")
-                    .args(args)
-                    .output()
-                    .ok()
-                    .filter(|o| o.status.success())
-                    .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-            };
-            let head = git(&["rev-parse", "HEAD"])?;
-            let dirty = git(&["status", "--porcelain", "--untracked-files=no"]).is_some_and(|s| !s.is_empty());
-            Some(if dirty { format!("{head}-dirty") } else { head })
-        })
-        .clone()
+    option_env!("AIRIS_BUILD_COMMIT").filter(|c| !c.is_empty()).map(str::to_string)
 }
 
 struct CsvLogger<'a> {
@@ -151,9 +138,7 @@ struct CsvMark {
     eval_bytes: Option<u64>,
 }
 
-fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ *b as u64).wrapping_mul(0x100_0000_01b3))
-}
+use crate::folder::fnv1a;
 
 /// The mark of `episodes.csv` as it is now, holding `rows` rows, and of `eval.csv`.
 fn csv_mark(path: &Path, eval: &Path, rows: usize, wall_s: f64) -> Result<CsvMark, StudyError> {
@@ -246,6 +231,14 @@ fn open_learner(
     if resume {
         let (learner, user) = algo.resume(envs, ckpt)?;
         let mark: CsvMark = serde_json::from_value(user).map_err(|e| file_err(ckpt, e))?;
+        let logged = learner.log().episodes.len();
+        if logged != mark.rows || mark.rows > spec.episodes {
+            let why = format!(
+                "its learner logged {logged} episodes, its mark says {} rows were written (budget {})",
+                mark.rows, spec.episodes
+            );
+            return Err(file_err(ckpt, why));
+        }
         let eval = open_eval(eval_path, Some(mark))?;
         let csv = reopen_csv(csv_path, mark)?;
         return Ok(Opened { learner, csv, eval, written: mark.rows, wall_before: mark.wall_s });
@@ -272,7 +265,7 @@ struct TrainTarget<'a> {
 /// The protocol's evaluation of `learner`'s current policy, appended to `eval.csv`.
 /// Returns the mean held-out return.
 fn evaluate_into(learner: &dyn Learner, ev: &mut Evaluator<'_>, written: usize) -> Result<f64, StudyError> {
-    let rows = crate::eval::evaluate_policy(learner.policy().as_mut(), ev.env_cfg, ev.protocol.episodes, written)?;
+    let rows = crate::eval::evaluate_policy(learner.policy()?.as_mut(), ev.env_cfg, ev.protocol.episodes, written)?;
     for r in &rows {
         r.write(&mut ev.out).map_err(|e| file_err(ev.path, e))?;
     }
@@ -424,11 +417,12 @@ pub fn run_one(
     train(learner.as_mut(), &mut logger, &mut ev, &target)?;
     let wall_s = wall_before + t0.elapsed().as_secs_f64();
     let held_out_return = Some(evaluate_into(learner.as_ref(), &mut ev, logger.written)?);
-    let eval_return = evaluation_trajectory(learner.policy().as_mut(), &env_cfg, spec.seed, dir)?;
+    let eval_return = evaluation_trajectory(learner.policy()?.as_mut(), &env_cfg, spec.seed, dir)?;
     let steps = learner.steps();
     let commit = source_commit();
     let done = RunDone { wall_s, episodes: logger.written, steps, eval_return, held_out_return, commit };
-    write_atomic(&dir.join("done.json"), &serde_json::to_string_pretty(&done).unwrap_or_default())?;
+    let done_path = dir.join("done.json");
+    write_atomic(&done_path, &crate::folder::to_json_text(&done_path, &done)?)?;
     let _ = std::fs::remove_dir_all(&ckpt);
     let _ = std::fs::remove_file(dir.join(crate::folder::CHECKPOINTED));
     Ok(done)
@@ -437,7 +431,6 @@ pub fn run_one(
 /// Runs every spec of this shard that has no `done.json` yet, `jobs` at a time.
 /// Returns `(run index, spec, result)` for the runs this call executed or found done.
 pub fn run_study(runs: &[RunSpec], opts: &RunOptions) -> Result<Vec<(RunSpec, RunDone)>, StudyError> {
-    source_commit();
     let (i, k) = opts.shard;
     if opts.jobs == 0 {
         return Err(crate::error::invalid("jobs", 0, "at least 1"));
@@ -446,6 +439,7 @@ pub fn run_study(runs: &[RunSpec], opts: &RunOptions) -> Result<Vec<(RunSpec, Ru
         return Err(crate::error::invalid("shard", format!("{i}/{k}"), "i/k with k >= 1 and i < k"));
     }
     std::fs::create_dir_all(&opts.out).map_err(|e| file_err(&opts.out, e))?;
+    check_other_runs(runs, opts)?;
     let mine = runs.iter().enumerate().filter(|(n, _)| n % k == i).map(|(_, r)| r);
     let (finished, todo) = split_finished(mine, &opts.out, opts.fresh)?;
     let multi = MultiProgress::new();
@@ -478,6 +472,42 @@ pub fn run_study(runs: &[RunSpec], opts: &RunOptions) -> Result<Vec<(RunSpec, Ru
         return Err(e);
     }
     pool.results.into_inner().map_err(|_| poisoned())
+}
+
+/// Checks that every run folder already in the study folder belongs to this
+/// command's whole grid (all shards) with the same spec, so that shards run with
+/// another `--episodes`, `--seeds` or protocol cannot mix into one study (whose
+/// summary would average them). This shard's own folders are checked later (with
+/// `fresh` they are retrained); a folder without `run.json` is not a run.
+fn check_other_runs(runs: &[RunSpec], opts: &RunOptions) -> Result<(), StudyError> {
+    let (i, k) = opts.shard;
+    let by_name: std::collections::HashMap<String, (usize, &RunSpec)> =
+        runs.iter().enumerate().map(|(n, r)| (r.dir_name(), (n, r))).collect();
+    let Ok(entries) = std::fs::read_dir(&opts.out) else { return Ok(()) };
+    let mut names: Vec<String> = entries
+        .filter_map(|e| e.ok())
+        .filter(|e| e.path().join("run.json").is_file())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    let mut bad = Vec::new();
+    for name in names {
+        let dir = opts.out.join(&name);
+        match by_name.get(&name) {
+            None => bad.push(format!(
+                "{}: a run of another grid (another --seeds, variant or scenario) than this command's {} runs",
+                dir.display(),
+                runs.len()
+            )),
+            Some((n, _)) if n % k == i => {}
+            Some((_, r)) => match crate::folder::check_identity(&dir, r) {
+                Err(e @ StudyError::Identity { .. }) => bad.push(format!("another shard's run: {e}")),
+                Err(e) => return Err(e),
+                Ok(_) => {}
+            },
+        }
+    }
+    if bad.is_empty() { Ok(()) } else { Err(StudyError::Mismatch { runs: bad }) }
 }
 
 /// A finished run and its `done.json`.

@@ -27,7 +27,7 @@ fn scratch(tag: &str) -> PathBuf {
     std::fs::write(d.join("variant.toml"), VARIANT).unwrap();
     for (name, horizon) in [("scenario.toml", 60), ("other.toml", 30)] {
         let s = airis_env::UavIrsConfig { horizon, ..airis_env::UavIrsConfig::single_user() };
-        std::fs::write(d.join(name), s.to_toml()).unwrap();
+        std::fs::write(d.join(name), s.to_toml().unwrap()).unwrap();
     }
     d
 }
@@ -339,5 +339,87 @@ fn a_finished_run_that_lost_its_done_json_is_an_error_not_a_silent_retrain() {
     assert!(stderr(&o).contains("lost its `done.json`"), "{}", stderr(&o));
     assert_eq!(snapshot(&out), before, "nothing changed");
     assert!(run(&root, &out, &["--episodes", "2", "--fresh"]).status.success(), "--fresh retrains it");
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+/// A scenario in `root/city/` naming its buildings file by a relative path.
+fn city_scenario(root: &Path) -> PathBuf {
+    let dir = root.join("city");
+    std::fs::create_dir_all(&dir).unwrap();
+    let city = airis_geom::City::generate(&airis_geom::CityConfig::default()).unwrap();
+    std::fs::write(dir.join("blocks.json"), city.to_json()).unwrap();
+    let s = airis_env::UavIrsConfig {
+        horizon: 60,
+        buildings_file: Some("blocks.json".into()),
+        ..airis_env::UavIrsConfig::single_user()
+    };
+    std::fs::write(dir.join("scenario.toml"), s.to_toml().unwrap()).unwrap();
+    dir.join("scenario.toml")
+}
+
+#[test]
+fn a_buildings_file_is_found_beside_its_config_and_identified_by_its_content() {
+    let root = scratch("buildings");
+    let out = root.join("run");
+    let scenario = city_scenario(&root);
+    // The relative `blocks.json` resolves beside the scenario, from any working folder.
+    let mut c = command(&root, &out, &["--scenario", scenario.to_str().unwrap(), "--episodes", "6"]);
+    let o = c.current_dir("/").output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    // Interrupt it, then edit the city: the resume is refused, naming the content.
+    std::fs::remove_file(out.join("done.json")).unwrap();
+    std::fs::remove_file(out.join("trajectory.csv")).unwrap();
+    let blocks = root.join("city/blocks.json");
+    let text = std::fs::read_to_string(&blocks).unwrap();
+    std::fs::write(&blocks, text.replacen("\"buildings\"", "\"buildings\" ", 1)).unwrap();
+    let before = snapshot(&out);
+    let o = run(&root, &out, &["--scenario", scenario.to_str().unwrap(), "--episodes", "6"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("buildings_file (its content"), "{}", stderr(&o));
+    assert_eq!(snapshot(&out), before, "nothing changed");
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
+fn another_shard_with_another_budget_or_seeds_cannot_mix_into_a_study() {
+    let root = scratch("shard-budget");
+    let variant = airis_study::Variant::from_toml_str(VARIANT).unwrap();
+    let scenario = airis_env::UavIrsConfig { horizon: 30, ..airis_env::UavIrsConfig::single_user() };
+    let grid = |seeds: &[u64], episodes| {
+        airis_study::grid(std::slice::from_ref(&variant), &[("s".into(), scenario.clone())], seeds, episodes)
+    };
+    let opts = |shard| airis_study::RunOptions {
+        out: root.join("study"),
+        jobs: 1,
+        shard,
+        progress: false,
+        checkpoint_every: 0,
+        fresh: false,
+    };
+    // Shard 0 of 2 trains seed 1 at 3 episodes.
+    assert_eq!(airis_study::run_study(&grid(&[1, 2], 3), &opts((0, 2))).unwrap().len(), 1);
+    let before = snapshot(&root.join("study"));
+    // Shard 1 of 2 at another budget, or with other seeds, is refused before it trains.
+    let e = airis_study::run_study(&grid(&[1, 2], 5), &opts((1, 2))).unwrap_err().to_string();
+    assert!(e.contains("another shard's run") && e.contains("`episodes` is 3 there, 5 here"), "{e}");
+    let e = airis_study::run_study(&grid(&[2, 3], 3), &opts((1, 2))).unwrap_err().to_string();
+    assert!(e.contains("a run of another grid"), "{e}");
+    assert_eq!(snapshot(&root.join("study")), before, "nothing changed");
+    // The same budget and seeds complete the study.
+    assert_eq!(airis_study::run_study(&grid(&[1, 2], 3), &opts((1, 2))).unwrap().len(), 1);
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
+fn done_json_records_the_commit_the_binary_was_built_from_wherever_it_runs() {
+    let root = scratch("commit");
+    let out = root.join("run");
+    let o = command(&root, &out, &["--episodes", "2"]).current_dir("/").output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let done: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("done.json")).unwrap()).unwrap();
+    let built = env!("AIRIS_BUILD_COMMIT");
+    let want = if built.is_empty() { serde_json::Value::Null } else { serde_json::json!(built) };
+    assert_eq!(done["commit"], want, "run from /, the build's own commit");
     let _ = std::fs::remove_dir_all(&root);
 }

@@ -103,7 +103,7 @@ fn kill_and_resume(tag: &str, variant: &str, corrupt: &str) {
     std::fs::write(root.join("variant.toml"), variant).unwrap();
     let mut scenario = airis_env::UavIrsConfig::single_user();
     scenario.horizon = 60;
-    std::fs::write(root.join("scenario.toml"), scenario.to_toml()).unwrap();
+    std::fs::write(root.join("scenario.toml"), scenario.to_toml().unwrap()).unwrap();
 
     let whole = root.join("whole");
     run_to_end(&root, &whole);

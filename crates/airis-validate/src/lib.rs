@@ -108,3 +108,39 @@ pub fn read_input_file(path: &std::path::Path) -> std::io::Result<String> {
         None => text,
     })
 }
+
+/// The most characters of a user's value (a path, a string field, a JSON value) that
+/// an error message echoes.
+pub const MAX_ECHO_CHARS: usize = 200;
+
+/// `s` as an error message echoes it: whole when it has at most [`MAX_ECHO_CHARS`]
+/// characters, otherwise its first [`MAX_ECHO_CHARS`] and how many were left out, so
+/// that a 100 MB value never floods a terminal or a log.
+///
+/// ```
+/// assert_eq!(airis_validate::clip("runs/a"), "runs/a");
+/// let long = "x".repeat(1_000_000);
+/// let c = airis_validate::clip(&long);
+/// assert!(c.len() < 300 && c.ends_with("... (999800 more characters)"));
+/// ```
+pub fn clip(s: &str) -> String {
+    match s.char_indices().nth(MAX_ECHO_CHARS) {
+        None => s.to_string(),
+        Some((cut, _)) => format!("{}... ({} more characters)", &s[..cut], s[cut..].chars().count()),
+    }
+}
+
+/// Flushes a folder's entries (a rename into it, a new file) to the disk, so that an
+/// atomic write's rename survives a power loss; a no-op where the platform cannot open
+/// a folder (Windows).
+///
+/// ```
+/// airis_validate::sync_dir(&std::env::temp_dir()).unwrap();
+/// ```
+pub fn sync_dir(dir: &std::path::Path) -> std::io::Result<()> {
+    #[cfg(unix)]
+    std::fs::File::open(dir)?.sync_all()?;
+    #[cfg(not(unix))]
+    let _ = dir;
+    Ok(())
+}

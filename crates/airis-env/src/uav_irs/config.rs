@@ -97,7 +97,7 @@ impl Default for UavIrsConfig {
 }
 
 fn cfg_err(field: impl Into<String>, reason: impl Into<String>) -> EnvError {
-    EnvError::Config { field: field.into(), reason: reason.into() }
+    EnvError::Config { field: field.into(), reason: airis_validate::clip(&reason.into()) }
 }
 
 impl UavIrsConfig {
@@ -130,24 +130,52 @@ impl UavIrsConfig {
     }
 
     /// Reads a `.toml` or `.json` file (by extension; anything else is read as TOML).
+    ///
+    /// A relative `buildings_file` in it is resolved against the folder of the config
+    /// file that names it, not the working directory, and stored so resolved: the
+    /// same file then names the same city from any working directory. (A config
+    /// parsed from a string, [`UavIrsConfig::from_toml_str`], has no folder: its
+    /// relative paths are the caller's, against the working directory.)
+    ///
+    /// ```
+    /// # let dir = std::env::temp_dir().join(format!("airis-doc-buildings-{}", std::process::id()));
+    /// # std::fs::create_dir_all(&dir).unwrap();
+    /// std::fs::write(dir.join("city.toml"), "buildings_file = \"blocks.json\"\n").unwrap();
+    /// # std::fs::write(dir.join("blocks.json"), "{\"buildings\": []}").unwrap();
+    /// let cfg = airis_env::UavIrsConfig::from_file(dir.join("city.toml")).unwrap();
+    /// assert_eq!(cfg.buildings_file, Some(dir.join("blocks.json")));
+    /// # std::fs::remove_dir_all(&dir).unwrap();
+    /// ```
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self, EnvError> {
         let path = path.as_ref();
-        let text = airis_validate::read_input_file(path)
-            .map_err(|e| EnvError::File { path: path.display().to_string(), reason: e.to_string() })?;
+        let text = airis_validate::read_input_file(path).map_err(|e| EnvError::File {
+            path: airis_validate::clip(&path.display().to_string()),
+            reason: e.to_string(),
+        })?;
         let r = if path.extension().is_some_and(|e| e == "json") {
             Self::from_json_str(&text)
         } else {
             Self::from_toml_str(&text)
         };
-        r.map_err(|e| match e {
-            EnvError::File { reason, .. } => EnvError::File { path: path.display().to_string(), reason },
+        let mut cfg = r.map_err(|e| match e {
+            EnvError::File { reason, .. } => EnvError::File {
+                path: airis_validate::clip(&path.display().to_string()),
+                reason: airis_validate::clip(&reason),
+            },
             other => other,
-        })
+        })?;
+        if let Some(b) = cfg.buildings_file.as_mut()
+            && b.is_relative()
+        {
+            *b = path.parent().unwrap_or(Path::new("")).join(&*b);
+        }
+        Ok(cfg)
     }
 
-    /// The config as TOML.
-    pub fn to_toml(&self) -> String {
-        toml::to_string_pretty(self).unwrap_or_default()
+    /// The config as TOML, or an error if a value has no TOML form (never an empty
+    /// document in its place).
+    pub fn to_toml(&self) -> Result<String, EnvError> {
+        toml::to_string_pretty(self).map_err(|e| EnvError::File { path: "<toml>".into(), reason: e.to_string() })
     }
 
     /// Checks the fields this struct owns and those of its parts (city, channel,
@@ -192,8 +220,9 @@ impl UavIrsConfig {
     /// The quantities the env derives from several fields, each of which may be in
     /// range while their product overflows: the hover power, the power and slot
     /// energy at the largest move and over a whole episode, the noise power, the
-    /// longest link's path loss and the largest SNR. A non-finite (or non-positive) one is an error naming the
-    /// fields it comes from.
+    /// longest link's path loss, the largest SNR, the largest episode return, and the
+    /// best-placed link's SNR (a channel in which no link can ever exist is an error).
+    /// A non-finite (or non-positive) one is an error naming the fields it comes from.
     pub fn check_derived(&self) -> Result<(), EnvError> {
         let bad = |fields: &str, what: &str, v: f64| cfg_err(fields, format!("{what} = {v}: must be finite and > 0"));
         let model = airis_energy::PropulsionModel::new(self.energy)?;
@@ -250,6 +279,37 @@ impl UavIrsConfig {
                 "channel.tx_power_w, channel.rows, channel.cols, channel.pathloss, channel.noise_psd_dbm_hz",
                 "the largest SNR",
                 snr,
+            ));
+        }
+        // The largest reward: every user at the largest rate, over the least slot energy
+        // (level flight at the speed of least power), summed over an episode.
+        let least_j = model.min_power_speed().1 * self.slot_s;
+        let reward = self.users_m.len() as f64 * rate / 1e6 / least_j;
+        if !(least_j > 0.0 && (reward * self.horizon as f64).is_finite()) {
+            return Err(bad(
+                "energy, slot_s, channel.tx_power_w, channel.pathloss, horizon",
+                "the largest episode return (Mbit/J): the least slot energy is too small",
+                least_j,
+            ));
+        }
+        // A link must be possible: the best-placed hops (the flight box's point nearest
+        // the source, a user right below the UAV at the floor) must give an SNR above 0.
+        let nearest = [
+            self.source_m[0].clamp(0.0, c.size_x_m),
+            self.source_m[1].clamp(0.0, c.size_y_m),
+            self.source_m[2].clamp(c.z_min_m, c.z_max_m),
+        ];
+        let d_g = (0..3).map(|k| (nearest[k] - self.source_m[k]).powi(2)).sum::<f64>().sqrt().max(1e-3);
+        let d_h = c.z_min_m.max(1e-3);
+        let best = a.mean_aligned_gain(d_g, true, d_h, true).unwrap_or(0.0);
+        let best_snr = self.channel.tx_power_w * best / noise;
+        if !(best_snr > 0.0 && a.rate_of_snr_bps(best_snr) > 0.0) {
+            return Err(cfg_err(
+                "channel.pathloss, channel.tx_power_w, channel.noise_psd_dbm_hz",
+                format!(
+                    "no link can ever exist: the best-placed hops ({d_g:.3} m and {d_h:.3} m, both in line of \
+                     sight) give an SNR of {best_snr:e}"
+                ),
             ));
         }
         Ok(())

@@ -368,9 +368,14 @@ impl Env for UavIrsEnv {
         }
         self.t = 0;
         self.needs_reset = false;
+        // The start state's line of sight (geometry only: no stream is drawn from); the
+        // rates and energy stay 0, since no slot has been served or flown yet.
+        let los = self.city.los();
+        self.info.source_los = !los.is_blocked(&self.source, &self.uav);
+        for (l, w) in self.info.user_los.iter_mut().zip(&self.walkers) {
+            *l = !los.is_blocked(&Point3::new(w.position.x, w.position.y, 0.0), &self.uav);
+        }
         self.info.rates_mbps.fill(0.0);
-        self.info.user_los.fill(false);
-        self.info.source_los = false;
         self.info.energy_j = 0.0;
         self.info.violation = false;
         self.info.full_move = false;

@@ -21,6 +21,37 @@ impl RunningMeanStd {
         Self { mean: vec![0.0; dim], var: vec![1.0; dim], count: 1e-4 }
     }
 
+    /// Checks statistics read from a file for `dim` dimensions: `dim` means and
+    /// variances, all finite, variances non-negative, and a finite positive count.
+    /// A negative variance would turn into NaN actions later; a short vector would
+    /// panic at the first normalisation.
+    ///
+    /// ```
+    /// use airis_env::wrappers::RunningMeanStd;
+    /// assert!(RunningMeanStd::new(3).check(3).is_ok());
+    /// let empty = RunningMeanStd { var: vec![], ..RunningMeanStd::new(3) };
+    /// assert!(empty.check(3).unwrap_err().contains("var"));
+    /// let negative = RunningMeanStd { var: vec![1.0, -1.0, 1.0], ..RunningMeanStd::new(3) };
+    /// assert!(negative.check(3).unwrap_err().contains("var[1]"));
+    /// ```
+    pub fn check(&self, dim: usize) -> Result<(), String> {
+        for (name, v) in [("mean", &self.mean), ("var", &self.var)] {
+            if v.len() != dim {
+                return Err(format!("`{name}` has {} entries, need {dim}", v.len()));
+            }
+        }
+        if let Some(i) = self.mean.iter().position(|m| !m.is_finite()) {
+            return Err(format!("`mean[{i}]` = {} is not finite", self.mean[i]));
+        }
+        if let Some(i) = self.var.iter().position(|v| !(v.is_finite() && *v >= 0.0)) {
+            return Err(format!("`var[{i}]` = {} must be finite and >= 0", self.var[i]));
+        }
+        if !(self.count.is_finite() && self.count > 0.0) {
+            return Err(format!("`count` = {} must be finite and > 0", self.count));
+        }
+        Ok(())
+    }
+
     /// Adds one sample.
     pub fn update(&mut self, x: &[f64]) {
         self.update_batch(x);
@@ -99,14 +130,10 @@ impl<E: Env> NormalizeObservation<E> {
         &self.stats
     }
 
-    /// Restores saved statistics (their dimension must match).
+    /// Restores saved statistics (of the observation's dimension, finite, with
+    /// non-negative variances: [`RunningMeanStd::check`]).
     pub fn set_stats(&mut self, stats: RunningMeanStd) -> Result<(), EnvError> {
-        if stats.mean.len() != self.buf.len() || stats.var.len() != self.buf.len() {
-            return Err(EnvError::Config {
-                field: "stats".into(),
-                reason: format!("dimension {} does not match the observation's {}", stats.mean.len(), self.buf.len()),
-            });
-        }
+        stats.check(self.buf.len()).map_err(|reason| EnvError::Config { field: "stats".into(), reason })?;
         self.stats = stats;
         Ok(())
     }

@@ -28,10 +28,22 @@ use crate::nn::{ReluMlp, params};
 /// transposed when `a_t`) and `b` (`[k, n]`, or `[n, k]` when `b_t`), `c` `[m, n]`.
 ///
 /// # Panics
-/// If a slice is shorter than its shape.
+/// If a slice is shorter than its shape, or a product of the shape overflows `usize`
+/// (checked, so that no shape can wrap past the length checks in release builds).
+///
+/// ```
+/// // [[1, 2], [3, 4]] x [[1], [1]] = [[3], [7]]
+/// let mut c = [0.0f32; 2];
+/// airis_rl::nn::dense::matmul(2, 2, 1, &[1.0, 2.0, 3.0, 4.0], false, &[1.0, 1.0], false, &mut c, false);
+/// assert_eq!(c, [3.0, 7.0]);
+/// ```
 #[allow(clippy::too_many_arguments)]
 pub fn matmul(m: usize, k: usize, n: usize, a: &[f32], a_t: bool, b: &[f32], b_t: bool, c: &mut [f32], acc: bool) {
-    assert!(a.len() >= m * k && b.len() >= k * n && c.len() >= m * n, "matmul: a slice is shorter than its shape");
+    let fits = |len: usize, rows: usize, cols: usize| rows.checked_mul(cols).is_some_and(|need| len >= need);
+    assert!(
+        fits(a.len(), m, k) && fits(b.len(), k, n) && fits(c.len(), m, n),
+        "matmul: a slice is shorter than its shape (or the shape overflows)"
+    );
     if m == 0 || n == 0 {
         return;
     }
@@ -39,7 +51,8 @@ pub fn matmul(m: usize, k: usize, n: usize, a: &[f32], a_t: bool, b: &[f32], b_t
     let (b_rs, b_cs) = if b_t { (1, k as isize) } else { (n as isize, 1) };
     #[allow(unsafe_code)]
     // SAFETY: the assert above bounds every element the strides address by the
-    // slices' lengths; `c` is a unique borrow, so it aliases neither `a` nor `b`.
+    // slices' lengths (with checked products: m k, k n and m n fit in usize and in
+    // the slices, so each stride below is at most a slice's length, within isize); `c` is a unique borrow, so it aliases neither `a` nor `b`.
     unsafe {
         gemm::gemm(
             m,

@@ -11,6 +11,7 @@
 
 use super::nets::{DenseCritics, Net, tanh};
 use super::{AlgoState, Devices, ExplorationNoise, OffPolicyConfig};
+use crate::error::RlError;
 use crate::optim::SliceAdam;
 use crate::replay::Batch;
 use rand_chacha::ChaCha8Rng;
@@ -146,7 +147,7 @@ impl DeterministicActorCritic {
 
     /// The checkpoint state: actor, actor target, critics and critic targets as flat
     /// tensors; the Adam moments and the noise as JSON.
-    pub fn save(&self) -> AlgoState {
+    pub fn save(&self) -> Result<AlgoState, RlError> {
         let mut tensors = self.actor.flatten();
         tensors.extend(self.actor_target.flatten());
         tensors.extend(self.critics.flatten());
@@ -156,7 +157,8 @@ impl DeterministicActorCritic {
             critic_opt: self.critics.adam.clone(),
             noise: self.noise.clone(),
         };
-        AlgoState { tensors, state: serde_json::to_value(state).unwrap_or_default() }
+        let state = serde_json::to_value(state).map_err(|e| RlError::State(format!("optimiser state: {e}")))?;
+        Ok(AlgoState { tensors, state })
     }
 
     /// Restores what [`DeterministicActorCritic::save`] wrote.

@@ -279,11 +279,12 @@ pub trait OffPolicyAlgorithm: Sized {
     ) -> Result<(), RlError>;
 
     /// The deterministic actor as a burn network on the inner device: its first `A`
-    /// outputs, through tanh, are the action.
-    fn actor(&self) -> ReluMlp;
+    /// outputs, through tanh, are the action; an error if its parameters no longer
+    /// fit the network.
+    fn actor(&self) -> Result<ReluMlp, RlError>;
 
-    /// The state to checkpoint.
-    fn save(&self) -> AlgoState;
+    /// The state to checkpoint, or an error if it cannot be serialised.
+    fn save(&self) -> Result<AlgoState, RlError>;
 
     /// Restores a state that [`OffPolicyAlgorithm::save`] wrote for the same config,
     /// or says what does not fit.
@@ -334,7 +335,12 @@ pub(crate) fn td_targets(batch: &Batch, gamma: f64, q_next: &[f32], update: usiz
     let gamma = gamma as f32;
     let y: Vec<f32> = (0..q_next.len()).map(|i| batch.rew[i] + gamma * (1.0 - batch.term[i]) * q_next[i]).collect();
     if y.iter().any(|v| !v.is_finite()) {
-        return Err(RlError::NonFinite { what: "critic target", update });
+        return Err(RlError::NonFinite {
+            what: "critic target",
+            update,
+            causes: "`critic_lr`, `actor_lr` or `gamma` too large, `tau`, or the env's reward scale \
+                     (`reward` and `energy` sections of the scenario)",
+        });
     }
     Ok(y)
 }

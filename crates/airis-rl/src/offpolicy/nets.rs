@@ -11,6 +11,7 @@
 //! 3. `tanh` is `1 - 2 / (exp(2x) + 1)` on `[-15, 15]`, the form of
 //!    [`crate::nn::activation`].
 
+use crate::error::RlError;
 use crate::nn::{DenseCache, DenseMlp, ReluMlp, params};
 use crate::optim::{ParamGroup, SliceAdam, polyak_slices};
 use burn::tensor::Device;
@@ -44,10 +45,11 @@ impl Net {
         Self { mlp, cache: DenseCache::default(), grads, template }
     }
 
-    /// The network as a burn [`ReluMlp`] on the inner device.
-    pub fn to_burn(&self) -> ReluMlp {
-        // The template has this network's shapes, so the load cannot fail.
-        self.mlp.to_relu_mlp(self.template.clone()).unwrap_or_else(|_| self.template.clone())
+    /// The network as a burn [`ReluMlp`] on the inner device, or an error if its
+    /// parameters no longer have the template's shapes (never the untrained template
+    /// in their place).
+    pub fn to_burn(&self) -> Result<ReluMlp, RlError> {
+        self.mlp.to_relu_mlp(self.template.clone()).map_err(|e| RlError::State(format!("actor network: {e}")))
     }
 
     /// Forward of the rows of `x`; the output is `self.cache.output()`.

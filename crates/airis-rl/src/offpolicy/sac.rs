@@ -225,11 +225,11 @@ impl OffPolicyAlgorithm for Sac {
         Ok(())
     }
 
-    fn actor(&self) -> ReluMlp {
+    fn actor(&self) -> Result<ReluMlp, RlError> {
         self.actor.to_burn()
     }
 
-    fn save(&self) -> AlgoState {
+    fn save(&self) -> Result<AlgoState, RlError> {
         let state = SacState {
             actor_opt: self.actor_opt.clone(),
             critic_opt: self.critics.adam.clone(),
@@ -239,7 +239,8 @@ impl OffPolicyAlgorithm for Sac {
         let mut tensors = self.actor.flatten();
         tensors.extend(self.critics.flatten());
         tensors.extend(self.critics_target.flatten());
-        AlgoState { tensors, state: serde_json::to_value(state).unwrap_or_default() }
+        let state = serde_json::to_value(state).map_err(|e| RlError::State(format!("optimiser state: {e}")))?;
+        Ok(AlgoState { tensors, state })
     }
 
     fn load(&mut self, st: AlgoState) -> Result<(), String> {

@@ -71,11 +71,11 @@ impl OffPolicyAlgorithm for Td3 {
         Ok(())
     }
 
-    fn actor(&self) -> ReluMlp {
+    fn actor(&self) -> Result<ReluMlp, RlError> {
         self.0.actor.to_burn()
     }
 
-    fn save(&self) -> AlgoState {
+    fn save(&self) -> Result<AlgoState, RlError> {
         self.0.save()
     }
 

@@ -2,7 +2,9 @@
 //! buffer, one gradient step per env step, the log and exact checkpoints.
 
 use super::{AlgoState, Devices, OffPolicyAgent, OffPolicyAlgorithm, OffPolicyConfig, rescale};
-use crate::checkpoint::{checksum_parts, err, get_f32s, get_u64, put_f32s, write_atomic};
+use crate::checkpoint::{
+    MAX_STATE_BYTES, all_finite, checksum_parts, err, get_f32s, get_u64, put_f32s, read_bounded, write_atomic,
+};
 use crate::error::{RlError, cfg_err};
 use crate::learner::{Learner, Policy};
 use crate::log::{Callback, Control, EpisodeLog, TrainLog};
@@ -116,9 +118,10 @@ impl<E: Env, A: OffPolicyAlgorithm> OffPolicy<E, A> {
         &self.algo
     }
 
-    /// The current deterministic policy.
-    pub fn agent(&self) -> OffPolicyAgent {
-        OffPolicyAgent::new(self.algo.actor(), self.venv.action_space().clone(), self.dev.inner.clone())
+    /// The current deterministic policy, or an error if the actor's parameters no
+    /// longer fit its network.
+    pub fn agent(&self) -> Result<OffPolicyAgent, RlError> {
+        Ok(OffPolicyAgent::new(self.algo.actor()?, self.venv.action_space().clone(), self.dev.inner.clone()))
     }
 
     /// Env steps done.
@@ -221,7 +224,7 @@ impl<E: Snapshot, A: OffPolicyAlgorithm> OffPolicy<E, A> {
     ///   the caller's `user` data, and an FNV-1a 64 checksum over all of it.
     pub fn save_checkpoint(&self, dir: impl AsRef<Path>, user: serde_json::Value) -> Result<(), RlError> {
         let dir = dir.as_ref();
-        let AlgoState { tensors, state } = self.algo.save();
+        let AlgoState { tensors, state } = self.algo.save().map_err(|e| err(dir, format!("state: {e}")))?;
         let mut nets = Vec::new();
         nets.extend_from_slice(&(tensors.len() as u64).to_le_bytes());
         for t in &tensors {
@@ -268,8 +271,7 @@ impl<E: Snapshot, A: OffPolicyAlgorithm> OffPolicy<E, A> {
         let mut t = Self::new(env, cfg)?;
         let dir = crate::checkpoint::latest(dir.as_ref());
         let bad = |reason: String| err(&dir, reason);
-        let read = |name: &str| std::fs::read(dir.join(name)).map_err(|e| err(&dir, format!("{name}: {e}")));
-        let text = read("state.json")?;
+        let text = read_bounded(&dir, "state.json", MAX_STATE_BYTES)?;
         let ck: OffPolicyCheckpoint =
             serde_json::from_slice(&text).map_err(|e| bad(format!("state.json is corrupt: {e}")))?;
         if ck.version != OFFPOLICY_FORMAT_VERSION {
@@ -278,14 +280,18 @@ impl<E: Snapshot, A: OffPolicyAlgorithm> OffPolicy<E, A> {
         if ck.algo != A::NAME {
             return Err(bad(format!("written by `{}`, this run is `{}`", ck.algo, A::NAME)));
         }
-        let (nets, buffer) = (read("nets.bin")?, read("buffer.bin")?);
+        if ck.config != t.cfg {
+            return Err(bad("the checkpoint was written by another config".into()));
+        }
+        // The files can be no larger than this run's own networks and buffer make them.
+        let own = t.algo.save().map_err(|e| bad(format!("state: {e}")))?;
+        let nets_max = 8 + own.tensors.iter().map(|v| 8 + 4 * v.len() as u64).sum::<u64>();
+        let nets = read_bounded(&dir, "nets.bin", nets_max)?;
+        let buffer = read_bounded(&dir, "buffer.bin", t.buffer.max_bytes())?;
         let cfg_json = serde_json::to_string(&ck.config).map_err(|e| bad(e.to_string()))?;
         let extra_json = serde_json::to_string(&ck.extra).map_err(|e| bad(e.to_string()))?;
         if checksum_parts(&[&nets, &buffer, cfg_json.as_bytes(), extra_json.as_bytes()]) != ck.checksum {
             return Err(bad("checksum mismatch: the checkpoint is corrupt or truncated".into()));
-        }
-        if ck.config != t.cfg {
-            return Err(bad("the checkpoint was written by another config".into()));
         }
         let (od, ad) = (t.venv.observation_space().dim(), t.venv.action_space().dim());
         if (ck.obs_dim, ck.act_dim) != (od, ad) {
@@ -295,19 +301,25 @@ impl<E: Snapshot, A: OffPolicyAlgorithm> OffPolicy<E, A> {
             )));
         }
         let s: LoopState<E::State> = serde_json::from_value(ck.extra).map_err(|e| bad(format!("state: {e}")))?;
-        if s.steps > t.cfg.total_steps || s.updates > s.steps || s.log.episodes.len() > s.steps {
-            return Err(bad(format!(
-                "counters ({} steps, {} updates) past the budget of {}",
-                s.steps, s.updates, t.cfg.total_steps
-            )));
-        }
+        check_counters(&t.cfg, &s).map_err(bad)?;
         let mut pos = 0;
         let n = get_u64(&nets, &mut pos).ok_or_else(|| bad("nets.bin ends early".into()))? as usize;
         let tensors = (0..n.min(1 << 16))
             .map(|_| get_f32s(&nets, &mut pos).ok_or_else(|| bad("nets.bin ends early".into())))
             .collect::<Result<Vec<_>, _>>()?;
+        if let Some(i) = tensors.iter().position(|v| !all_finite(v)) {
+            return Err(bad(format!("nets.bin: tensor {i} holds a non-finite value")));
+        }
         t.algo.load(AlgoState { tensors, state: s.algo }).map_err(|e| bad(format!("networks: {e}")))?;
         t.buffer.restore_bytes(&buffer).map_err(bad)?;
+        if t.buffer.len() != s.steps.min(t.buffer.capacity()) {
+            return Err(bad(format!(
+                "replay buffer of {} transitions after {} steps (capacity {})",
+                t.buffer.len(),
+                s.steps,
+                t.buffer.capacity()
+            )));
+        }
         t.venv.restore(&s.venv)?;
         t.obs.copy_from_slice(t.venv.obs());
         (t.steps, t.updates, t.clipped, t.rng, t.log) = (s.steps, s.updates, s.clipped, s.rng, s.log);
@@ -340,13 +352,53 @@ impl<E: Snapshot, A: OffPolicyAlgorithm> Learner for OffPolicy<E, A> {
         &self.log
     }
 
-    fn policy(&self) -> Box<dyn Policy> {
-        Box::new(self.agent())
+    fn policy(&self) -> Result<Box<dyn Policy>, RlError> {
+        Ok(Box::new(self.agent()?))
     }
 
     fn save_checkpoint(&self, dir: &Path, user: serde_json::Value) -> Result<(), RlError> {
         OffPolicy::save_checkpoint(self, dir, user)
     }
+}
+
+/// Checks a checkpoint's counters against its own log and the config: the steps
+/// within the budget; the updates those steps make (one per step from
+/// `learning_starts` on, or one fewer after a callback's stop); the
+/// episodes numbered 0, 1, ... in order, each of at least one step, ending at
+/// increasing steps that add up to their lengths, with finite returns.
+fn check_counters<S>(cfg: &OffPolicyConfig, s: &LoopState<S>) -> Result<(), String> {
+    let fail = |what: String| Err(format!("counters disagree with the log: {what}"));
+    if s.steps > cfg.total_steps {
+        return Err(format!("counters ({} steps) past the budget of {}", s.steps, cfg.total_steps));
+    }
+    let mut ended = 0usize;
+    for (i, ep) in s.log.episodes.iter().enumerate() {
+        if ep.episode != i {
+            return fail(format!("log entry {i} is numbered episode {}", ep.episode));
+        }
+        if ep.length == 0 || ep.steps != ended + ep.length || ep.steps > s.steps {
+            return fail(format!(
+                "episode {i} of {} steps ends at step {} (the one before at {ended}, the run at {})",
+                ep.length, ep.steps, s.steps
+            ));
+        }
+        if !ep.ret.is_finite() || !ep.clipped_frac.is_finite() || ep.metrics.iter().any(|m| !m.is_finite()) {
+            return fail(format!("episode {i} holds a non-finite value"));
+        }
+        ended = ep.steps;
+    }
+    // A callback that stops the run at an episode's end skips that step's update.
+    let full = s.steps.saturating_sub(cfg.learning_starts.max(1) - 1);
+    if s.updates > full || s.updates + 1 < full {
+        return fail(format!(
+            "{} updates after {} steps (learning starts at {}: need {full})",
+            s.updates, s.steps, cfg.learning_starts
+        ));
+    }
+    if s.clipped > s.steps - ended {
+        return fail(format!("{} clipped steps in a running episode of {}", s.clipped, s.steps - ended));
+    }
+    Ok(())
 }
 
 /// Takes the one env an off-policy learner trains on.

@@ -58,8 +58,6 @@ struct Args {
 
 fn main() {
     let args = Args::parse();
-    // The commit the run records is the one at its start.
-    airis_study::runner::source_commit();
     match run(&args) {
         Ok(()) => {}
         Err(e) => {
