@@ -483,6 +483,44 @@ fn cases() -> Vec<Case> {
         ("buffer.bin linked to /dev/zero", "not a regular file", Box::new(|| linked_buffer_resume("/dev/zero"))),
         // Data safety II, class 4: bounds that bound.
         (
+            "PPO hidden [65536, 65536] (17 GB)",
+            "estimated",
+            Box::new(|| {
+                let cfg = PpoConfig { hidden: vec![65536, 65536], ..tiny_pendulum_ppo() };
+                err(Trainer::new(vec![Pendulum::new()], cfg))
+            }),
+        ),
+        (
+            "PPO LSTM rnn_hidden 65536 (68 GB)",
+            "rnn_hidden",
+            Box::new(|| {
+                let cfg = PpoConfig {
+                    actor: airis::rl::policy::ActorKind::Lstm,
+                    rnn_hidden: 65536,
+                    seq_len: 8,
+                    ..tiny_pendulum_ppo()
+                };
+                err(Trainer::new(vec![Pendulum::new()], cfg))
+            }),
+        ),
+        (
+            "SAC batch 100,000 through 16384-wide layers",
+            "batch_size",
+            Box::new(|| {
+                let cfg =
+                    OffPolicyConfig { hidden: vec![16384, 16384], batch_size: 100_000, ..OffPolicyConfig::pendulum() };
+                err(airis::rl::OffPolicy::<_, airis::rl::Sac>::new(Pendulum::new(), cfg))
+            }),
+        ),
+        (
+            "PPO 4096 envs x 20,000 steps of the learned-phase env",
+            "n_steps",
+            Box::new(|| {
+                let cfg = PpoConfig { n_envs: 4096, n_steps: 20_000, minibatch_size: 4096, ..PpoConfig::default() };
+                err(airis::rl::memory::ppo(&cfg, 5, 103))
+            }),
+        ),
+        (
             "element spacing 1e308 wavelengths",
             "spacing_wavelengths",
             Box::new(move || chan(|c| c.spacing_wavelengths = 1e308)),
@@ -587,7 +625,7 @@ fn cases() -> Vec<Case> {
 #[test]
 fn every_bad_input_gets_an_error_naming_its_field_and_none_panics() {
     let table = cases();
-    assert!(table.len() >= 87, "only {} cases", table.len());
+    assert!(table.len() >= 91, "only {} cases", table.len());
     let mut failures = Vec::new();
     for (name, needle, case) in &table {
         match std::panic::catch_unwind(std::panic::AssertUnwindSafe(case)) {

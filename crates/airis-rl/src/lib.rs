@@ -26,6 +26,7 @@ pub mod error;
 pub mod gae;
 pub mod learner;
 pub mod log;
+pub mod memory;
 pub mod necsa;
 pub mod nn;
 pub mod normalize;

@@ -115,6 +115,7 @@ impl<E: Env> Trainer<E> {
         }
         let mut venv = VecEnv::new(envs)?;
         let (od, ad) = (venv.observation_space().dim(), venv.action_space().dim());
+        crate::memory::ppo(&cfg, od, ad)?;
         let learner = PpoLearner::new(cfg.clone(), od, ad)?;
         let infer_device = cfg.backend.device()?;
         venv.reset(cfg.seed);

@@ -91,6 +91,7 @@ impl<E: Env, A: OffPolicyAlgorithm> OffPolicy<E, A> {
                 format!("a buffer of at most {} GiB for these widths ({bytes} bytes asked)", MAX_BUFFER_BYTES >> 30),
             ));
         }
+        crate::memory::offpolicy(&cfg, od, ad)?;
         let dev = Devices { train: cfg.backend.train_device()?, inner: cfg.backend.device()? };
         let algo = A::new(&cfg, od, ad, &mut ChaCha8Rng::seed_from_u64(cfg.seed), &dev);
         let obs = venv.reset(cfg.seed).to_vec();
