@@ -330,17 +330,17 @@ impl ExplorationNoise {
     }
 }
 
+/// The config values that can make an off-policy target or action non-finite (named
+/// in [`RlError::NonFinite`]).
+pub const OFFPOLICY_CAUSES: &str = "`critic_lr` or `actor_lr` too large, `gamma`, `tau`, `alpha_init`, or the env's \
+    reward scale (`reward` and `energy` sections of the scenario)";
+
 /// The TD targets `y = r + gamma (1 - term) q_next`, or an error if one is not finite.
 pub(crate) fn td_targets(batch: &Batch, gamma: f64, q_next: &[f32], update: usize) -> Result<Vec<f32>, RlError> {
     let gamma = gamma as f32;
     let y: Vec<f32> = (0..q_next.len()).map(|i| batch.rew[i] + gamma * (1.0 - batch.term[i]) * q_next[i]).collect();
     if y.iter().any(|v| !v.is_finite()) {
-        return Err(RlError::NonFinite {
-            what: "critic target",
-            update,
-            causes: "`critic_lr`, `actor_lr` or `gamma` too large, `tau`, or the env's reward scale \
-                     (`reward` and `energy` sections of the scenario)",
-        });
+        return Err(RlError::NonFinite { what: "critic target", update, causes: OFFPOLICY_CAUSES });
     }
     Ok(y)
 }

@@ -169,6 +169,10 @@ impl<E: Env, A: OffPolicyAlgorithm> OffPolicy<E, A> {
             self.a_norm.iter_mut().for_each(|a| *a = self.rng.random_range(-1.0..=1.0));
         } else {
             self.algo.explore(&self.cfg, &self.obs, &mut self.rng, &self.dev, &mut self.a_norm);
+            if self.a_norm.iter().any(|a| !a.is_finite()) {
+                let (what, update, causes) = ("action", self.updates, super::OFFPOLICY_CAUSES);
+                return Err(RlError::NonFinite { what, update, causes });
+            }
         }
         // An entry at a bound of [-1, 1] was clipped (DDPG, TD3) or saturated.
         self.clipped += self.a_norm.iter().any(|v| v.abs() >= 1.0) as usize;
