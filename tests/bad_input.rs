@@ -102,6 +102,31 @@ fn linked_buffer_resume(target: &str) -> Option<String> {
     r
 }
 
+/// A tiny study of seeds 1 and 2 whose shard 0 of 2 ran at 2 episodes, then shard
+/// 1 of 2 at `episodes`.
+fn other_shard_with_episodes(episodes: usize) -> Option<String> {
+    let variant = Variant::from_toml_str(
+        "name = \"t\"\nphase_mode = \"control\"\n[learner]\nalgo = \"ppo\"\nn_envs = 1\nn_steps = 10\nminibatch_size = 10\n",
+    )
+    .unwrap();
+    let scenario = UavIrsConfig { horizon: 10, ..UavIrsConfig::single_user() };
+    let grid = |e| airis::study::grid(std::slice::from_ref(&variant), &[("s".into(), scenario.clone())], &[1, 2], e);
+    let out = std::env::temp_dir().join(format!("airis-shards-{episodes}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let opts = |shard| airis::study::RunOptions {
+        out: out.clone(),
+        jobs: 1,
+        shard,
+        progress: false,
+        checkpoint_every: 0,
+        fresh: false,
+    };
+    airis::study::run_study(&grid(2), &opts((0, 2))).unwrap();
+    let r = err(airis::study::run_study(&grid(episodes), &opts((1, 2))));
+    std::fs::remove_dir_all(&out).ok();
+    r
+}
+
 /// A finished tiny run in a fresh folder, then `run_one` again with `seed`.
 fn rerun_with_seed(seed: u64) -> Option<String> {
     let variant = Variant::from_toml_str(
@@ -413,6 +438,31 @@ fn cases() -> Vec<Case> {
             "normaliser",
             Box::new(|| edited_resume("nan", |x| x["obs_norm"]["stats"]["mean"] = serde_json::json!([0.0, 0.0]))),
         ),
+        // Data safety II, class 1: no command destroys a run's data.
+        (
+            "a study exported onto its own folder",
+            "--export",
+            Box::new(|| {
+                let def = airis::study::StudyDef::single_user("t", vec![airis::variants::get("ppo_pc").unwrap()], 1);
+                let dir = std::env::temp_dir().join(format!("airis-export-self-{}", std::process::id()));
+                std::fs::create_dir_all(&dir).unwrap();
+                let r = err(airis::study::export(&def, &dir, &dir));
+                std::fs::remove_dir_all(&dir).ok();
+                r
+            }),
+        ),
+        // Data safety II, class 2: a run's identity holds what decides its data.
+        ("another shard at another budget", "`episodes` is 2 there, 3 here", Box::new(|| other_shard_with_episodes(3))),
+        // Data safety II, class 5: a NaN during training names the config values.
+        (
+            "PPO learning rate 1e30",
+            "learning_rate",
+            Box::new(|| {
+                let cfg = PpoConfig { learning_rate: 1e30, total_steps: 32 * 20, ..tiny_pendulum_ppo() };
+                let mut t = Trainer::new(vec![Pendulum::new()], cfg).unwrap();
+                (0..20).find_map(|_| err(t.rollout_and_update(&mut airis::rl::NoCallback)))
+            }),
+        ),
         // Data safety II, class 3: forged or damaged state, validated beyond its checksum.
         (
             "checkpoint with an empty normaliser variance",
@@ -477,6 +527,22 @@ fn cases() -> Vec<Case> {
                     let n = b.len();
                     b[n - 4..].copy_from_slice(&7.0f32.to_le_bytes());
                 })
+            }),
+        ),
+        (
+            "off-policy checkpoint with a negative Adam second moment",
+            "negative second moment",
+            Box::new(|| {
+                edited_offpolicy_resume("adam", |x, _| {
+                    x["algo"]["actor_opt"]["moments"][0]["v"][0] = serde_json::json!(-1.0)
+                })
+            }),
+        ),
+        (
+            "off-policy checkpoint with a critic Adam beta of 1.5",
+            "betas",
+            Box::new(|| {
+                edited_offpolicy_resume("beta", |x, _| x["algo"]["critic_opt"]["beta_1"] = serde_json::json!(1.5))
             }),
         ),
         #[cfg(unix)]
@@ -625,7 +691,7 @@ fn cases() -> Vec<Case> {
 #[test]
 fn every_bad_input_gets_an_error_naming_its_field_and_none_panics() {
     let table = cases();
-    assert!(table.len() >= 91, "only {} cases", table.len());
+    assert!(table.len() >= 96, "only {} cases", table.len());
     let mut failures = Vec::new();
     for (name, needle, case) in &table {
         match std::panic::catch_unwind(std::panic::AssertUnwindSafe(case)) {

@@ -85,3 +85,38 @@ fn a_fifo_is_refused_instead_of_read_forever() {
     assert!(read_actions(&fifo, 3).unwrap_err().contains("not a regular file"));
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn the_random_policy_has_its_own_stream_and_reset_lines_hold_the_start_line_of_sight() {
+    use airis::env::Env;
+    let cfg = UavIrsConfig::multi_user(3).unwrap();
+    let mut env = UavIrsEnv::new(cfg.clone()).unwrap();
+    let mut out = Vec::new();
+    trace(&mut env, &Actions::Random, 1, 4, &mut out).unwrap();
+    let lines: Vec<serde_json::Value> =
+        String::from_utf8(out).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    let (reset, step) = (&lines[0], &lines[1]);
+    // The first action is the policy stream's own draw, not the env's start draw
+    // (the scaled start position).
+    let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(airis::env::child_seed(
+        4,
+        airis::env::SeedPurpose::Baseline,
+        0,
+    ));
+    let mut want = vec![0.0; 3];
+    env.action_space().sample_into(&mut rng, &mut want);
+    let action: Vec<f64> = step["action"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    assert_eq!(action, want);
+    let start: Vec<f64> = reset["obs"].as_array().unwrap()[..3].iter().map(|v| v.as_f64().unwrap()).collect();
+    assert_ne!(action, start);
+    // The reset line's line-of-sight flags are the start state's, from the geometry.
+    let mut fresh = UavIrsEnv::new(cfg).unwrap();
+    let info = fresh.reset(Some(4)).1.clone();
+    let uav = airis::geom::Point3::new(info.uav_m[0], info.uav_m[1], info.uav_m[2]);
+    let los = fresh.city().los();
+    for (k, u) in info.users_m.iter().enumerate() {
+        let clear = !los.is_blocked(&airis::geom::Point3::new(u[0], u[1], 0.0), &uav);
+        assert_eq!(reset["info"]["user_los"][k], clear, "user {k}");
+    }
+    assert_eq!(reset["info"]["rates_mbps"], serde_json::json!([0.0, 0.0, 0.0]), "no slot served yet");
+}

@@ -101,6 +101,37 @@ pub struct SliceAdam {
 }
 
 impl SliceAdam {
+    /// Checks a state read from a file for parameters of lengths `lens` (in the order
+    /// the steps run through them): betas in `[0, 1)`, a finite positive epsilon, and
+    /// moments that are either absent (no step yet) or one pair per parameter of its
+    /// length, finite, with non-negative second moments. A forged moment of another
+    /// length would otherwise be reset silently, a negative one give NaN steps.
+    pub fn check(&self, what: &str, lens: &[usize]) -> Result<(), String> {
+        let a = &self.cfg;
+        let bad = |why: String| Err(format!("{what}: {why}"));
+        if !((0.0..1.0).contains(&a.beta_1) && (0.0..1.0).contains(&a.beta_2)) {
+            return bad(format!("betas ({}, {}) must lie in [0, 1)", a.beta_1, a.beta_2));
+        }
+        if !(a.epsilon.is_finite() && a.epsilon > 0.0) {
+            return bad(format!("epsilon {} must be finite and > 0", a.epsilon));
+        }
+        if a.moments.is_empty() {
+            return Ok(());
+        }
+        if a.moments.len() != lens.len() {
+            return bad(format!("{} moment pairs for {} parameters", a.moments.len(), lens.len()));
+        }
+        for (k, (mo, n)) in a.moments.iter().zip(lens).enumerate() {
+            if mo.m.len() != *n || mo.v.len() != *n {
+                return bad(format!("moments of parameter {k} have {}/{} values, need {n}", mo.m.len(), mo.v.len()));
+            }
+            if mo.m.iter().any(|x| !x.is_finite()) || mo.v.iter().any(|x| !(x.is_finite() && *x >= 0.0)) {
+                return bad(format!("moments of parameter {k}: non-finite, or a negative second moment"));
+            }
+        }
+        Ok(())
+    }
+
     /// Adam with betas (0.9, 0.999) and the given epsilon.
     pub fn new(epsilon: f32) -> Self {
         Self { cfg: FusedAdam::new(epsilon) }
@@ -240,6 +271,16 @@ pub struct ScalarAdam {
 }
 
 impl ScalarAdam {
+    /// Checks a state read from a file: finite moments, a non-negative second moment
+    /// and step count.
+    pub fn check(&self, what: &str) -> Result<(), String> {
+        if self.m.is_finite() && self.v.is_finite() && self.v >= 0.0 && self.t >= 0 {
+            Ok(())
+        } else {
+            Err(format!("{what}: moments ({}, {}) at step {} must be finite, the second >= 0", self.m, self.v, self.t))
+        }
+    }
+
     /// One step on `x` with gradient `g` and learning rate `lr`.
     pub fn step(&mut self, x: &mut f64, g: f64, lr: f64) {
         self.t += 1;

@@ -171,6 +171,10 @@ impl DeterministicActorCritic {
         self.actor_target.load(next())?;
         self.critics.load(next())?;
         self.critics_target.load(next())?;
+        s.actor_opt.check("actor optimiser", &self.actor.param_lens())?;
+        s.critic_opt.check("critic optimiser", &self.critics.param_lens())?;
+        // The actor's last tensor is its output bias: one value per action.
+        s.noise.check(self.actor.param_lens().last().copied().unwrap_or(0))?;
         (self.actor_opt, self.critics.adam, self.noise) = (s.actor_opt, s.critic_opt, s.noise);
         Ok(())
     }

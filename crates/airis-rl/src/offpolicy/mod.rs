@@ -305,6 +305,15 @@ pub struct ExplorationNoise {
 }
 
 impl ExplorationNoise {
+    /// Checks a state read from a file for `act_dim` actions: no OU state yet, or one
+    /// finite value per action.
+    pub fn check(&self, act_dim: usize) -> Result<(), String> {
+        if !self.ou.is_empty() && (self.ou.len() != act_dim || self.ou.iter().any(|v| !v.is_finite())) {
+            return Err(format!("exploration noise: {} values, need {act_dim} finite ones", self.ou.len()));
+        }
+        Ok(())
+    }
+
     /// `tanh(mu(s)) + noise`, clamped to `[-1, 1]`, from the actor output `out`.
     pub fn apply(&mut self, cfg: &OffPolicyConfig, out: &[f32], rng: &mut ChaCha8Rng, act: &mut [f64]) {
         if self.ou.len() != act.len() {

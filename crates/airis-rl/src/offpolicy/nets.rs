@@ -93,6 +93,11 @@ impl Net {
     pub fn tensors(&self) -> usize {
         self.mlp.params().len()
     }
+
+    /// The length of each parameter tensor, in the optimiser's order.
+    pub fn param_lens(&self) -> Vec<usize> {
+        self.mlp.params().iter().map(Vec::len).collect()
+    }
 }
 
 /// The critics `Q_k(obs, action)` of an algorithm, their input buffer and Adam.
@@ -109,6 +114,12 @@ pub struct DenseCritics {
 }
 
 impl DenseCritics {
+    /// The length of each critic's parameter tensors, critic after critic (the order
+    /// of their one Adam).
+    pub fn param_lens(&self) -> Vec<usize> {
+        self.q.iter().flat_map(Net::param_lens).collect()
+    }
+
     /// `n` critics `obs + act -> hidden -> 1`, drawn from `init` one after another.
     pub fn new(
         n: usize,

@@ -251,6 +251,12 @@ impl OffPolicyAlgorithm for Sac {
         self.actor.load(next())?;
         self.critics.load(next())?;
         self.critics_target.load(next())?;
+        s.actor_opt.check("actor optimiser", &self.actor.param_lens())?;
+        s.critic_opt.check("critic optimiser", &self.critics.param_lens())?;
+        s.alpha_opt.check("alpha optimiser")?;
+        if !s.log_alpha.is_finite() {
+            return Err(format!("log_alpha = {} is not finite", s.log_alpha));
+        }
         (self.actor_opt, self.critics.adam, self.log_alpha, self.alpha_opt) =
             (s.actor_opt, s.critic_opt, s.log_alpha, s.alpha_opt);
         Ok(())
