@@ -1,10 +1,4 @@
-//! # airis-channel: the UAV-IRS mmWave channel
-//!
-//! Path-loss and fading models (log-distance with Rician fading as the paper, or
-//! 3GPP UMi street canyon with NLoS links), uniform planar IRS steering vectors, the cascaded
-//! SU-IRS-user channel, its SNR and rate, and IRS phase control (EPPO paper
-//! Section III-B, Eqs. 1-5 and 15, corrected as `docs/model.md` says).
-//! It knows nothing of learning and can be used on its own.
+#![doc = include_str!("../README.md")]
 //!
 //! ## Conventions
 //! (`docs/conventions.md` in the repository has them all.)
@@ -44,6 +38,8 @@ pub mod irs;
 pub mod link;
 pub mod pathloss;
 pub mod rate;
+#[cfg(feature = "proptest")]
+pub mod strategies;
 pub mod units;
 
 pub use array::{PhaseSlope, Upa};

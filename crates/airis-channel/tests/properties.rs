@@ -29,12 +29,9 @@ fn links(m: &ChannelModel, irs: &Point3, su: &Point3, user: &Point3, seed: u64) 
 
 proptest! {
     #[test]
-    fn every_steering_entry_has_modulus_one(rows in 1usize..33, cols in 1usize..33, ux in -1.0f64..1.0, uy in -1.0f64..1.0, uz in -1.0f64..1.0) {
-        let v = Vector3::new(ux, uy, uz);
-        prop_assume!(v.norm() > 1e-3);
-        let m = model(rows, cols, Fading::LosOnly);
-        let mut a = vec![Complex64::new(0.0, 0.0); rows * cols];
-        m.upa().steering(&v.normalize(), &mut a);
+    fn every_steering_entry_has_modulus_one(upa in airis_channel::strategies::upa(), u in airis_channel::strategies::unit_direction()) {
+        let mut a = vec![Complex64::new(0.0, 0.0); upa.rows * upa.cols];
+        upa.steering(&u, &mut a);
         for c in &a {
             prop_assert!((c.norm() - 1.0).abs() < 1e-12);
         }
@@ -319,4 +316,26 @@ fn the_rate_keeps_its_digits_where_one_plus_snr_rounds_them_away() {
         assert!((r / (b * exact_log2_1p(snr)) - 1.0).abs() < 1e-15, "snr {snr:e}");
     }
     assert_eq!(m.rate_of_snr_bps(0.0), 0.0);
+}
+
+proptest! {
+    /// Over the public strategies' configs and hops: the geometric phases align the
+    /// cascade's LoS parts, so with LoS-only fading the gain is the sum of the moduli
+    /// (|c| = sum |g_i| |h_i|), and the rate is finite and non-negative for any config.
+    #[test]
+    fn geometric_phases_reach_the_aligned_gain_on_any_config((m, g, h) in airis_channel::strategies::links()) {
+        let rate = {
+            let mut theta = m.phases();
+            theta.set_geometric(&g, &h, m.upa().cols);
+            m.rate_bps(&g, &theta, &h)
+        };
+        prop_assert!(rate.is_finite() && rate >= 0.0);
+        if m.config().fading == Fading::LosOnly {
+            let mut theta = m.phases();
+            theta.set_geometric(&g, &h, m.upa().cols);
+            let c = cascaded_gain(g.channel(), theta.unit(), h.channel()).norm();
+            let want: f64 = g.channel().iter().zip(h.channel()).map(|(a, b)| a.norm() * b.norm()).sum();
+            prop_assert!((c - want).abs() <= 1e-9 * want, "|c| {c:e}, aligned {want:e}");
+        }
+    }
 }

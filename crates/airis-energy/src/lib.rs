@@ -1,9 +1,4 @@
-//! # airis-energy: rotary-wing UAV propulsion
-//!
-//! The propulsion power of a rotary-wing UAV (Zeng, Xu and Zhang, 2019, with a
-//! vertical term; EPPO paper Eq. 6), its slot energy, and the optimal speeds.
-//! Powers are in watts, speeds in m/s, energies in joules. It knows nothing of
-//! channels or learning.
+#![doc = include_str!("../README.md")]
 //!
 //! ```
 //! use airis_energy::{PropulsionConfig, PropulsionModel};

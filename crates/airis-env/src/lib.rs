@@ -1,9 +1,4 @@
-//! # airis-env: Gymnasium-shaped environments
-//!
-//! A Gymnasium-shaped [`Env`] trait with Box spaces, a vectorised env, wrappers and
-//! an env checker; the UAV-IRS MDP of the EPPO paper ([`UavIrsEnv`], 1 to 8 users,
-//! with phase control or learned phases); and an exact port of Pendulum-v1 as the
-//! standard sanity task. It knows nothing of neural networks.
+#![doc = include_str!("../README.md")]
 //!
 //! ## Example
 //! ```
@@ -21,6 +16,7 @@
 //! ## Modules
 //! - [`env`](mod@env) — the trait, [`Step`] and [`StepInfo`].
 //! - [`space`] — [`BoxSpace`].
+//! - `strategies` (feature `proptest`) — proptest strategies for valid scenarios.
 //! - [`vector`] — [`VecEnv`].
 //! - [`check`] — [`check_env`].
 //! - [`episode`] — [`run_episode`], the one episode loop of every evaluation.
@@ -40,6 +36,8 @@ pub mod pendulum;
 pub mod seeding;
 pub mod snapshot;
 pub mod space;
+#[cfg(feature = "proptest")]
+pub mod strategies;
 pub mod uav_irs;
 pub mod vector;
 pub mod wrappers;

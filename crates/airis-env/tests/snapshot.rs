@@ -45,9 +45,8 @@ proptest! {
 
     #[test]
     fn uav_irs_restored_snapshot_steps_identically(
-        users in 1usize..4, learned in any::<bool>(), seed in 0u64..1000, before in 0usize..700,
+        cfg in airis_env::strategies::scenario_config(), seed in 0u64..1000, before in 0usize..700,
     ) {
-        let cfg = uav_cfg(users, learned);
         let mut a = UavIrsEnv::new(cfg.clone()).unwrap();
         a.reset(Some(seed));
         let mut b = UavIrsEnv::new(cfg).unwrap();

@@ -1,9 +1,4 @@
-//! # airis-geom: the city and its line of sight
-//!
-//! City geometry for urban mmWave studies: a street grid of axis-aligned buildings,
-//! an exact and fast line-of-sight (blockage) query, and users that walk on the
-//! roads. It knows nothing of channels or learning, and other research code can use
-//! it on its own.
+#![doc = include_str!("../README.md")]
 //!
 //! ## Conventions
 //! Cartesian frame in metres, z up, the city's lower-left ground corner at the
@@ -31,6 +26,8 @@
 //! - [`city`] — config, generation, loading and validation.
 //! - [`los`] — the grid-accelerated query.
 //! - [`roads`] — the street graph and user mobility.
+//! - `strategies` (feature `proptest`) — proptest strategies for valid geometry, for
+//!   property tests of other code against airis's.
 
 pub mod building;
 pub mod city;
@@ -38,6 +35,8 @@ pub mod error;
 pub mod los;
 pub mod math;
 pub mod roads;
+#[cfg(feature = "proptest")]
+pub mod strategies;
 
 pub use building::Building;
 pub use city::{BuildingsFile, City, CityConfig};

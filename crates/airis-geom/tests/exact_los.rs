@@ -5,6 +5,7 @@
 //! roof) as blocked; the float query must agree on random segments and on segments
 //! constructed to pass exactly through a box's edge or corner.
 
+use airis_geom::strategies::segment_through_boundary;
 use airis_geom::{Building, LineOfSight, Point3};
 use proptest::prelude::*;
 use std::cmp::Ordering;
@@ -84,30 +85,14 @@ proptest! {
         prop_assert_eq!(bd.blocks(&p(a, s), &p(b, s)), exact_blocks(lo, hi, a, b), "box {:?}-{:?} seg {:?}-{:?} scale {}", lo, hi, a, b, s);
     }
 
-    /// Segments through a point of the box's boundary: a corner, or a point on an
-    /// edge or face, along a random direction.
+    /// Segments through a point of the box's boundary (a corner, or a point on an
+    /// edge or face, along a random direction), from the public strategy: exact in
+    /// f64, they meet the closed box, so the float query must say blocked both ways.
     #[test]
-    fn constructed_touches_agree_with_the_exact_reference(
-        c in prop::array::uniform6(-5i64..=5),
-        pick in prop::array::uniform3(0usize..3),
-        v in coord(7),
-        (back, ahead) in (1i64..4, 1i64..4),
-        s in scale(),
-    ) {
-        let (lo, hi) = boxed(c);
-        prop_assume!(v != [0, 0, 0]);
-        // Each coordinate at the low face, the high face, or (2) strictly between:
-        // at least one at a face makes the point lie on the boundary.
-        let mut q = [0i64; 3];
-        for ax in 0..3 {
-            q[ax] = match pick[ax] { 0 => lo[ax], 1 => hi[ax], _ => lo[ax] + (hi[ax] - lo[ax]) / 2 };
-        }
-        let a = [q[0] - back * v[0], q[1] - back * v[1], q[2] - back * v[2]];
-        let b = [q[0] + ahead * v[0], q[1] + ahead * v[1], q[2] + ahead * v[2]];
-        let bd = Building::new(p(lo, s), p(hi, s)).unwrap();
-        let want = exact_blocks(lo, hi, a, b);
-        prop_assert_eq!(bd.blocks(&p(a, s), &p(b, s)), want, "box {:?}-{:?} seg {:?}-{:?} scale {}", lo, hi, a, b, s);
-        prop_assert_eq!(bd.blocks(&p(b, s), &p(a, s)), want);
+    fn constructed_touches_are_blocked_as_the_exact_reference_says((bd, a, b) in segment_through_boundary()) {
+        prop_assert!(bd.blocks(&a, &b), "box {:?} seg {:?}-{:?}", bd, a, b);
+        prop_assert!(bd.blocks(&b, &a));
+        prop_assert!(LineOfSight::new(vec![bd]).is_blocked(&a, &b));
     }
 
     /// The grid-accelerated query over many boxes agrees with the exact reference.

@@ -5,8 +5,9 @@ use proptest::prelude::*;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
+/// Points in `[lo, hi]^2 x [zlo, zhi]`, from the public strategy.
 fn point3(lo: f64, hi: f64, zlo: f64, zhi: f64) -> impl Strategy<Value = Point3> {
-    (lo..hi, lo..hi, zlo..zhi).prop_map(|(x, y, z)| Point3::new(x, y, z))
+    airis_geom::strategies::point_in(Point3::new(lo, lo, zlo), Point3::new(hi, hi, zhi))
 }
 
 fn city(seed: u64) -> City {
@@ -45,13 +46,9 @@ proptest! {
 
     #[test]
     fn grid_query_agrees_with_brute_force_on_random_cities(
-        seed in 0u64..1000,
-        per_block in 1usize..4,
-        fill in 0.2f64..1.0,
+        c in airis_geom::strategies::city(),
         segs in prop::collection::vec((point3(-100.0, 720.0, 0.0, 90.0), point3(-100.0, 720.0, 0.0, 90.0)), 32),
     ) {
-        let cfg = CityConfig { seed, buildings_per_block: per_block, min_fill: fill, ..CityConfig::default() };
-        let c = City::generate(&cfg).unwrap();
         for (a, b) in &segs {
             let fast = c.los().is_blocked(a, b);
             prop_assert_eq!(fast, c.los().is_blocked_brute_force(a, b));

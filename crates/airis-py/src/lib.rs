@@ -1,9 +1,4 @@
-//! # airis-py: airis for Python
-//!
-//! The native half of the Python package `airis` (module `airis._airis`, built with
-//! maturin as an abi3 wheel). The Python half (`python/airis/`) wraps it in
-//! Gymnasium classes; this crate only moves data between numpy and the Rust envs and
-//! models, and turns every Rust error into a Python `ValueError` naming the field.
+#![doc = include_str!("../README.md")]
 //!
 //! Implementation details:
 //! 1. [`env::EnvCore`]: one env (the UAV-IRS MDP of `airis-env` or its Pendulum-v1),

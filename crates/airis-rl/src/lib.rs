@@ -1,9 +1,4 @@
-//! # airis-rl: deep RL on burn
-//!
-//! PPO with MLP or recurrent (LSTM, GRU, Mogrifier LSTM) actors, NECSA episodic
-//! reward revision, EPPO as their composition, and the off-policy baselines DDPG,
-//! TD3 and SAC, on burn 0.22. It knows the
-//! environment only through [`airis_env::Env`].
+#![doc = include_str!("../README.md")]
 //!
 //! The backend is chosen in one place, [`device::BackendKind`] in the config:
 //! burn's `flex` CPU backend by default, burn-ndarray with the `ndarray` feature.

@@ -1,10 +1,4 @@
-//! # airis-study: the paper's studies
-//!
-//! A study is a set of runs (algorithm variant x scenario x seed). This crate runs
-//! them in parallel with a progress bar, writes per-episode CSV logs, trajectories
-//! and the exact configs, resumes interrupted studies, splits them into shards, and
-//! draws the figures (SVG) and summary tables (Markdown) from whatever run
-//! directories exist.
+#![doc = include_str!("../README.md")]
 //!
 //! The examples in the repository's `examples/` folder (`single_user`, `ablation`,
 //! `multi_user`, `irs_elements`, `user_count`) are thin wrappers over [`run_cli`].

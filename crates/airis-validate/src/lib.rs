@@ -1,8 +1,4 @@
-//! # airis-validate: the numeric checks every airis config shares
-//!
-//! Each check returns the value when it passes and an [`Invalid`] naming the field,
-//! the value and what is allowed when it does not; each crate turns that into its own
-//! typed error (`From<Invalid>`), so a bad config always names its field.
+#![doc = include_str!("../README.md")]
 //!
 //! ```
 //! use airis_validate::{positive, unit_interval, Invalid};
