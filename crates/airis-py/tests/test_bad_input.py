@@ -20,6 +20,10 @@ import airis
         ({"penalty": float("nan")}, "penalty"),
         ({"users_m": [[1.0, 2.0]]}, "users_m"),
         ({"max_displacement_m": -3.0}, "max_displacement_m"),
+        # A tagged model switched from a dict starts from its own fields: log-distance's
+        # `exponent` is unknown to UMi, named, not merged in silently.
+        ({"channel": {"pathloss": {"model": "umi_street_canyon", "exponent": 2.0}}}, "exponent"),
+        ({"users": 2, "users_m": [[305.0, 205.0]]}, "users=2"),
     ],
 )
 def test_bad_config_fields_raise(kwargs, field):
