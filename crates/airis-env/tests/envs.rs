@@ -451,3 +451,48 @@ fn user_paths_are_exogenous_two_policies_meet_the_same_users() {
         assert_ne!(served[0], served[1], "the two flights should meet different blockage");
     }
 }
+
+#[test]
+fn relative_positions_and_line_of_sight_flags_extend_the_observation_when_asked() {
+    let base = UavIrsConfig::multi_user(2).unwrap();
+    // Off by default, and absent from the serialised config: old configs compare equal.
+    assert!(!base.to_toml().unwrap().contains("obs_") && !serde_json::to_string(&base).unwrap().contains("obs_"));
+    let cfg = UavIrsConfig { obs_relative: true, obs_los: true, time_in_obs: true, ..base.clone() };
+    let mut env = UavIrsEnv::new(cfg.clone()).unwrap();
+    let mut plain = UavIrsEnv::new(base).unwrap();
+    assert_eq!(env.observation_space().dim(), 3 + 2 * 2 + 2 * 2 + (1 + 2) + 1);
+    let (lo, hi) = env.city().flight_box();
+    let check = |obs: &[f64], info: &airis_env::UavIrsInfo, plain: &[f64]| {
+        assert_eq!(&obs[..7], &plain[..7], "the paper's part is unchanged");
+        for (k, u) in info.users_m.iter().enumerate() {
+            assert_eq!(obs[7 + 2 * k], ((u[0] - info.uav_m[0]) / (hi.x - lo.x)).clamp(-1.0, 1.0));
+            assert_eq!(obs[8 + 2 * k], ((u[1] - info.uav_m[1]) / (hi.y - lo.y)).clamp(-1.0, 1.0));
+        }
+        assert_eq!(obs[11], if info.source_los { 1.0 } else { -1.0 });
+        for (k, l) in info.user_los.iter().enumerate() {
+            assert_eq!(obs[12 + k], if *l { 1.0 } else { -1.0 });
+        }
+        assert_eq!(obs[14], info.t as f64 / 300.0);
+        assert!(obs.iter().all(|v| (-1.0..=1.0).contains(v)));
+    };
+    let (o, info) = env.reset(Some(5));
+    let (o, info) = (o.to_vec(), info.clone());
+    check(&o, &info, plain.reset(Some(5)).0);
+    let mut rng = ChaCha8Rng::seed_from_u64(2);
+    let mut seen = [false; 2];
+    for _ in 0..300 {
+        let a = [rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)];
+        let s = env.step(&a).unwrap();
+        let (o, info) = (s.obs.to_vec(), s.info.clone());
+        let p = plain.step(&a).unwrap();
+        assert!(same_outcome(&info, p.info));
+        check(&o, &info, p.obs);
+        seen[info.user_los[0] as usize] = true;
+    }
+    assert_eq!(seen, [true, true], "both flag values occur on a random flight");
+}
+
+/// The same slot outcome: the extension changes the observation only.
+fn same_outcome(a: &airis_env::UavIrsInfo, b: &airis_env::UavIrsInfo) -> bool {
+    a.rates_mbps == b.rates_mbps && a.energy_j.to_bits() == b.energy_j.to_bits() && a.users_m == b.users_m
+}

@@ -73,6 +73,17 @@ pub struct UavIrsConfig {
     pub phase_control: PhaseControl,
     /// Append the time fraction t / T to the observation (default false).
     pub time_in_obs: bool,
+    /// Append each user's position relative to the UAV, `(x_u - x) / (x_hi - x_lo)`
+    /// and the same in y (each in [-1, 1]), to the observation (default false). An
+    /// airis extension for the learning-gap study, not in the paper; absent from the
+    /// serialised config while false, so configs without it read and compare as before.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub obs_relative: bool,
+    /// Append the line-of-sight flags of the current position to the observation: the
+    /// source hop, then each user's hop, +1 clear and -1 blocked (default false). An
+    /// airis extension, serialised only when true.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub obs_los: bool,
 }
 
 impl Default for UavIrsConfig {
@@ -92,6 +103,8 @@ impl Default for UavIrsConfig {
             phase_mode: PhaseMode::Control,
             phase_control: PhaseControl::Geometric,
             time_in_obs: false,
+            obs_relative: false,
+            obs_los: false,
         }
     }
 }

@@ -2,8 +2,10 @@
 //!
 //! Implementation details (model.md, "Decision process"):
 //! 1. Observation: UAV (x, y, z), then each user's (x, y), each scaled to [-1, 1]
-//!    by the flight-box bounds; then `t / T` if `time_in_obs`. Users' z (always 0)
-//!    is left out.
+//!    by the flight-box bounds; then, with `obs_relative`, each user's (x, y) relative
+//!    to the UAV over the box's width; with `obs_los`, the current line-of-sight
+//!    flags (source hop, then each user's, +1 clear, -1 blocked); then `t / T` if
+//!    `time_in_obs`. Users' z (always 0) is left out.
 //! 2. Action: `a in [-1, 1]^3` (control mode) or `[-1, 1]^(3+M)` (learned mode).
 //!    Entries outside [-1, 1] are clipped. The displacement is `D_max a_{0..3}`,
 //!    scaled to norm `D_max` when `||a_{0..3}|| > 1` (paper C1). Learned phases are
@@ -183,7 +185,8 @@ impl UavIrsEnv {
         let (box_lo, box_hi) = city.flight_box();
         let n = cfg.users_m.len();
         let m = channel.elements();
-        let obs_dim = 3 + 2 * n + cfg.time_in_obs as usize;
+        let obs_dim =
+            3 + 2 * n + 2 * n * cfg.obs_relative as usize + (1 + n) * cfg.obs_los as usize + cfg.time_in_obs as usize;
         let act_dim = 3 + if cfg.phase_mode == PhaseMode::Learned { m } else { 0 };
         let mut streams = Streams::from_seed(0);
         let walkers = cfg
@@ -328,6 +331,21 @@ impl UavIrsEnv {
         for (k, w) in self.walkers.iter().enumerate() {
             self.obs[3 + 2 * k] = Self::scale(w.position.x, lo.x, hi.x);
             self.obs[4 + 2 * k] = Self::scale(w.position.y, lo.y, hi.y);
+        }
+        let mut k = 3 + 2 * self.walkers.len();
+        if self.cfg.obs_relative {
+            for w in &self.walkers {
+                self.obs[k] = ((w.position.x - self.uav.x) / (hi.x - lo.x)).clamp(-1.0, 1.0);
+                self.obs[k + 1] = ((w.position.y - self.uav.y) / (hi.y - lo.y)).clamp(-1.0, 1.0);
+                k += 2;
+            }
+        }
+        if self.cfg.obs_los {
+            let flag = |clear: bool| if clear { 1.0 } else { -1.0 };
+            self.obs[k] = flag(self.info.source_los);
+            for (o, l) in self.obs[k + 1..].iter_mut().zip(&self.info.user_los) {
+                *o = flag(*l);
+            }
         }
         if self.cfg.time_in_obs {
             let last = self.obs.len() - 1;
