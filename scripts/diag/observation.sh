@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Issue 28's observation diagnostic: PPO+PC (configs/ppo_pc.toml) at the paper's budget
-# (3000 episodes) on the single-user scenario with the paper's observation and with
-# each observation extension, seeds 1 to 5, each evaluated at the end on the 20
-# held-out episodes; then the table of docs/reproduction.md ("Closing the gap").
+# Issue 28's diagnostics: PPO+PC (configs/ppo_pc.toml) at the paper's budget (3000
+# episodes) on the single-user scenario with the paper's observation and action, and
+# with each extension (configs/scenarios/{obs_*,velocity*}.toml), seeds 1 to 5, each
+# evaluated at the end on the 20 held-out episodes; then the table of
+# docs/reproduction.md ("Closing the gap"). SETTINGS picks the scenarios.
 # Resumable: a finished run is skipped. About 3 min per run on one core.
 #   scripts/diag/observation.sh [OUT]   (default runs/diag_observation)
 set -euo pipefail
@@ -16,6 +17,7 @@ run() {
     --episodes 3000 --eval-every 0 --out "$out/${sc}_s$seed" > /dev/null
 }
 export -f run; export out
-for sc in paper obs_relative obs_los obs_relative_los; do for s in 1 2 3 4 5; do echo "$sc $s"; done; done \
+settings=${SETTINGS:-paper obs_relative obs_los obs_relative_los velocity velocity_relative_los}
+for sc in $settings; do for s in 1 2 3 4 5; do echo "$sc $s"; done; done \
   | xargs -P "${JOBS:-2}" -n 2 bash -c 'run "$0" "$1"'
-python3 scripts/diag/observation.py "$out" paper obs_relative obs_los obs_relative_los
+python3 scripts/diag/observation.py "$out" $settings

@@ -496,3 +496,30 @@ fn relative_positions_and_line_of_sight_flags_extend_the_observation_when_asked(
 fn same_outcome(a: &airis_env::UavIrsInfo, b: &airis_env::UavIrsInfo) -> bool {
     a.rates_mbps == b.rates_mbps && a.energy_j.to_bits() == b.energy_j.to_bits() && a.users_m == b.users_m
 }
+
+#[test]
+fn the_velocity_action_flies_heading_speed_and_climb_with_zero_at_the_speed_of_least_power() {
+    let cfg = UavIrsConfig { action_mode: airis_env::ActionMode::Velocity, ..UavIrsConfig::single_user() };
+    assert!(cfg.to_toml().unwrap().contains("action_mode = \"velocity\""));
+    assert!(!UavIrsConfig::single_user().to_toml().unwrap().contains("action_mode"), "the default is not serialised");
+    let (v_star, p_star) = airis_energy::PropulsionModel::new(cfg.energy).unwrap().min_power_speed();
+    let mut env = UavIrsEnv::new(cfg).unwrap();
+    // Start in the middle of the box so that no move is clipped.
+    env.reset(Some(3));
+    let mut s0 = airis_env::Snapshot::snapshot(&env);
+    s0.info.uav_m = [310.0, 310.0, 100.0];
+    airis_env::Snapshot::restore(&mut env, &s0).unwrap();
+    let s = env.step(&[0.0, 0.0, 0.0]).unwrap();
+    assert!((s.info.speed_m_s - v_star).abs() < 1e-9, "zero action: {} m/s", s.info.speed_m_s);
+    assert!((s.info.energy_j - p_star).abs() < 1e-6, "at the least power: {} J", s.info.energy_j);
+    assert!((s.info.uav_m[0] - (310.0 + v_star)).abs() < 1e-9 && (s.info.uav_m[1] - 310.0).abs() < 1e-9);
+    // Heading pi/2 (a_0 = 0.5) flies north; a_1 = -1 hovers; a_2 = 1 climbs D_max / 3.
+    let y = env.step(&[0.5, 0.0, 0.0]).unwrap().info.uav_m;
+    assert!((y[1] - (310.0 + v_star)).abs() < 1e-9);
+    let h = env.step(&[0.3, -1.0, 1.0]).unwrap().info.uav_m;
+    assert!((h[0] - y[0]).abs() < 1e-9 && (h[1] - y[1]).abs() < 1e-9 && (h[2] - 110.0).abs() < 1e-9);
+    // The planners fly displacements: they refuse this mode with a typed error.
+    use airis_env::uav_irs::planner::{Foresight, Planner, SearchConfig};
+    let p = Planner::new(Foresight::Causal, SearchConfig::default()).unwrap();
+    assert!(p.fly(&mut env, 1, |_, _| {}).unwrap_err().to_string().contains("action_mode"));
+}

@@ -20,6 +20,28 @@ pub enum PhaseMode {
     Learned,
 }
 
+/// How the first three action entries move the UAV.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ActionMode {
+    /// The paper's: a 3-D displacement `D_max a` (C1).
+    #[default]
+    Displacement,
+    /// An airis extension for the learning-gap study: heading, speed and climb.
+    /// `a_0` is the horizontal heading `pi a_0` (radians from +x); `a_1` the horizontal
+    /// speed `v* (1 + a_1)`, with `v*` the speed of least power, so the zero action
+    /// flies at `v*`; `a_2` the climb `D_max a_2 / 3` per slot. The move is capped at
+    /// `D_max` (C1). The space stays `[-1, 1]^3`.
+    Velocity,
+}
+
+impl ActionMode {
+    /// Whether this is the paper's displacement mode (the default, not serialised).
+    pub fn is_displacement(&self) -> bool {
+        *self == Self::Displacement
+    }
+}
+
 /// The default user starts, in metres on the ground: the paper's three
 /// ((305, 205), (305, 405), (305, 105)), then our choices for users 4 to 8.
 pub const DEFAULT_USER_STARTS_M: [[f64; 2]; 8] = [
@@ -84,6 +106,10 @@ pub struct UavIrsConfig {
     /// airis extension, serialised only when true.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub obs_los: bool,
+    /// How the action moves the UAV (default the paper's displacement; see
+    /// [`ActionMode`]). Serialised only when not the default.
+    #[serde(default, skip_serializing_if = "ActionMode::is_displacement")]
+    pub action_mode: ActionMode,
 }
 
 impl Default for UavIrsConfig {
@@ -105,6 +131,7 @@ impl Default for UavIrsConfig {
             time_in_obs: false,
             obs_relative: false,
             obs_los: false,
+            action_mode: ActionMode::Displacement,
         }
     }
 }

@@ -7,6 +7,9 @@
 //!    flags (source hop, then each user's, +1 clear, -1 blocked); then `t / T` if
 //!    `time_in_obs`. Users' z (always 0) is left out.
 //! 2. Action: `a in [-1, 1]^3` (control mode) or `[-1, 1]^(3+M)` (learned mode).
+//!    With `action_mode = "velocity"` (an airis extension) the first three entries are
+//!    heading `pi a_0`, horizontal speed `v* (1 + a_1)` and climb `D_max a_2 / 3` per
+//!    slot, made into the displacement below ([`super::config::ActionMode`]).
 //!    Entries outside [-1, 1] are clipped. The displacement is `D_max a_{0..3}`,
 //!    scaled to norm `D_max` when `||a_{0..3}|| > 1` (paper C1). Learned phases are
 //!    `omega_i = pi a_{3+i}`. NaN or infinite entries are an error.
@@ -35,7 +38,7 @@
 //!    ([`UavIrsEnv::future_user_paths`] reads them ahead). `reset(None)` continues
 //!    all three streams. The city has its own seed and stays fixed.
 
-use super::config::{PhaseMode, UavIrsConfig};
+use super::config::{ActionMode, PhaseMode, UavIrsConfig};
 use super::fairness::jain_index;
 use crate::env::{Env, Step, StepInfo};
 use crate::error::{EnvError, check_action};
@@ -146,6 +149,8 @@ pub struct UavIrsEnv {
     city: City,
     channel: ChannelModel,
     energy: PropulsionModel,
+    /// The level-flight speed of least power v*, in m/s (the velocity action's zero).
+    least_power_speed: f64,
     source: Point3,
     box_lo: Point3,
     box_hi: Point3,
@@ -229,6 +234,7 @@ impl UavIrsEnv {
             cfg,
             city,
             channel,
+            least_power_speed: energy.min_power_speed().0,
             energy,
         })
     }
@@ -415,6 +421,16 @@ impl Env for UavIrsEnv {
         let cfg = &self.cfg;
         // 1. Move the UAV (C1), clip to the box.
         let mut a = [action[0].clamp(-1.0, 1.0), action[1].clamp(-1.0, 1.0), action[2].clamp(-1.0, 1.0)];
+        if cfg.action_mode == ActionMode::Velocity {
+            // Heading, speed and climb, as the displacement over D_max they make.
+            let heading = std::f64::consts::PI * a[0];
+            let flown_h = (self.least_power_speed * (1.0 + a[1]) * cfg.slot_s).min(cfg.max_displacement_m);
+            a = [
+                flown_h * heading.cos() / cfg.max_displacement_m,
+                flown_h * heading.sin() / cfg.max_displacement_m,
+                a[2] / 3.0,
+            ];
+        }
         let norm = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
         let full_move = norm > 1.0;
         if full_move {

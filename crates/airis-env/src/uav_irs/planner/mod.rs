@@ -131,6 +131,9 @@ impl Planner {
         if env.config().phase_mode != PhaseMode::Control {
             return Err(bad("phase_mode", "the planners need phase_mode = \"control\" (the env sets the phases)"));
         }
+        if !env.config().action_mode.is_displacement() {
+            return Err(bad("action_mode", "the planners fly displacements: they need action_mode = \"displacement\""));
+        }
         let horizon = env.config().horizon;
         let d_max = env.config().max_displacement_m;
         observe(None, env.reset(Some(seed)).1);
