@@ -90,6 +90,11 @@ impl Default for CityConfig {
     }
 }
 
+/// [`GeomError::BoundsOrder`] naming both fields when the lower bound exceeds the upper.
+fn ordered((min_field, min): (&'static str, Real), (max_field, max): (&'static str, Real)) -> Result<(), GeomError> {
+    if min > max { Err(GeomError::BoundsOrder { min_field, min, max_field, max }) } else { Ok(()) }
+}
+
 impl CityConfig {
     /// A `k x k` tiling of the default city (same block pattern, `k` times wider and
     /// taller), with `72 k^2` buildings. Used by the scaling benches.
@@ -135,26 +140,12 @@ impl CityConfig {
         }
         non_negative("z_min_m", self.z_min_m)?;
         positive("z_max_m", self.z_max_m)?;
-        if self.z_min_m > self.z_max_m {
-            return Err(GeomError::BoundsOrder {
-                min_field: "z_min_m",
-                min: self.z_min_m,
-                max_field: "z_max_m",
-                max: self.z_max_m,
-            });
-        }
+        ordered(("z_min_m", self.z_min_m), ("z_max_m", self.z_max_m))?;
         positive("road_width_m", self.road_width_m)?;
         non_negative("setback_m", self.setback_m)?;
         non_negative("height_min_m", self.height_min_m)?;
         positive("height_max_m", self.height_max_m)?;
-        if self.height_min_m > self.height_max_m {
-            return Err(GeomError::BoundsOrder {
-                min_field: "height_min_m",
-                min: self.height_min_m,
-                max_field: "height_max_m",
-                max: self.height_max_m,
-            });
-        }
+        ordered(("height_min_m", self.height_min_m), ("height_max_m", self.height_max_m))?;
         if !(self.min_fill.is_finite() && self.min_fill > 0.0 && self.min_fill <= 1.0) {
             return Err(GeomError::InvalidValue {
                 field: "min_fill".into(),
@@ -255,14 +246,7 @@ impl City {
         if config.buildings_per_block == 0 {
             return Self::from_buildings(config, Vec::new());
         }
-        if config.height_max_m > config.z_max_m {
-            return Err(GeomError::BoundsOrder {
-                min_field: "height_max_m",
-                min: config.height_max_m,
-                max_field: "z_max_m",
-                max: config.z_max_m,
-            });
-        }
+        ordered(("height_max_m", config.height_max_m), ("z_max_m", config.z_max_m))?;
         let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
         let s = config.setback_m;
         let k = config.buildings_per_block;
