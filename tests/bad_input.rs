@@ -21,11 +21,24 @@ fn tiny_pendulum_ppo() -> PpoConfig {
     PpoConfig { n_envs: 1, n_steps: 32, minibatch_size: 32, ..PpoConfig::pendulum() }
 }
 
-/// FNV-1a 64 over each part's length and bytes: the checkpoint checksum, recomputed
-/// here as a deliberate editor would.
-fn reseal(parts: &[&[u8]]) -> u64 {
-    let fnv = |h: u64, b: &[u8]| b.iter().fold(h, |h, x| (h ^ *x as u64).wrapping_mul(0x100_0000_01b3));
-    parts.iter().fold(0xcbf2_9ce4_8422_2325, |h, p| fnv(fnv(h, &(p.len() as u64).to_le_bytes()), p))
+/// Rewrites the checkpoint file `name` in `dir` with `bytes` and its entry in the
+/// envelope, as a deliberate editor would.
+fn reseal(dir: &std::path::Path, name: &str, bytes: &[u8]) {
+    std::fs::write(dir.join(name), bytes).unwrap();
+    let p = dir.join("state.json");
+    let mut env: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
+    let files = env["files"].as_array_mut().unwrap();
+    let entry = files.iter_mut().find(|f| f["name"] == name).unwrap();
+    entry["bytes"] = serde_json::json!(bytes.len());
+    entry["fnv"] = serde_json::json!(airis_validate::fnv1a_hex(bytes));
+    std::fs::write(&p, serde_json::to_string(&env).unwrap()).unwrap();
+}
+
+/// Edits the JSON of the checkpoint file `name` in `dir` with `edit`, and reseals it.
+fn edit_json(dir: &std::path::Path, name: &str, edit: impl FnOnce(&mut serde_json::Value)) {
+    let mut v: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join(name)).unwrap()).unwrap();
+    edit(&mut v);
+    reseal(dir, name, &serde_json::to_vec(&v).unwrap());
 }
 
 /// Saves a tiny Pendulum trainer checkpoint, edits its trainer state with `edit`,
@@ -36,14 +49,7 @@ fn edited_resume(tag: &str, edit: fn(&mut serde_json::Value)) -> Option<String> 
     t.rollout_and_update(&mut airis::rl::NoCallback).unwrap();
     let dir = std::env::temp_dir().join(format!("airis-edit-{tag}-{}", std::process::id()));
     t.save_checkpoint(&dir, serde_json::Value::Null).unwrap();
-    let p = dir.join("state.json");
-    let mut st: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
-    edit(&mut st["extra"]);
-    let config: PpoConfig = serde_json::from_value(st["config"].clone()).unwrap();
-    let (model, optim) = (std::fs::read(dir.join("model.bpk")).unwrap(), std::fs::read(dir.join("optim.bpk")).unwrap());
-    let (c, e) = (serde_json::to_string(&config).unwrap(), serde_json::to_string(&st["extra"]).unwrap());
-    st["checksum"] = serde_json::json!(reseal(&[&model, &optim, c.as_bytes(), e.as_bytes()]));
-    std::fs::write(&p, serde_json::to_string(&st).unwrap()).unwrap();
+    edit_json(&dir, "extra.json", edit);
     let r = err(Trainer::resume(vec![Pendulum::new()], cfg, &dir));
     std::fs::remove_dir_all(&dir).ok();
     r
@@ -74,16 +80,9 @@ fn edited_offpolicy_resume(tag: &str, edit: fn(&mut serde_json::Value, &mut Vec<
     let (cfg, t) = tiny_offpolicy();
     let dir = std::env::temp_dir().join(format!("airis-offedit-{tag}-{}", std::process::id()));
     t.save_checkpoint(&dir, serde_json::Value::Null).unwrap();
-    let p = dir.join("state.json");
-    let mut st: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
     let mut buffer = std::fs::read(dir.join("buffer.bin")).unwrap();
-    edit(&mut st["extra"], &mut buffer);
-    std::fs::write(dir.join("buffer.bin"), &buffer).unwrap();
-    let nets = std::fs::read(dir.join("nets.bin")).unwrap();
-    let config: OffPolicyConfig = serde_json::from_value(st["config"].clone()).unwrap();
-    let (c, e) = (serde_json::to_string(&config).unwrap(), serde_json::to_string(&st["extra"]).unwrap());
-    st["checksum"] = serde_json::json!(reseal(&[&nets, &buffer, c.as_bytes(), e.as_bytes()]));
-    std::fs::write(&p, serde_json::to_string(&st).unwrap()).unwrap();
+    edit_json(&dir, "extra.json", |v| edit(v, &mut buffer));
+    reseal(&dir, "buffer.bin", &buffer);
     let r = err(airis::rl::OffPolicy::<_, airis::rl::Sac>::resume(Pendulum::new(), cfg, &dir));
     std::fs::remove_dir_all(&dir).ok();
     r
@@ -294,7 +293,7 @@ fn cases() -> Vec<Case> {
                 let cfg = PpoConfig { n_envs: 1, n_steps: 64, minibatch_size: 32, ..PpoConfig::pendulum() };
                 let learner = airis::rl::PpoLearner::new(cfg.clone(), 3, 1).unwrap();
                 let dir = std::env::temp_dir().join(format!("airis-bad-ckpt-{}", std::process::id()));
-                checkpoint::save(&dir, &learner, 3, 1, serde_json::json!({})).unwrap();
+                checkpoint::save(&dir, &learner, 3, 1, &serde_json::json!({})).unwrap();
                 let r = err(checkpoint::load(&dir, Some(&PpoConfig { seed: 99, ..cfg })));
                 std::fs::remove_dir_all(&dir).ok();
                 r
@@ -307,7 +306,7 @@ fn cases() -> Vec<Case> {
                 let cfg = PpoConfig { n_envs: 1, n_steps: 64, minibatch_size: 32, ..PpoConfig::pendulum() };
                 let learner = airis::rl::PpoLearner::new(cfg, 3, 1).unwrap();
                 let dir = std::env::temp_dir().join(format!("airis-trunc-ckpt-{}", std::process::id()));
-                checkpoint::save(&dir, &learner, 3, 1, serde_json::json!({})).unwrap();
+                checkpoint::save(&dir, &learner, 3, 1, &serde_json::json!({})).unwrap();
                 let p = dir.join("state.json");
                 let text = std::fs::read_to_string(&p).unwrap();
                 std::fs::write(&p, &text[..text.len() / 2]).unwrap();

@@ -1,112 +1,220 @@
-//! Checkpoints: written atomically and verified on load.
+//! Checkpoints: one envelope for every algorithm, written atomically and verified on
+//! load.
 //!
-//! Layout of a PPO checkpoint directory (the off-policy layout is in
-//! [`crate::offpolicy::OffPolicy::save_checkpoint`]; both share the atomic write and the
-//! checksum below):
-//! - `model.bpk`: `ActorCritic::save_file` (burnpack);
-//! - `optim.bpk`: the Adam state (`ModuleOptimizer::save`);
-//! - `state.json`: format version, the config, the network dimensions, caller
-//!   state (training counters, normalisers, RNG position, log) and an FNV-1a 64
-//!   checksum over the three payloads.
+//! A checkpoint folder holds:
+//! - `state.json`: the [`Envelope`]: the format version, the algorithm's tag, the
+//!   observation and action widths, and for each payload its name, length and FNV-1a
+//!   64 over its bytes as stored;
+//! - `config.json`: the learner's config, as JSON;
+//! - `extra.json`: the trainer's state (counters, RNG, normalisers, env snapshot, log
+//!   and the caller's data), as JSON;
+//! - the algorithm's binary payloads: PPO's `model.bpk` (burnpack) and `optim.bpk`
+//!   (the Adam state), the off-policy learners' `nets.bin` and `buffer.bin`.
 //!
-//! Writes go to `<dir>.tmp` first, then a rename replaces `<dir>`: a crash never
-//! leaves a half-written checkpoint in place, and the previous good checkpoint stays
-//! readable until the rename. Every file of the new copy and the folder itself are
-//! flushed to the disk (`fsync`) before the rename, and the parent folder after it,
-//! so the promise holds across a power loss, not only a killed process.
+//! Writing ([`write`]) and verifying ([`Checkpoint`]) are written once, for every
+//! algorithm. The hashes are taken over the stored bytes, and the stored config is
+//! compared with the run's as a typed value, read with serde's defaults: so adding a
+//! defaulted field to a config is a compatible change, and a checkpoint written
+//! before it resumes (test `a_checkpoint_written_before_a_new_defaulted_field_resumes`).
 //!
-//! Loading checks the version, the checksum and that the config matches, and names
-//! what failed. Each file is read only if it is a regular file (not a link, a device or
-//! a pipe) of at most the size its config allows ([`read_bounded`]), and every loaded
-//! value is checked for shape, range and finiteness, not only its checksum: a
-//! checksum guards against accidents, not against a forged or damaged state.
+//! Writes go to `<dir>.tmp` first, then renames replace `<dir>`
+//! ([`airis_validate::write_dir_atomic`]): a crash never leaves a half-written
+//! checkpoint in place, and the previous good checkpoint stays readable until the
+//! rename. Every file of the new copy and the folder itself are flushed to the disk
+//! (`fsync`) before the rename, and the parent folder after it, so the promise holds
+//! across a power loss, not only a killed process.
+//!
+//! Loading checks the version, the algorithm, each payload's length and hash, and
+//! that the config matches, and names what failed. Each file is read only if it is a
+//! regular file (not a link, a device or a pipe) of at most the size its config allows
+//! ([`read_bounded`]), and every loaded value is checked for shape, range and
+//! finiteness, not only its hash: a hash guards against accidents, not against a
+//! forged or damaged state.
 
 use crate::error::RlError;
 use crate::policy::ActorCritic;
 use crate::ppo::{PpoConfig, PpoLearner};
 use burn::module::Module;
+use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-/// The checkpoint format version.
-pub const FORMAT_VERSION: u32 = 1;
+/// The checkpoint format version: 3 is the envelope (PPO's checkpoints were version 1,
+/// the off-policy ones version 2).
+pub const FORMAT_VERSION: u32 = 3;
 
-/// The JSON part of a checkpoint.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct CheckpointState {
+/// The envelope's file: its presence makes a checkpoint copy complete.
+pub const ENVELOPE_FILE: &str = "state.json";
+/// The config's file.
+pub const CONFIG_FILE: &str = "config.json";
+/// The trainer state's file.
+pub const EXTRA_FILE: &str = "extra.json";
+
+/// The largest envelope or config file a checkpoint may have, in bytes (1 MiB).
+const MAX_SMALL_BYTES: u64 = 1 << 20;
+
+/// One stored file of a checkpoint.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Payload {
+    /// The file's name in the checkpoint folder.
+    pub name: String,
+    /// Its length, in bytes.
+    pub bytes: u64,
+    /// FNV-1a 64 of its bytes, as 16 hex digits.
+    pub fnv: String,
+}
+
+/// A checkpoint's `state.json`: what every algorithm's checkpoint declares.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Envelope {
     /// Format version ([`FORMAT_VERSION`]).
     pub version: u32,
-    /// The learner's config.
-    pub config: PpoConfig,
+    /// The algorithm's tag (`ppo`, `ddpg`, `td3`, `sac`, ...).
+    pub algo: String,
     /// Observation width.
     pub obs_dim: usize,
     /// Action width.
     pub act_dim: usize,
-    /// Caller state (e.g. the trainer's counters, normalisers and log), as JSON.
-    pub extra: serde_json::Value,
-    /// FNV-1a 64 over `model.bpk`, `optim.bpk` and the canonical JSON of the other fields.
-    pub checksum: u64,
-}
-
-fn fnv1a(h: u64, bytes: &[u8]) -> u64 {
-    bytes.iter().fold(h, |h, b| (h ^ *b as u64).wrapping_mul(0x100_0000_01b3))
+    /// Every stored file but this one: [`CONFIG_FILE`], [`EXTRA_FILE`] and the
+    /// algorithm's payloads.
+    pub files: Vec<Payload>,
 }
 
 pub(crate) fn err(path: &Path, reason: impl Into<String>) -> RlError {
     RlError::Checkpoint { path: airis_validate::clip(&path.display().to_string()), reason: reason.into() }
 }
 
-fn checksum(model: &[u8], optim: &[u8], cfg: &str, extra: &str) -> u64 {
-    checksum_parts(&[model, optim, cfg.as_bytes(), extra.as_bytes()])
+/// Writes a checkpoint folder atomically: the envelope for `algo` and `widths`
+/// (observation, action), `config` and `extra` as JSON, and each named payload.
+pub fn write(
+    dir: &Path,
+    algo: &str,
+    widths: (usize, usize),
+    config: &impl Serialize,
+    extra: &impl Serialize,
+    payloads: &[(&str, &[u8])],
+) -> Result<(), RlError> {
+    let ser = |what: &str, e: serde_json::Error| err(dir, format!("{what}: {e}"));
+    let config = serde_json::to_vec(config).map_err(|e| ser("config", e))?;
+    let extra = serde_json::to_vec(extra).map_err(|e| ser("state", e))?;
+    let mut files: Vec<(&str, &[u8])> = vec![(CONFIG_FILE, &config), (EXTRA_FILE, &extra)];
+    files.extend_from_slice(payloads);
+    let envelope = Envelope {
+        version: FORMAT_VERSION,
+        algo: algo.into(),
+        obs_dim: widths.0,
+        act_dim: widths.1,
+        files: files
+            .iter()
+            .map(|(name, bytes)| Payload {
+                name: (*name).into(),
+                bytes: bytes.len() as u64,
+                fnv: airis_validate::fnv1a_hex(bytes),
+            })
+            .collect(),
+    };
+    let text = serde_json::to_vec_pretty(&envelope).map_err(|e| ser("envelope", e))?;
+    files.push((ENVELOPE_FILE, &text));
+    airis_validate::write_dir_atomic(
+        dir,
+        ENVELOPE_FILE,
+        |tmp| {
+            for (name, bytes) in &files {
+                std::fs::write(tmp.join(name), bytes).map_err(|e| err(tmp, format!("{name}: {e}")))?;
+            }
+            Ok(())
+        },
+        |p, e| err(p, e.to_string()),
+    )
 }
 
-/// FNV-1a 64 over each part's length and bytes, in order.
-pub(crate) fn checksum_parts(parts: &[&[u8]]) -> u64 {
-    let mut h = 0xcbf2_9ce4_8422_2325;
-    for part in parts {
-        h = fnv1a(h, &(part.len() as u64).to_le_bytes());
-        h = fnv1a(h, part);
-    }
-    h
+/// The checkpoint to read for `dir`: `dir` itself, or `<dir>.old` when `dir` has
+/// no `state.json` and the old copy has (a save cut between its two renames).
+pub fn latest(dir: &Path) -> PathBuf {
+    airis_validate::latest_dir(dir, ENVELOPE_FILE)
 }
 
-/// Writes a checkpoint directory atomically: `write` fills `<dir>.tmp`, which then
-/// replaces `dir` by two renames (the old copy is `<dir>.old` in between), so one
-/// complete checkpoint always exists. The new copy's files and folder are synced to
-/// the disk before the renames, and the parent folder after them.
-pub(crate) fn write_atomic(dir: &Path, write: impl FnOnce(&Path) -> Result<(), RlError>) -> Result<(), RlError> {
-    let tmp = PathBuf::from(format!("{}.tmp", dir.display()));
-    let old = PathBuf::from(format!("{}.old", dir.display()));
-    // A save cut between its two renames left the good copy in `.old`: put it back.
-    if latest(dir) == old {
-        let _ = std::fs::remove_dir_all(dir);
-        std::fs::rename(&old, dir).map_err(|e| err(dir, e.to_string()))?;
-    }
-    let _ = std::fs::remove_dir_all(&tmp);
-    std::fs::create_dir_all(&tmp).map_err(|e| err(&tmp, e.to_string()))?;
-    write(&tmp)?;
-    sync_tree(&tmp).map_err(|e| err(&tmp, format!("sync: {e}")))?;
-    let _ = std::fs::remove_dir_all(&old);
-    if dir.exists() {
-        std::fs::rename(dir, &old).map_err(|e| err(dir, e.to_string()))?;
-    }
-    std::fs::rename(&tmp, dir).map_err(|e| err(dir, e.to_string()))?;
-    let _ = std::fs::remove_dir_all(&old);
-    if let Some(parent) = dir.parent().filter(|p| !p.as_os_str().is_empty()) {
-        airis_validate::sync_dir(parent).map_err(|e| err(parent, format!("sync: {e}")))?;
-    }
-    Ok(())
+/// An opened checkpoint whose envelope has been read and checked; its files are read
+/// and verified one by one.
+#[derive(Debug, Clone)]
+pub struct Checkpoint {
+    dir: PathBuf,
+    envelope: Envelope,
 }
 
-/// Flushes every regular file directly in `dir`, then `dir` itself, to the disk.
-fn sync_tree(dir: &Path) -> std::io::Result<()> {
-    for entry in std::fs::read_dir(dir)? {
-        let entry = entry?;
-        if entry.file_type()?.is_file() {
-            std::fs::File::open(entry.path())?.sync_all()?;
+impl Checkpoint {
+    /// Opens the checkpoint in `dir` (or its `.old` copy, see [`latest`]) and checks
+    /// that its format version is this build's and that `algo` wrote it.
+    pub fn open(dir: &Path, algo: &str) -> Result<Self, RlError> {
+        let dir = latest(dir);
+        let text = read_bounded(&dir, ENVELOPE_FILE, MAX_SMALL_BYTES)?;
+        #[derive(Deserialize)]
+        struct Version {
+            version: u32,
+        }
+        let corrupt = |e: serde_json::Error| err(&dir, format!("{ENVELOPE_FILE} is corrupt: {e}"));
+        let Version { version } = serde_json::from_slice(&text).map_err(corrupt)?;
+        if version != FORMAT_VERSION {
+            return Err(err(&dir, format!("format version {version} (this build reads {FORMAT_VERSION})")));
+        }
+        let envelope: Envelope = serde_json::from_slice(&text).map_err(corrupt)?;
+        if envelope.algo != algo {
+            return Err(err(&dir, format!("written by `{}`, this run is `{algo}`", envelope.algo)));
+        }
+        Ok(Self { dir, envelope })
+    }
+
+    /// The folder read (the given one, or its `.old` copy).
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// The envelope.
+    pub fn envelope(&self) -> &Envelope {
+        &self.envelope
+    }
+
+    /// Refuses a checkpoint written for other observation or action widths.
+    pub fn check_widths(&self, obs_dim: usize, act_dim: usize) -> Result<(), RlError> {
+        let e = &self.envelope;
+        if (e.obs_dim, e.act_dim) == (obs_dim, act_dim) {
+            return Ok(());
+        }
+        Err(err(
+            &self.dir,
+            format!("written for obs/action widths {}/{}, the env has {obs_dim}/{act_dim}", e.obs_dim, e.act_dim),
+        ))
+    }
+
+    /// Reads the payload `name`, of at most `max_bytes` bytes, and checks its length
+    /// and hash against the envelope.
+    pub fn read(&self, name: &str, max_bytes: u64) -> Result<Vec<u8>, RlError> {
+        let Some(p) = self.envelope.files.iter().find(|p| p.name == name) else {
+            return Err(err(&self.dir, format!("the envelope lists no `{name}`")));
+        };
+        let bytes = read_bounded(&self.dir, name, max_bytes)?;
+        if bytes.len() as u64 != p.bytes || airis_validate::fnv1a_hex(&bytes) != p.fnv {
+            return Err(err(&self.dir, format!("{name}: checksum mismatch: the checkpoint is corrupt or truncated")));
+        }
+        Ok(bytes)
+    }
+
+    /// Reads the config, with serde's defaults for the fields it lacks; when `expect`
+    /// is given, the stored config must equal it.
+    pub fn config<C: DeserializeOwned + PartialEq>(&self, expect: Option<&C>) -> Result<C, RlError> {
+        let bytes = self.read(CONFIG_FILE, MAX_SMALL_BYTES)?;
+        let cfg: C = serde_json::from_slice(&bytes).map_err(|e| err(&self.dir, format!("{CONFIG_FILE}: {e}")))?;
+        match expect {
+            Some(c) if c != &cfg => Err(err(&self.dir, "the checkpoint was written by another config")),
+            _ => Ok(cfg),
         }
     }
-    airis_validate::sync_dir(dir)
+
+    /// Reads the trainer state.
+    pub fn extra<T: DeserializeOwned>(&self) -> Result<T, RlError> {
+        let bytes = self.read(EXTRA_FILE, MAX_STATE_BYTES)?;
+        serde_json::from_slice(&bytes).map_err(|e| err(&self.dir, format!("trainer state: {e}")))
+    }
 }
 
 /// Reads `dir/name` whole, if it is a regular file (not a link, a device or a pipe) of
@@ -166,74 +274,48 @@ pub(crate) fn get_u64(bytes: &[u8], pos: &mut usize) -> Option<u64> {
     Some(u64::from_le_bytes(b.try_into().ok()?))
 }
 
+/// The algorithm tag of PPO's checkpoints.
+pub const PPO_TAG: &str = "ppo";
+
 /// Saves `learner` and the caller's `extra` state to `dir`, atomically.
 pub fn save(
     dir: impl AsRef<Path>,
     learner: &PpoLearner,
     obs_dim: usize,
     act_dim: usize,
-    extra: serde_json::Value,
+    extra: &impl Serialize,
 ) -> Result<(), RlError> {
     let dir = dir.as_ref();
-    write_atomic(dir, |tmp| {
-        learner.model.clone().save_file(tmp.join("model.bpk")).map_err(|e| err(tmp, format!("model: {e:?}")))?;
-        learner.optim.save(tmp.join("optim.bpk")).map_err(|e| err(tmp, format!("optimiser: {e:?}")))?;
-        let model = std::fs::read(tmp.join("model.bpk")).map_err(|e| err(tmp, e.to_string()))?;
-        let optim = std::fs::read(tmp.join("optim.bpk")).map_err(|e| err(tmp, e.to_string()))?;
-        let cfg_json = serde_json::to_string(&learner.cfg).map_err(|e| err(tmp, e.to_string()))?;
-        let extra_json = serde_json::to_string(&extra).map_err(|e| err(tmp, e.to_string()))?;
-        let state = CheckpointState {
-            version: FORMAT_VERSION,
-            config: learner.cfg.clone(),
-            obs_dim,
-            act_dim,
-            checksum: checksum(&model, &optim, &cfg_json, &extra_json),
-            extra,
-        };
-        let text = serde_json::to_string(&state).map_err(|e| err(tmp, e.to_string()))?;
-        std::fs::write(tmp.join("state.json"), text).map_err(|e| err(tmp, e.to_string()))
-    })
+    let model = learner.model.clone().into_record().into_bytes().map_err(|e| err(dir, format!("model: {e:?}")))?;
+    let optim = learner.optim.into_bytes().map_err(|e| err(dir, format!("optimiser: {e:?}")))?;
+    let payloads: [(&str, &[u8]); 2] = [("model.bpk", &model), ("optim.bpk", &optim)];
+    write(dir, PPO_TAG, (obs_dim, act_dim), &learner.cfg, extra, &payloads)
 }
 
-/// The checkpoint to read for `dir`: `dir` itself, or `<dir>.old` when `dir` has
-/// no `state.json` and the old copy has (a save cut between its two renames).
-pub fn latest(dir: &Path) -> PathBuf {
-    let old = PathBuf::from(format!("{}.old", dir.display()));
-    if !dir.join("state.json").exists() && old.join("state.json").exists() { old } else { dir.to_path_buf() }
-}
-
-/// Loads a checkpoint, verifying version and checksum; when `expect` is given the
-/// stored config must equal it. Returns the learner and the state.
-pub fn load(dir: impl AsRef<Path>, expect: Option<&PpoConfig>) -> Result<(PpoLearner, CheckpointState), RlError> {
-    let dir = dir.as_ref();
-    let text = read_bounded(dir, "state.json", MAX_STATE_BYTES)?;
-    let state: CheckpointState =
-        serde_json::from_slice(&text).map_err(|e| err(dir, format!("state.json is corrupt: {e}")))?;
-    if state.version != FORMAT_VERSION {
-        return Err(err(dir, format!("format version {} (this build reads {FORMAT_VERSION})", state.version)));
-    }
-    if let Some(c) = expect
-        && c != &state.config
-    {
-        return Err(err(dir, "the checkpoint was written by another config"));
-    }
-    let mut learner = PpoLearner::new(state.config.clone(), state.obs_dim, state.act_dim)?;
+/// Loads a PPO checkpoint, verifying its envelope and every payload; when `expect` is
+/// given the stored config must equal it. Returns the learner and the opened
+/// checkpoint, whose [`Checkpoint::extra`] reads the caller's state.
+pub fn load(dir: impl AsRef<Path>, expect: Option<&PpoConfig>) -> Result<(PpoLearner, Checkpoint), RlError> {
+    let ck = Checkpoint::open(dir.as_ref(), PPO_TAG)?;
+    let dir = ck.dir().to_path_buf();
+    let cfg: PpoConfig = ck.config(expect)?;
+    let (obs_dim, act_dim) = (ck.envelope().obs_dim, ck.envelope().act_dim);
+    let mut learner = PpoLearner::new(cfg.clone(), obs_dim, act_dim)?;
     // burnpack stores each float once (4 bytes), Adam two moments per float; the
     // allowance covers the headers and names.
     let floats = learner.model.num_params() as u64;
-    let model_bytes = read_bounded(dir, "model.bpk", (1 << 20) + 8 * floats)?;
-    let optim_bytes = read_bounded(dir, "optim.bpk", (1 << 20) + 16 * floats)?;
-    let cfg_json = serde_json::to_string(&state.config).map_err(|e| err(dir, e.to_string()))?;
-    let extra_json = serde_json::to_string(&state.extra).map_err(|e| err(dir, e.to_string()))?;
-    if checksum(&model_bytes, &optim_bytes, &cfg_json, &extra_json) != state.checksum {
-        return Err(err(dir, "checksum mismatch: the checkpoint is corrupt or truncated"));
-    }
+    let model_bytes = ck.read("model.bpk", (1 << 20) + 8 * floats)?;
+    let optim_bytes = ck.read("optim.bpk", (1 << 20) + 16 * floats)?;
+    let record = burn::store::ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(model_bytes))
+        .map_err(|e| err(&dir, format!("model.bpk: {e:?}")))?;
     let model: ActorCritic = learner.model.clone();
-    learner.model = model.try_load_file(dir.join("model.bpk")).map_err(|e| err(dir, format!("model.bpk: {e:?}")))?;
+    learner.model = model.try_load_record(record).map_err(|e| err(&dir, format!("model.bpk: {e:?}")))?;
     if let Some(i) = crate::nn::params::flatten(&learner.model).iter().position(|t| !all_finite(t)) {
-        return Err(err(dir, format!("model.bpk: parameter tensor {i} holds a non-finite value")));
+        return Err(err(&dir, format!("model.bpk: parameter tensor {i} holds a non-finite value")));
     }
-    let optim = PpoLearner::make_optim(&state.config);
-    learner.optim = optim.load(dir.join("optim.bpk")).map_err(|e| err(dir, format!("optim.bpk: {e:?}")))?;
-    Ok((learner, state))
+    let optim = PpoLearner::make_optim(&cfg);
+    learner.optim = optim
+        .from_bytes(burn::tensor::Bytes::from_bytes_vec(optim_bytes))
+        .map_err(|e| err(&dir, format!("optim.bpk: {e:?}")))?;
+    Ok((learner, ck))
 }

@@ -449,12 +449,7 @@ impl<E: Snapshot> Trainer<E> {
             venv: self.venv.snapshot(),
             user,
         };
-        let dir = dir.as_ref();
-        let extra = serde_json::to_value(&state).map_err(|e| RlError::Checkpoint {
-            path: dir.display().to_string(),
-            reason: format!("trainer state: {e}"),
-        })?;
-        crate::checkpoint::save(dir, &self.learner, self.ro.obs_dim, self.ro.act_dim, extra)
+        crate::checkpoint::save(dir, &self.learner, self.ro.obs_dim, self.ro.act_dim, &state)
     }
 
     /// Rebuilds a trainer from `envs` and `cfg` (the run's own) and loads the
@@ -464,17 +459,10 @@ impl<E: Snapshot> Trainer<E> {
     /// run would have: the same episodes, updates and final model.
     pub fn resume(envs: Vec<E>, cfg: PpoConfig, dir: impl AsRef<Path>) -> Result<(Self, serde_json::Value), RlError> {
         let mut t = Self::new(envs, cfg)?;
-        let dir = crate::checkpoint::latest(dir.as_ref());
-        let (learner, ck) = crate::checkpoint::load(&dir, Some(&t.learner.cfg))?;
-        let bad = |reason: String| RlError::Checkpoint { path: dir.display().to_string(), reason };
-        if (ck.obs_dim, ck.act_dim) != (t.ro.obs_dim, t.ro.act_dim) {
-            return Err(bad(format!(
-                "written for obs/action widths {}/{}, the env has {}/{}",
-                ck.obs_dim, ck.act_dim, t.ro.obs_dim, t.ro.act_dim
-            )));
-        }
-        let s: TrainerState<E::State> =
-            serde_json::from_value(ck.extra).map_err(|e| bad(format!("trainer state: {e}")))?;
+        let (learner, ck) = crate::checkpoint::load(dir.as_ref(), Some(&t.learner.cfg))?;
+        ck.check_widths(t.ro.obs_dim, t.ro.act_dim)?;
+        let bad = |reason: String| RlError::Checkpoint { path: ck.dir().display().to_string(), reason };
+        let s: TrainerState<E::State> = ck.extra()?;
         t.check_state(&s).map_err(bad)?;
         t.venv.restore(&s.venv)?;
         if let (Some(necsa), Some(ns)) = (&mut t.necsa, &s.necsa) {

@@ -94,9 +94,9 @@ fn save_load_and_continue_yields_the_same_next_update() {
     let orders: Vec<Vec<usize>> = (0..2).map(|e| (0..128).map(|i| (i * 37 + e * 11) % 128).collect()).collect();
     learner.update(&ro, 1e-3, &orders, 0).unwrap();
     let dir = std::env::temp_dir().join(format!("airis-rl-ckpt-{}", std::process::id()));
-    checkpoint::save(&dir, &learner, 3, 1, serde_json::json!({"note": "test"})).unwrap();
-    let (mut loaded, state) = checkpoint::load(&dir, Some(&cfg)).unwrap();
-    assert_eq!(state.extra["note"], "test");
+    checkpoint::save(&dir, &learner, 3, 1, &serde_json::json!({"note": "test"})).unwrap();
+    let (mut loaded, ck) = checkpoint::load(&dir, Some(&cfg)).unwrap();
+    assert_eq!(ck.extra::<serde_json::Value>().unwrap()["note"], "test");
     let a = learner.update(&ro, 1e-3, &orders, 1).unwrap();
     let b = loaded.update(&ro, 1e-3, &orders, 1).unwrap();
     assert_eq!(a, b, "the next update differs after a save and load");

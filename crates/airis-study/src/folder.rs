@@ -65,17 +65,12 @@ struct Identity {
     buildings_fnv: Option<String>,
 }
 
-/// FNV-1a 64 of `bytes`.
-pub(crate) fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ *b as u64).wrapping_mul(0x100_0000_01b3))
-}
-
 /// The digest of `spec`'s buildings file (FNV-1a 64 of its bytes, as 16 hex digits),
 /// `None` when its scenario draws its buildings.
 fn buildings_digest(spec: &RunSpec) -> Result<Option<String>, StudyError> {
     let Some(path) = &spec.scenario.buildings_file else { return Ok(None) };
     let bytes = airis_validate::read_input_file(path).map_err(|e| file_err(path, e))?;
-    Ok(Some(format!("{:016x}", fnv1a(bytes.as_bytes()))))
+    Ok(Some(airis_validate::fnv1a_hex(bytes.as_bytes())))
 }
 
 /// `v` as pretty JSON, or an error naming `path` (never an empty file in its place).
@@ -130,26 +125,10 @@ fn json(v: &impl Serialize) -> serde_json::Value {
     serde_json::to_value(v).unwrap_or(serde_json::Value::Null)
 }
 
-/// Writes `text` to `path` atomically: a temporary file in the same folder, then a
-/// rename. Whatever stood at the temporary path (a file, or a link planted there) is
-/// removed first, and the file is created new (`O_EXCL`), so the write never follows a
-/// link out of the folder. The file is synced to the disk before the rename and the
-/// folder after it, so that after a power loss `path` holds the old text or the new,
-/// whole (docs/architecture.md, "Crash consistency").
+/// Writes `text` to `path` atomically ([`airis_validate::write_file_atomic`]: after a
+/// crash `path` holds the old text or the new, whole), or an error naming the path.
 pub(crate) fn write_atomic(path: &Path, text: &str) -> Result<(), StudyError> {
-    let tmp = path.with_extension("tmp-write");
-    if std::fs::symlink_metadata(&tmp).is_ok() {
-        std::fs::remove_file(&tmp).map_err(|e| file_err(&tmp, e))?;
-    }
-    let mut f = std::fs::OpenOptions::new().write(true).create_new(true).open(&tmp).map_err(|e| file_err(&tmp, e))?;
-    std::io::Write::write_all(&mut f, text.as_bytes()).map_err(|e| file_err(&tmp, e))?;
-    f.sync_all().map_err(|e| file_err(&tmp, e))?;
-    drop(f);
-    std::fs::rename(&tmp, path).map_err(|e| file_err(path, e))?;
-    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-        airis_validate::sync_dir(parent).map_err(|e| file_err(parent, e))?;
-    }
-    Ok(())
+    airis_validate::write_file_atomic(path, text.as_bytes()).map_err(|e| file_err(path, e))
 }
 
 /// Compares the identity stored in `dir/run.json` with `spec`, without locking or

@@ -138,7 +138,7 @@ struct CsvMark {
     eval_bytes: Option<u64>,
 }
 
-use crate::folder::fnv1a;
+use airis_validate::fnv1a;
 
 /// The mark of `episodes.csv` as it is now, holding `rows` rows, and of `eval.csv`.
 fn csv_mark(path: &Path, eval: &Path, rows: usize, wall_s: f64) -> Result<CsvMark, StudyError> {

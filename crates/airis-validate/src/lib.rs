@@ -9,6 +9,12 @@
 //! assert_eq!(e.to_string(), "invalid `mass_kg` = NaN: must be finite and > 0");
 //! ```
 
+mod atomic;
+mod hash;
+
+pub use atomic::{latest_dir, sync_dir, write_dir_atomic, write_file_atomic};
+pub use hash::{FNV_OFFSET, fnv1a, fnv1a_from, fnv1a_hex};
+
 /// A value that failed a check.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Invalid<'a> {
@@ -124,19 +130,4 @@ pub fn clip(s: &str) -> String {
         None => s.to_string(),
         Some((cut, _)) => format!("{}... ({} more characters)", &s[..cut], s[cut..].chars().count()),
     }
-}
-
-/// Flushes a folder's entries (a rename into it, a new file) to the disk, so that an
-/// atomic write's rename survives a power loss; a no-op where the platform cannot open
-/// a folder (Windows).
-///
-/// ```
-/// airis_validate::sync_dir(&std::env::temp_dir()).unwrap();
-/// ```
-pub fn sync_dir(dir: &std::path::Path) -> std::io::Result<()> {
-    #[cfg(unix)]
-    std::fs::File::open(dir)?.sync_all()?;
-    #[cfg(not(unix))]
-    let _ = dir;
-    Ok(())
 }

@@ -2,9 +2,7 @@
 //! buffer, one gradient step per env step, the log and exact checkpoints.
 
 use super::{AlgoState, Devices, OffPolicyAgent, OffPolicyAlgorithm, OffPolicyConfig, rescale};
-use crate::checkpoint::{
-    MAX_STATE_BYTES, all_finite, checksum_parts, err, get_f32s, get_u64, put_f32s, read_bounded, write_atomic,
-};
+use crate::checkpoint::{Checkpoint, all_finite, err, get_f32s, get_u64, put_f32s};
 use crate::error::{RlError, cfg_err};
 use crate::learner::{Learner, Policy};
 use crate::log::{Callback, Control, EpisodeLog, TrainLog};
@@ -17,10 +15,6 @@ use std::path::Path;
 
 /// The largest replay buffer a learner allocates, in bytes (32 GiB).
 pub const MAX_BUFFER_BYTES: usize = 32 << 30;
-
-/// The off-policy checkpoint format version (2: the hand-written networks, whose
-/// runs continue differently from version 1's burn networks in the last bits).
-pub const OFFPOLICY_FORMAT_VERSION: u32 = 2;
 
 /// The off-policy learner `A` and its training loop over one env (a [`VecEnv`] of one
 /// copy, so that auto-reset, episode statistics and snapshots are the PPO trainer's).
@@ -61,19 +55,6 @@ struct LoopState<S> {
     log: TrainLog,
     algo: serde_json::Value,
     user: serde_json::Value,
-}
-
-/// The JSON file of an off-policy checkpoint.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-struct OffPolicyCheckpoint {
-    version: u32,
-    algo: String,
-    config: OffPolicyConfig,
-    obs_dim: usize,
-    act_dim: usize,
-    extra: serde_json::Value,
-    /// FNV-1a 64 over `nets.bin`, `buffer.bin` and the JSON of the config and extra.
-    checksum: u64,
 }
 
 impl<E: Env, A: OffPolicyAlgorithm> OffPolicy<E, A> {
@@ -224,9 +205,9 @@ impl<E: Snapshot, A: OffPolicyAlgorithm> OffPolicy<E, A> {
     /// Saves the whole learner to the checkpoint directory `dir`, atomically:
     /// - `nets.bin`: every network (online and target), as flat `f32` arrays;
     /// - `buffer.bin`: the replay buffer ([`ReplayBuffer::to_bytes`]);
-    /// - `state.json`: version, algorithm, config, widths, the optimisers' moments,
-    ///   alpha and the noise state, the counters, the RNG, the env snapshot, the log,
-    ///   the caller's `user` data, and an FNV-1a 64 checksum over all of it.
+    /// - `extra.json`: the optimisers' moments, alpha and the noise state, the
+    ///   counters, the RNG, the env snapshot, the log and the caller's `user` data;
+    /// - the envelope and the config ([`crate::checkpoint`]).
     pub fn save_checkpoint(&self, dir: impl AsRef<Path>, user: serde_json::Value) -> Result<(), RlError> {
         let dir = dir.as_ref();
         let AlgoState { tensors, state } = self.algo.save().map_err(|e| err(dir, format!("state: {e}")))?;
@@ -246,27 +227,9 @@ impl<E: Snapshot, A: OffPolicyAlgorithm> OffPolicy<E, A> {
             algo: state,
             user,
         };
-        let ser = |e: serde_json::Error| err(dir, format!("state: {e}"));
-        let extra = serde_json::to_value(&extra).map_err(ser)?;
-        let cfg_json = serde_json::to_string(&self.cfg).map_err(ser)?;
-        let extra_json = serde_json::to_string(&extra).map_err(ser)?;
-        let ck = OffPolicyCheckpoint {
-            version: OFFPOLICY_FORMAT_VERSION,
-            algo: A::NAME.into(),
-            config: self.cfg.clone(),
-            obs_dim: self.venv.observation_space().dim(),
-            act_dim: self.venv.action_space().dim(),
-            checksum: checksum_parts(&[&nets, &buffer, cfg_json.as_bytes(), extra_json.as_bytes()]),
-            extra,
-        };
-        let text = serde_json::to_string(&ck).map_err(ser)?;
-        write_atomic(dir, |tmp| {
-            for (name, bytes) in [("nets.bin", &nets[..]), ("buffer.bin", &buffer[..]), ("state.json", text.as_bytes())]
-            {
-                std::fs::write(tmp.join(name), bytes).map_err(|e| err(tmp, format!("{name}: {e}")))?;
-            }
-            Ok(())
-        })
+        let widths = (self.venv.observation_space().dim(), self.venv.action_space().dim());
+        let payloads: [(&str, &[u8]); 2] = [("nets.bin", &nets), ("buffer.bin", &buffer)];
+        crate::checkpoint::write(dir, A::NAME, widths, &self.cfg, &extra, &payloads)
     }
 
     /// Rebuilds the learner from `env` and `cfg` (the run's own) and loads the
@@ -274,38 +237,16 @@ impl<E: Snapshot, A: OffPolicyAlgorithm> OffPolicy<E, A> {
     /// Training then continues exactly as the saved run would have.
     pub fn resume(env: E, cfg: OffPolicyConfig, dir: impl AsRef<Path>) -> Result<(Self, serde_json::Value), RlError> {
         let mut t = Self::new(env, cfg)?;
-        let dir = crate::checkpoint::latest(dir.as_ref());
-        let bad = |reason: String| err(&dir, reason);
-        let text = read_bounded(&dir, "state.json", MAX_STATE_BYTES)?;
-        let ck: OffPolicyCheckpoint =
-            serde_json::from_slice(&text).map_err(|e| bad(format!("state.json is corrupt: {e}")))?;
-        if ck.version != OFFPOLICY_FORMAT_VERSION {
-            return Err(bad(format!("format version {} (this build reads {OFFPOLICY_FORMAT_VERSION})", ck.version)));
-        }
-        if ck.algo != A::NAME {
-            return Err(bad(format!("written by `{}`, this run is `{}`", ck.algo, A::NAME)));
-        }
-        if ck.config != t.cfg {
-            return Err(bad("the checkpoint was written by another config".into()));
-        }
+        let ck = Checkpoint::open(dir.as_ref(), A::NAME)?;
+        let bad = |reason: String| err(ck.dir(), reason);
+        ck.config(Some(&t.cfg))?;
+        ck.check_widths(t.venv.observation_space().dim(), t.venv.action_space().dim())?;
         // The files can be no larger than this run's own networks and buffer make them.
         let own = t.algo.save().map_err(|e| bad(format!("state: {e}")))?;
         let nets_max = 8 + own.tensors.iter().map(|v| 8 + 4 * v.len() as u64).sum::<u64>();
-        let nets = read_bounded(&dir, "nets.bin", nets_max)?;
-        let buffer = read_bounded(&dir, "buffer.bin", t.buffer.max_bytes())?;
-        let cfg_json = serde_json::to_string(&ck.config).map_err(|e| bad(e.to_string()))?;
-        let extra_json = serde_json::to_string(&ck.extra).map_err(|e| bad(e.to_string()))?;
-        if checksum_parts(&[&nets, &buffer, cfg_json.as_bytes(), extra_json.as_bytes()]) != ck.checksum {
-            return Err(bad("checksum mismatch: the checkpoint is corrupt or truncated".into()));
-        }
-        let (od, ad) = (t.venv.observation_space().dim(), t.venv.action_space().dim());
-        if (ck.obs_dim, ck.act_dim) != (od, ad) {
-            return Err(bad(format!(
-                "written for obs/action widths {}/{}, the env has {od}/{ad}",
-                ck.obs_dim, ck.act_dim
-            )));
-        }
-        let s: LoopState<E::State> = serde_json::from_value(ck.extra).map_err(|e| bad(format!("state: {e}")))?;
+        let nets = ck.read("nets.bin", nets_max)?;
+        let buffer = ck.read("buffer.bin", t.buffer.max_bytes())?;
+        let s: LoopState<E::State> = ck.extra()?;
         check_counters(&t.cfg, &s).map_err(bad)?;
         let mut pos = 0;
         let n = get_u64(&nets, &mut pos).ok_or_else(|| bad("nets.bin ends early".into()))? as usize;
