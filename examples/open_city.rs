@@ -13,7 +13,7 @@
 //! Gaussian, `--variant FILE` any PPO-family variant.
 
 use airis::env::{UavIrsConfig, UavIrsEnv};
-use airis::rl::policy::Squash;
+use airis::rl::ppo::policy::Squash;
 use airis::rl::{EpisodeLog, NoCallback, Trainer};
 use airis::study::Variant;
 use clap::Parser;

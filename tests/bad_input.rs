@@ -5,7 +5,8 @@ use airis::channel::{ChannelConfig, ChannelModel, PhaseShifts};
 use airis::energy::{PropulsionConfig, PropulsionModel};
 use airis::env::{Env, Pendulum, Snapshot, UavIrsConfig, UavIrsEnv};
 use airis::geom::{Building, City, CityConfig, Point3};
-use airis::rl::{NecsaConfig, OffPolicyConfig, PpoConfig, Trainer, checkpoint};
+use airis::rl::ppo::checkpoint;
+use airis::rl::{NecsaConfig, OffPolicyConfig, PpoConfig, Trainer};
 use airis::study::{Variant, parse_shard};
 
 /// `(name, what the message must contain, the case)`; a case returns the error
@@ -560,7 +561,7 @@ fn cases() -> Vec<Case> {
             "rnn_hidden",
             Box::new(|| {
                 let cfg = PpoConfig {
-                    actor: airis::rl::policy::ActorKind::Lstm,
+                    actor: airis::rl::ppo::policy::ActorKind::Lstm,
                     rnn_hidden: 65536,
                     seq_len: 8,
                     ..tiny_pendulum_ppo()
@@ -582,7 +583,7 @@ fn cases() -> Vec<Case> {
             "n_steps",
             Box::new(|| {
                 let cfg = PpoConfig { n_envs: 4096, n_steps: 20_000, minibatch_size: 4096, ..PpoConfig::default() };
-                err(airis::rl::memory::ppo(&cfg, 5, 103))
+                err(cfg.memory_estimate(5, 103))
             }),
         ),
         (

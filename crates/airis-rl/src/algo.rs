@@ -12,7 +12,7 @@ use crate::error::RlError;
 use crate::learner::Learner;
 use crate::offpolicy::{Ddpg, OffPolicy, OffPolicyAlgorithm, OffPolicyConfig, Sac, Td3};
 use crate::ppo::PpoConfig;
-use crate::train::Trainer;
+use crate::ppo::trainer::Trainer;
 use airis_env::Snapshot;
 use serde::{Deserialize, Serialize};
 use std::path::Path;

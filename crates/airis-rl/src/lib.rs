@@ -13,35 +13,26 @@
 //! println!("{} episodes, eval mean {}", log.episodes.len(), returns.iter().sum::<f64>() / 10.0);
 //! ```
 
-pub mod agent;
 pub mod algo;
+pub mod buffer;
 pub mod checkpoint;
 pub mod device;
 pub mod error;
-pub mod gae;
 pub mod learner;
 pub mod log;
 pub mod memory;
-pub mod necsa;
 pub mod nn;
-pub mod normalize;
 pub mod offpolicy;
 pub mod optim;
-pub mod policy;
 pub mod ppo;
-pub mod replay;
-pub mod rollout;
 pub mod tensor;
-pub mod train;
 
-pub use agent::Agent;
 pub use algo::AlgoConfig;
 pub use device::BackendKind;
 pub use error::RlError;
 pub use learner::{Learner, Policy, evaluate};
 pub use log::{Callback, Control, EpisodeLog, NoCallback, TrainLog};
-pub use necsa::{Necsa, NecsaConfig};
 pub use offpolicy::{Ddpg, NoiseKind, OffPolicy, OffPolicyAgent, OffPolicyAlgorithm, OffPolicyConfig, Sac, Td3};
-pub use policy::{ActorCritic, ActorKind, Squash};
-pub use ppo::{PpoConfig, PpoLearner, UpdateStats};
-pub use train::{Trainer, train};
+pub use ppo::{
+    ActorCritic, ActorKind, Agent, Necsa, NecsaConfig, PpoConfig, PpoLearner, Squash, Trainer, UpdateStats, train,
+};

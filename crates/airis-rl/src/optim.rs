@@ -291,3 +291,49 @@ impl ScalarAdam {
         *x -= lr * mh / (vh.sqrt() + 1e-8);
     }
 }
+
+/// Collects every gradient of a module, flattened, for one global norm.
+struct GradNormVisitor<'a> {
+    grads: &'a GradientsParams,
+    flat: Vec<Tensor<1>>,
+}
+
+impl ModuleVisitor for GradNormVisitor<'_> {
+    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+        if let Some(g) = self.grads.get::<D>(param.id) {
+            let n = g.shape().num_elements();
+            self.flat.push(g.reshape([n]));
+        }
+    }
+}
+
+/// Scales every gradient of a module by a factor.
+struct GradScaleVisitor<'a> {
+    grads: &'a mut GradientsParams,
+    factor: f64,
+}
+
+impl ModuleVisitor for GradScaleVisitor<'_> {
+    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+        if let Some(g) = self.grads.remove::<D>(param.id) {
+            self.grads.register(param.id, g.mul_scalar(self.factor));
+        }
+    }
+}
+
+/// Clips the global norm of `grads` to `max_norm`; returns the norm before clipping.
+pub fn clip_global_grad_norm<M: Module>(module: &M, grads: &mut GradientsParams, max_norm: f64) -> f64 {
+    let mut v = GradNormVisitor { grads, flat: Vec::new() };
+    module.visit(&mut v);
+    // One concatenation and one reduction: burn's fixed cost per op dominates here.
+    let norm = if v.flat.is_empty() {
+        0.0
+    } else {
+        (Tensor::cat(v.flat, 0).square().sum().into_scalar::<f32>() as f64).sqrt()
+    };
+    if norm > max_norm {
+        let mut s = GradScaleVisitor { grads, factor: max_norm / (norm + 1e-6) };
+        module.visit(&mut s);
+    }
+    norm
+}

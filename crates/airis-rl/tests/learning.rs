@@ -2,8 +2,8 @@
 //! short budgets, and `examples/ppo_pendulum.rs` runs the full ones.
 
 use airis_env::Pendulum;
-use airis_rl::checkpoint;
-use airis_rl::rollout::Rollout;
+use airis_rl::ppo::checkpoint;
+use airis_rl::ppo::rollout::Rollout;
 use airis_rl::{ActorKind, NoCallback, PpoConfig, Trainer};
 
 fn random_return(episodes: usize) -> f64 {

@@ -3,10 +3,10 @@
 #![allow(clippy::needless_range_loop)] // index loops read like the formulas here
 
 use airis_env::Pendulum;
+use airis_rl::buffer::replay::{Batch, ReplayBuffer};
 use airis_rl::nn::ReluMlp;
 use airis_rl::offpolicy::td3::td3_target_actions;
 use airis_rl::offpolicy::{polyak, tanh_gaussian_log_prob, tanh_gaussian_log_prob_scalar};
-use airis_rl::replay::{Batch, ReplayBuffer};
 use airis_rl::tensor::{tensor2, to_vec};
 use airis_rl::{AlgoConfig, NoCallback, OffPolicyConfig, evaluate};
 use burn::module::{Module, ModuleVisitor, Param};

@@ -3,11 +3,11 @@
 
 #![allow(clippy::needless_range_loop)] // index loops read like the formulas here
 
-use airis_rl::gae::gae;
-use airis_rl::necsa::{Necsa, NecsaConfig};
 use airis_rl::nn::{LstmCell, MogrifierLstm, RnnState};
-use airis_rl::policy::{gaussian_entropy, gaussian_log_prob, gaussian_log_prob_scalar};
-use airis_rl::ppo::clipped_surrogate;
+use airis_rl::nn::{gaussian_entropy, gaussian_log_prob, gaussian_log_prob_scalar};
+use airis_rl::ppo::gae::gae;
+use airis_rl::ppo::loss::clipped_surrogate;
+use airis_rl::ppo::necsa::{Necsa, NecsaConfig};
 use airis_rl::tensor::{tensor2, to_vec};
 use burn::tensor::Device;
 

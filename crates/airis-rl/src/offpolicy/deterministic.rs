@@ -11,9 +11,9 @@
 
 use super::nets::{DenseCritics, Net, tanh};
 use super::{AlgoState, Devices, ExplorationNoise, OffPolicyConfig};
+use crate::buffer::replay::Batch;
 use crate::error::RlError;
 use crate::optim::SliceAdam;
-use crate::replay::Batch;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 

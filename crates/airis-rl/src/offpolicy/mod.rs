@@ -5,7 +5,7 @@
 //!
 //! Implementation details:
 //! 1. Shared (all three, as CleanRL and SB3): one env, a preallocated
-//!    [`ReplayBuffer`](crate::replay::ReplayBuffer), `learning_starts` uniform-random warm-up steps, one gradient
+//!    [`ReplayBuffer`](crate::buffer::replay::ReplayBuffer), `learning_starts` uniform-random warm-up steps, one gradient
 //!    step per env step, target networks updated by Polyak averaging
 //!    `theta' <- tau theta + (1 - tau) theta'`, Adam with epsilon 1e-8. Both run
 //!    fused, one pass per parameter ([`crate::optim`]). Actions are
@@ -41,12 +41,13 @@
 //! ([`OffPolicy`], in `trainer.rs`); each algorithm is one file implementing
 //! [`OffPolicyAlgorithm`]: [`ddpg`], [`td3`], [`sac`].
 
+use crate::buffer::replay::Batch;
 use crate::device::BackendKind;
 use crate::error::{RlError, cfg_err};
 use crate::learner::Policy;
+use crate::memory::Estimate;
+use crate::nn::LN_2PI;
 use crate::nn::{ReluMlp, RnnState};
-use crate::policy::LN_2PI;
-use crate::replay::Batch;
 use crate::tensor::{tensor2, to_vec};
 use airis_env::BoxSpace;
 use airis_validate::{at_least_one, finite, fraction, non_negative, positive, unit_interval};
@@ -144,6 +145,29 @@ impl Default for OffPolicyConfig {
 }
 
 impl OffPolicyConfig {
+    /// The estimate for an off-policy learner (SAC, TD3, DDPG: an actor, two critics and
+    /// their targets) on an env of `obs_dim` observations and `act_dim` actions, or an
+    /// error naming the fields when it passes [`crate::memory::MAX_MEMORY_BYTES`].
+    ///
+    /// ```
+    /// use airis_rl::OffPolicyConfig;
+    /// assert!(OffPolicyConfig::pendulum().memory_estimate(3, 1).is_ok());
+    /// let big = OffPolicyConfig { hidden: vec![16384, 16384], batch_size: 100_000, ..OffPolicyConfig::pendulum() };
+    /// assert!(big.memory_estimate(108, 103).unwrap_err().to_string().contains("batch_size"));
+    /// ```
+    pub fn memory_estimate(&self, obs_dim: usize, act_dim: usize) -> Result<Estimate, RlError> {
+        let cfg = self;
+        let (od, ad) = (obs_dim as u64, act_dim as u64);
+        let actor = crate::memory::mlp_params(&crate::memory::widths(obs_dim, &cfg.hidden, 2 * act_dim));
+        let critic = crate::memory::mlp_params(&crate::memory::widths(obs_dim + act_dim, &cfg.hidden, 1));
+        let networks = actor.saturating_mul(2).saturating_add(critic.saturating_mul(4)).saturating_mul(4 * 4);
+        let cap = cfg.buffer_size.min(cfg.total_steps.max(1)) as u64;
+        let data = cap.saturating_mul(2 * od + ad + 2).saturating_mul(4);
+        let width: u64 = cfg.hidden.iter().map(|w| *w as u64).sum::<u64>() + od + 2 * ad;
+        let activations = (cfg.batch_size as u64).saturating_mul(width).saturating_mul(6 * 2 * 4);
+        Estimate { networks, data, activations }.check("hidden, batch_size, buffer_size")
+    }
+
     /// rl-zoo's Pendulum-v1 settings for TD3 and DDPG: those of
     /// [`OffPolicyConfig::pendulum`] with 400 x 300 networks.
     pub fn pendulum_td3() -> Self {
@@ -198,7 +222,7 @@ impl OffPolicyConfig {
         non_negative("exploration_noise", self.exploration_noise)?;
         non_negative("target_noise", self.target_noise)?;
         non_negative("noise_clip", self.noise_clip)?;
-        crate::ppo::check_hidden(&self.hidden)?;
+        crate::nn::limits::check_hidden(&self.hidden)?;
         for (f, v, max) in [
             ("buffer_size", self.buffer_size, 100_000_000),
             ("batch_size", self.batch_size, 1_000_000),
@@ -215,7 +239,7 @@ impl OffPolicyConfig {
 /// `log pi(tanh(u))` for `u ~ N(mean, exp(log_std))`, summed over actions:
 /// `log N(u) - sum 2 (ln 2 - u - softplus(-2 u))`. Shapes `[B, A] -> [B, 1]`.
 pub fn tanh_gaussian_log_prob(u: Tensor<2>, mean: Tensor<2>, log_std: Tensor<2>) -> Tensor<2> {
-    let base = crate::policy::gaussian_log_prob(u.clone(), mean, log_std);
+    let base = crate::nn::gaussian_log_prob(u.clone(), mean, log_std);
     let corr = (softplus(u.clone().mul_scalar(-2.0), 1.0) + u).neg().add_scalar(std::f64::consts::LN_2).mul_scalar(2.0);
     base - corr.sum_dim(1)
 }

@@ -25,11 +25,11 @@
 
 use super::nets::{DenseCritics, Net};
 use super::{AlgoState, Devices, OffPolicyAlgorithm, OffPolicyConfig, td_targets};
+use crate::buffer::replay::Batch;
 use crate::error::RlError;
+use crate::nn::LN_2PI;
 use crate::nn::ReluMlp;
 use crate::optim::{ScalarAdam, SliceAdam};
-use crate::policy::LN_2PI;
-use crate::replay::Batch;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};

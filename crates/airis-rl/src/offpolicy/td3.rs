@@ -12,9 +12,9 @@
 
 use super::deterministic::DeterministicActorCritic;
 use super::{AlgoState, Devices, OffPolicyAlgorithm, OffPolicyConfig, td_targets};
+use crate::buffer::replay::Batch;
 use crate::error::RlError;
 use crate::nn::ReluMlp;
-use crate::replay::Batch;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 

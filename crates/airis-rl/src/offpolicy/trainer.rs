@@ -2,11 +2,11 @@
 //! buffer, one gradient step per env step, the log and exact checkpoints.
 
 use super::{AlgoState, Devices, OffPolicyAgent, OffPolicyAlgorithm, OffPolicyConfig, rescale};
+use crate::buffer::replay::{Batch, ReplayBuffer};
 use crate::checkpoint::{Checkpoint, all_finite, err, get_f32s, get_u64, put_f32s};
 use crate::error::{RlError, cfg_err};
 use crate::learner::{Learner, Policy};
 use crate::log::{Callback, Control, EpisodeLog, TrainLog};
-use crate::replay::{Batch, ReplayBuffer};
 use airis_env::{Env, Snapshot, VecEnv, VecEnvState};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -72,7 +72,7 @@ impl<E: Env, A: OffPolicyAlgorithm> OffPolicy<E, A> {
                 format!("a buffer of at most {} GiB for these widths ({bytes} bytes asked)", MAX_BUFFER_BYTES >> 30),
             ));
         }
-        crate::memory::offpolicy(&cfg, od, ad)?;
+        cfg.memory_estimate(od, ad)?;
         let dev = Devices { train: cfg.backend.train_device()?, inner: cfg.backend.device()? };
         let algo = A::new(&cfg, od, ad, &mut ChaCha8Rng::seed_from_u64(cfg.seed), &dev);
         let obs = venv.reset(cfg.seed).to_vec();

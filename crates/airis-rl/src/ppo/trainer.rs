@@ -12,16 +12,16 @@
 //! [`Trainer::resume`] continues it bit for bit, so a killed run that resumes ends
 //! with the same episodes and the same final model as an uninterrupted one.
 
-use crate::agent::Agent;
 use crate::error::RlError;
 use crate::learner::{Learner, Policy};
 use crate::log::{Callback, Control, EpisodeLog, TrainLog};
-use crate::necsa::{Necsa, NecsaState};
 use crate::nn::RnnState;
-use crate::normalize::{ObsNormalizer, RewardScaler};
-use crate::policy::{ActorCritic, Squash};
+use crate::ppo::agent::Agent;
+use crate::ppo::necsa::{Necsa, NecsaState};
+use crate::ppo::normalize::{ObsNormalizer, RewardScaler};
+use crate::ppo::policy::{ActorCritic, Squash};
+use crate::ppo::rollout::Rollout;
 use crate::ppo::{PpoConfig, PpoLearner};
-use crate::rollout::Rollout;
 use crate::tensor::{tensor2, to_vec};
 use airis_env::{Env, Snapshot, VecEnv, VecEnvState};
 use burn::module::Module;
@@ -115,7 +115,7 @@ impl<E: Env> Trainer<E> {
         }
         let mut venv = VecEnv::new(envs)?;
         let (od, ad) = (venv.observation_space().dim(), venv.action_space().dim());
-        crate::memory::ppo(&cfg, od, ad)?;
+        cfg.memory_estimate(od, ad)?;
         let learner = PpoLearner::new(cfg.clone(), od, ad)?;
         let infer_device = cfg.backend.device()?;
         venv.reset(cfg.seed);
@@ -286,7 +286,7 @@ impl<E: Env> Trainer<E> {
         let (squash, space) = (self.learner.cfg.squash, self.venv.action_space());
         for e in 0..n {
             let r = e * ad..(e + 1) * ad;
-            self.ro.logp.push(crate::policy::gaussian_log_prob_scalar(
+            self.ro.logp.push(crate::nn::gaussian_log_prob_scalar(
                 &self.ro.actions[base * ad + r.start..base * ad + r.end],
                 &mean[r.clone()],
                 &log_std[r.clone()],
@@ -397,7 +397,7 @@ impl<E: Env> Trainer<E> {
         self.ro.advantages.resize(len, 0.0);
         self.ro.returns.resize(len, 0.0);
         let cfg = &self.learner.cfg;
-        crate::gae::gae(
+        crate::ppo::gae::gae(
             &self.ro.rewards,
             &self.ro.values,
             &self.ro.dones,
@@ -449,7 +449,7 @@ impl<E: Snapshot> Trainer<E> {
             venv: self.venv.snapshot(),
             user,
         };
-        crate::checkpoint::save(dir, &self.learner, self.ro.obs_dim, self.ro.act_dim, &state)
+        crate::ppo::checkpoint::save(dir, &self.learner, self.ro.obs_dim, self.ro.act_dim, &state)
     }
 
     /// Rebuilds a trainer from `envs` and `cfg` (the run's own) and loads the
@@ -459,7 +459,7 @@ impl<E: Snapshot> Trainer<E> {
     /// run would have: the same episodes, updates and final model.
     pub fn resume(envs: Vec<E>, cfg: PpoConfig, dir: impl AsRef<Path>) -> Result<(Self, serde_json::Value), RlError> {
         let mut t = Self::new(envs, cfg)?;
-        let (learner, ck) = crate::checkpoint::load(dir.as_ref(), Some(&t.learner.cfg))?;
+        let (learner, ck) = crate::ppo::checkpoint::load(dir.as_ref(), Some(&t.learner.cfg))?;
         ck.check_widths(t.ro.obs_dim, t.ro.act_dim)?;
         let bad = |reason: String| RlError::Checkpoint { path: ck.dir().display().to_string(), reason };
         let s: TrainerState<E::State> = ck.extra()?;

@@ -3,8 +3,8 @@
 
 use crate::learner::Policy;
 use crate::nn::RnnState;
-use crate::normalize::ObsNormalizer;
-use crate::policy::{ActorCritic, Squash};
+use crate::ppo::normalize::ObsNormalizer;
+use crate::ppo::policy::{ActorCritic, Squash};
 use crate::tensor::{tensor2, to_vec};
 use airis_env::{BoxSpace, Env, EnvError};
 use burn::module::Module;

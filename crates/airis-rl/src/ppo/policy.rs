@@ -10,9 +10,7 @@
 //!    tanh density is `N(u) / prod (1 - tanh^2 u)`; its log-Jacobian depends only on
 //!    the stored sample `u`, so it cancels in PPO's ratio and the log-probabilities
 //!    are kept for `u`. The entropy bonus uses the Gaussian's entropy.
-//! 4. Gaussian log-probability `-0.5 sum ((a - mu) / sigma)^2 - sum log sigma - (A/2) ln 2 pi`
-//!    and entropy `sum log sigma + (A/2) ln(2 pi e)`, written by hand (burn has no
-//!    distributions module) and tested against the scalar formula.
+//! 4. Gaussian log-probability and entropy: [`crate::nn::gaussian`].
 
 use crate::nn::{GruCell, LstmCell, Mlp, MogrifierLstm, Rnn, RnnState};
 use burn::module::{Module, Param};
@@ -21,9 +19,6 @@ use burn::tensor::{Device, Tensor};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
-
-/// `ln(2 pi)`.
-pub const LN_2PI: f64 = 1.837_877_066_409_345_3;
 
 /// The actor's body.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -56,7 +51,7 @@ impl Squash {
     ///
     /// ```
     /// use airis_env::BoxSpace;
-    /// use airis_rl::policy::Squash;
+    /// use airis_rl::ppo::policy::Squash;
     /// let s = BoxSpace::uniform(2, -1.0, 1.0);
     /// let mut u = [3.0, 0.0];
     /// Squash::Clip.apply(&mut u, &s);
@@ -238,28 +233,4 @@ impl ActorCritic {
     pub fn value(&self, obs: Tensor<2>) -> Tensor<2> {
         self.value_head.forward(self.critic.forward(obs))
     }
-}
-
-/// Gaussian log-density of `actions` under `(mean, log_std)`, summed over the action
-/// dimension: `[B, A] -> [B, 1]`.
-pub fn gaussian_log_prob(actions: Tensor<2>, mean: Tensor<2>, log_std: Tensor<2>) -> Tensor<2> {
-    let a = mean.dims()[1] as f64;
-    let z = (actions - mean) / log_std.clone().exp();
-    (z.square().mul_scalar(-0.5) - log_std).sum_dim(1).sub_scalar(0.5 * a * LN_2PI)
-}
-
-/// Gaussian entropy summed over the action dimension: `[B, A] -> [B, 1]`.
-pub fn gaussian_entropy(log_std: Tensor<2>) -> Tensor<2> {
-    let a = log_std.dims()[1] as f64;
-    log_std.sum_dim(1).add_scalar(0.5 * a * (LN_2PI + 1.0))
-}
-
-/// Scalar Gaussian log-density, for rollouts on the CPU and for tests.
-pub fn gaussian_log_prob_scalar(a: &[f32], mean: &[f32], log_std: &[f32]) -> f64 {
-    let mut s = 0.0;
-    for ((x, m), l) in a.iter().zip(mean).zip(log_std) {
-        let z = (*x as f64 - *m as f64) / (*l as f64).exp();
-        s += -0.5 * z * z - *l as f64 - 0.5 * LN_2PI;
-    }
-    s
 }

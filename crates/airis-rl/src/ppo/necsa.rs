@@ -148,7 +148,7 @@ pub struct NecsaState {
 /// The NECSA module: abstraction, episodic table and reward revision.
 ///
 /// ```
-/// use airis_rl::necsa::{Necsa, NecsaConfig};
+/// use airis_rl::ppo::necsa::{Necsa, NecsaConfig};
 /// let cfg = NecsaConfig { step: 1, weight: 1.0, ..Default::default() };
 /// let mut n = Necsa::new(cfg, 1, 1).unwrap();
 /// // Two-step episodes; a one-state pattern revises the first step only.

@@ -12,7 +12,7 @@
 /// stored step-major (`index = t * n_envs + e`).
 ///
 /// ```
-/// use airis_rl::gae::gae;
+/// use airis_rl::ppo::gae::gae;
 /// let (mut adv, mut ret) = (vec![0.0; 2], vec![0.0; 2]);
 /// // Two steps, one env, no episode end, gamma = 1, lambda = 1: A_t = sum of future r - V_t.
 /// gae(&[1.0, 1.0], &[0.0, 0.0], &[false, false], &[0.5], 1, 1.0, 1.0, &mut adv, &mut ret);

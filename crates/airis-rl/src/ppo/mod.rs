@@ -1,0 +1,54 @@
+//! PPO (Schulman et al. 2017), as CleanRL's `ppo_continuous_action` and, for
+//! recurrent actors, sb3-contrib's `RecurrentPPO`.
+//!
+//! Implementation details (numbered as CleanRL's list):
+//! 1. Vectorised envs (`n_envs`), rollouts of `n_steps` per env.
+//! 2. Gaussian policy; actions are sampled unbounded and **clipped** (default) or
+//!    tanh-squashed (`squash = "tanh"`) into the action space when sent to the env;
+//!    the unbounded sample is stored for the log-prob (see [`crate::ppo::policy::Squash`]).
+//! 3. GAE (`gamma`, `gae_lambda`), see [`crate::ppo::gae`]. A truncated step adds
+//!    `gamma V(s_final)` to its reward (SB3), so truncation bootstraps and
+//!    termination does not.
+//! 4. `epochs` passes over the rollout in shuffled minibatches of `minibatch_size`.
+//! 5. Advantage normalisation per minibatch (`norm_adv`).
+//! 6. Clipped surrogate `pg_loss = mean(max(-A r, -A clip(r, 1 - eps, 1 + eps)))`.
+//! 7. Value loss `0.5 mean((V - R)^2)`, optionally clipped around the old values.
+//! 8. Entropy bonus `ent_coef`; total `pg_loss - ent_coef H + vf_coef v_loss`.
+//! 9. Adam (epsilon set explicitly: burn's default is 1e-5, PyTorch's 1e-8) with a
+//!    **global** gradient-norm clip `max_grad_norm` over all parameters (burn's own
+//!    clip is per tensor).
+//! 10. Linear learning-rate annealing to 0 (`anneal_lr`).
+//! 11. Optional observation and reward normalisation (running statistics).
+//! 12. Rollouts run on the inner (no-autodiff) device through `model.valid()`, one
+//!     batched forward per vector step; the graph is built only for updates.
+//! 13. Recurrent actors: rollouts carry `(h, c)` through the episode, store it per
+//!     step, and reset it at episode boundaries; training runs on chunks of
+//!     `seq_len` steps per env, starting from the stored state, with the state
+//!     zeroed inside a chunk where an episode starts. Minibatches hold
+//!     `minibatch_size / seq_len` chunks.
+//!
+//! The files, in the order of the algorithm: [`config`] (the hyperparameters),
+//! [`policy`] (the actor-critic), [`rollout`] and [`trainer`] (collecting
+//! experience), [`gae`] (advantages), [`minibatch`], [`loss`] and [`update`] (the
+//! gradient steps), [`normalize`], [`necsa`] (the state-abstraction bonus),
+//! [`agent`] (the trained policy) and [`checkpoint`].
+
+pub mod agent;
+pub mod checkpoint;
+pub mod config;
+pub mod gae;
+pub mod loss;
+pub mod minibatch;
+pub mod necsa;
+pub mod normalize;
+pub mod policy;
+pub mod rollout;
+pub mod trainer;
+pub mod update;
+
+pub use agent::Agent;
+pub use config::{MAX_ENVS, MAX_ROLLOUT, PPO_CAUSES, PpoConfig};
+pub use necsa::{Necsa, NecsaConfig};
+pub use policy::{ActorCritic, ActorKind, Squash};
+pub use trainer::{Trainer, train};
+pub use update::{PpoLearner, UpdateStats};

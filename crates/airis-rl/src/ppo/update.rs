@@ -1,0 +1,148 @@
+//! PPO's update (CleanRL's details 4 to 10): `epochs` passes over the rollout in
+//! shuffled minibatches, each one gradient step on the clipped surrogate, the value
+//! loss and the entropy bonus, with a global gradient-norm clip and Adam.
+
+use crate::error::RlError;
+use crate::nn::{RnnState, gaussian_entropy, gaussian_log_prob};
+use crate::optim::clip_global_grad_norm;
+use crate::ppo::config::{PPO_CAUSES, PpoConfig};
+use crate::ppo::loss::{clipped_surrogate, value_loss};
+use crate::ppo::minibatch::Minibatch;
+use crate::ppo::policy::ActorCritic;
+use crate::ppo::rollout::Rollout;
+use crate::tensor::{tensor2, to_vec};
+use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
+use burn::tensor::Device;
+use serde::{Deserialize, Serialize};
+
+/// Per-update training statistics (CleanRL's names).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct UpdateStats {
+    /// Update index.
+    pub update: usize,
+    /// Env steps so far.
+    pub steps: usize,
+    /// Learning rate used.
+    pub learning_rate: f64,
+    /// Policy-gradient loss (last epoch mean).
+    pub pg_loss: f64,
+    /// Value loss.
+    pub v_loss: f64,
+    /// Entropy.
+    pub entropy: f64,
+    /// Approximate KL (`mean((r - 1) - ln r)`).
+    pub approx_kl: f64,
+    /// Fraction of clipped ratios.
+    pub clip_frac: f64,
+    /// Wall time of the rollout, in seconds.
+    pub rollout_s: f64,
+    /// Wall time of the update, in seconds.
+    pub update_s: f64,
+}
+
+/// The learner: model, optimiser and hyperparameters.
+pub struct PpoLearner {
+    /// Hyperparameters.
+    pub cfg: PpoConfig,
+    /// The model, on the training (autodiff) device.
+    pub model: ActorCritic,
+    /// Adam state.
+    pub optim: ModuleOptimizer,
+    /// Training device.
+    pub device: Device,
+}
+
+impl std::fmt::Debug for PpoLearner {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PpoLearner").field("cfg", &self.cfg).finish_non_exhaustive()
+    }
+}
+
+impl PpoLearner {
+    /// A fresh learner for the given env dimensions, initialised from `cfg.seed`.
+    pub fn new(cfg: PpoConfig, obs_dim: usize, act_dim: usize) -> Result<Self, RlError> {
+        cfg.validate()?;
+        let device = cfg.backend.train_device()?;
+        let model = ActorCritic::new(&cfg.policy_spec(obs_dim, act_dim), cfg.seed, &device);
+        let optim = Self::make_optim(&cfg);
+        Ok(Self { cfg, model, optim, device })
+    }
+
+    pub(crate) fn make_optim(cfg: &PpoConfig) -> ModuleOptimizer {
+        AdamConfig::new().with_epsilon(cfg.adam_eps as f32).init()
+    }
+
+    /// One PPO update over `ro` (advantages and returns filled); `order` is the
+    /// shuffled sample (or chunk) order per epoch, drawn by the caller. The
+    /// statistics are the means over the last epoch's minibatches.
+    pub fn update(
+        &mut self,
+        ro: &Rollout,
+        lr: f64,
+        orders: &[Vec<usize>],
+        update: usize,
+    ) -> Result<UpdateStats, RlError> {
+        let seq = if ro.hidden > 0 { self.cfg.seq_len } else { 1 };
+        let per_mb = (self.cfg.minibatch_size / seq).max(1);
+        let mut sums = [0.0f64; 5];
+        let mut count = 0.0;
+        for (epoch, order) in orders.iter().enumerate() {
+            for mb in order.chunks(per_mb) {
+                let batch = Minibatch::gather(ro, mb, seq, self.cfg.norm_adv);
+                let last_epoch = epoch + 1 == orders.len();
+                if let Some(st) = self.step(&batch, lr, last_epoch, update)? {
+                    sums.iter_mut().zip(st).for_each(|(s, v)| *s += v);
+                    count += 1.0;
+                }
+            }
+        }
+        let mut stats = UpdateStats { update, learning_rate: lr, ..Default::default() };
+        if count > 0.0 {
+            let [pg, v, ent, kl, cf] = sums.map(|x| x / count);
+            (stats.pg_loss, stats.v_loss, stats.entropy, stats.approx_kl, stats.clip_frac) = (pg, v, ent, kl, cf);
+        }
+        Ok(stats)
+    }
+
+    /// One gradient step on a minibatch: the clipped surrogate, the (optionally
+    /// clipped) value loss and the entropy bonus, a global gradient-norm clip, Adam.
+    /// With `stats`, returns `[pg_loss, v_loss, entropy, approx_kl, clip_frac]`.
+    fn step(&mut self, b: &Minibatch, lr: f64, stats: bool, update: usize) -> Result<Option<[f64; 5]>, RlError> {
+        let cfg = &self.cfg;
+        let d = &self.device;
+        let (rows, od, ad) = (b.rows, b.obs_dim, b.act_dim);
+        let obs_t = tensor2(b.obs.clone(), rows, od, d);
+        let (mean, log_std) = match &b.state {
+            Some((h0, c0, hd)) => {
+                let chunks = h0.len() / hd;
+                let state = RnnState { h: tensor2(h0.clone(), chunks, *hd, d), c: tensor2(c0.clone(), chunks, *hd, d) };
+                self.model.actor_seq(obs_t.clone(), tensor2(b.keep.clone(), rows, 1, d), state, rows / chunks)
+            }
+            None => self.model.actor(obs_t.clone()),
+        };
+        let new_logp = gaussian_log_prob(tensor2(b.act.clone(), rows, ad, d), mean, log_std.clone());
+        let log_ratio = new_logp - tensor2(b.logp.clone(), rows, 1, d);
+        let pg_loss = clipped_surrogate(log_ratio.clone().exp(), tensor2(b.adv.clone(), rows, 1, d), cfg.clip_coef);
+        let v = self.model.value(obs_t);
+        let (ret_t, old_v) = (tensor2(b.ret.clone(), rows, 1, d), tensor2(b.val.clone(), rows, 1, d));
+        let v_loss = value_loss(v, ret_t, old_v, cfg.clip_vloss.then_some(cfg.clip_coef));
+        let entropy = gaussian_entropy(log_std).mean();
+        let loss = pg_loss.clone() - entropy.clone().mul_scalar(cfg.ent_coef) + v_loss.clone().mul_scalar(cfg.vf_coef);
+        let mut grads = GradientsParams::from_grads(loss.backward(), &self.model);
+        clip_global_grad_norm(&self.model, &mut grads, cfg.max_grad_norm);
+        // Module clones share their tensors (reference-counted handles).
+        self.model = self.optim.step(lr, self.model.clone(), grads);
+        if !stats {
+            return Ok(None);
+        }
+        let lr_v: Vec<f32> = to_vec(log_ratio.detach());
+        let (pg, vl, en): (f32, f32, f32) = (pg_loss.into_scalar(), v_loss.into_scalar(), entropy.into_scalar());
+        if !(pg.is_finite() && vl.is_finite()) {
+            return Err(RlError::NonFinite { what: "loss", update, causes: PPO_CAUSES });
+        }
+        let n = lr_v.len() as f64;
+        let kl = lr_v.iter().map(|l| ((*l as f64).exp() - 1.0) - *l as f64).sum::<f64>() / n;
+        let cf = lr_v.iter().filter(|l| ((**l as f64).exp() - 1.0).abs() > cfg.clip_coef).count() as f64 / n;
+        Ok(Some([pg as f64, vl as f64, en as f64, kl, cf]))
+    }
+}
