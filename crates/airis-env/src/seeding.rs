@@ -31,6 +31,8 @@ pub enum SeedPurpose {
     /// Held-out evaluation episode `index`, shared by every run and planner (root
     /// [`HELD_OUT_ROOT`]).
     HeldOut,
+    /// Episode `index` a teacher flies to demonstrate a warm start.
+    Demonstration,
 }
 
 /// The root of the held-out evaluation episodes: episode `k` of the evaluation
@@ -48,6 +50,7 @@ impl SeedPurpose {
             Self::UserMobility => 0x6d6f_6269_6c00_0005,
             Self::Fading => 0x6661_6469_6e00_0006,
             Self::HeldOut => 0x6865_6c64_0000_0007,
+            Self::Demonstration => 0x6465_6d6f_0000_0008,
         }
     }
 }

@@ -1,6 +1,7 @@
 //! Tests of the UAV-IRS env, Pendulum-v1, the vectorised env and the wrappers.
 
 use airis_channel::Fading;
+use airis_env::Snapshot;
 use airis_env::wrappers::{EpisodeStatistics, NormalizeObservation, RescaleAction, TimeLimit};
 use airis_env::{Env, EnvError, Pendulum, PhaseMode, UavIrsConfig, UavIrsEnv, VecEnv, check_env, jain_index};
 use airis_geom::{Point3, RoadNetwork};
@@ -490,6 +491,50 @@ fn relative_positions_and_line_of_sight_flags_extend_the_observation_when_asked(
         seen[info.user_los[0] as usize] = true;
     }
     assert_eq!(seen, [true, true], "both flag values occur on a random flight");
+}
+
+#[test]
+fn the_last_moves_extend_the_observation_and_survive_a_snapshot() {
+    let base = UavIrsConfig::multi_user(2).unwrap();
+    let cfg = UavIrsConfig { obs_velocity: true, obs_los: true, ..base.clone() };
+    assert!(cfg.to_toml().unwrap().contains("obs_velocity") && !base.to_toml().unwrap().contains("obs_velocity"));
+    let mut env = UavIrsEnv::new(cfg).unwrap();
+    let mut plain = UavIrsEnv::new(base).unwrap();
+    // The paper's 7, the LoS flags' 3, then the UAV's move (3) and each user's (2 x 2).
+    assert_eq!(env.observation_space().dim(), 7 + 3 + 3 + 4);
+    let d = env.config().max_displacement_m;
+    assert!(env.reset(Some(9)).0[10..].iter().all(|v| *v == 0.0), "no move before the first slot");
+    plain.reset(Some(9));
+    let mut rng = ChaCha8Rng::seed_from_u64(4);
+    let (mut uav, mut users) = (env.uav(), env.user_positions().collect::<Vec<_>>());
+    for t in 0..120 {
+        let a = [rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)];
+        let s = env.step(&a).unwrap();
+        let o = s.obs.to_vec();
+        assert!(same_outcome(s.info, plain.step(&a).unwrap().info), "slot {t}: the outcome changed");
+        let (u2, w2) = (env.uav(), env.user_positions().collect::<Vec<_>>());
+        let want = [(u2.x - uav.x) / d, (u2.y - uav.y) / d, (u2.z - uav.z) / d];
+        for (k, w) in want.iter().enumerate() {
+            assert!((o[10 + k] - w).abs() < 1e-12, "slot {t}: UAV move {k}");
+        }
+        for (k, (p, q)) in w2.iter().zip(&users).enumerate() {
+            assert!((o[13 + 2 * k] - (p.x - q.x) / d).abs() < 1e-12 && (o[14 + 2 * k] - (p.y - q.y) / d).abs() < 1e-12);
+        }
+        (uav, users) = (u2, w2);
+        if t == 60 {
+            // A snapshot carries the moves: a restored copy observes the same.
+            let snap = env.snapshot();
+            let mut copy = UavIrsEnv::new(env.config().clone()).unwrap();
+            copy.reset(Some(1));
+            copy.restore(&snap).unwrap();
+            assert_eq!(snap.moves, o[10..], "the snapshot holds the observed moves");
+            let mut twin = env.clone();
+            assert_eq!(copy.step(&a).unwrap().obs, twin.step(&a).unwrap().obs);
+            let mut bad = snap.clone();
+            bad.moves.pop();
+            assert!(copy.restore(&bad).unwrap_err().to_string().contains("moves"));
+        }
+    }
 }
 
 /// The same slot outcome: the extension changes the observation only.

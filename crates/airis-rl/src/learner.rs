@@ -9,6 +9,7 @@
 //! - [`evaluate`]: deterministic episodes of a policy through
 //!   [`airis_env::run_episode`], the one episode loop of the workspace.
 
+use crate::demo::{Demonstrations, WarmStartConfig, WarmStartStats};
 use crate::error::RlError;
 use crate::log::{Callback, Control, TrainLog};
 use crate::nn::RnnState;
@@ -89,6 +90,14 @@ pub trait Learner {
     /// The current deterministic policy, detached from training, or an error if the
     /// learner's networks cannot be read back (never a default in their place).
     fn policy(&self) -> Result<Box<dyn Policy>, RlError>;
+
+    /// Trains the fresh learner on a teacher's `demos` before its first iteration
+    /// (behaviour cloning, [`crate::demo`]); returns the fits' final errors. A
+    /// learner without a warm start says so with a config error.
+    fn warm_start(&mut self, demos: &Demonstrations, cfg: &WarmStartConfig) -> Result<WarmStartStats, RlError> {
+        let _ = (demos, cfg);
+        Err(crate::error::cfg_err("teacher", self.algo(), "a learner with a warm start (ppo with an mlp actor)"))
+    }
 
     /// Saves everything needed to continue exactly (networks, optimisers, buffers,
     /// RNGs, env snapshots, the log and the caller's `user` data) to the checkpoint

@@ -16,6 +16,7 @@
 pub mod algo;
 pub mod buffer;
 pub mod checkpoint;
+pub mod demo;
 pub mod device;
 pub mod error;
 pub mod learner;
@@ -28,6 +29,7 @@ pub mod ppo;
 pub mod tensor;
 
 pub use algo::AlgoConfig;
+pub use demo::{Demonstrations, WarmStartConfig, WarmStartStats};
 pub use device::BackendKind;
 pub use error::RlError;
 pub use learner::{Learner, Policy, evaluate};

@@ -20,6 +20,7 @@ pub mod runner;
 pub mod spec;
 pub mod stats;
 pub mod summary;
+pub mod teacher;
 
 pub use error::StudyError;
 pub use runner::{RunDone, RunMode, RunOptions, run_one, run_study};

@@ -247,7 +247,33 @@ fn open_learner(
     let mut csv = std::fs::File::create(csv_path).map_err(|e| file_err(csv_path, e))?;
     EpisodeRow::write_header(&mut csv, env_cfg.users_m.len()).map_err(|e| file_err(csv_path, e))?;
     let eval = open_eval(eval_path, None)?;
-    Ok(Opened { learner: algo.build(envs)?, csv, eval, written: 0, wall_before: 0.0 })
+    let mut learner = algo.build(envs)?;
+    if let Some(teacher) = &spec.variant.teacher {
+        warm_start(learner.as_mut(), spec, env_cfg, teacher, &ckpt.with_file_name("teacher.json"))?;
+    }
+    Ok(Opened { learner, csv, eval, written: 0, wall_before: 0.0 })
+}
+
+/// Warm-starts a fresh `learner` on its teacher's demonstrations and writes what
+/// they were to `report` (`teacher.json`).
+fn warm_start(
+    learner: &mut dyn Learner,
+    spec: &RunSpec,
+    env_cfg: &UavIrsConfig,
+    teacher: &crate::teacher::TeacherConfig,
+    report: &Path,
+) -> Result<(), StudyError> {
+    let t0 = std::time::Instant::now();
+    let (demos, mean_return) = crate::teacher::demonstrations(env_cfg, teacher, spec.seed)?;
+    let fit = learner.warm_start(&demos, &teacher.warm_start)?;
+    let r = crate::teacher::TeacherReport {
+        teacher: teacher.clone(),
+        steps: demos.len(),
+        mean_return,
+        fit,
+        wall_s: t0.elapsed().as_secs_f64(),
+    };
+    write_atomic(report, &crate::folder::to_json_text(report, &r)?)
 }
 
 /// Where a run's training writes: its CSV, its evaluations, its checkpoint, and how

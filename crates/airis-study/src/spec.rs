@@ -1,6 +1,7 @@
 //! A study: runs of (algorithm variant, scenario, seed).
 
 use crate::error::{StudyError, file_err};
+use crate::teacher::TeacherConfig;
 use airis_env::{PhaseMode, UavIrsConfig};
 use airis_rl::AlgoConfig;
 use serde::{Deserialize, Serialize};
@@ -18,6 +19,37 @@ pub struct Variant {
     pub phase_mode: PhaseMode,
     /// The learner's config.
     pub learner: AlgoConfig,
+    /// Observation options the variant adds to every scenario it runs on (an airis
+    /// extension; default none, the paper's state).
+    #[serde(default, skip_serializing_if = "Observation::is_paper")]
+    pub observation: Observation,
+    /// The variant's teacher, whose flights warm-start the learner (default none:
+    /// pure RL).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub teacher: Option<TeacherConfig>,
+}
+
+/// Observation options of a variant (`[observation]`), applied over the scenario's
+/// own (docs/model.md 4.1): a run sees an extension when either asks for it.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Observation {
+    /// Each user's position relative to the UAV (the scenario's `obs_relative`;
+    /// default false).
+    pub relative: bool,
+    /// Each user's current line-of-sight flags (the scenario's `obs_los`; default
+    /// false).
+    pub los: bool,
+    /// The last slot's moves of the UAV and the users (the scenario's
+    /// `obs_velocity`; default false).
+    pub velocity: bool,
+}
+
+impl Observation {
+    /// Whether this is the paper's state (no extension).
+    pub fn is_paper(&self) -> bool {
+        *self == Self::default()
+    }
 }
 
 impl Variant {
@@ -25,6 +57,9 @@ impl Variant {
     pub fn from_toml_str(s: &str) -> Result<Self, StudyError> {
         let v: Self = toml::from_str(s).map_err(|e| StudyError::Parse { reason: e.to_string() })?;
         v.learner.validate()?;
+        if let Some(t) = &v.teacher {
+            t.validate()?;
+        }
         Ok(v)
     }
 
@@ -94,9 +129,16 @@ impl RunSpec {
         Ok(cfg)
     }
 
-    /// The scenario with the variant's phase mode.
+    /// The scenario with the variant's phase mode and observation options.
     pub fn env_config(&self) -> UavIrsConfig {
-        UavIrsConfig { phase_mode: self.variant.phase_mode, ..self.scenario.clone() }
+        let obs = self.variant.observation;
+        UavIrsConfig {
+            phase_mode: self.variant.phase_mode,
+            obs_relative: self.scenario.obs_relative || obs.relative,
+            obs_los: self.scenario.obs_los || obs.los,
+            obs_velocity: self.scenario.obs_velocity || obs.velocity,
+            ..self.scenario.clone()
+        }
     }
 }
 

@@ -106,6 +106,12 @@ pub struct UavIrsConfig {
     /// airis extension, serialised only when true.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub obs_los: bool,
+    /// Append the last slot's moves to the observation: the UAV's flown displacement
+    /// (x, y, z), then each user's step (x, y), each over `max_displacement_m` (so in
+    /// [-1, 1]); zero after a reset (default false). An airis extension, serialised
+    /// only when true.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub obs_velocity: bool,
     /// How the action moves the UAV (default the paper's displacement; see
     /// [`ActionMode`]). Serialised only when not the default.
     #[serde(default, skip_serializing_if = "ActionMode::is_displacement")]
@@ -131,6 +137,7 @@ impl Default for UavIrsConfig {
             time_in_obs: false,
             obs_relative: false,
             obs_los: false,
+            obs_velocity: false,
             action_mode: ActionMode::Displacement,
         }
     }

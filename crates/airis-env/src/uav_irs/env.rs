@@ -4,8 +4,9 @@
 //! 1. Observation: UAV (x, y, z), then each user's (x, y), each scaled to [-1, 1]
 //!    by the flight-box bounds; then, with `obs_relative`, each user's (x, y) relative
 //!    to the UAV over the box's width; with `obs_los`, the current line-of-sight
-//!    flags (source hop, then each user's, +1 clear, -1 blocked); then `t / T` if
-//!    `time_in_obs`. Users' z (always 0) is left out.
+//!    flags (source hop, then each user's, +1 clear, -1 blocked); with
+//!    `obs_velocity`, the last slot's moves (the UAV's flown displacement, then each
+//!    user's step, over `D_max`); then `t / T` if `time_in_obs`. Users' z (always 0) is left out.
 //! 2. Action: `a in [-1, 1]^3` (control mode) or `[-1, 1]^(3+M)` (learned mode).
 //!    With `action_mode = "velocity"` (an airis extension) the first three entries are
 //!    heading `pi a_0`, horizontal speed `v* (1 + a_1)` and climb `D_max a_2 / 3` per
@@ -162,6 +163,9 @@ pub struct UavIrsEnv {
     g: Link,
     h: Vec<Link>,
     user_blocked: Vec<bool>,
+    /// With `obs_velocity`: the last slot's moves over `D_max`, UAV (x, y, z) then
+    /// each user's (x, y); empty otherwise.
+    moves: Vec<f64>,
     rates_bps: Vec<f64>,
     obs: Vec<f64>,
     info: UavIrsInfo,
@@ -190,8 +194,13 @@ impl UavIrsEnv {
         let (box_lo, box_hi) = city.flight_box();
         let n = cfg.users_m.len();
         let m = channel.elements();
-        let obs_dim =
-            3 + 2 * n + 2 * n * cfg.obs_relative as usize + (1 + n) * cfg.obs_los as usize + cfg.time_in_obs as usize;
+        let moves = if cfg.obs_velocity { 3 + 2 * n } else { 0 };
+        let obs_dim = 3
+            + 2 * n
+            + 2 * n * cfg.obs_relative as usize
+            + (1 + n) * cfg.obs_los as usize
+            + moves
+            + cfg.time_in_obs as usize;
         let act_dim = 3 + if cfg.phase_mode == PhaseMode::Learned { m } else { 0 };
         let mut streams = Streams::from_seed(0);
         let walkers = cfg
@@ -224,6 +233,7 @@ impl UavIrsEnv {
             g: channel.link(),
             h: vec![channel.link(); n],
             user_blocked: vec![true; n],
+            moves: vec![0.0; moves],
             rates_bps: vec![0.0; n],
             obs: vec![0.0; obs_dim],
             info,
@@ -353,6 +363,8 @@ impl UavIrsEnv {
                 *o = flag(*l);
             }
         }
+        let k = k + if self.cfg.obs_los { 1 + self.walkers.len() } else { 0 };
+        self.obs[k..k + self.moves.len()].copy_from_slice(&self.moves);
         if self.cfg.time_in_obs {
             let last = self.obs.len() - 1;
             self.obs[last] = self.t as f64 / self.cfg.horizon as f64;
@@ -392,6 +404,7 @@ impl Env for UavIrsEnv {
         }
         self.t = 0;
         self.needs_reset = false;
+        self.moves.fill(0.0);
         // The start state's line of sight (geometry only: no stream is drawn from); the
         // rates and energy stay 0, since no slot has been served or flown yet.
         let los = self.city.los();
@@ -448,8 +461,15 @@ impl Env for UavIrsEnv {
         let energy_j = self.energy.power_unchecked(v_h, v_v) * cfg.slot_s;
         // 2. Users walk.
         let walk = cfg.user_speed_m_s * cfg.slot_s;
-        for w in &mut self.walkers {
+        for (k, w) in self.walkers.iter_mut().enumerate() {
+            let before = w.position;
             self.city.roads().advance(w, walk, &mut self.streams.mobility);
+            if let Some(m) = self.moves.get_mut(3 + 2 * k..5 + 2 * k) {
+                (m[0], m[1]) = ((w.position.x - before.x) / d, (w.position.y - before.y) / d);
+            }
+        }
+        if let Some(m) = self.moves.get_mut(..3) {
+            (m[0], m[1], m[2]) = (flown.x / d, flown.y / d, flown.z / d);
         }
         // 3. Line of sight on both hops.
         let los = self.city.los();
@@ -535,6 +555,9 @@ pub struct UavIrsState {
     /// The last step's info; the UAV position is its `uav_m`. Its phases are not
     /// restored (they describe the last step only).
     pub info: UavIrsInfo,
+    /// With `obs_velocity`: the last slot's moves over `D_max` (absent otherwise).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub moves: Vec<f64>,
 }
 
 impl Snapshot for UavIrsEnv {
@@ -549,6 +572,7 @@ impl Snapshot for UavIrsEnv {
             needs_reset: self.needs_reset,
             walkers: self.walkers.clone(),
             info: self.info.clone(),
+            moves: self.moves.clone(),
         }
     }
 
@@ -580,10 +604,18 @@ impl Snapshot for UavIrsEnv {
         if [i.energy_j, i.fairness, i.rate_term].iter().chain(&i.rates_mbps).any(|v| !v.is_finite()) {
             return Err(state_err("info", "rates, energy, fairness and rate term must be finite"));
         }
+        if s.moves.len() != self.moves.len() || s.moves.iter().any(|v| !(v.is_finite() && v.abs() <= 1.0 + 1e-9)) {
+            let want = self.moves.len();
+            return Err(state_err(
+                "moves",
+                format!("{} entries; this env needs {want}, each in [-1, 1]", s.moves.len()),
+            ));
+        }
         self.streams =
             Streams { start: s.start_rng.clone(), mobility: s.mobility_rng.clone(), fading: s.fading_rng.clone() };
         self.uav = Point3::new(u[0], u[1], u[2]);
         self.walkers.copy_from_slice(&s.walkers);
+        self.moves.copy_from_slice(&s.moves);
         self.t = s.t;
         self.needs_reset = s.needs_reset;
         let me = &mut self.info;

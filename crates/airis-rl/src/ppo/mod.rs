@@ -31,7 +31,8 @@
 //! [`policy`] (the actor-critic), [`rollout`] and [`trainer`] (collecting
 //! experience), [`gae`] (advantages), [`minibatch`], [`loss`] and [`update`] (the
 //! gradient steps), [`normalize`], [`necsa`] (the state-abstraction bonus),
-//! [`agent`] (the trained policy) and [`checkpoint`].
+//! [`agent`] (the trained policy), [`checkpoint`] and [`warm_start`] (behaviour
+//! cloning from demonstrations).
 
 pub mod agent;
 pub mod checkpoint;
@@ -45,6 +46,7 @@ pub mod policy;
 pub mod rollout;
 pub mod trainer;
 pub mod update;
+pub mod warm_start;
 
 pub use agent::Agent;
 pub use config::{MAX_ENVS, MAX_ROLLOUT, PPO_CAUSES, PpoConfig};

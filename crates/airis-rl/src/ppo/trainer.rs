@@ -12,6 +12,7 @@
 //! [`Trainer::resume`] continues it bit for bit, so a killed run that resumes ends
 //! with the same episodes and the same final model as an uninterrupted one.
 
+use crate::demo::{Demonstrations, WarmStartConfig, WarmStartStats};
 use crate::error::RlError;
 use crate::learner::{Learner, Policy};
 use crate::log::{Callback, Control, EpisodeLog, TrainLog};
@@ -141,6 +142,31 @@ impl<E: Env> Trainer<E> {
             venv,
             learner,
         })
+    }
+
+    /// Observation width.
+    pub(crate) fn obs_dim(&self) -> usize {
+        self.ro.obs_dim
+    }
+
+    /// Action width.
+    pub(crate) fn act_dim(&self) -> usize {
+        self.ro.act_dim
+    }
+
+    /// The env's action space.
+    pub(crate) fn action_space(&self) -> &airis_env::BoxSpace {
+        self.venv.action_space()
+    }
+
+    /// The observation normaliser.
+    pub(crate) fn obs_norm_mut(&mut self) -> &mut ObsNormalizer {
+        &mut self.obs_norm
+    }
+
+    /// The reward scaler.
+    pub(crate) fn reward_scaler_mut(&mut self) -> &mut RewardScaler {
+        &mut self.rew
     }
 
     /// Env steps done.
@@ -565,6 +591,10 @@ impl<E: Snapshot> Learner for Trainer<E> {
 
     fn policy(&self) -> Result<Box<dyn Policy>, RlError> {
         Ok(Box::new(self.agent()))
+    }
+
+    fn warm_start(&mut self, demos: &Demonstrations, cfg: &WarmStartConfig) -> Result<WarmStartStats, RlError> {
+        Trainer::warm_start(self, demos, cfg)
     }
 
     fn save_checkpoint(&self, dir: &Path, user: serde_json::Value) -> Result<(), RlError> {
