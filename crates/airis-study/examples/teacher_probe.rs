@@ -1,7 +1,7 @@
 //! Issue 28's teacher diagnostic: how much of the causal planner's return a policy
 //! cloned from its flights keeps, before any RL, on the 20 held-out episodes.
 //!
-//! `cargo run --release -p airis-study --example teacher_probe -- <variant.toml> <seed> [epochs] [episodes]`
+//! `cargo run --release -p airis-study --example teacher_probe -- <variant.toml> <seed> [epochs] [episodes] [dagger_rounds]`
 //! prints the fit and the held-out return, and the fraction of the committed causal
 //! planner's return on the same episodes (results/planner_gap).
 
@@ -20,6 +20,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if let Some(e) = args.get(4) {
         teacher.episodes = e.parse()?;
     }
+    if let Some(e) = args.get(5) {
+        teacher.dagger_rounds = e.parse()?;
+    }
     let spec = RunSpec {
         variant: variant.clone(),
         scenario_name: "single_user".into(),
@@ -30,13 +33,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let env_cfg = spec.env_config();
     let airis_rl::AlgoConfig::Ppo(cfg) = spec.learner_config()? else { return Err("a ppo variant".into()) };
-    let t0 = std::time::Instant::now();
-    let (demos, teacher_ret) = airis_study::teacher::demonstrations(&env_cfg, &teacher, seed)?;
-    let fly_s = t0.elapsed().as_secs_f64();
     let envs = (0..cfg.n_envs).map(|_| airis_env::UavIrsEnv::new(env_cfg.clone())).collect::<Result<Vec<_>, _>>()?;
     let mut t = Trainer::new(envs, cfg)?;
-    let fit = t.warm_start(&demos, &teacher.warm_start)?;
-    let fit_s = t0.elapsed().as_secs_f64() - fly_s;
+    let report = airis_study::teacher::warm_start(&mut t, &env_cfg, &teacher, seed)?;
+    let (fit, teacher_ret) = (report.fit, report.mean_return);
     let rows = airis_study::eval::evaluate_policy(Learner::policy(&t)?.as_mut(), &env_cfg, 20, 0)?;
     let mean = |f: &dyn Fn(&airis_study::eval::EvalRow) -> f64| rows.iter().map(f).sum::<f64>() / rows.len() as f64;
     let causal: f64 = std::fs::read_to_string("results/planner_gap/planners/single_user.csv")?
@@ -48,9 +48,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .sum();
     let ret = mean(&|r| r.m.ret);
     println!(
-        "seed {seed} epochs {} demos {} (teacher {teacher_ret:.2}, {fly_s:.0} s) fit actor {:.4} value {:.3} ({fit_s:.0} s) | held-out {ret:.2}, fraction {:.3}, speed {:.2}, energy {:.1}, blocked {:.3}",
+        "seed {seed} epochs {} demos {} dagger {:?} (teacher {teacher_ret:.2}, {:.0} s) fit actor {:.4} value {:.3} | held-out {ret:.2}, fraction {:.3}, speed {:.2}, energy {:.1}, blocked {:.3}",
         teacher.warm_start.epochs,
         teacher.episodes,
+        report.dagger_returns.iter().map(|r| (r * 100.0).round() / 100.0).collect::<Vec<_>>(),
+        report.wall_s,
         fit.actor_mse,
         fit.value_mse,
         ret * 20.0 / causal,

@@ -263,16 +263,7 @@ fn warm_start(
     teacher: &crate::teacher::TeacherConfig,
     report: &Path,
 ) -> Result<(), StudyError> {
-    let t0 = std::time::Instant::now();
-    let (demos, mean_return) = crate::teacher::demonstrations(env_cfg, teacher, spec.seed)?;
-    let fit = learner.warm_start(&demos, &teacher.warm_start)?;
-    let r = crate::teacher::TeacherReport {
-        teacher: teacher.clone(),
-        steps: demos.len(),
-        mean_return,
-        fit,
-        wall_s: t0.elapsed().as_secs_f64(),
-    };
+    let r = crate::teacher::warm_start(learner, env_cfg, teacher, spec.seed)?;
     write_atomic(report, &crate::folder::to_json_text(report, &r)?)
 }
 
@@ -447,6 +438,7 @@ pub fn run_one(
     let steps = learner.steps();
     let commit = source_commit();
     let done = RunDone { wall_s, episodes: logger.written, steps, eval_return, held_out_return, commit };
+    write_atomic(&dir.join("updates.csv"), &crate::log::updates_csv(learner.log()))?;
     let done_path = dir.join("done.json");
     write_atomic(&done_path, &crate::folder::to_json_text(&done_path, &done)?)?;
     let _ = std::fs::remove_dir_all(&ckpt);

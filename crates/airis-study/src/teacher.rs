@@ -9,13 +9,20 @@
 //!    same users) to record the observation before each action, the action and the
 //!    reward: the learner sees exactly what it would have seen flying them.
 //! 3. The planner needs `phase_mode = "control"` and displacement actions.
-//! 4. Demonstrations cost env episodes that the training budget does not count:
+//! 4. With `dagger_rounds` (DAgger, Ross et al. 2011, with the learner flying alone
+//!    after the first round): each round the warm-started policy flies
+//!    `dagger_episodes` further episodes of the same stream, the planner labels every
+//!    state it reaches with its own action ([`airis_env::uav_irs::planner::Pilot`]),
+//!    the labels join the demonstrations, and the policy is fitted again
+//!    (`dagger_epochs` passes, actor only), so that it learns what to do where its
+//!    own mistakes lead.
+//! 5. Demonstrations cost env episodes that the training budget does not count:
 //!    `teacher.json` in the run folder says how many, and the return they reached.
 
 use crate::error::StudyError;
 use airis_env::uav_irs::planner::{Foresight, Planner, SearchConfig};
 use airis_env::{Env, SeedPurpose, UavIrsConfig, UavIrsEnv, child_seed};
-use airis_rl::{Demonstrations, WarmStartConfig, WarmStartStats};
+use airis_rl::{Demonstrations, Learner, WarmStartConfig, WarmStartStats};
 use serde::{Deserialize, Serialize};
 
 /// The teacher of a variant (`[teacher]` in its TOML).
@@ -32,6 +39,12 @@ pub struct TeacherConfig {
     pub search: SearchConfig,
     /// How the learner trains on the demonstrations.
     pub warm_start: WarmStartConfig,
+    /// DAgger rounds after the first fit (default 0: behaviour cloning only).
+    pub dagger_rounds: usize,
+    /// Episodes the policy flies per DAgger round (default 50).
+    pub dagger_episodes: usize,
+    /// Passes over the grown demonstrations per DAgger round (default 10).
+    pub dagger_epochs: usize,
 }
 
 impl Default for TeacherConfig {
@@ -41,6 +54,9 @@ impl Default for TeacherConfig {
             episodes: 100,
             search: SearchConfig { beam: 8, headings: 8, horizon: 5, ..SearchConfig::default() },
             warm_start: WarmStartConfig::default(),
+            dagger_rounds: 0,
+            dagger_episodes: 50,
+            dagger_epochs: 10,
         }
     }
 }
@@ -50,6 +66,17 @@ impl TeacherConfig {
     pub fn validate(&self) -> Result<(), StudyError> {
         if self.episodes == 0 || self.episodes > 100_000 {
             return Err(crate::error::invalid("teacher.episodes", self.episodes, "1 to 100000"));
+        }
+        if self.dagger_rounds > 100 || self.dagger_episodes == 0 || self.dagger_episodes > 100_000 {
+            let v = format!("{} rounds of {} episodes", self.dagger_rounds, self.dagger_episodes);
+            return Err(crate::error::invalid(
+                "teacher.dagger_rounds/dagger_episodes",
+                v,
+                "0 to 100 rounds of 1 to 100000",
+            ));
+        }
+        if self.dagger_epochs == 0 || self.dagger_epochs > 10_000 {
+            return Err(crate::error::invalid("teacher.dagger_epochs", self.dagger_epochs, "1 to 10000"));
         }
         Planner::new(self.foresight, self.search)?;
         self.warm_start.validate()?;
@@ -68,6 +95,9 @@ pub struct TeacherReport {
     pub mean_return: f64,
     /// The warm start's final fits.
     pub fit: WarmStartStats,
+    /// Each DAgger round's mean return of the policy flying (before its refit).
+    #[serde(default)]
+    pub dagger_returns: Vec<f64>,
     /// Seconds the planner flew and the learner fitted.
     pub wall_s: f64,
 }
@@ -98,4 +128,70 @@ pub fn demonstrations(
         demos.end_episode();
     }
     Ok((demos, total / teacher.episodes as f64))
+}
+
+/// Warm-starts `learner` on `teacher`'s flights of `scenario` for a run of seed
+/// `seed`, then runs the DAgger rounds; returns the report.
+pub fn warm_start(
+    learner: &mut dyn Learner,
+    scenario: &UavIrsConfig,
+    teacher: &TeacherConfig,
+    seed: u64,
+) -> Result<TeacherReport, StudyError> {
+    let t0 = std::time::Instant::now();
+    let (mut demos, mean_return) = demonstrations(scenario, teacher, seed)?;
+    let mut fit = learner.warm_start(&demos, &teacher.warm_start)?;
+    let planner = Planner::new(teacher.foresight, teacher.search)?;
+    let mut env = UavIrsEnv::new(scenario.clone())?;
+    let refit = WarmStartConfig { epochs: teacher.dagger_epochs, value: false, ..teacher.warm_start.clone() };
+    let mut dagger_returns = Vec::new();
+    for round in 0..teacher.dagger_rounds {
+        let mut policy = learner.policy()?;
+        let mut total = 0.0;
+        for k in 0..teacher.dagger_episodes {
+            let index = teacher.episodes + round * teacher.dagger_episodes + k;
+            let reset = child_seed(seed, SeedPurpose::Demonstration, index as u64);
+            total += labelled_episode(policy.as_mut(), &planner, &mut env, reset, &mut demos)?;
+        }
+        dagger_returns.push(total / teacher.dagger_episodes as f64);
+        fit = learner.warm_start(&demos, &refit)?;
+    }
+    Ok(TeacherReport {
+        teacher: teacher.clone(),
+        steps: demos.len(),
+        mean_return,
+        fit,
+        dagger_returns,
+        wall_s: t0.elapsed().as_secs_f64(),
+    })
+}
+
+/// One episode flown by `policy`, every state labelled with the planner's action
+/// into `demos`; returns the policy's return.
+fn labelled_episode(
+    policy: &mut dyn airis_rl::Policy,
+    planner: &Planner,
+    env: &mut UavIrsEnv,
+    reset: u64,
+    demos: &mut Demonstrations,
+) -> Result<f64, StudyError> {
+    let mut obs = env.reset(Some(reset)).0.to_vec();
+    let mut pilot = planner.pilot(env)?;
+    let mut state = policy.initial_state();
+    let mut ret = 0.0;
+    loop {
+        let (label, _, _) = pilot.plan(env);
+        let (action, next) = policy.act(&obs, state);
+        state = next;
+        let s = env.step(&action)?;
+        demos.push(&obs, &label, s.reward);
+        ret += s.reward;
+        if s.done() {
+            break;
+        }
+        obs.clear();
+        obs.extend_from_slice(s.obs);
+    }
+    demos.end_episode();
+    Ok(ret)
 }

@@ -3,7 +3,9 @@
 //!
 //! Implementation details:
 //! 1. The observation normaliser first takes in every demonstrated observation, as
-//!    a rollout's would be, so that the cloned policy sees the inputs PPO will.
+//!    a rollout's would be, so that the cloned policy sees the inputs PPO will. A
+//!    later warm start on grown demonstrations (DAgger appends to them) takes in only
+//!    the steps added since, and so does the reward scaler.
 //! 2. The actor's mean is fitted to the demonstrated actions by mean squared error,
 //!    in the Gaussian's (pre-squash) space: the action itself under `squash =
 //!    "clip"`, its `atanh` after rescaling to `[-1, 1]` under `"tanh"`. The log-std
@@ -65,9 +67,11 @@ impl<E: Env> Trainer<E> {
             return Err(cfg_err("warm_start", format!("{:?} actor", self.learner.cfg.actor), "an mlp actor"));
         }
         let n = demos.len();
-        let x = self.normalise_demonstrations(&demos.obs);
+        let new = self.warm_absorbed.min(n);
+        let x = self.normalise_demonstrations(&demos.obs, new * od);
         let u = gaussian_targets(&demos.actions, self.learner.cfg.squash, self.action_space());
-        let g = if cfg.value { self.scaled_returns(demos) } else { vec![0.0; n] };
+        let g = if cfg.value { self.scaled_returns(demos, new) } else { vec![0.0; n] };
+        self.warm_absorbed = n;
         let mut optim = AdamConfig::new().with_epsilon(self.learner.cfg.adam_eps as f32).init();
         let mut rng = ChaCha8Rng::seed_from_u64(self.learner.cfg.seed ^ 0xB0C0);
         let mut order: Vec<usize> = (0..n).collect();
@@ -108,23 +112,34 @@ impl<E: Env> Trainer<E> {
     }
 
     /// The demonstrated observations, normalised as a rollout's (the normaliser
-    /// first takes them all in).
-    fn normalise_demonstrations(&mut self, obs: &[f64]) -> Vec<f32> {
+    /// first takes in those from index `from` on).
+    fn normalise_demonstrations(&mut self, obs: &[f64], from: usize) -> Vec<f32> {
         let mut x = vec![0.0f32; obs.len()];
-        self.obs_norm_mut().apply(obs, true, &mut x);
+        if from < obs.len() {
+            self.obs_norm_mut().apply(&obs[from..], true, &mut x[from..]);
+        }
         self.obs_norm_mut().apply(obs, false, &mut x);
         x
     }
 
     /// Each step's discounted return to its episode's end, of the rewards as the
-    /// reward scaler scales them (the scaler's statistics take them in).
-    fn scaled_returns(&mut self, demos: &Demonstrations) -> Vec<f32> {
+    /// reward scaler scales them (the scaler's statistics take in the steps from
+    /// `from` on).
+    fn scaled_returns(&mut self, demos: &Demonstrations, from: usize) -> Vec<f32> {
         let gamma = self.learner.cfg.gamma;
         let mut g = vec![0.0f32; demos.len()];
         let mut start = 0;
         for &end in &demos.episode_ends {
-            let scaled: Vec<f64> =
-                (start..end).map(|t| self.reward_scaler_mut().scale(0, demos.rewards[t], t + 1 == end)).collect();
+            let scaled: Vec<f64> = (start..end)
+                .map(|t| {
+                    let r = demos.rewards[t];
+                    if t >= from {
+                        self.reward_scaler_mut().scale(0, r, t + 1 == end)
+                    } else {
+                        r * self.reward_factor()
+                    }
+                })
+                .collect();
             let mut acc = 0.0;
             for t in (start..end).rev() {
                 acc = scaled[t - start] + gamma * acc;

@@ -27,7 +27,7 @@ use crate::env::Env;
 use crate::error::EnvError;
 use crate::uav_irs::config::PhaseMode;
 use crate::uav_irs::env::{UavIrsEnv, UavIrsInfo};
-use airis_geom::Point2;
+use airis_geom::{Point2, Point3};
 use serde::{Deserialize, Serialize};
 
 /// What a planner knows of the users' future.
@@ -128,46 +128,15 @@ impl Planner {
         seed: u64,
         mut observe: impl FnMut(Option<f64>, &UavIrsInfo),
     ) -> Result<PlannedEpisode, EnvError> {
-        if env.config().phase_mode != PhaseMode::Control {
-            return Err(bad("phase_mode", "the planners need phase_mode = \"control\" (the env sets the phases)"));
-        }
-        if !env.config().action_mode.is_displacement() {
-            return Err(bad("action_mode", "the planners fly displacements: they need action_mode = \"displacement\""));
-        }
+        self.check(env)?;
         let horizon = env.config().horizon;
-        let d_max = env.config().max_displacement_m;
         observe(None, env.reset(Some(seed)).1);
         let mut ep = PlannedEpisode { actions: Vec::with_capacity(horizon), ret: 0.0, modelled_ret: 0.0, evals: 0 };
-        let mut path = Vec::new();
-        let mut search = BeamSearch::new(&SlotModel::new(env), self.search);
-        let mut last: Vec<Point2> = env.user_positions().collect();
-        // The clairvoyant's whole future, read once (the paths are exogenous).
-        let future = if self.foresight == Foresight::Clairvoyant { env.future_user_paths(horizon) } else { Vec::new() };
-        let mut ahead: Vec<Vec<Point2>> = Vec::new();
-        let mut rates = vec![0.0; env.users()];
-        for t in 0..horizon {
-            let here = env.uav();
-            let h = self.search.horizon.min(horizon - t);
-            let view: &[Vec<Point2>] = match self.foresight {
-                Foresight::Clairvoyant => &future[t..t + h],
-                Foresight::Causal => {
-                    let now: Vec<Point2> = env.user_positions().collect();
-                    ahead.resize_with(h, Vec::new);
-                    for (k, slot) in ahead.iter_mut().enumerate() {
-                        slot.clear();
-                        slot.extend(now.iter().zip(&last).map(|(p, q)| p + (p - q) * (k + 1) as f64));
-                    }
-                    last = now;
-                    &ahead
-                }
-            };
-            let model = SlotModel::new(env);
-            let (_, evals) = search.plan(&model, here, view, &mut path);
+        let mut pilot = self.pilot(env)?;
+        for _ in 0..horizon {
+            let (a, modelled, evals) = pilot.plan(env);
             ep.evals += evals;
-            ep.modelled_ret += model.reward(&here, &path[0], &view[0], &mut rates);
-            let target = path[0];
-            let d = target - here;
-            let a = [d.x / d_max, d.y / d_max, d.z / d_max];
+            ep.modelled_ret += modelled;
             let s = env.step(&a)?;
             ep.ret += s.reward;
             observe(Some(s.reward), s.info);
@@ -177,5 +146,72 @@ impl Planner {
             }
         }
         Ok(ep)
+    }
+
+    /// Refuses an env the planners cannot fly: learned phases, or velocity actions.
+    fn check(&self, env: &UavIrsEnv) -> Result<(), EnvError> {
+        if env.config().phase_mode != PhaseMode::Control {
+            return Err(bad("phase_mode", "the planners need phase_mode = \"control\" (the env sets the phases)"));
+        }
+        if !env.config().action_mode.is_displacement() {
+            return Err(bad("action_mode", "the planners fly displacements: they need action_mode = \"displacement\""));
+        }
+        Ok(())
+    }
+
+    /// A pilot for the episode `env` has just been reset to: it plans one slot at a
+    /// time from whatever state the env is in, so it can fly the episode itself
+    /// ([`Planner::fly`]) or label the states another policy flies into (DAgger).
+    /// Call [`Pilot::plan`] once per slot, in order.
+    pub fn pilot(&self, env: &UavIrsEnv) -> Result<Pilot, EnvError> {
+        self.check(env)?;
+        Ok(Pilot {
+            planner: *self,
+            search: BeamSearch::new(&SlotModel::new(env), self.search),
+            path: Vec::new(),
+            last: env.user_positions().collect(),
+            ahead: Vec::new(),
+            rates: vec![0.0; env.users()],
+        })
+    }
+}
+
+/// A planner flying one episode slot by slot ([`Planner::pilot`]).
+#[derive(Debug, Clone)]
+pub struct Pilot {
+    planner: Planner,
+    search: BeamSearch,
+    path: Vec<Point3>,
+    /// The users' positions at the previous slot (the causal prediction's velocity).
+    last: Vec<Point2>,
+    ahead: Vec<Vec<Point2>>,
+    rates: Vec<f64>,
+}
+
+impl Pilot {
+    /// The planner's action for the env's current state (in the env's action space),
+    /// the modelled reward of its first slot, and the slot evaluations it took.
+    pub fn plan(&mut self, env: &UavIrsEnv) -> ([f64; 3], f64, usize) {
+        let here = env.uav();
+        let horizon = env.config().horizon;
+        let h = self.planner.search.horizon.min(horizon.saturating_sub(env.info().t)).max(1);
+        let now: Vec<Point2> = env.user_positions().collect();
+        self.ahead.resize_with(h, Vec::new);
+        match self.planner.foresight {
+            Foresight::Clairvoyant => self.ahead = env.future_user_paths(h),
+            Foresight::Causal => {
+                for (k, slot) in self.ahead.iter_mut().enumerate() {
+                    slot.clear();
+                    slot.extend(now.iter().zip(&self.last).map(|(p, q)| p + (p - q) * (k + 1) as f64));
+                }
+            }
+        }
+        self.last = now;
+        let model = SlotModel::new(env);
+        let (_, evals) = self.search.plan(&model, here, &self.ahead, &mut self.path);
+        let modelled = model.reward(&here, &self.path[0], &self.ahead[0], &mut self.rates);
+        let d = self.path[0] - here;
+        let d_max = env.config().max_displacement_m;
+        ([d.x / d_max, d.y / d_max, d.z / d_max], modelled, evals)
     }
 }
