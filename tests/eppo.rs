@@ -24,7 +24,7 @@ fn eppo_trains_end_to_end_without_nan_and_beats_a_random_policy() {
     let mut cb = AllFinite(true);
     t.run(&mut cb).unwrap();
     assert!(cb.0, "a non-finite return or metric was logged");
-    assert!(t.log.updates.iter().all(|u| u.pg_loss.is_finite() && u.v_loss.is_finite()));
+    assert!(t.log.updates.iter().all(|u| u.values.iter().all(|v| v.is_finite())));
     let eps = &t.log.episodes;
     let last: f64 = eps[eps.len() - 20..].iter().map(|e| e.ret).sum::<f64>() / 20.0;
     let random = airis::env::random_policy_return(&mut UavIrsEnv::new(scenario.clone()).unwrap(), 20, 5).unwrap();

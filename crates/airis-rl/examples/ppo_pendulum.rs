@@ -67,15 +67,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     trainer.run(&mut NoCallback)?;
     let wall = t0.elapsed().as_secs_f64();
     if args.verbose {
+        let names = &trainer.log.update_names;
         for u in &trainer.log.updates {
-            println!(
-                "update {:3} steps {:6} pg {:+.4} v {:.3} ent {:.3} kl {:.4} clip {:.3}",
-                u.update, u.steps, u.pg_loss, u.v_loss, u.entropy, u.approx_kl, u.clip_frac
-            );
+            let cols: Vec<String> = names.iter().zip(&u.values).map(|(n, v)| format!("{n} {v:.4}")).collect();
+            println!("update {:3} steps {:6} {}", u.update, u.steps, cols.join(" "));
         }
     }
-    let ro: f64 = trainer.log.updates.iter().map(|u| u.rollout_s).sum();
-    let up: f64 = trainer.log.updates.iter().map(|u| u.update_s).sum();
+    let total = |name: &str| trainer.log.column(name).unwrap_or_default().iter().sum::<f64>();
+    let (ro, up) = (total("rollout_s"), total("update_s"));
     println!("time in rollouts {ro:.2} s, in updates {up:.2} s");
     let mut agent = trainer.agent();
     let eval = agent.evaluate(&mut Pendulum::new(), 10, 10_000)?;

@@ -1,6 +1,5 @@
 //! Training callbacks and the per-episode log shared by every learner.
 
-use crate::ppo::UpdateStats;
 use serde::{Deserialize, Serialize};
 
 /// Whether training goes on.
@@ -18,8 +17,9 @@ pub trait Callback {
     fn on_episode(&mut self, _episode: &EpisodeLog, _metric_names: &[String]) -> Control {
         Control::Continue
     }
-    /// After each update.
-    fn on_update(&mut self, _stats: &UpdateStats) -> Control {
+    /// After each update (a PPO update, or an off-policy iteration's gradient
+    /// steps): its metrics row and the names of its values.
+    fn on_update(&mut self, _row: &UpdateRow, _names: &[&'static str]) -> Control {
         Control::Continue
     }
 }
@@ -57,6 +57,72 @@ pub struct TrainLog {
     pub metric_names: Vec<String>,
     /// Episodes in finishing order.
     pub episodes: Vec<EpisodeLog>,
-    /// Update statistics.
-    pub updates: Vec<UpdateStats>,
+    /// The names of each [`UpdateRow`]'s values (the algorithm's [`Metrics::NAMES`]).
+    #[serde(default)]
+    pub update_names: Vec<String>,
+    /// One row of metrics per update.
+    pub updates: Vec<UpdateRow>,
+}
+
+impl TrainLog {
+    /// The values of the update metric `name` over the updates, or `None` when the
+    /// algorithm does not log it.
+    ///
+    /// ```
+    /// let mut log = airis_rl::TrainLog { update_names: vec!["loss".into()], ..Default::default() };
+    /// log.updates.push(airis_rl::log::UpdateRow { update: 0, steps: 10, values: vec![0.5] });
+    /// assert_eq!(log.column("loss"), Some(vec![0.5]));
+    /// assert_eq!(log.column("alpha"), None);
+    /// ```
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let i = self.update_names.iter().position(|n| n == name)?;
+        Some(self.updates.iter().map(|u| u.values.get(i).copied().unwrap_or(f64::NAN)).collect())
+    }
+}
+
+/// One update's metrics as a row: an algorithm's typed record ([`Metrics`]) made
+/// into values in the order of its names.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct UpdateRow {
+    /// Update index (PPO update, or off-policy iteration).
+    pub update: usize,
+    /// Env steps so far.
+    pub steps: usize,
+    /// The values, in the order of [`TrainLog::update_names`]; NaN where the
+    /// algorithm has no value (stored as JSON `null`).
+    #[serde(with = "nan_as_null")]
+    pub values: Vec<f64>,
+}
+
+/// `f64`s with NaN as JSON `null` (JSON has no NaN).
+mod nan_as_null {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &[f64], s: S) -> Result<S::Ok, S::Error> {
+        let o: Vec<Option<f64>> = v.iter().map(|x| x.is_finite().then_some(*x)).collect();
+        o.serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
+        Ok(Vec::<Option<f64>>::deserialize(d)?.into_iter().map(|x| x.unwrap_or(f64::NAN)).collect())
+    }
+}
+
+/// An algorithm's typed per-update metrics record, the quantities CleanRL logs for
+/// it, with one name per value.
+pub trait Metrics {
+    /// The names of the values, in order (the columns of `updates.csv`).
+    const NAMES: &'static [&'static str];
+
+    /// The update index and env steps.
+    fn at(&self) -> (usize, usize);
+
+    /// The values, in the order of [`Metrics::NAMES`].
+    fn values(&self) -> Vec<f64>;
+
+    /// The record as a row.
+    fn row(&self) -> UpdateRow {
+        let (update, steps) = self.at();
+        UpdateRow { update, steps, values: self.values() }
+    }
 }

@@ -54,11 +54,10 @@ fn same_seed_gives_the_same_training_curve() {
     assert!(!a.log.episodes.is_empty());
     assert_eq!(a.log.episodes, b.log.episodes);
     // The update statistics agree too, apart from their wall times.
-    let strip = |u: &airis_rl::UpdateStats| airis_rl::UpdateStats { rollout_s: 0.0, update_s: 0.0, ..u.clone() };
-    assert_eq!(
-        a.log.updates.iter().map(strip).collect::<Vec<_>>(),
-        b.log.updates.iter().map(strip).collect::<Vec<_>>()
-    );
+    assert!(!a.log.updates.is_empty() && a.log.update_names == b.log.update_names);
+    for name in a.log.update_names.iter().filter(|n| !n.ends_with("_s")) {
+        assert_eq!(a.log.column(name), b.log.column(name), "update metric {name}");
+    }
     let mut c = trainer(PpoConfig { seed: 2, ..cfg });
     c.run(&mut NoCallback).unwrap();
     assert_ne!(a.log.episodes, c.log.episodes);
@@ -171,7 +170,7 @@ fn ppo_smoke_on_the_ndarray_backend() {
     a.run(&mut NoCallback).unwrap();
     b.run(&mut NoCallback).unwrap();
     assert_eq!(a.log.episodes, b.log.episodes);
-    assert!(a.log.updates.iter().all(|u| u.pg_loss.is_finite() && u.v_loss.is_finite()));
+    assert!(a.log.updates.iter().all(|u| u.values.iter().all(|v| v.is_finite())));
     let eval = a.agent().evaluate(&mut Pendulum::new(), 3, 10_000).unwrap();
     assert!(eval.iter().all(|r| r.is_finite()));
 }

@@ -259,3 +259,26 @@ pub fn write_gz(path: &Path, text: &str) -> std::io::Result<()> {
     gz.write_all(text.as_bytes())?;
     gz.finish()?.sync_all()
 }
+
+/// The text of `updates.csv`: one row per update of `log`, `update,steps` and then
+/// the algorithm's metrics (`TrainLog::update_names`: for PPO `learning_rate,
+/// policy_loss, value_loss, entropy, approx_kl, clip_frac, explained_variance, std,
+/// rollout_s, update_s`; off-policy `gradient_steps, critic_loss, q_mean,
+/// actor_loss, alpha, sps`, per iteration). Values print as Rust's shortest
+/// round-trip form; a value an algorithm does not have (TD3's alpha) is `NaN`.
+pub fn updates_csv(log: &airis_rl::TrainLog) -> String {
+    use std::fmt::Write;
+    let mut out = String::from("update,steps");
+    for n in &log.update_names {
+        let _ = write!(out, ",{n}");
+    }
+    out.push('\n');
+    for u in &log.updates {
+        let _ = write!(out, "{},{}", u.update, u.steps);
+        for v in &u.values {
+            let _ = write!(out, ",{v}");
+        }
+        out.push('\n');
+    }
+    out
+}

@@ -14,6 +14,7 @@ use super::{AlgoState, Devices, OffPolicyAlgorithm, OffPolicyConfig, td_targets}
 use crate::buffer::replay::Batch;
 use crate::error::RlError;
 use crate::nn::ReluMlp;
+use crate::offpolicy::StepLosses;
 use rand_chacha::ChaCha8Rng;
 
 /// DDPG's networks and optimisers.
@@ -42,18 +43,18 @@ impl OffPolicyAlgorithm for Ddpg {
         _rng: &mut ChaCha8Rng,
         _dev: &Devices,
         update: usize,
-    ) -> Result<(), RlError> {
+    ) -> Result<StepLosses, RlError> {
         let n = &mut self.0;
         let b = batch.rew.len();
         let (od, ad) = (batch.obs.len() / b.max(1), batch.act.len() / b.max(1));
         n.target_actions(batch);
         let q_next = n.target_q_unsmoothed(batch, od, ad);
         let y = td_targets(batch, cfg.gamma, q_next, update)?;
-        n.critic_step(batch, &y, cfg.critic_lr, od, ad);
-        n.actor_step(batch, cfg.actor_lr, od, ad);
+        let (critic_loss, q_mean) = n.critic_step(batch, &y, cfg.critic_lr, od, ad);
+        let actor_loss = Some(n.actor_step(batch, cfg.actor_lr, od, ad));
         n.update_actor_target(cfg.tau);
         n.update_critics_target(cfg.tau);
-        Ok(())
+        Ok(StepLosses { critic_loss, q_mean, actor_loss, alpha: None })
     }
 
     fn actor(&self) -> Result<ReluMlp, RlError> {

@@ -111,19 +111,22 @@ impl DeterministicActorCritic {
     }
 
     /// One Adam step of the critics towards `y`.
-    pub fn critic_step(&mut self, batch: &Batch, y: &[f32], lr: f64, od: usize, ad: usize) {
+    /// Returns the critics' loss and mean Q before the step.
+    pub fn critic_step(&mut self, batch: &Batch, y: &[f32], lr: f64, od: usize, ad: usize) -> (f64, f64) {
         self.critics.set_input(&batch.obs, &batch.act, od, ad);
-        self.critics.step(y, lr);
+        self.critics.step(y, lr)
     }
 
-    /// One Adam step of the actor by `-mean Q_1(s, tanh(mu(s)))`.
-    pub fn actor_step(&mut self, batch: &Batch, lr: f64, od: usize, ad: usize) {
+    /// One Adam step of the actor by `-mean Q_1(s, tanh(mu(s)))`; returns that loss
+    /// before the step.
+    pub fn actor_step(&mut self, batch: &Batch, lr: f64, od: usize, ad: usize) -> f64 {
         let b = batch.rew.len();
         self.actor.forward(&batch.obs);
         self.act.clear();
         self.act.extend(self.actor.cache.output().iter().map(|v| tanh(*v)));
         self.critics.set_input(&batch.obs, &self.act, od, ad);
         self.critics.forward_critic(0);
+        let loss = -self.critics.output(0).iter().map(|v| *v as f64).sum::<f64>() / b.max(1) as f64;
         self.pick.clear();
         self.pick.resize(b, 0);
         self.dact.resize(b * ad, 0.0);
@@ -133,6 +136,7 @@ impl DeterministicActorCritic {
         }
         self.actor.backward(&self.dact, true, false);
         self.actor_opt.step(lr, self.actor.mlp.params_mut(), &self.actor.grads);
+        loss
     }
 
     /// Polyak-averages the actor's target towards the actor.

@@ -267,6 +267,94 @@ pub struct Devices {
     pub inner: Device,
 }
 
+/// One off-policy gradient step's figures (CleanRL's `qf_loss`, `qf1_values`,
+/// `actor_loss`, `alpha`).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StepLosses {
+    /// The critics' loss, `sum_k mean((Q_k - y)^2)`.
+    pub critic_loss: f64,
+    /// The first critic's mean Q on the batch.
+    pub q_mean: f64,
+    /// The actor's loss, when the actor stepped (TD3 delays it).
+    pub actor_loss: Option<f64>,
+    /// SAC's entropy coefficient.
+    pub alpha: Option<f64>,
+}
+
+/// An off-policy iteration's metrics: the means over its gradient steps.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct OffPolicyMetrics {
+    /// Iteration index.
+    pub iteration: usize,
+    /// Env steps so far.
+    pub steps: usize,
+    /// Gradient steps in the iteration.
+    pub gradient_steps: usize,
+    /// Mean critic loss.
+    pub critic_loss: f64,
+    /// Mean of the first critic's Q.
+    pub q_mean: f64,
+    /// Mean actor loss over the steps it stepped (NaN when it never did).
+    pub actor_loss: f64,
+    /// The last alpha (NaN for DDPG and TD3).
+    pub alpha: f64,
+    /// Env steps per second of wall time over the iteration.
+    pub sps: f64,
+}
+
+impl crate::log::Metrics for OffPolicyMetrics {
+    const NAMES: &'static [&'static str] = &["gradient_steps", "critic_loss", "q_mean", "actor_loss", "alpha", "sps"];
+
+    fn at(&self) -> (usize, usize) {
+        (self.iteration, self.steps)
+    }
+
+    fn values(&self) -> Vec<f64> {
+        vec![self.gradient_steps as f64, self.critic_loss, self.q_mean, self.actor_loss, self.alpha, self.sps]
+    }
+}
+
+/// Sums of [`StepLosses`] over an iteration.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct LossSums {
+    steps: usize,
+    critic: f64,
+    q: f64,
+    actor_steps: usize,
+    actor: f64,
+    alpha: Option<f64>,
+}
+
+impl LossSums {
+    /// Adds one step's figures.
+    pub(crate) fn add(&mut self, l: StepLosses) {
+        self.steps += 1;
+        self.critic += l.critic_loss;
+        self.q += l.q_mean;
+        if let Some(a) = l.actor_loss {
+            self.actor_steps += 1;
+            self.actor += a;
+        }
+        self.alpha = l.alpha.or(self.alpha);
+    }
+
+    /// The iteration's means, and the sums reset.
+    pub(crate) fn take(&mut self, iteration: usize, steps: usize, sps: f64) -> OffPolicyMetrics {
+        let s = std::mem::take(self);
+        let mean = |x: f64, n: usize| if n > 0 { x / n as f64 } else { f64::NAN };
+        OffPolicyMetrics {
+            iteration,
+            steps,
+            gradient_steps: s.steps,
+            critic_loss: mean(s.critic, s.steps),
+            q_mean: mean(s.q, s.steps),
+            actor_loss: mean(s.actor, s.actor_steps),
+            alpha: s.alpha.unwrap_or(f64::NAN),
+            sps,
+        }
+    }
+}
+
 /// An algorithm's networks and optimiser state as a checkpoint holds them.
 #[derive(Debug, Clone, Default)]
 pub struct AlgoState {
@@ -292,7 +380,8 @@ pub trait OffPolicyAlgorithm: Sized {
     /// Called when an episode starts (resets noise processes).
     fn episode_start(&mut self) {}
 
-    /// One gradient step on `batch`; `update` counts the earlier ones.
+    /// One gradient step on `batch`; `update` counts the earlier ones. Returns the
+    /// step's losses.
     fn update(
         &mut self,
         cfg: &OffPolicyConfig,
@@ -300,7 +389,7 @@ pub trait OffPolicyAlgorithm: Sized {
         rng: &mut ChaCha8Rng,
         dev: &Devices,
         update: usize,
-    ) -> Result<(), RlError>;
+    ) -> Result<StepLosses, RlError>;
 
     /// The deterministic actor as a burn network on the inner device: its first `A`
     /// outputs, through tanh, are the action; an error if its parameters no longer

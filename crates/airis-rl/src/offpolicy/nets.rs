@@ -159,6 +159,11 @@ impl DenseCritics {
         q.mlp.forward(&self.x, &mut q.cache);
     }
 
+    /// Critic `k`'s outputs of its last forward.
+    pub fn output(&self, k: usize) -> &[f32] {
+        self.q[k].cache.output()
+    }
+
     /// `min_k Q_k` of the last forward, per row, into `out`.
     pub fn min_into(&self, out: &mut Vec<f32>) {
         out.clear();
@@ -169,12 +174,20 @@ impl DenseCritics {
     }
 
     /// One Adam step of every critic towards `y` (rows of the last [`set_input`]):
-    /// loss `sum_k mean((Q_k - y)^2)`.
+    /// loss `sum_k mean((Q_k - y)^2)`. Returns the loss and the first critic's mean Q,
+    /// both before the step.
     ///
     /// [`set_input`]: DenseCritics::set_input
-    pub fn step(&mut self, y: &[f32], lr: f64) {
+    pub fn step(&mut self, y: &[f32], lr: f64) -> (f64, f64) {
         self.forward();
         let b = y.len() as f32;
+        let n = y.len().max(1) as f64;
+        let loss = self
+            .q
+            .iter()
+            .map(|q| q.cache.output().iter().zip(y).map(|(q, y)| ((q - y) as f64).powi(2)).sum::<f64>() / n)
+            .sum();
+        let q_mean = self.q[0].cache.output().iter().map(|v| *v as f64).sum::<f64>() / n;
         for q in &mut self.q {
             self.dq.clear();
             self.dq.extend(q.cache.output().iter().zip(y).map(|(q, y)| 2.0 * (q - y) / b));
@@ -182,6 +195,7 @@ impl DenseCritics {
         }
         let mut groups: Vec<ParamGroup<'_>> = self.q.iter_mut().map(|n| (n.mlp.params_mut(), &n.grads[..])).collect();
         self.adam.step_groups(lr, &mut groups);
+        (loss, q_mean)
     }
 
     /// `dL/d action` rows (`[B, ad]`) of a loss that is `coef` times `Q_k` for the

@@ -29,6 +29,7 @@ use crate::buffer::replay::Batch;
 use crate::error::RlError;
 use crate::nn::LN_2PI;
 use crate::nn::ReluMlp;
+use crate::offpolicy::StepLosses;
 use crate::optim::{ScalarAdam, SliceAdam};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
@@ -142,7 +143,9 @@ impl Sac {
         self.log_alpha.exp()
     }
 
-    fn actor_step(&mut self, cfg: &OffPolicyConfig, batch: &Batch, rng: &mut ChaCha8Rng, od: usize, ad: usize) {
+    /// One actor step (and alpha's, when tuned); returns the actor loss
+    /// `mean(alpha log pi - min_k Q_k)` before the step.
+    fn actor_step(&mut self, cfg: &OffPolicyConfig, batch: &Batch, rng: &mut ChaCha8Rng, od: usize, ad: usize) -> f64 {
         let b = batch.rew.len();
         self.actor.forward(&batch.obs);
         self.head.sample(self.actor.cache.output(), ad, rng);
@@ -150,11 +153,18 @@ impl Sac {
         self.critics.set_input(&batch.obs, &self.head.a, od, ad);
         self.critics.forward();
         let (q1, q2) = (self.critics.q[0].cache.output(), self.critics.q[1].cache.output());
+        let alpha = self.alpha();
+        let loss = q1
+            .iter()
+            .zip(q2)
+            .zip(&self.head.logp)
+            .map(|((a, b), lp)| alpha * *lp as f64 - a.min(*b) as f64)
+            .sum::<f64>()
+            / b.max(1) as f64;
         self.head.pick.clear();
         self.head.pick.extend(q1.iter().zip(q2).map(|(a, b)| usize::from(b < a)));
         self.head.da.resize(b * ad, 0.0);
         self.critics.action_grad(-1.0 / b as f32, &self.head.pick, od, ad, &mut self.head.da);
-        let alpha = self.alpha();
         self.head.backward(alpha as f32, ad);
         self.actor.backward(&self.head.dout, true, false);
         self.actor_opt.step(cfg.actor_lr, self.actor.mlp.params_mut(), &self.actor.grads);
@@ -164,6 +174,7 @@ impl Sac {
             let g = -self.head.logp.iter().map(|l| *l as f64 + target).sum::<f64>() / b as f64;
             self.alpha_opt.step(&mut self.log_alpha, g, cfg.critic_lr);
         }
+        loss
     }
 }
 
@@ -206,7 +217,7 @@ impl OffPolicyAlgorithm for Sac {
         rng: &mut ChaCha8Rng,
         _dev: &Devices,
         update: usize,
-    ) -> Result<(), RlError> {
+    ) -> Result<StepLosses, RlError> {
         let b = batch.rew.len();
         let (od, ad) = (batch.obs.len() / b.max(1), batch.act.len() / b.max(1));
         // Target: next actions from the current actor.
@@ -219,10 +230,10 @@ impl OffPolicyAlgorithm for Sac {
         self.rows.iter_mut().zip(&self.head.logp).for_each(|(q, lp)| *q -= alpha * lp);
         let y = td_targets(batch, cfg.gamma, &self.rows, update)?;
         self.critics.set_input(&batch.obs, &batch.act, od, ad);
-        self.critics.step(&y, cfg.critic_lr);
-        self.actor_step(cfg, batch, rng, od, ad);
+        let (critic_loss, q_mean) = self.critics.step(&y, cfg.critic_lr);
+        let actor_loss = self.actor_step(cfg, batch, rng, od, ad);
         self.critics_target.polyak_from(&self.critics, cfg.tau);
-        Ok(())
+        Ok(StepLosses { critic_loss, q_mean, actor_loss: Some(actor_loss), alpha: Some(self.alpha()) })
     }
 
     fn actor(&self) -> Result<ReluMlp, RlError> {

@@ -15,6 +15,7 @@ use super::{AlgoState, Devices, OffPolicyAlgorithm, OffPolicyConfig, td_targets}
 use crate::buffer::replay::Batch;
 use crate::error::RlError;
 use crate::nn::ReluMlp;
+use crate::offpolicy::StepLosses;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
@@ -54,7 +55,7 @@ impl OffPolicyAlgorithm for Td3 {
         rng: &mut ChaCha8Rng,
         _dev: &Devices,
         update: usize,
-    ) -> Result<(), RlError> {
+    ) -> Result<StepLosses, RlError> {
         let n = &mut self.0;
         let b = batch.rew.len();
         let (od, ad) = (batch.obs.len() / b.max(1), batch.act.len() / b.max(1));
@@ -62,13 +63,14 @@ impl OffPolicyAlgorithm for Td3 {
         let a2 = td3_target_actions(mu, cfg.target_noise, cfg.noise_clip, rng);
         let q_next = n.target_q(batch, &a2, od, ad);
         let y = td_targets(batch, cfg.gamma, q_next, update)?;
-        n.critic_step(batch, &y, cfg.critic_lr, od, ad);
+        let (critic_loss, q_mean) = n.critic_step(batch, &y, cfg.critic_lr, od, ad);
+        let mut actor_loss = None;
         if (update + 1).is_multiple_of(cfg.policy_delay) {
-            n.actor_step(batch, cfg.actor_lr, od, ad);
+            actor_loss = Some(n.actor_step(batch, cfg.actor_lr, od, ad));
             n.update_actor_target(cfg.tau);
             n.update_critics_target(cfg.tau);
         }
-        Ok(())
+        Ok(StepLosses { critic_loss, q_mean, actor_loss, alpha: None })
     }
 
     fn actor(&self) -> Result<ReluMlp, RlError> {

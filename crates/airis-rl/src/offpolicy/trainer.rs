@@ -1,12 +1,14 @@
 //! The off-policy loop shared by DDPG, TD3 and SAC: env steps, warm-up, the replay
 //! buffer, one gradient step per env step, the log and exact checkpoints.
 
-use super::{AlgoState, Devices, OffPolicyAgent, OffPolicyAlgorithm, OffPolicyConfig, rescale};
+use super::{
+    AlgoState, Devices, LossSums, OffPolicyAgent, OffPolicyAlgorithm, OffPolicyConfig, OffPolicyMetrics, rescale,
+};
 use crate::buffer::replay::{Batch, ReplayBuffer};
 use crate::checkpoint::{Checkpoint, all_finite, err, get_f32s, get_u64, put_f32s};
 use crate::error::{RlError, cfg_err};
 use crate::learner::{Learner, Policy};
-use crate::log::{Callback, Control, EpisodeLog, TrainLog};
+use crate::log::{Callback, Control, EpisodeLog, Metrics, TrainLog};
 use airis_env::{Env, Snapshot, VecEnv, VecEnvState};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -33,6 +35,9 @@ pub struct OffPolicy<E: Env, A: OffPolicyAlgorithm> {
     obs: Vec<f64>,
     a_norm: Vec<f64>,
     a_env: Vec<f64>,
+    /// The running iteration's gradient-step figures (empty between iterations, so
+    /// never checkpointed).
+    losses: LossSums,
     /// The log.
     pub log: TrainLog,
 }
@@ -76,7 +81,11 @@ impl<E: Env, A: OffPolicyAlgorithm> OffPolicy<E, A> {
         let dev = Devices { train: cfg.backend.train_device()?, inner: cfg.backend.device()? };
         let algo = A::new(&cfg, od, ad, &mut ChaCha8Rng::seed_from_u64(cfg.seed), &dev);
         let obs = venv.reset(cfg.seed).to_vec();
-        let log = TrainLog { metric_names: venv.metric_names().to_vec(), ..Default::default() };
+        let log = TrainLog {
+            metric_names: venv.metric_names().to_vec(),
+            update_names: OffPolicyMetrics::NAMES.iter().map(|s| s.to_string()).collect(),
+            ..Default::default()
+        };
         Ok(Self {
             buffer: ReplayBuffer::new(cap, od, ad),
             batch: Batch::default(),
@@ -87,6 +96,7 @@ impl<E: Env, A: OffPolicyAlgorithm> OffPolicy<E, A> {
             obs,
             a_norm: vec![0.0; ad],
             a_env: vec![0.0; ad],
+            losses: LossSums::default(),
             log,
             algo,
             venv,
@@ -131,16 +141,23 @@ impl<E: Env, A: OffPolicyAlgorithm> OffPolicy<E, A> {
         Ok(())
     }
 
-    /// Runs env steps up to the next multiple of `steps_per_iteration` (or the budget).
+    /// Runs env steps up to the next multiple of `steps_per_iteration` (or the budget),
+    /// then logs the iteration's metrics row ([`OffPolicyMetrics`]).
     pub fn iterate(&mut self, cb: &mut dyn Callback) -> Result<Control, RlError> {
         let spi = self.cfg.steps_per_iteration;
         let end = ((self.steps / spi + 1) * spi).min(self.cfg.total_steps);
-        while self.steps < end {
-            if self.env_step(cb)? == Control::Stop {
-                return Ok(Control::Stop);
-            }
+        let (t0, s0) = (std::time::Instant::now(), self.steps);
+        let mut control = Control::Continue;
+        while self.steps < end && control == Control::Continue {
+            control = self.env_step(cb)?;
         }
-        Ok(Control::Continue)
+        let sps = (self.steps - s0) as f64 / t0.elapsed().as_secs_f64().max(1e-9);
+        let row = self.losses.take(self.log.updates.len(), self.steps, sps).row();
+        if cb.on_update(&row, OffPolicyMetrics::NAMES) == Control::Stop {
+            control = Control::Stop;
+        }
+        self.log.updates.push(row);
+        Ok(control)
     }
 
     /// One env step (uniform-random during the warm-up), its transition stored, then
@@ -174,7 +191,8 @@ impl<E: Env, A: OffPolicyAlgorithm> OffPolicy<E, A> {
             self.buffer.sample(self.cfg.batch_size, &mut self.rng, &mut self.batch);
             let update = self.updates;
             self.updates += 1;
-            self.algo.update(&self.cfg, &self.batch, &mut self.rng, &self.dev, update)?;
+            let losses = self.algo.update(&self.cfg, &self.batch, &mut self.rng, &self.dev, update)?;
+            self.losses.add(losses);
         }
         Ok(Control::Continue)
     }

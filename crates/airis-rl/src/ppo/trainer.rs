@@ -15,14 +15,14 @@
 use crate::demo::{Demonstrations, WarmStartConfig, WarmStartStats};
 use crate::error::RlError;
 use crate::learner::{Learner, Policy};
-use crate::log::{Callback, Control, EpisodeLog, TrainLog};
+use crate::log::{Callback, Control, EpisodeLog, Metrics, TrainLog};
 use crate::nn::RnnState;
 use crate::ppo::agent::Agent;
 use crate::ppo::necsa::{Necsa, NecsaState};
 use crate::ppo::normalize::{ObsNormalizer, RewardScaler};
 use crate::ppo::policy::{ActorCritic, Squash};
 use crate::ppo::rollout::Rollout;
-use crate::ppo::{PpoConfig, PpoLearner};
+use crate::ppo::{PpoConfig, PpoLearner, UpdateStats};
 use crate::tensor::{tensor2, to_vec};
 use airis_env::{Env, Snapshot, VecEnv, VecEnvState};
 use burn::module::Module;
@@ -95,6 +95,8 @@ pub struct Trainer<E: Env> {
     /// Per env copy: steps of the running episode whose sample was clipped.
     clip_counts: Vec<usize>,
     infer_device: Device,
+    /// Demonstration steps the normalisers have taken in ([`Trainer::warm_start`]).
+    pub(crate) warm_absorbed: usize,
 }
 
 impl<E: Env> std::fmt::Debug for Trainer<E> {
@@ -123,7 +125,11 @@ impl<E: Env> Trainer<E> {
         let n = cfg.n_envs;
         let hd = learner.model.rnn_hidden();
         let necsa = cfg.necsa.clone().map(|c| Necsa::new(c, od, ad)).transpose()?;
-        let log = TrainLog { metric_names: venv.metric_names().to_vec(), ..Default::default() };
+        let log = TrainLog {
+            metric_names: venv.metric_names().to_vec(),
+            update_names: UpdateStats::NAMES.iter().map(|s| s.to_string()).collect(),
+            ..Default::default()
+        };
         Ok(Self {
             obs_norm: ObsNormalizer::new(od, cfg.norm_obs),
             rew: RewardScaler::new(n, cfg.gamma, cfg.norm_reward),
@@ -141,6 +147,7 @@ impl<E: Env> Trainer<E> {
             infer_device,
             venv,
             learner,
+            warm_absorbed: 0,
         })
     }
 
@@ -162,6 +169,11 @@ impl<E: Env> Trainer<E> {
     /// The observation normaliser.
     pub(crate) fn obs_norm_mut(&mut self) -> &mut ObsNormalizer {
         &mut self.obs_norm
+    }
+
+    /// The reward scaler's current factor.
+    pub(crate) fn reward_factor(&self) -> f64 {
+        self.rew.factor()
     }
 
     /// The reward scaler.
@@ -231,10 +243,11 @@ impl<E: Env> Trainer<E> {
         stats.update_s = t1.elapsed().as_secs_f64();
         self.update += 1;
         stats.steps = self.steps;
-        if cb.on_update(&stats) == Control::Stop {
+        let row = stats.row();
+        if cb.on_update(&row, UpdateStats::NAMES) == Control::Stop {
             control = Control::Stop;
         }
-        self.log.updates.push(stats);
+        self.log.updates.push(row);
         Ok(control)
     }
 

@@ -3,6 +3,7 @@
 //! loss and the entropy bonus, with a global gradient-norm clip and Adam.
 
 use crate::error::RlError;
+use crate::log::Metrics;
 use crate::nn::{RnnState, gaussian_entropy, gaussian_log_prob};
 use crate::optim::clip_global_grad_norm;
 use crate::ppo::config::{PPO_CAUSES, PpoConfig};
@@ -34,10 +35,67 @@ pub struct UpdateStats {
     pub approx_kl: f64,
     /// Fraction of clipped ratios.
     pub clip_frac: f64,
+    /// The rollout's explained variance of the returns by the values it was
+    /// collected with, `1 - var(R - V) / var(R)` (CleanRL's `explained_variance`).
+    #[serde(default)]
+    pub explained_variance: f64,
+    /// The policy's mean standard deviation over the last epoch's minibatches (in
+    /// the Gaussian's pre-squash units).
+    #[serde(default)]
+    pub std: f64,
     /// Wall time of the rollout, in seconds.
     pub rollout_s: f64,
     /// Wall time of the update, in seconds.
     pub update_s: f64,
+}
+
+impl Metrics for UpdateStats {
+    const NAMES: &'static [&'static str] = &[
+        "learning_rate",
+        "policy_loss",
+        "value_loss",
+        "entropy",
+        "approx_kl",
+        "clip_frac",
+        "explained_variance",
+        "std",
+        "rollout_s",
+        "update_s",
+    ];
+
+    fn at(&self) -> (usize, usize) {
+        (self.update, self.steps)
+    }
+
+    fn values(&self) -> Vec<f64> {
+        vec![
+            self.learning_rate,
+            self.pg_loss,
+            self.v_loss,
+            self.entropy,
+            self.approx_kl,
+            self.clip_frac,
+            self.explained_variance,
+            self.std,
+            self.rollout_s,
+            self.update_s,
+        ]
+    }
+}
+
+/// `1 - var(y - x) / var(y)` (0 when `y` has no variance), in f64.
+fn explained_variance(y: &[f32], x: &[f32]) -> f64 {
+    let n = y.len().max(1) as f64;
+    let var = |v: &mut dyn Iterator<Item = f64>| {
+        let xs: Vec<f64> = v.collect();
+        let m = xs.iter().sum::<f64>() / n;
+        xs.iter().map(|a| (a - m) * (a - m)).sum::<f64>() / n
+    };
+    let vy = var(&mut y.iter().map(|v| *v as f64));
+    if vy <= 0.0 {
+        return 0.0;
+    }
+    1.0 - var(&mut y.iter().zip(x).map(|(a, b)| (*a - *b) as f64)) / vy
 }
 
 /// The learner: model, optimiser and hyperparameters.
@@ -84,7 +142,7 @@ impl PpoLearner {
     ) -> Result<UpdateStats, RlError> {
         let seq = if ro.hidden > 0 { self.cfg.seq_len } else { 1 };
         let per_mb = (self.cfg.minibatch_size / seq).max(1);
-        let mut sums = [0.0f64; 5];
+        let mut sums = [0.0f64; 6];
         let mut count = 0.0;
         for (epoch, order) in orders.iter().enumerate() {
             for mb in order.chunks(per_mb) {
@@ -97,17 +155,19 @@ impl PpoLearner {
             }
         }
         let mut stats = UpdateStats { update, learning_rate: lr, ..Default::default() };
+        stats.explained_variance = explained_variance(&ro.returns, &ro.values);
         if count > 0.0 {
-            let [pg, v, ent, kl, cf] = sums.map(|x| x / count);
+            let [pg, v, ent, kl, cf, sd] = sums.map(|x| x / count);
             (stats.pg_loss, stats.v_loss, stats.entropy, stats.approx_kl, stats.clip_frac) = (pg, v, ent, kl, cf);
+            stats.std = sd;
         }
         Ok(stats)
     }
 
     /// One gradient step on a minibatch: the clipped surrogate, the (optionally
     /// clipped) value loss and the entropy bonus, a global gradient-norm clip, Adam.
-    /// With `stats`, returns `[pg_loss, v_loss, entropy, approx_kl, clip_frac]`.
-    fn step(&mut self, b: &Minibatch, lr: f64, stats: bool, update: usize) -> Result<Option<[f64; 5]>, RlError> {
+    /// With `stats`, returns `[pg_loss, v_loss, entropy, approx_kl, clip_frac, std]`.
+    fn step(&mut self, b: &Minibatch, lr: f64, stats: bool, update: usize) -> Result<Option<[f64; 6]>, RlError> {
         let cfg = &self.cfg;
         let d = &self.device;
         let (rows, od, ad) = (b.rows, b.obs_dim, b.act_dim);
@@ -126,6 +186,7 @@ impl PpoLearner {
         let v = self.model.value(obs_t);
         let (ret_t, old_v) = (tensor2(b.ret.clone(), rows, 1, d), tensor2(b.val.clone(), rows, 1, d));
         let v_loss = value_loss(v, ret_t, old_v, cfg.clip_vloss.then_some(cfg.clip_coef));
+        let std_t = stats.then(|| log_std.clone().detach().exp().mean());
         let entropy = gaussian_entropy(log_std).mean();
         let loss = pg_loss.clone() - entropy.clone().mul_scalar(cfg.ent_coef) + v_loss.clone().mul_scalar(cfg.vf_coef);
         let mut grads = GradientsParams::from_grads(loss.backward(), &self.model);
@@ -143,6 +204,7 @@ impl PpoLearner {
         let n = lr_v.len() as f64;
         let kl = lr_v.iter().map(|l| ((*l as f64).exp() - 1.0) - *l as f64).sum::<f64>() / n;
         let cf = lr_v.iter().filter(|l| ((**l as f64).exp() - 1.0).abs() > cfg.clip_coef).count() as f64 / n;
-        Ok(Some([pg as f64, vl as f64, en as f64, kl, cf]))
+        let sd: f32 = std_t.map_or(0.0, |t| t.into_scalar());
+        Ok(Some([pg as f64, vl as f64, en as f64, kl, cf, sd as f64]))
     }
 }
