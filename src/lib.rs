@@ -39,20 +39,7 @@ pub mod variants {
 
     use airis_study::{StudyError, Variant};
 
-    /// `(file stem, TOML text)` of every shipped variant.
-    pub const FILES: [(&str, &str); 11] = [
-        ("ppo", include_str!("../configs/ppo.toml")),
-        ("ppo_lstm", include_str!("../configs/ppo_lstm.toml")),
-        ("ppo_gru", include_str!("../configs/ppo_gru.toml")),
-        ("ppo_mogrifier", include_str!("../configs/ppo_mogrifier.toml")),
-        ("ppo_necsa", include_str!("../configs/ppo_necsa.toml")),
-        ("ppo_pc", include_str!("../configs/ppo_pc.toml")),
-        ("ppo_pc_mogrifier", include_str!("../configs/ppo_pc_mogrifier.toml")),
-        ("eppo", include_str!("../configs/eppo.toml")),
-        ("sac", include_str!("../configs/sac.toml")),
-        ("td3", include_str!("../configs/td3.toml")),
-        ("ddpg", include_str!("../configs/ddpg.toml")),
-    ];
+    include!(concat!(env!("OUT_DIR"), "/variants.rs"));
 
     /// The variant of file stem `stem` (e.g. `eppo`).
     pub fn get(stem: &str) -> Result<Variant, StudyError> {

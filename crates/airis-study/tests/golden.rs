@@ -5,7 +5,8 @@
 //! The files were recorded before the extension-seams refactor, so the test says that
 //! the refactor (and any later change) kept every learner's behaviour bit for bit.
 //! Re-record deliberately with `AIRIS_BLESS=1 cargo test -p airis-study --test golden`
-//! and name the change in the commit.
+//! (every case), or name the cases to re-record, `AIRIS_BLESS=ppo,eppo` (file stems):
+//! the others are still compared. Name the change in the commit.
 //!
 //! Matrix products dispatch on the CPU's vector units at run time (gemm, pulp), so the
 //! bits can differ between CPU models. `tests/golden/cpu.txt` names the features of the
@@ -105,10 +106,17 @@ fn close(a: &[Vec<f64>], b: &[Vec<f64>]) -> bool {
 
 #[test]
 fn every_shipped_config_reproduces_its_golden_log() {
-    let bless = std::env::var("AIRIS_BLESS").is_ok_and(|v| v == "1");
+    let bless_var = std::env::var("AIRIS_BLESS").unwrap_or_default();
+    let bless_all = bless_var == "1";
+    let bless_some: Vec<&str> =
+        if bless_all { Vec::new() } else { bless_var.split(',').filter(|s| !s.is_empty()).collect() };
+    let known: Vec<String> = cases().into_iter().map(|(stem, _)| stem).collect();
+    if let Some(bad) = bless_some.iter().find(|s| !known.iter().any(|k| k == *s)) {
+        panic!("AIRIS_BLESS names `{bad}`, which is no golden case (cases: {known:?})");
+    }
     let gdir = golden_dir();
     let cpu = cpu_features();
-    if bless {
+    if bless_all {
         std::fs::create_dir_all(&gdir).unwrap();
         std::fs::write(gdir.join("cpu.txt"), format!("{cpu}\n")).unwrap();
     }
@@ -119,6 +127,7 @@ fn every_shipped_config_reproduces_its_golden_log() {
     let tmp = std::env::temp_dir().join(format!("airis-golden-{}", std::process::id()));
     let mut failures = Vec::new();
     for (stem, spec) in cases() {
+        let bless = bless_all || bless_some.contains(&stem.as_str());
         let dir = tmp.join(&stem);
         let _ = std::fs::remove_dir_all(&dir);
         airis_study::run_one(&spec, &dir, &ProgressBar::hidden(), None, Default::default()).unwrap();
