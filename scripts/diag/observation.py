@@ -7,7 +7,40 @@ then the mean and Student-t 95% interval over seeds.
 """
 import csv, math, pathlib, statistics, sys
 
+# Student-t 0.975 quantiles by degrees of freedom (Welch's df is interpolated).
+T_DF = [(1, 12.706), (2, 4.303), (3, 3.182), (4, 2.776), (5, 2.571), (6, 2.447), (7, 2.365), (8, 2.306),
+        (9, 2.262), (10, 2.228), (12, 2.179), (15, 2.131), (20, 2.086), (30, 2.042), (1e9, 1.960)]
+
+
+def t975(df):
+    for (d0, t0), (d1, t1) in zip(T_DF, T_DF[1:]):
+        if df <= d1:
+            return t0 + (t1 - t0) * (max(df, d0) - d0) / (d1 - d0)
+    return 1.960
+
+
+def welch(a, b):
+    """Mean difference b - a and its Welch 95% interval."""
+    va, vb = statistics.variance(a) / len(a), statistics.variance(b) / len(b)
+    df = (va + vb) ** 2 / (va ** 2 / (len(a) - 1) + vb ** 2 / (len(b) - 1))
+    d = statistics.mean(b) - statistics.mean(a)
+    h = t975(df) * math.sqrt(va + vb)
+    return d, d - h, d + h
+
 T975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306, 9: 2.262}
+
+
+def fractions(root, sc, causal):
+    """Each finished seed's fraction of the causal planner's return, final evaluation."""
+    out = []
+    for d in sorted(root.glob(f"{sc}_s*")):
+        if not (d / "done.json").exists():
+            continue
+        rows = list(csv.DictReader(open(d / "eval.csv")))
+        last = max(int(r["train_episode"]) for r in rows)
+        rows = [r for r in rows if int(r["train_episode"]) == last]
+        out.append(sum(float(r["return"]) for r in rows) / sum(causal[int(r["episode"])] for r in rows))
+    return out
 
 
 def main(out, settings):
@@ -45,5 +78,21 @@ def main(out, settings):
         print(f"| {sc} | {n} | {ci(0, '.2f')} | {ci(1, '.3f')} ({seeds}) | {ci(2, '.2f')} | {ci(3, '.1f')} | {ci(4, '.2f')} | {ci(5, '.3f')} |")
 
 
+def against(out, base, settings):
+    """Welch differences of each setting's fraction against `base`'s."""
+    root = pathlib.Path(out)
+    causal = {int(r["episode"]): float(r["return"])
+              for r in csv.DictReader(open("results/planner_gap/planners/single_user.csv")) if r["planner"] == "causal"}
+    a = fractions(root, base, causal)
+    print(f"| change against {base} | difference in the fraction of the causal planner |")
+    print("|---|---|")
+    for sc in settings:
+        d, lo, hi = welch(a, fractions(root, sc, causal))
+        print(f"| {sc} | {d:+.3f} [{lo:+.3f}, {hi:+.3f}] |")
+
+
 if __name__ == "__main__":
-    main(sys.argv[1], sys.argv[2:])
+    if len(sys.argv) > 3 and sys.argv[2] == "--against":
+        against(sys.argv[1], sys.argv[3], sys.argv[4:])
+    else:
+        main(sys.argv[1], sys.argv[2:])
