@@ -48,5 +48,5 @@ pub use error::ChannelError;
 pub use fading::Fading;
 pub use irs::{PhaseControl, PhaseShifts, wrap_phase};
 pub use link::Link;
-pub use pathloss::PathLoss;
+pub use pathloss::{Hop, PathLoss};
 pub use rate::{ChannelModel, cascaded_gain};

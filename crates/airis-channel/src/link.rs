@@ -82,7 +82,9 @@ impl Link {
     pub fn update_geometry(&mut self, cfg: &ChannelConfig, upa: &Upa, irs: &Point3, node: &Point3, los: bool) -> bool {
         let v = node - irs;
         let d = v.norm();
-        let Some(loss_db) = cfg.pathloss.loss_db(d, los, cfg.carrier_hz) else {
+        let hop =
+            crate::pathloss::Hop { d3_m: d, d2_m: v.x.hypot(v.y), high_m: irs.z.max(node.z), low_m: irs.z.min(node.z) };
+        let Some(loss_db) = cfg.pathloss.loss_db(&hop, los, cfg.carrier_hz) else {
             self.mark_absent();
             return false;
         };

@@ -19,10 +19,60 @@
 //!    (`d'_BP = 4 h'_BS h'_UT f_c / c`, 1.7 km for the table's heights at 28 GHz,
 //!    beyond this city's distances), shadow fading, and the table's height ranges
 //!    (the UAV flies at 100 m, above the 10 m base stations the table assumes).
-//! 3. The link is scaled by the amplitude `10^(-PL / 20)`.
+//! 3. `uma`: 3GPP TR 38.901 Table 7.4.1-1, UMa, the model that needs the hop's whole
+//!    geometry ([`Hop`]): `d_3D`, `d_2D` and both heights, the higher endpoint as the
+//!    base station (`h_BS`, the UAV) and the lower as the user terminal (`h_UT`, at
+//!    least `min_ut_height_m`, 1.5 m, the table's lower bound), `f_c` in GHz:
+//!    - breakpoint `d'_BP = 4 h'_BS h'_UT f_c / c`, `h' = h - h_E`, `h_E = 1 m`;
+//!    - LoS: `PL_1 = 28.0 + 22 log10(d_3D) + 20 log10(f_c)` for `d_2D <= d'_BP`, else
+//!      `PL_2 = 28.0 + 40 log10(d_3D) + 20 log10(f_c) - 9 log10(d'_BP^2 + (h_BS - h_UT)^2)`;
+//!    - NLoS: `max(PL_LoS, 13.54 + 39.08 log10(d_3D) + 20 log10(f_c) - 0.6 (h_UT - 1.5))`.
+//!
+//!    `d_3D` is clamped to at least `min_distance_m` (10 m). Kept deviations: no shadow
+//!    fading, `h_E = 1 m` always (the table draws it for `h_UT` above 13 m), and the
+//!    UAV's height used as `h_BS` beyond the table's 25 m. A blocked hop exists at the
+//!    NLoS loss, as for UMi.
+//! 4. The link is scaled by the amplitude `10^(-PL / 20)`.
 
 use crate::error::ChannelError;
+use airis_geom::Point3;
 use serde::{Deserialize, Serialize};
+
+/// A hop's geometry as the path-loss models read it: TR 38.901's `d_3D`, `d_2D`,
+/// `h_BS` (the higher endpoint) and `h_UT` (the lower), in metres.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hop {
+    /// The 3-D distance, in metres.
+    pub d3_m: f64,
+    /// The horizontal distance, in metres.
+    pub d2_m: f64,
+    /// The higher endpoint's height, in metres.
+    pub high_m: f64,
+    /// The lower endpoint's height, in metres.
+    pub low_m: f64,
+}
+
+impl Hop {
+    /// The hop between `a` and `b`.
+    ///
+    /// ```
+    /// use airis_channel::Hop;
+    /// use airis_geom::Point3;
+    /// let h = Hop::between(&Point3::new(0.0, 0.0, 100.0), &Point3::new(30.0, 40.0, 0.0));
+    /// assert_eq!((h.d2_m, h.high_m, h.low_m), (50.0, 100.0, 0.0));
+    /// assert!((h.d3_m - (50f64 * 50.0 + 100.0 * 100.0).sqrt()).abs() < 1e-12);
+    /// ```
+    pub fn between(a: &Point3, b: &Point3) -> Self {
+        let v = b - a;
+        Self { d3_m: v.norm(), d2_m: v.x.hypot(v.y), high_m: a.z.max(b.z), low_m: a.z.min(b.z) }
+    }
+
+    /// A level hop of `d_m` metres with both ends at height 0 (the distance-only
+    /// models read nothing else).
+    pub fn level(d_m: f64) -> Self {
+        Self { d3_m: d_m, d2_m: d_m, high_m: 0.0, low_m: 0.0 }
+    }
+}
 
 /// A path-loss model.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -45,6 +95,15 @@ pub enum PathLoss {
         /// The ground node's height `h_UT` in the NLoS formula, in metres (default 1.5).
         #[serde(default = "default_ut_height")]
         ut_height_m: f64,
+        /// Distances below this are clamped to it, in metres (default 10).
+        #[serde(default = "default_min_distance")]
+        min_distance_m: f64,
+    },
+    /// 3GPP TR 38.901 UMa, LoS (with its breakpoint) and NLoS, from the hop's geometry.
+    Uma {
+        /// The lowest user-terminal height `h_UT`, in metres (default 1.5).
+        #[serde(default = "default_ut_height")]
+        min_ut_height_m: f64,
         /// Distances below this are clamped to it, in metres (default 10).
         #[serde(default = "default_min_distance")]
         min_distance_m: f64,
@@ -85,27 +144,31 @@ impl PathLoss {
     pub fn link_exists(&self, los: bool) -> bool {
         match self {
             Self::LogDistance { .. } => los,
-            Self::UmiStreetCanyon { .. } => true,
+            Self::UmiStreetCanyon { .. } | Self::Uma { .. } => true,
         }
     }
 
-    /// The path loss in dB of a hop of `d_m` metres at carrier `carrier_hz`, or
-    /// `None` where the hop does not exist ([`PathLoss::link_exists`]).
+    /// The path loss in dB of the hop `hop` at carrier `carrier_hz`, or `None` where
+    /// the hop does not exist ([`PathLoss::link_exists`]). The log-distance and UMi
+    /// models read only its 3-D distance; UMa reads its whole geometry.
     ///
     /// ```
-    /// use airis_channel::PathLoss;
-    /// assert!((PathLoss::default().loss_db(100.0, true, 28e9).unwrap() - 74.0).abs() < 1e-12);
-    /// assert_eq!(PathLoss::default().loss_db(100.0, false, 28e9), None);
+    /// use airis_channel::{Hop, PathLoss};
+    /// use airis_geom::Point3;
+    /// let hop = Hop::between(&Point3::new(0.0, 0.0, 0.0), &Point3::new(100.0, 0.0, 0.0));
+    /// assert!((PathLoss::default().loss_db(&hop, true, 28e9).unwrap() - 74.0).abs() < 1e-12);
+    /// assert_eq!(PathLoss::default().loss_db(&hop, false, 28e9), None);
     /// let umi = PathLoss::umi_street_canyon();
     /// // 32.4 + 21 log10(100) + 20 log10(28) = 103.34 dB
-    /// assert!((umi.loss_db(100.0, true, 28e9).unwrap() - 103.343).abs() < 1e-3);
-    /// assert!(umi.loss_db(100.0, false, 28e9).unwrap() > 103.343);
+    /// assert!((umi.loss_db(&hop, true, 28e9).unwrap() - 103.343).abs() < 1e-3);
+    /// assert!(umi.loss_db(&hop, false, 28e9).unwrap() > 103.343);
     /// ```
     #[inline]
-    pub fn loss_db(&self, d_m: f64, los: bool, carrier_hz: f64) -> Option<f64> {
+    pub fn loss_db(&self, hop: &Hop, los: bool, carrier_hz: f64) -> Option<f64> {
         if !self.link_exists(los) {
             return None;
         }
+        let d_m = hop.d3_m;
         Some(match *self {
             Self::LogDistance { ref_db, ref_distance_m, exponent } => {
                 let d = d_m.max(ref_distance_m);
@@ -115,6 +178,9 @@ impl PathLoss {
                 let (d, fc) = (d_m.max(min_distance_m).log10(), (carrier_hz / 1e9).log10());
                 let pl_los = 32.4 + 21.0 * d + 20.0 * fc;
                 if los { pl_los } else { pl_los.max(35.3 * d + 22.4 + 21.3 * fc - 0.3 * (ut_height_m - 1.5)) }
+            }
+            Self::Uma { min_ut_height_m, min_distance_m } => {
+                uma_db(hop, los, carrier_hz, min_ut_height_m, min_distance_m)
             }
         })
     }
@@ -132,7 +198,33 @@ impl PathLoss {
                 non_negative("pathloss.ut_height_m", ut_height_m)?;
                 positive("pathloss.min_distance_m", min_distance_m)?;
             }
+            Self::Uma { min_ut_height_m, min_distance_m } => {
+                if !(min_ut_height_m.is_finite() && min_ut_height_m > 1.0) {
+                    return Err(ChannelError::InvalidValue {
+                        field: "pathloss.min_ut_height_m",
+                        value: min_ut_height_m,
+                        allowed: "finite and above h_E = 1 m",
+                    });
+                }
+                positive("pathloss.min_distance_m", min_distance_m)?;
+            }
         }
         Ok(())
     }
+}
+
+/// TR 38.901 UMa's loss in dB (module docs, item 3).
+fn uma_db(hop: &Hop, los: bool, carrier_hz: f64, min_ut_m: f64, min_d_m: f64) -> f64 {
+    const H_E: f64 = 1.0;
+    const C: f64 = 299_792_458.0;
+    let (fc_ghz, d3) = (carrier_hz / 1e9, hop.d3_m.max(min_d_m));
+    let (h_bs, h_ut) = (hop.high_m.max(min_ut_m), hop.low_m.max(min_ut_m));
+    let d_bp = 4.0 * (h_bs - H_E) * (h_ut - H_E) * carrier_hz / C;
+    let f = 20.0 * fc_ghz.log10();
+    let pl_los = if hop.d2_m <= d_bp {
+        28.0 + 22.0 * d3.log10() + f
+    } else {
+        28.0 + 40.0 * d3.log10() + f - 9.0 * (d_bp * d_bp + (h_bs - h_ut) * (h_bs - h_ut)).log10()
+    };
+    if los { pl_los } else { pl_los.max(13.54 + 39.08 * d3.log10() + f - 0.6 * (h_ut - 1.5)) }
 }

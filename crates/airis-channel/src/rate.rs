@@ -22,6 +22,7 @@ use crate::config::ChannelConfig;
 use crate::error::ChannelError;
 use crate::irs::{PhaseControl, PhaseShifts};
 use crate::link::Link;
+use crate::pathloss::Hop;
 use num_complex::Complex64;
 use rand::Rng;
 
@@ -159,19 +160,19 @@ impl ChannelModel {
     /// when the path-loss model rules either hop out.
     ///
     /// ```
-    /// use airis_channel::{ChannelConfig, ChannelModel, Fading};
+    /// use airis_channel::{ChannelConfig, ChannelModel, Fading, Hop};
     /// // Deterministic LoS hops: exactly (M a_g a_h)^2, M = 100.
     /// let det = ChannelModel::new(ChannelConfig { fading: Fading::LosOnly, ..Default::default() })?;
     /// let a = |d: f64| 10f64.powf(-(30.0 + 22.0 * d.log10()) / 20.0);
     /// let want = (100.0 * a(500.0) * a(100.0)).powi(2);
-    /// assert!((det.mean_aligned_gain(500.0, true, 100.0, true).unwrap() / want - 1.0).abs() < 1e-12);
-    /// assert_eq!(det.mean_aligned_gain(500.0, true, 100.0, false), None); // blocked: no hop
+    /// assert!((det.mean_aligned_gain(&Hop::level(500.0), true, &Hop::level(100.0), true).unwrap() / want - 1.0).abs() < 1e-12);
+    /// assert_eq!(det.mean_aligned_gain(&Hop::level(500.0), true, &Hop::level(100.0), false), None); // blocked: no hop
     /// # Ok::<(), airis_channel::ChannelError>(())
     /// ```
-    pub fn mean_aligned_gain(&self, d_g_m: f64, los_g: bool, d_h_m: f64, los_h: bool) -> Option<f64> {
+    pub fn mean_aligned_gain(&self, g: &Hop, los_g: bool, h: &Hop, los_h: bool) -> Option<f64> {
         let fc = self.cfg.carrier_hz;
-        let a_g = crate::units::loss_db_to_amplitude(self.cfg.pathloss.loss_db(d_g_m, los_g, fc)?);
-        let a_h = crate::units::loss_db_to_amplitude(self.cfg.pathloss.loss_db(d_h_m, los_h, fc)?);
+        let a_g = crate::units::loss_db_to_amplitude(self.cfg.pathloss.loss_db(g, los_g, fc)?);
+        let a_h = crate::units::loss_db_to_amplitude(self.cfg.pathloss.loss_db(h, los_h, fc)?);
         let (lg, ng) = self.cfg.fading.weights(los_g).unwrap_or((1.0, 0.0));
         let (lh, nh) = self.cfg.fading.weights(los_h).unwrap_or((1.0, 0.0));
         let m = self.elements() as f64;
@@ -183,18 +184,18 @@ impl ChannelModel {
     /// either hop is absent.
     ///
     /// ```
-    /// use airis_channel::{ChannelConfig, ChannelModel, Fading};
+    /// use airis_channel::{ChannelConfig, ChannelModel, Fading, Hop};
     /// // The paper's geometry of the crate example, deterministic: 18.9 Mbit/s.
     /// let det = ChannelModel::new(ChannelConfig { fading: Fading::LosOnly, ..Default::default() })?;
     /// let d_g = (505.0f64.powi(2) + 205.0f64.powi(2) + 75.0f64.powi(2)).sqrt();
-    /// assert!((det.mean_aligned_rate_bps(d_g, true, 100.0, true) / 1e6 - 18.9).abs() < 0.3);
+    /// assert!((det.mean_aligned_rate_bps(&Hop::level(d_g), true, &Hop::level(100.0), true) / 1e6 - 18.9).abs() < 0.3);
     /// // Rician k = 10 adds the scattered power: a little more.
     /// let ric = ChannelModel::new(ChannelConfig::default())?;
-    /// assert!(ric.mean_aligned_rate_bps(d_g, true, 100.0, true) > det.mean_aligned_rate_bps(d_g, true, 100.0, true) * 0.95);
+    /// assert!(ric.mean_aligned_rate_bps(&Hop::level(d_g), true, &Hop::level(100.0), true) > det.mean_aligned_rate_bps(&Hop::level(d_g), true, &Hop::level(100.0), true) * 0.95);
     /// # Ok::<(), airis_channel::ChannelError>(())
     /// ```
-    pub fn mean_aligned_rate_bps(&self, d_g_m: f64, los_g: bool, d_h_m: f64, los_h: bool) -> f64 {
-        self.mean_aligned_gain(d_g_m, los_g, d_h_m, los_h)
+    pub fn mean_aligned_rate_bps(&self, g: &Hop, los_g: bool, h: &Hop, los_h: bool) -> f64 {
+        self.mean_aligned_gain(g, los_g, h, los_h)
             .map_or(0.0, |g| self.rate_of_snr_bps(self.cfg.tx_power_w * g / self.noise_w))
     }
 

@@ -1,7 +1,7 @@
 //! Property and unit tests of the channel model.
 
 use airis_channel::{
-    ChannelConfig, ChannelError, ChannelModel, Fading, Link, PathLoss, PhaseControl, PhaseShifts, cascaded_gain,
+    ChannelConfig, ChannelError, ChannelModel, Fading, Hop, Link, PathLoss, PhaseControl, PhaseShifts, cascaded_gain,
     wrap_phase,
 };
 use airis_geom::{Point3, Vector3};
@@ -108,7 +108,7 @@ proptest! {
     fn path_loss_matches_the_db_formula(d in 1.0f64..1e4, beta in 0.0f64..60.0, n in 1.5f64..4.0) {
         let pl = PathLoss::LogDistance { ref_db: beta, ref_distance_m: 1.0, exponent: n };
         let cfg = ChannelConfig { pathloss: pl, fading: Fading::LosOnly, ..Default::default() };
-        let db = pl.loss_db(d, true, cfg.carrier_hz).unwrap();
+        let db = pl.loss_db(&Hop::level(d), true, cfg.carrier_hz).unwrap();
         prop_assert!((db - (beta + 10.0 * n * d.log10())).abs() < 1e-9);
         // The link's amplitude is 10^(-PL/20); a blocked hop has no link.
         let m = ChannelModel::new(cfg).unwrap();
@@ -116,7 +116,7 @@ proptest! {
         let mut link = m.link();
         link.update_los(m.config(), m.upa(), &irs, &node);
         prop_assert!((-20.0 * link.amplitude().log10() - db).abs() < 1e-9);
-        prop_assert!(pl.loss_db(d, false, cfg.carrier_hz).is_none());
+        prop_assert!(pl.loss_db(&Hop::level(d), false, cfg.carrier_hz).is_none());
         prop_assert!(!link.update_geometry(m.config(), m.upa(), &irs, &node, false) && !link.exists());
     }
 }
@@ -276,7 +276,7 @@ fn mean_aligned_gain_is_the_monte_carlo_mean_of_the_geometric_cascade() {
             sum += cascaded_gain(g.channel(), theta.unit(), h.channel()).norm_sqr();
         }
         let mc = sum / n as f64;
-        let want = m.mean_aligned_gain((irs - su).norm(), true, (user - irs).norm(), los_h).unwrap();
+        let want = m.mean_aligned_gain(&Hop::between(&su, &irs), true, &Hop::between(&irs, &user), los_h).unwrap();
         assert!((mc / want - 1.0).abs() < 0.03, "{cfg:?}: Monte Carlo {mc:e}, closed form {want:e}");
     }
 }
@@ -338,4 +338,34 @@ proptest! {
             prop_assert!((c - want).abs() <= 1e-9 * want, "|c| {c:e}, aligned {want:e}");
         }
     }
+}
+
+#[test]
+fn uma_follows_tr_38_901_with_its_breakpoint_and_height_terms() {
+    let uma = PathLoss::Uma { min_ut_height_m: 1.5, min_distance_m: 10.0 };
+    let fc = 28e9;
+    let f = 20.0 * 28f64.log10();
+    // Below the breakpoint: PL_1 = 28 + 22 log10(d_3D) + 20 log10(f_c).
+    let hop = Hop { d3_m: 100.0, d2_m: 60.0, high_m: 81.5, low_m: 1.5 };
+    assert!((uma.loss_db(&hop, true, fc).unwrap() - (28.0 + 44.0 + f)).abs() < 1e-9);
+    // NLoS: max(PL_LoS, 13.54 + 39.08 log10(d) + 20 log10(f_c) - 0.6 (h_UT - 1.5)).
+    let nlos = 13.54 + 39.08 * 2.0 + f;
+    assert!((uma.loss_db(&hop, false, fc).unwrap() - nlos).abs() < 1e-9);
+    // The height term: a higher user terminal loses less without line of sight.
+    let high_ut = Hop { low_m: 11.5, ..hop };
+    assert!((uma.loss_db(&high_ut, false, fc).unwrap() - (nlos - 6.0)).abs() < 1e-9);
+    // The breakpoint d'_BP = 4 h'_BS h'_UT f_c / c, where PL_1 meets PL_2.
+    let (h_bs, h_ut) = (25.0, 1.5);
+    let d_bp = 4.0 * (h_bs - 1.0) * (h_ut - 1.0) * fc / 299_792_458.0;
+    let at = |d2: f64| {
+        let hop = Hop { d3_m: d2.hypot(h_bs - h_ut), d2_m: d2, high_m: h_bs, low_m: h_ut };
+        uma.loss_db(&hop, true, fc).unwrap()
+    };
+    assert!((at(d_bp * (1.0 - 1e-9)) - at(d_bp * (1.0 + 1e-9))).abs() < 1e-6, "PL_1 and PL_2 meet at d'_BP");
+    // Beyond it the loss grows as 40 log10(d): doubling the distance adds about 12 dB.
+    assert!((at(4.0 * d_bp) - at(2.0 * d_bp) - 40.0 * 2f64.log10()).abs() < 0.01);
+    // Every hop exists (blocked means NLoS), and a bad height is refused by name.
+    assert!(uma.link_exists(false));
+    let bad = PathLoss::Uma { min_ut_height_m: 0.5, min_distance_m: 10.0 };
+    assert!(bad.validate().unwrap_err().to_string().contains("pathloss.min_ut_height_m"));
 }

@@ -305,7 +305,8 @@ impl UavIrsConfig {
             c.z_max_m + self.source_m[2].abs(),
         ];
         let d_max = (span[0] * span[0] + span[1] * span[1] + span[2] * span[2]).sqrt();
-        let loss = self.channel.pathloss.loss_db(d_max, true, self.channel.carrier_hz).unwrap_or(0.0);
+        let longest = airis_channel::Hop { d3_m: d_max, d2_m: span[0].hypot(span[1]), high_m: span[2], low_m: 0.0 };
+        let loss = self.channel.pathloss.loss_db(&longest, true, self.channel.carrier_hz).unwrap_or(0.0);
         if !(d_max.is_finite() && loss.is_finite()) {
             return Err(bad(
                 "city.size_x_m, city.size_y_m, city.z_max_m, source_m, channel.pathloss",
@@ -348,7 +349,11 @@ impl UavIrsConfig {
         ];
         let d_g = (0..3).map(|k| (nearest[k] - self.source_m[k]).powi(2)).sum::<f64>().sqrt().max(1e-3);
         let d_h = c.z_min_m.max(1e-3);
-        let best = a.mean_aligned_gain(d_g, true, d_h, true).unwrap_or(0.0);
+        let src = airis_geom::Point3::new(self.source_m[0], self.source_m[1], self.source_m[2]);
+        let near = airis_geom::Point3::new(nearest[0], nearest[1], nearest[2]);
+        let g = airis_channel::Hop { d3_m: d_g, ..airis_channel::Hop::between(&src, &near) };
+        let h = airis_channel::Hop { d3_m: d_h, d2_m: 0.0, high_m: d_h, low_m: 0.0 };
+        let best = a.mean_aligned_gain(&g, true, &h, true).unwrap_or(0.0);
         let best_snr = self.channel.tx_power_w * best / noise;
         if !(best_snr > 0.0 && a.rate_of_snr_bps(best_snr) > 0.0) {
             return Err(cfg_err(

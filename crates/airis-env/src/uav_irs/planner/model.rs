@@ -13,6 +13,7 @@
 
 use crate::uav_irs::env::UavIrsEnv;
 use crate::uav_irs::fairness::jain_index;
+use airis_channel::Hop;
 use airis_geom::{Point2, Point3};
 
 /// The deterministic slot reward of a [`UavIrsEnv`]'s scenario (module docs).
@@ -68,12 +69,12 @@ impl<'a> SlotModel<'a> {
         let ch = self.env.channel();
         let los = self.env.city().los();
         let src_los = !los.is_blocked(&self.source, to);
-        let d_g = (to - self.source).norm();
+        let g = Hop::between(&self.source, to);
         let mut any = false;
         for (r, u) in rates.iter_mut().zip(users) {
             let user = Point3::new(u.x, u.y, 0.0);
             let user_los = !los.is_blocked(&user, to);
-            *r = ch.mean_aligned_rate_bps(d_g, src_los, (user - to).norm(), user_los) / 1e6;
+            *r = ch.mean_aligned_rate_bps(&g, src_los, &Hop::between(to, &user), user_los) / 1e6;
             any |= ch.link_exists(src_los) && ch.link_exists(user_los);
         }
         if !any {

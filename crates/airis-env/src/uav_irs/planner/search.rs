@@ -108,7 +108,8 @@ impl BeamSearch {
         let su = Point3::from(c.source_m);
         let user = c.users_m.first().map_or(Point3::new(lo.x, lo.y, 0.0), |u| Point3::new(u[0], u[1], 0.0));
         let over = Point3::new(user.x, user.y, lo.z.max(user.z + 80.0).min(hi.z));
-        let rate = env.channel().mean_aligned_rate_bps((over - su).norm(), true, (over - user).norm(), true) / 1e6;
+        let (g, h) = (airis_channel::Hop::between(&su, &over), airis_channel::Hop::between(&user, &over));
+        let rate = env.channel().mean_aligned_rate_bps(&g, true, &h, true) / 1e6;
         let r_ref = rate * c.users_m.len() as f64 / (env.energy().power_unchecked(v_star, 0.0) * c.slot_s);
         let mut ring = Vec::new();
         for r in [20.0, 45.0, 80.0, 130.0, 200.0] {
