@@ -9,6 +9,15 @@
 //!    NLoS links has one) is Rayleigh: `a g_nlos`.
 //! 2. `los_only`: the deterministic `a g_los`, no draw, for tests, traces and
 //!    noise-free studies (also for an NLoS hop, as a deterministic stand-in).
+//! 3. `gauss_markov` (an airis extension): Rician with factor `k`, whose scattered
+//!    term is correlated in time, a first-order Gauss-Markov process per element:
+//!    `g_nlos[t] = rho g_nlos[t-1] + sqrt(1 - rho^2) w[t]`, `w[t]` i.i.d. CN(0, 1),
+//!    with `rho` the correlation from one slot to the next (Jakes' `J_0(2 pi f_D t_d)`
+//!    for a Doppler `f_D`, for instance). The process is stationary CN(0, 1), so the
+//!    mean gain is Rician's. It starts afresh (`g_nlos = w`) at an episode's start and
+//!    after a slot in which the hop did not exist; the link keeps its state, and the
+//!    env's snapshot carries it. It draws exactly what `rician` draws, so `rho = 0`
+//!    is `rician` bit for bit.
 
 use crate::error::ChannelError;
 use serde::{Deserialize, Serialize};
@@ -25,6 +34,21 @@ pub enum Fading {
     },
     /// Deterministic: the LoS part only, at full amplitude (no draw).
     LosOnly,
+    /// Rician with factor `k`, the scattered term a Gauss-Markov process of
+    /// correlation `rho` per slot.
+    GaussMarkov {
+        /// Rician factor k, linear (default 10).
+        #[serde(default = "default_k")]
+        k: f64,
+        /// The scattered term's correlation from one slot to the next, in [0, 1)
+        /// (default 0.9).
+        #[serde(default = "default_rho")]
+        rho: f64,
+    },
+}
+
+fn default_rho() -> f64 {
+    0.9
 }
 
 fn default_k() -> f64 {
@@ -51,16 +75,41 @@ impl Fading {
     #[inline]
     pub fn weights(&self, los: bool) -> Option<(f64, f64)> {
         match *self {
-            Self::Rician { k } if los => Some(((k / (1.0 + k)).sqrt(), (1.0 / (1.0 + k)).sqrt())),
-            Self::Rician { .. } => Some((0.0, 1.0)),
+            Self::Rician { k } | Self::GaussMarkov { k, .. } if los => {
+                Some(((k / (1.0 + k)).sqrt(), (1.0 / (1.0 + k)).sqrt()))
+            }
+            Self::Rician { .. } | Self::GaussMarkov { .. } => Some((0.0, 1.0)),
             Self::LosOnly => None,
         }
     }
 
+    /// The scattered term's correlation from one slot to the next (0 for the models
+    /// that draw afresh each slot).
+    pub fn correlation(&self) -> f64 {
+        match *self {
+            Self::GaussMarkov { rho, .. } => rho,
+            _ => 0.0,
+        }
+    }
+
+    /// Whether a link keeps fading state from one slot to the next.
+    pub fn has_state(&self) -> bool {
+        matches!(self, Self::GaussMarkov { .. })
+    }
+
     /// Checks the model's parameters.
     pub fn validate(&self) -> Result<(), ChannelError> {
-        if let Self::Rician { k } = *self {
-            airis_validate::non_negative("fading.k", k)?;
+        match *self {
+            Self::Rician { k } => {
+                airis_validate::non_negative("fading.k", k)?;
+            }
+            Self::GaussMarkov { k, rho } => {
+                airis_validate::non_negative("fading.k", k)?;
+                if !(rho.is_finite() && (0.0..1.0).contains(&rho)) {
+                    return Err(ChannelError::InvalidValue { field: "fading.rho", value: rho, allowed: "in [0, 1)" });
+                }
+            }
+            Self::LosOnly => {}
         }
         Ok(())
     }

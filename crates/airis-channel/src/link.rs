@@ -35,6 +35,12 @@ pub struct Link {
     slope: PhaseSlope,
     /// Whether the hop exists (a path-loss model may rule a blocked hop out).
     exists: bool,
+    /// A stateful fading model's last scattered term per element, as its real and
+    /// imaginary parts, each N(0, 1) ([`crate::Fading::GaussMarkov`]); meaningful
+    /// while `scatter_live`.
+    scatter: Vec<Complex64>,
+    /// Whether `scatter` continues from the last slot.
+    scatter_live: bool,
 }
 
 impl Link {
@@ -48,6 +54,8 @@ impl Link {
             distance_m: 0.0,
             slope: PhaseSlope::default(),
             exists: false,
+            scatter: vec![z; m],
+            scatter_live: false,
         }
     }
 
@@ -67,6 +75,10 @@ impl Link {
         }
         if let Some((wl, wn)) = cfg.fading.weights(los) {
             let w_los = self.amplitude * wl;
+            if cfg.fading.has_state() {
+                self.update_correlated(cfg.fading.correlation(), w_los, self.amplitude * wn, rng);
+                return;
+            }
             let w_nlos = self.amplitude * wn * std::f64::consts::FRAC_1_SQRT_2;
             for (f, l) in self.full.iter_mut().zip(&self.los) {
                 let re: f64 = StandardNormal.sample(rng);
@@ -100,6 +112,50 @@ impl Link {
         true
     }
 
+    /// The channel with a Gauss-Markov scattered term (`crate::fading`, item 3). The
+    /// state `z` holds the term's real and imaginary parts, each N(0, 1) (the term is
+    /// `z / sqrt 2`): `z = rho z + sqrt(1 - rho^2) (re, im)`, or `z = (re, im)` afresh,
+    /// and `full = w_los g_los + w_nlos z / sqrt 2`, written as Rician's update so
+    /// that a fresh step is Rician's bit for bit.
+    fn update_correlated<R: Rng + ?Sized>(&mut self, rho: f64, w_los: f64, w_nlos: f64, rng: &mut R) {
+        let (keep, fresh) = if self.scatter_live { (rho, (1.0 - rho * rho).sqrt()) } else { (0.0, 1.0) };
+        let w = w_nlos * std::f64::consts::FRAC_1_SQRT_2;
+        for ((f, l), z) in self.full.iter_mut().zip(&self.los).zip(self.scatter.iter_mut()) {
+            let re: f64 = StandardNormal.sample(rng);
+            let im: f64 = StandardNormal.sample(rng);
+            *z = Complex64::new(z.re * keep + re * fresh, z.im * keep + im * fresh);
+            *f = l * w_los + Complex64::new(z.re * w, z.im * w);
+        }
+        self.scatter_live = true;
+    }
+
+    /// Starts the fading afresh at the next update (an episode's start).
+    pub fn reset_fading(&mut self) {
+        self.scatter_live = false;
+    }
+
+    /// The stateful fading's scattered term, `(re, im)` per element (each N(0, 1)),
+    /// or `None` when the next update starts afresh: what a snapshot must carry.
+    pub fn fading_state(&self) -> Option<Vec<[f64; 2]>> {
+        self.scatter_live.then(|| self.scatter.iter().map(|c| [c.re, c.im]).collect())
+    }
+
+    /// Restores what [`Link::fading_state`] returned; an error naming the length when
+    /// it does not fit this link, or when a value is not finite.
+    pub fn set_fading_state(&mut self, state: Option<&[[f64; 2]]>) -> Result<(), String> {
+        match state {
+            None => self.scatter_live = false,
+            Some(s) if s.len() == self.scatter.len() && s.iter().flatten().all(|v| v.is_finite()) => {
+                for (c, v) in self.scatter.iter_mut().zip(s) {
+                    *c = Complex64::new(v[0], v[1]);
+                }
+                self.scatter_live = true;
+            }
+            Some(s) => return Err(format!("{} finite entries needed, {} given", self.scatter.len(), s.len())),
+        }
+        Ok(())
+    }
+
     /// [`Link::update_geometry`] for a hop in line of sight.
     pub fn update_los(&mut self, cfg: &ChannelConfig, upa: &Upa, irs: &Point3, node: &Point3) {
         self.update_geometry(cfg, upa, irs, node, true);
@@ -108,6 +164,7 @@ impl Link {
     /// Marks the hop absent: zero channel, zero amplitude, [`Link::exists`] false.
     pub fn mark_absent(&mut self) {
         self.exists = false;
+        self.scatter_live = false;
         self.amplitude = 0.0;
         self.full.fill(Complex64::new(0.0, 0.0));
     }

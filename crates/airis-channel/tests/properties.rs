@@ -369,3 +369,36 @@ fn uma_follows_tr_38_901_with_its_breakpoint_and_height_terms() {
     let bad = PathLoss::Uma { min_ut_height_m: 0.5, min_distance_m: 10.0 };
     assert!(bad.validate().unwrap_err().to_string().contains("pathloss.min_ut_height_m"));
 }
+
+#[test]
+fn gauss_markov_fading_is_correlated_in_time_and_stationary() {
+    use rand::SeedableRng;
+    let rho = 0.8;
+    let cfg = ChannelConfig { fading: Fading::GaussMarkov { k: 1.0, rho }, ..Default::default() };
+    let m = ChannelModel::new(cfg).unwrap();
+    let (irs, node) = (Point3::new(0.0, 0.0, 100.0), Point3::new(50.0, 20.0, 0.0));
+    let mut link = m.link();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    let (wl, wn) = cfg.fading.weights(true).unwrap();
+    // The scattered term of element 0, recovered from the channel: (full - a wl g_los) / (a wn).
+    let mut prev: Option<Complex64> = None;
+    let (mut lag1, mut power, n) = (Complex64::new(0.0, 0.0), 0.0, 20_000);
+    for _ in 0..n {
+        m.update_link(&mut link, &irs, &node, true, &mut rng);
+        let a = link.amplitude();
+        let s = (link.channel()[0] - link.los()[0] * (a * wl)) / (a * wn);
+        if let Some(p) = prev {
+            lag1 += s * p.conj();
+        }
+        power += s.norm_sqr();
+        prev = Some(s);
+    }
+    let (lag1, power) = (lag1 / (n - 1) as f64, power / n as f64);
+    assert!((power - 1.0).abs() < 0.05, "stationary CN(0, 1): power {power}");
+    assert!((lag1.re - rho).abs() < 0.05 && lag1.im.abs() < 0.05, "lag-1 correlation {lag1}");
+    // It starts afresh after a reset, and a bad rho is refused by name.
+    link.reset_fading();
+    assert!(link.fading_state().is_none());
+    let bad = Fading::GaussMarkov { k: 1.0, rho: 1.0 };
+    assert!(bad.validate().unwrap_err().to_string().contains("fading.rho"));
+}

@@ -537,6 +537,65 @@ fn the_last_moves_extend_the_observation_and_survive_a_snapshot() {
     }
 }
 
+#[test]
+fn gauss_markov_fading_at_rho_0_is_rician_and_its_state_survives_a_snapshot() {
+    use airis_channel::Fading;
+    // No buildings (configs/scenarios/open_city.toml): both hops always in line of sight.
+    let with = |fading| {
+        let mut c = UavIrsConfig::single_user();
+        c.city.buildings_per_block = 0;
+        c.channel.fading = fading;
+        c
+    };
+    // Above the user, so that both hops are mostly in line of sight.
+    let over_user = |env: &mut UavIrsEnv| {
+        let u = env.user_positions().next().unwrap();
+        env.set_uav(airis_geom::Point3::new(u.x, u.y, 60.0));
+    };
+    let fly = |cfg: UavIrsConfig, steps: usize| {
+        let mut env = UavIrsEnv::new(cfg).unwrap();
+        env.reset(Some(4));
+        over_user(&mut env);
+        let mut rng = ChaCha8Rng::seed_from_u64(8);
+        (0..steps)
+            .map(|_| {
+                let a = [rng.random_range(-0.2..0.2), rng.random_range(-0.2..0.2), 0.0];
+                env.step(&a).unwrap().reward.to_bits()
+            })
+            .collect::<Vec<_>>()
+    };
+    let rician = fly(with(Fading::Rician { k: 10.0 }), 120);
+    assert!(rician.iter().filter(|r| **r != 0).count() > 60, "the flight keeps a link");
+    assert_eq!(fly(with(Fading::GaussMarkov { k: 10.0, rho: 0.0 }), 120), rician, "rho = 0 draws as Rician");
+    assert_ne!(fly(with(Fading::GaussMarkov { k: 10.0, rho: 0.95 }), 120), rician);
+    // A snapshot carries the scattered terms: a restored copy continues identically.
+    let cfg = with(Fading::GaussMarkov { k: 1.0, rho: 0.95 });
+    let mut env = UavIrsEnv::new(cfg.clone()).unwrap();
+    env.reset(Some(4));
+    over_user(&mut env);
+    for _ in 0..40 {
+        env.step(&[0.0, 0.0, 0.0]).unwrap();
+    }
+    let snap = env.snapshot();
+    assert_eq!(snap.fading.len(), 2);
+    assert!(snap.fading.iter().all(Option::is_some), "both hops carry a live state");
+    let mut copy = UavIrsEnv::new(cfg).unwrap();
+    copy.reset(Some(9));
+    copy.restore(&snap).unwrap();
+    for _ in 0..30 {
+        let (a, b) =
+            (env.step(&[0.0, 0.0, 0.0]).unwrap().info.clone(), copy.step(&[0.0, 0.0, 0.0]).unwrap().info.clone());
+        assert_eq!(a.rates_mbps, b.rates_mbps);
+    }
+    let mut bad = snap.clone();
+    bad.fading.pop();
+    assert!(copy.restore(&bad).unwrap_err().to_string().contains("fading"));
+    // Without the stateful model, snapshots have no fading part (old ones read the same).
+    let mut plain = UavIrsEnv::new(UavIrsConfig::single_user()).unwrap();
+    plain.reset(Some(1));
+    assert!(plain.snapshot().fading.is_empty());
+}
+
 /// The same slot outcome: the extension changes the observation only.
 fn same_outcome(a: &airis_env::UavIrsInfo, b: &airis_env::UavIrsInfo) -> bool {
     a.rates_mbps == b.rates_mbps && a.energy_j.to_bits() == b.energy_j.to_bits() && a.users_m == b.users_m

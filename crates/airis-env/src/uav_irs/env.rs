@@ -405,6 +405,8 @@ impl Env for UavIrsEnv {
         self.t = 0;
         self.needs_reset = false;
         self.moves.fill(0.0);
+        self.g.reset_fading();
+        self.h.iter_mut().for_each(Link::reset_fading);
         // The start state's line of sight (geometry only: no stream is drawn from); the
         // rates and energy stay 0, since no slot has been served or flown yet.
         let los = self.city.los();
@@ -558,6 +560,11 @@ pub struct UavIrsState {
     /// With `obs_velocity`: the last slot's moves over `D_max` (absent otherwise).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub moves: Vec<f64>,
+    /// With a stateful fading model (`gauss_markov`): each link's scattered term, the
+    /// source hop's first, then each user's (`None` where it starts afresh); absent
+    /// otherwise.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub fading: Vec<Option<Vec<[f64; 2]>>>,
 }
 
 impl Snapshot for UavIrsEnv {
@@ -573,6 +580,11 @@ impl Snapshot for UavIrsEnv {
             walkers: self.walkers.clone(),
             info: self.info.clone(),
             moves: self.moves.clone(),
+            fading: if self.cfg.channel.fading.has_state() {
+                std::iter::once(&self.g).chain(&self.h).map(Link::fading_state).collect()
+            } else {
+                Vec::new()
+            },
         }
     }
 
@@ -611,9 +623,22 @@ impl Snapshot for UavIrsEnv {
                 format!("{} entries; this env needs {want}, each in [-1, 1]", s.moves.len()),
             ));
         }
+        let links = if self.cfg.channel.fading.has_state() { 1 + n } else { 0 };
+        let m = self.g.len();
+        let fits = |st: &Option<Vec<[f64; 2]>>| {
+            st.as_ref().is_none_or(|v| v.len() == m && v.iter().flatten().all(|x| x.is_finite()))
+        };
+        if s.fading.len() != links || !s.fading.iter().all(fits) {
+            let why =
+                format!("{} link states; this env's fading keeps {links}, each of {m} finite entries", s.fading.len());
+            return Err(state_err("fading", why));
+        }
         self.streams =
             Streams { start: s.start_rng.clone(), mobility: s.mobility_rng.clone(), fading: s.fading_rng.clone() };
         self.uav = Point3::new(u[0], u[1], u[2]);
+        for (k, (link, st)) in std::iter::once(&mut self.g).chain(self.h.iter_mut()).zip(&s.fading).enumerate() {
+            link.set_fading_state(st.as_deref()).map_err(|e| state_err(&format!("fading[{k}]"), e))?;
+        }
         self.walkers.copy_from_slice(&s.walkers);
         self.moves.copy_from_slice(&s.moves);
         self.t = s.t;
