@@ -272,27 +272,7 @@ impl UavIrsConfig {
     /// A non-finite (or non-positive) one is an error naming the fields it comes from.
     pub fn check_derived(&self) -> Result<(), EnvError> {
         let bad = |fields: &str, what: &str, v: f64| cfg_err(fields, format!("{what} = {v}: must be finite and > 0"));
-        let model = airis_energy::PropulsionModel::new(self.energy)?;
-        let hover = model.power_unchecked(0.0, 0.0);
-        if !(hover.is_finite() && hover > 0.0) {
-            return Err(bad("energy", "the hover power (W)", hover));
-        }
-        let v = self.max_displacement_m / self.slot_s;
-        for (vh, vv) in [(v, 0.0), (0.0, v), (v * std::f64::consts::FRAC_1_SQRT_2, v * std::f64::consts::FRAC_1_SQRT_2)]
-        {
-            let e = model.power_unchecked(vh, vv) * self.slot_s;
-            if !(e.is_finite() && e > 0.0) {
-                return Err(bad("energy, max_displacement_m, slot_s", "the slot energy at D_max (J)", e));
-            }
-            let episode = e * self.horizon as f64;
-            if !episode.is_finite() {
-                return Err(bad(
-                    "energy, max_displacement_m, slot_s, horizon",
-                    "the episode energy at D_max (J)",
-                    episode,
-                ));
-            }
-        }
+        let model = self.check_energy()?;
         let noise = self.channel.noise_w();
         if !(noise.is_finite() && noise > 0.0) {
             return Err(bad("channel.noise_psd_dbm_hz, channel.bandwidth_hz", "the noise power B sigma^2 (W)", noise));
@@ -340,8 +320,41 @@ impl UavIrsConfig {
                 least_j,
             ));
         }
-        // A link must be possible: the best-placed hops (the flight box's point nearest
-        // the source, a user right below the UAV at the floor) must give an SNR above 0.
+        self.check_link_possible(&a, noise)
+    }
+
+    /// The propulsion model, once its hover power and its slot and episode energies
+    /// at `D_max` are finite and positive.
+    fn check_energy(&self) -> Result<airis_energy::PropulsionModel, EnvError> {
+        let bad = |fields: &str, what: &str, v: f64| cfg_err(fields, format!("{what} = {v}: must be finite and > 0"));
+        let model = airis_energy::PropulsionModel::new(self.energy)?;
+        let hover = model.power_unchecked(0.0, 0.0);
+        if !(hover.is_finite() && hover > 0.0) {
+            return Err(bad("energy", "the hover power (W)", hover));
+        }
+        let v = self.max_displacement_m / self.slot_s;
+        for (vh, vv) in [(v, 0.0), (0.0, v), (v * std::f64::consts::FRAC_1_SQRT_2, v * std::f64::consts::FRAC_1_SQRT_2)]
+        {
+            let e = model.power_unchecked(vh, vv) * self.slot_s;
+            if !(e.is_finite() && e > 0.0) {
+                return Err(bad("energy, max_displacement_m, slot_s", "the slot energy at D_max (J)", e));
+            }
+            let episode = e * self.horizon as f64;
+            if !episode.is_finite() {
+                return Err(bad(
+                    "energy, max_displacement_m, slot_s, horizon",
+                    "the episode energy at D_max (J)",
+                    episode,
+                ));
+            }
+        }
+        Ok(model)
+    }
+
+    /// A link must be possible: the best-placed hops (the flight box's point nearest
+    /// the source, a user right below the UAV at the floor) must give an SNR above 0.
+    fn check_link_possible(&self, a: &airis_channel::ChannelModel, noise: f64) -> Result<(), EnvError> {
+        let c = &self.city;
         let nearest = [
             self.source_m[0].clamp(0.0, c.size_x_m),
             self.source_m[1].clamp(0.0, c.size_y_m),

@@ -433,6 +433,51 @@ impl Env for UavIrsEnv {
         if self.needs_reset {
             return Err(EnvError::NeedsReset(if self.t == 0 { "before the first reset" } else { "after truncation" }));
         }
+        let flight = self.fly(action);
+        self.walk_users();
+        let (source_blocked, any_link) = self.update_links(action);
+        // 5. Reward (M1).
+        for (r, b) in self.info.rates_mbps.iter_mut().zip(&self.rates_bps) {
+            *r = b / 1e6;
+        }
+        let fairness = jain_index(&self.info.rates_mbps);
+        let rate_sum: f64 = self.info.rates_mbps.iter().sum();
+        let rate_term = if any_link { fairness * rate_sum / flight.energy_j } else { 0.0 };
+        let reward = rate_term - if flight.violation { self.cfg.penalty } else { 0.0 };
+        self.t += 1;
+        let truncated = self.t >= self.cfg.horizon;
+        self.needs_reset = truncated;
+        for (l, b) in self.info.user_los.iter_mut().zip(&self.user_blocked) {
+            *l = !b;
+        }
+        self.info.source_los = !source_blocked;
+        self.info.energy_j = flight.energy_j;
+        self.info.violation = flight.violation;
+        self.info.full_move = flight.full_move;
+        self.info.speed_m_s = flight.flown.norm() / self.cfg.slot_s;
+        self.info.fairness = fairness;
+        self.info.rate_term = rate_term;
+        self.write_obs();
+        Ok(Step { obs: &self.obs, reward, terminated: false, truncated, info: &self.info })
+    }
+}
+
+/// What one slot's flight did (step 1 of [`UavIrsEnv`]'s step).
+struct Flight {
+    /// The displacement actually flown, in metres.
+    flown: airis_geom::Vector3,
+    /// Whether the move was clipped to the flight box.
+    violation: bool,
+    /// Whether the action asked for more than `D_max` (scaled down).
+    full_move: bool,
+    /// The slot's propulsion energy, in joules (Eq. E2).
+    energy_j: f64,
+}
+
+impl UavIrsEnv {
+    /// Step 1: moves the UAV by `action` (C1, or the velocity action), clipped to the
+    /// flight box, and charges the energy of the move flown (E2).
+    fn fly(&mut self, action: &[f64]) -> Flight {
         let cfg = &self.cfg;
         // 1. Move the UAV (C1), clip to the box.
         let mut a = [action[0].clamp(-1.0, 1.0), action[1].clamp(-1.0, 1.0), action[2].clamp(-1.0, 1.0)];
@@ -461,7 +506,17 @@ impl Env for UavIrsEnv {
         let v_h = (flown.x * flown.x + flown.y * flown.y).sqrt() / cfg.slot_s;
         let v_v = flown.z.abs() / cfg.slot_s;
         let energy_j = self.energy.power_unchecked(v_h, v_v) * cfg.slot_s;
-        // 2. Users walk.
+        if let Some(m) = self.moves.get_mut(..3) {
+            (m[0], m[1], m[2]) = (flown.x / d, flown.y / d, flown.z / d);
+        }
+        Flight { flown, violation, full_move, energy_j }
+    }
+
+    /// Step 2: the users walk one slot along the roads (and, with `obs_velocity`, the
+    /// slot's moves are kept).
+    fn walk_users(&mut self) {
+        let cfg = &self.cfg;
+        let d = cfg.max_displacement_m;
         let walk = cfg.user_speed_m_s * cfg.slot_s;
         for (k, w) in self.walkers.iter_mut().enumerate() {
             let before = w.position;
@@ -470,9 +525,12 @@ impl Env for UavIrsEnv {
                 (m[0], m[1]) = ((w.position.x - before.x) / d, (w.position.y - before.y) / d);
             }
         }
-        if let Some(m) = self.moves.get_mut(..3) {
-            (m[0], m[1], m[2]) = (flown.x / d, flown.y / d, flown.z / d);
-        }
+    }
+
+    /// Steps 3 and 4: line of sight on both hops, then the channels and the TDMA rates;
+    /// returns whether the source hop is blocked and whether any user has a link.
+    fn update_links(&mut self, action: &[f64]) -> (bool, bool) {
+        let cfg = &self.cfg;
         // 3. Line of sight on both hops.
         let los = self.city.los();
         let source_blocked = los.is_blocked(&self.source, &self.uav);
@@ -513,29 +571,7 @@ impl Env for UavIrsEnv {
             }
             self.rates_bps[k] = self.channel.rate_bps(&self.g, &self.info.phases[k], &self.h[k]);
         }
-        // 5. Reward (M1).
-        for (r, b) in self.info.rates_mbps.iter_mut().zip(&self.rates_bps) {
-            *r = b / 1e6;
-        }
-        let fairness = jain_index(&self.info.rates_mbps);
-        let rate_sum: f64 = self.info.rates_mbps.iter().sum();
-        let rate_term = if any_link { fairness * rate_sum / energy_j } else { 0.0 };
-        let reward = rate_term - if violation { cfg.penalty } else { 0.0 };
-        self.t += 1;
-        let truncated = self.t >= cfg.horizon;
-        self.needs_reset = truncated;
-        for (l, b) in self.info.user_los.iter_mut().zip(&self.user_blocked) {
-            *l = !b;
-        }
-        self.info.source_los = !source_blocked;
-        self.info.energy_j = energy_j;
-        self.info.violation = violation;
-        self.info.full_move = full_move;
-        self.info.speed_m_s = flown.norm() / cfg.slot_s;
-        self.info.fairness = fairness;
-        self.info.rate_term = rate_term;
-        self.write_obs();
-        Ok(Step { obs: &self.obs, reward, terminated: false, truncated, info: &self.info })
+        (source_blocked, any_link)
     }
 }
 
@@ -565,6 +601,25 @@ pub struct UavIrsState {
     /// otherwise.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub fading: Vec<Option<Vec<[f64; 2]>>>,
+}
+
+impl UavIrsEnv {
+    /// Checks a snapshot's fading part: one state per link (source hop, then each
+    /// user's) under a stateful fading model, none otherwise, each of M finite
+    /// entries.
+    fn check_fading_state(&self, fading: &[Option<Vec<[f64; 2]>>]) -> Result<(), EnvError> {
+        let links = if self.cfg.channel.fading.has_state() { 1 + self.h.len() } else { 0 };
+        let m = self.g.len();
+        let fits = |st: &Option<Vec<[f64; 2]>>| {
+            st.as_ref().is_none_or(|v| v.len() == m && v.iter().flatten().all(|x| x.is_finite()))
+        };
+        if fading.len() != links || !fading.iter().all(fits) {
+            let why =
+                format!("{} link states; this env's fading keeps {links}, each of {m} finite entries", fading.len());
+            return Err(state_err("fading", why));
+        }
+        Ok(())
+    }
 }
 
 impl Snapshot for UavIrsEnv {
@@ -623,16 +678,7 @@ impl Snapshot for UavIrsEnv {
                 format!("{} entries; this env needs {want}, each in [-1, 1]", s.moves.len()),
             ));
         }
-        let links = if self.cfg.channel.fading.has_state() { 1 + n } else { 0 };
-        let m = self.g.len();
-        let fits = |st: &Option<Vec<[f64; 2]>>| {
-            st.as_ref().is_none_or(|v| v.len() == m && v.iter().flatten().all(|x| x.is_finite()))
-        };
-        if s.fading.len() != links || !s.fading.iter().all(fits) {
-            let why =
-                format!("{} link states; this env's fading keeps {links}, each of {m} finite entries", s.fading.len());
-            return Err(state_err("fading", why));
-        }
+        self.check_fading_state(&s.fading)?;
         self.streams =
             Streams { start: s.start_rng.clone(), mobility: s.mobility_rng.clone(), fading: s.fading_rng.clone() };
         self.uav = Point3::new(u[0], u[1], u[2]);

@@ -192,6 +192,19 @@ impl PpoConfig {
         non_negative("vf_coef", self.vf_coef)?;
         finite("log_std_init", self.log_std_init)?;
         check_hidden(&self.hidden)?;
+        self.validate_sizes()?;
+        if self.mogrifier_rank == Some(0) {
+            return Err(cfg_err("mogrifier_rank", 0, "at least 1, or absent for full rank"));
+        }
+        if let Some(n) = &self.necsa {
+            n.validate()?;
+        }
+        Ok(())
+    }
+
+    /// The size limits: each count's maximum, the rollout's size, the minibatch
+    /// within the rollout, and a recurrent actor's sequence length.
+    fn validate_sizes(&self) -> Result<(), RlError> {
         for (f, v, max) in [
             ("n_envs", self.n_envs, MAX_ENVS),
             ("n_steps", self.n_steps, MAX_ROLLOUT),
@@ -229,12 +242,6 @@ impl PpoConfig {
                     format!("at least seq_len = {} for a recurrent actor", self.seq_len),
                 ));
             }
-        }
-        if self.mogrifier_rank == Some(0) {
-            return Err(cfg_err("mogrifier_rank", 0, "at least 1, or absent for full rank"));
-        }
-        if let Some(n) = &self.necsa {
-            n.validate()?;
         }
         Ok(())
     }
