@@ -30,17 +30,20 @@ def welch(a, b):
 T975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306, 9: 2.262}
 
 
-def fractions(root, sc, causal):
-    """Each finished seed's fraction of the causal planner's return, final evaluation."""
-    out = []
+def final_rows(root, sc):
+    """Each finished seed's rows of its last evaluation (eval.csv), in seed order."""
     for d in sorted(root.glob(f"{sc}_s*")):
         if not (d / "done.json").exists():
             continue
         rows = list(csv.DictReader(open(d / "eval.csv")))
         last = max(int(r["train_episode"]) for r in rows)
-        rows = [r for r in rows if int(r["train_episode"]) == last]
-        out.append(sum(float(r["return"]) for r in rows) / sum(causal[int(r["episode"])] for r in rows))
-    return out
+        yield [r for r in rows if int(r["train_episode"]) == last]
+
+
+def fractions(root, sc, causal):
+    """Each finished seed's fraction of the causal planner's return, final evaluation."""
+    return [sum(float(r["return"]) for r in rows) / sum(causal[int(r["episode"])] for r in rows)
+            for rows in final_rows(root, sc)]
 
 
 def main(out, settings):
@@ -53,12 +56,7 @@ def main(out, settings):
     print("|---|---|---|---|---|---|---|---|")
     for sc in settings:
         per = []
-        for d in sorted(root.glob(f"{sc}_s*")):
-            if not (d / "done.json").exists():
-                continue
-            rows = list(csv.DictReader(open(d / "eval.csv")))
-            last = max(int(r["train_episode"]) for r in rows)
-            rows = [r for r in rows if int(r["train_episode"]) == last]
+        for rows in final_rows(root, sc):
             m = lambda k: statistics.mean(float(r[k]) for r in rows)
             frac = sum(float(r["return"]) for r in rows) / sum(causal[int(r["episode"])] for r in rows)
             per.append((m("return"), frac, m("rate_mbps"), m("energy_j"), m("speed_m_s"), m("blocked")))
