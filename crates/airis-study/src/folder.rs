@@ -25,7 +25,6 @@
 //!    the folder that is a symlink is an error.
 
 use crate::error::{StudyError, file_err};
-use crate::runner::RunDone;
 use crate::spec::RunSpec;
 use serde::{Deserialize, Serialize};
 use std::fs::File;
@@ -76,6 +75,28 @@ fn buildings_digest(spec: &RunSpec) -> Result<Option<String>, StudyError> {
 /// `v` as pretty JSON, or an error naming `path` (never an empty file in its place).
 pub(crate) fn to_json_text(path: &Path, v: &impl Serialize) -> Result<String, StudyError> {
     serde_json::to_string_pretty(v).map_err(|e| file_err(path, e))
+}
+
+/// What `done.json` records.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunDone {
+    /// Wall time of training, in seconds.
+    pub wall_s: f64,
+    /// Episodes logged.
+    pub episodes: usize,
+    /// Env steps trained.
+    pub steps: usize,
+    /// Return of the deterministic evaluation episode (`trajectory.csv`).
+    pub eval_return: f64,
+    /// Mean return of the final policy on the protocol's held-out episodes
+    /// (`None` for runs made before the protocol).
+    #[serde(default)]
+    pub held_out_return: Option<f64>,
+    /// The git commit the running binary was built from (`git rev-parse HEAD` in the
+    /// working directory when the study or run started, with `-dirty` when the tree
+    /// had uncommitted changes to tracked files), or `None` outside a git checkout.
+    #[serde(default)]
+    pub commit: Option<String>,
 }
 
 /// What a locked folder holds.

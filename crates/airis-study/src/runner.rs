@@ -20,6 +20,7 @@
 //! outputs plots as one study.
 
 use crate::error::{StudyError, file_err};
+pub use crate::folder::RunDone;
 use crate::folder::{FolderState, RunFolder, write_atomic};
 use crate::log::{EpisodeRow, TrajectoryRow, write_trajectory};
 use crate::spec::RunSpec;
@@ -50,28 +51,6 @@ pub struct RunOptions {
     /// Retrain every run of this shard from scratch, finished or not, whatever its
     /// folder holds.
     pub fresh: bool,
-}
-
-/// What `done.json` records.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct RunDone {
-    /// Wall time of training, in seconds.
-    pub wall_s: f64,
-    /// Episodes logged.
-    pub episodes: usize,
-    /// Env steps trained.
-    pub steps: usize,
-    /// Return of the deterministic evaluation episode (`trajectory.csv`).
-    pub eval_return: f64,
-    /// Mean return of the final policy on the protocol's held-out episodes
-    /// (`None` for runs made before the protocol).
-    #[serde(default)]
-    pub held_out_return: Option<f64>,
-    /// The git commit the running binary was built from (`git rev-parse HEAD` in the
-    /// working directory when the study or run started, with `-dirty` when the tree
-    /// had uncommitted changes to tracked files), or `None` outside a git checkout.
-    #[serde(default)]
-    pub commit: Option<String>,
 }
 
 /// The git commit of the code this binary was built from, as [`RunDone::commit`]

@@ -1,0 +1,148 @@
+//! The command line every study example shares: its flags ([`StudyArgs`]), the
+//! shard parser, and [`run_cli`], which trains a study's missing runs and then
+//! reports on every finished one.
+
+use crate::error::StudyError;
+use crate::report::{export, report};
+use crate::runner::{RunOptions, run_study};
+use crate::study::{FULL_EPISODES, StudyDef};
+use crate::{eval, planners, spec};
+use clap::Parser;
+use std::path::PathBuf;
+
+/// The most seeds a study runs per (variant, scenario).
+pub const MAX_SEEDS: u64 = 10_000;
+
+/// Flags every study example takes.
+#[derive(Debug, Clone, Parser)]
+pub struct StudyArgs {
+    /// Training episodes per run (default: the example's quick budget).
+    #[arg(long)]
+    pub episodes: Option<usize>,
+    /// The paper's budget: 3000 episodes per run.
+    #[arg(long)]
+    pub full: bool,
+    /// Seeds per (variant, scenario): N seeds from the study's first (1..=N).
+    #[arg(long, default_value_t = 2)]
+    pub seeds: u64,
+    /// Parallel runs.
+    #[arg(long, default_value_t = 2)]
+    pub jobs: usize,
+    /// Output folder.
+    #[arg(long, default_value = "runs")]
+    pub out: PathBuf,
+    /// This process's share, `i/k` (Slurm arrays, GNU parallel).
+    #[arg(long, default_value = "0/1")]
+    pub shard: String,
+    /// Skip training: redraw figures and tables from existing run folders.
+    #[arg(long)]
+    pub plot_only: bool,
+    /// Hide progress bars.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Checkpoint PPO-family runs every N updates (0: never), so that an interrupted
+    /// study resumes mid-run.
+    #[arg(long, default_value_t = 25)]
+    pub checkpoint_every: usize,
+    /// After the study, export its finished runs to `DIR/<study>` as committed
+    /// results (compressed logs, configs, figures and summary; see [`export`]).
+    #[arg(long, value_name = "DIR")]
+    pub export: Option<PathBuf>,
+    /// Retrain every run of this shard from scratch, replacing what its folder holds
+    /// (without it, a folder that holds another run, e.g. another budget, is an error).
+    #[arg(long)]
+    pub fresh: bool,
+    /// Evaluate each run on the held-out episodes every N training episodes (0: at the
+    /// end only; [`eval`]).
+    #[arg(long, default_value_t = 300)]
+    pub eval_every: usize,
+    /// Held-out episodes per evaluation, and the planners' episodes.
+    #[arg(long, default_value_t = 20)]
+    pub eval_episodes: usize,
+}
+
+/// Parses `i/k`.
+pub fn parse_shard(s: &str) -> Result<(usize, usize), StudyError> {
+    let bad = || crate::error::invalid("--shard", format!("`{s}`"), "i/k with 0 <= i < k");
+    let (a, b) = s.split_once('/').ok_or_else(bad)?;
+    let (i, k): (usize, usize) = (a.trim().parse().map_err(|_| bad())?, b.trim().parse().map_err(|_| bad())?);
+    if k == 0 || i >= k {
+        return Err(bad());
+    }
+    Ok((i, k))
+}
+
+/// Runs a study from the command line: trains the missing runs of this shard, then
+/// draws the figures and the summary from every finished run in the study folder.
+/// Returns the study folder.
+pub fn run_cli(def: &StudyDef, args: &StudyArgs) -> Result<PathBuf, StudyError> {
+    let episodes = if args.full { FULL_EPISODES } else { args.episodes.unwrap_or(def.quick_episodes) };
+    if episodes == 0 {
+        return Err(crate::error::invalid("--episodes", 0, "at least 1"));
+    }
+    if args.seeds == 0 || args.seeds > MAX_SEEDS {
+        return Err(crate::error::invalid("--seeds", args.seeds, format!("in 1..={MAX_SEEDS}")));
+    }
+    if def.first_seed.checked_add(args.seeds - 1).is_none() {
+        return Err(crate::error::invalid("--seeds", args.seeds, format!("at most {} - first seed", u64::MAX)));
+    }
+    for (name, sc) in &def.scenarios {
+        if episodes.checked_mul(sc.horizon).is_none_or(|s| s > spec::MAX_RUN_STEPS) {
+            return Err(crate::error::invalid(
+                "--episodes",
+                episodes,
+                format!(
+                    "episodes x horizon at most {} env steps (scenario {name} has horizon {})",
+                    spec::MAX_RUN_STEPS,
+                    sc.horizon
+                ),
+            ));
+        }
+    }
+    if args.jobs == 0 {
+        return Err(crate::error::invalid("--jobs", 0, "at least 1"));
+    }
+    let shard = parse_shard(&args.shard)?;
+    let dir = args.out.join(&def.name);
+    let protocol = eval::EvalProtocol { every: args.eval_every, episodes: args.eval_episodes };
+    protocol.validate()?;
+    let mut runs = def.runs(args.seeds, episodes);
+    for r in &mut runs {
+        r.eval = protocol;
+    }
+    if !args.plot_only {
+        let opts = RunOptions {
+            out: dir.clone(),
+            jobs: args.jobs,
+            shard,
+            progress: !args.quiet,
+            checkpoint_every: args.checkpoint_every,
+            fresh: args.fresh,
+        };
+        let t0 = std::time::Instant::now();
+        let done = run_study(&runs, &opts)?;
+        println!(
+            "{}: {} runs of {episodes} episodes finished in {:.1} s (shard {}/{})",
+            def.name,
+            done.len(),
+            t0.elapsed().as_secs_f64(),
+            shard.0,
+            shard.1
+        );
+        // The reference planners on the held-out episodes, once per scenario (shard 0).
+        if shard.0 == 0 {
+            for (name, sc) in &def.scenarios {
+                let s = planners::run_planners(&dir, name, sc, protocol, args.jobs)?;
+                if s > 0.0 {
+                    println!("{}: planners on {name}'s held-out episodes in {s:.1} s", def.name);
+                }
+            }
+        }
+    }
+    report(def, &dir)?;
+    if let Some(to) = &args.export {
+        let n = export(def, &dir, &to.join(&def.name))?;
+        println!("exported {n} finished runs to {}", to.join(&def.name).display());
+    }
+    Ok(dir)
+}

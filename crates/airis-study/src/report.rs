@@ -1,0 +1,276 @@
+//! A study's report: the learning-curve figures and `summary.md` from its finished
+//! runs and the planners, and the export of finished runs as committed results with
+//! their report ([`export`]).
+
+use crate::error::StudyError;
+use crate::log::{EpisodeRow, read_trajectory};
+use crate::results::{LoadedRun, load_runs};
+use crate::spec::slug;
+use crate::study::StudyDef;
+use crate::{error, eval, folder, log, planners, plot, summary};
+use airis_env::{UavIrsConfig, UavIrsEnv};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// One learning-curve figure of a study: the file name's suffix, what it shows, the
+/// y-axis label, and the per-episode quantity.
+struct Curve {
+    file: &'static str,
+    what: &'static str,
+    unit: &'static str,
+    metric: fn(&EpisodeRow) -> f64,
+}
+
+/// The learning curves drawn for every scenario (and, for a one-variant study over
+/// several scenarios, across them: those with `across`).
+const CURVES: [(Curve, bool); 4] = [
+    (Curve { file: "reward", what: "episode return", unit: "return (Mbit/J)", metric: |r| r.ret }, true),
+    (Curve { file: "rate", what: "average sum rate", unit: "Mbit/s", metric: |r| r.rate_mbps }, true),
+    (Curve { file: "energy", what: "energy per episode", unit: "kJ", metric: |r| r.energy_j / 1e3 }, true),
+    (Curve { file: "penalty", what: "boundary penalty per episode", unit: "penalty", metric: |r| r.penalty }, false),
+];
+
+/// The finished runs of one (scenario, variant), in the definition's order.
+type Group<'a> = (String, Vec<&'a LoadedRun>);
+
+/// Groups `runs` by scenario index, then variant, in the definition's order.
+fn group_runs<'a>(def: &StudyDef, runs: &'a [LoadedRun]) -> BTreeMap<(usize, usize), Vec<&'a LoadedRun>> {
+    let mut groups: BTreeMap<(usize, usize), Vec<&LoadedRun>> = BTreeMap::new();
+    for r in runs {
+        let vi = def.variants.iter().position(|v| v.name == r.spec.variant.name).unwrap_or(usize::MAX);
+        let si = def.scenarios.iter().position(|(n, _)| n == &r.spec.scenario_name).unwrap_or(usize::MAX);
+        groups.entry((si, vi)).or_default().push(r);
+    }
+    groups
+}
+
+/// Every seed's curve of `metric` for each group.
+fn series(groups: &[Group<'_>], metric: fn(&EpisodeRow) -> f64) -> Vec<plot::Series> {
+    groups
+        .iter()
+        .map(|(name, rs)| plot::Series {
+            name: name.clone(),
+            seeds: rs.iter().map(|r| r.rows.iter().map(metric).collect()).collect(),
+        })
+        .collect()
+}
+
+/// Refuses to draw into a path that is a symlink (it could point out of `--out`).
+fn figure_path(fig: &Path, name: String) -> Result<PathBuf, StudyError> {
+    let p = fig.join(name);
+    folder::refuse_symlink(&p)?;
+    Ok(p)
+}
+
+fn plot_err(fig: &Path) -> impl Fn(String) -> StudyError + '_ {
+    move |e| StudyError::File { path: fig.display().to_string(), reason: e }
+}
+
+/// One scenario's figures (the curves, each user's rate, the trajectories).
+fn scenario_report(
+    def: &StudyDef,
+    (sname, scfg): (&str, &UavIrsConfig),
+    groups: &[Group<'_>],
+    fig: &Path,
+    window: usize,
+) -> Result<(), StudyError> {
+    let tag = slug(sname);
+    let title = |what: &str| format!("{} ({sname}): {what}", def.name);
+    for (c, _) in &CURVES {
+        let path = figure_path(fig, format!("{tag}_{}.svg", c.file))?;
+        plot::curves(&path, &title(c.what), c.unit, &series(groups, c.metric), window).map_err(plot_err(fig))?;
+    }
+    let users = scfg.users_m.len();
+    if users > 1 {
+        for (name, rs) in groups {
+            let per_user: Vec<plot::Series> = (0..users)
+                .map(|u| plot::Series {
+                    name: format!("user {}", u + 1),
+                    seeds: rs
+                        .iter()
+                        .map(|r| r.rows.iter().map(|e| e.user_rates_mbps.get(u).copied().unwrap_or(0.0)).collect())
+                        .collect(),
+                })
+                .collect();
+            let path = figure_path(fig, format!("{tag}_{}_user_rates.svg", slug(name)))?;
+            plot::curves(&path, &title(&format!("{name}: each user's rate")), "Mbit/s", &per_user, window)
+                .map_err(plot_err(fig))?;
+        }
+    }
+    // 3-D trajectories of the first seed of each variant.
+    let env = UavIrsEnv::new(scfg.clone())?;
+    let trajs: Vec<(String, Vec<log::TrajectoryRow>)> = groups
+        .iter()
+        .filter_map(|(name, rs)| read_trajectory(&rs[0].dir.join("trajectory.csv")).ok().map(|t| (name.clone(), t)))
+        .collect();
+    let cc = env.city().config();
+    let path = figure_path(fig, format!("{tag}_trajectory.svg"))?;
+    let (area, source) = ((cc.size_x_m, cc.size_y_m), scfg.source_m);
+    plot::trajectory_3d(&path, &title("evaluation trajectories"), env.city().buildings(), area, source, &trajs)
+        .map_err(plot_err(fig))?;
+    Ok(())
+}
+
+/// One scenario's summary section; `planners` are the planners' rows on it.
+fn scenario_summary(sname: &str, groups: &[Group<'_>], planners: &[planners::PlannerRows]) -> String {
+    let inputs: Vec<summary::SummaryInput> = groups
+        .iter()
+        .map(|(name, rs)| summary::SummaryInput {
+            name: name.clone(),
+            seeds: rs.iter().map(|r| r.rows.clone()).collect(),
+            wall_s: rs.iter().map(|r| r.done.wall_s).collect(),
+        })
+        .collect();
+    let mut md = format!(
+        "## {sname}\n\n{}\nMeans and 95% intervals over seeds (Student's t), final 100 episodes:\n\n{}\n",
+        summary::table(&inputs, 100),
+        summary::ci_table(&inputs, 100)
+    );
+    let evals: Vec<summary::EvalInput> = groups
+        .iter()
+        .filter(|(_, rs)| rs.iter().all(|r| !r.eval.is_empty()))
+        .map(|(name, rs)| summary::EvalInput {
+            name: name.clone(),
+            seeds: rs.iter().map(|r| eval::final_rows(&r.eval).to_vec()).collect(),
+        })
+        .collect();
+    if !evals.is_empty() || !planners.is_empty() {
+        md.push_str(&format!(
+            "Held-out evaluation (the final deterministic policy on the protocol's held-out episodes; \
+             means and 95% intervals over seeds, planners over episodes):\n\n{}\n",
+            summary::eval_table(&evals, planners)
+        ));
+    }
+    md
+}
+
+/// The runs of scenario `si`, one group per variant.
+fn in_scenario<'a>(groups: &BTreeMap<(usize, usize), Vec<&'a LoadedRun>>, si: usize) -> Vec<Group<'a>> {
+    groups.iter().filter(|((s, _), _)| *s == si).map(|(_, v)| (v[0].spec.variant.name.clone(), v.clone())).collect()
+}
+
+/// The study's `summary.md`: per scenario, the table of final-100-episode means over
+/// seeds, and the held-out evaluation table where the runs have `eval.csv` or the
+/// study folder `dir` has planners. It depends only on the run folders' logs,
+/// `done.json` and the planners' files, so committed results can be checked against
+/// it ([`report`] writes it).
+pub fn summary_markdown(def: &StudyDef, dir: &Path, runs: &[LoadedRun]) -> Result<String, StudyError> {
+    let groups = group_runs(def, runs);
+    let mut md = format!("# {}\n\nFinal-{}-episode mean ± std over seeds (std across seeds).\n\n", def.name, 100);
+    for (si, (sname, _)) in def.scenarios.iter().enumerate() {
+        let in_sc = in_scenario(&groups, si);
+        if !in_sc.is_empty() {
+            let planners = planners::load_planners(dir, sname)?;
+            md.push_str(&scenario_summary(sname, &in_sc, &planners));
+        }
+    }
+    Ok(md)
+}
+
+/// Draws the standard figures and the summary of a study folder.
+pub fn report(def: &StudyDef, dir: &Path) -> Result<(), StudyError> {
+    let runs = load_runs(dir)?;
+    if runs.is_empty() {
+        return Err(StudyError::NoRuns { dir: dir.display().to_string() });
+    }
+    let fig = dir.join("figures");
+    folder::refuse_symlink(&fig)?;
+    std::fs::create_dir_all(&fig).map_err(|e| error::file_err(&fig, e))?;
+    let groups = group_runs(def, &runs);
+    let window = (runs.iter().map(|r| r.rows.len()).max().unwrap_or(10) / 20).clamp(1, 100);
+    for (si, (sname, scfg)) in def.scenarios.iter().enumerate() {
+        let in_sc = in_scenario(&groups, si);
+        if !in_sc.is_empty() {
+            scenario_report(def, (sname, scfg), &in_sc, &fig, window)?;
+        }
+    }
+    // One variant over several scenarios (IRS sizes, user counts): the scenarios side by side.
+    if def.variants.len() == 1 && def.scenarios.len() > 1 {
+        let vname = &def.variants[0].name;
+        let across: Vec<Group<'_>> = def
+            .scenarios
+            .iter()
+            .enumerate()
+            .filter_map(|(si, (sname, _))| {
+                in_scenario(&groups, si).into_iter().next().map(|(_, rs)| (sname.clone(), rs))
+            })
+            .collect();
+        for (c, _) in CURVES.iter().filter(|(_, a)| *a) {
+            let title = format!("{}: {vname} {} across scenarios", def.name, c.what);
+            let path = figure_path(&fig, format!("across_{}.svg", c.file))?;
+            plot::curves(&path, &title, c.unit, &series(&across, c.metric), window).map_err(plot_err(&fig))?;
+        }
+    }
+    let md = summary_markdown(def, dir, &runs)?;
+    let p = dir.join("summary.md");
+    folder::refuse_symlink(&p)?;
+    std::fs::write(&p, &md).map_err(|e| error::file_err(&p, e))?;
+    println!("{md}");
+    println!("figures in {}", fig.display());
+    Ok(())
+}
+
+/// Copies every finished run under `from` to `to` as committed results: per run
+/// `run.json`, `variant.toml`, `scenario.toml`, `done.json`, `trajectory.csv` and
+/// the log compressed as `episodes.csv.gz`; then draws the figures and the summary
+/// there. Unfinished runs are left out. Returns the number of runs exported.
+pub fn export(def: &StudyDef, from: &Path, to: &Path) -> Result<usize, StudyError> {
+    let runs = load_runs(from)?;
+    folder::refuse_symlink(to)?;
+    std::fs::create_dir_all(to).map_err(|e| error::file_err(to, e))?;
+    // Copying a folder onto itself (directly or through a link) would truncate every
+    // file it copies: refuse before touching anything.
+    if same_file(from, to) {
+        return Err(crate::error::invalid(
+            "--export",
+            format!("`{}`", to.display()),
+            format!("a folder other than the study folder `{}` itself", from.display()),
+        ));
+    }
+    for r in &runs {
+        let name = r.dir.file_name().map(PathBuf::from).unwrap_or_default();
+        let dst = to.join(&name);
+        folder::refuse_symlink(&dst)?;
+        std::fs::create_dir_all(&dst).map_err(|e| error::file_err(&dst, e))?;
+        for f in ["run.json", "variant.toml", "scenario.toml", "done.json", "trajectory.csv", "eval.csv"] {
+            let (a, b) = (r.dir.join(f), dst.join(f));
+            if f == "eval.csv" && !a.exists() {
+                continue;
+            }
+            copy_file(&a, &b)?;
+        }
+        let csv = log::read_text(&r.dir.join("episodes.csv")).map_err(|e| error::file_err(&r.dir, e))?;
+        let gz = dst.join("episodes.csv.gz");
+        folder::refuse_symlink(&gz)?;
+        log::write_gz(&gz, &csv).map_err(|e| error::file_err(&gz, e))?;
+    }
+    let planners = from.join("planners");
+    if planners.is_dir() {
+        let dst = to.join("planners");
+        folder::refuse_symlink(&dst)?;
+        std::fs::create_dir_all(&dst).map_err(|e| error::file_err(&dst, e))?;
+        for e in std::fs::read_dir(&planners).map_err(|e| error::file_err(&planners, e))?.flatten() {
+            let (a, b) = (e.path(), dst.join(e.file_name()));
+            if a.extension().is_some_and(|x| x == "csv" || x == "json") {
+                copy_file(&a, &b)?;
+            }
+        }
+    }
+    report(def, to)?;
+    Ok(runs.len())
+}
+
+/// Whether `a` and `b` name the same existing file or folder.
+fn same_file(a: &Path, b: &Path) -> bool {
+    matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y)
+}
+
+/// Copies `a` to `b`, refusing a link at `b` and a copy of a file onto itself.
+fn copy_file(a: &Path, b: &Path) -> Result<(), StudyError> {
+    folder::refuse_symlink(b)?;
+    if same_file(a, b) {
+        return Err(error::file_err(b, format!("is `{}` itself: a copy onto itself would empty it", a.display())));
+    }
+    std::fs::copy(a, b).map_err(|e| error::file_err(a, e))?;
+    Ok(())
+}
