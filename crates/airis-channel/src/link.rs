@@ -93,9 +93,8 @@ impl Link {
     /// exists (if not, the link is marked absent).
     pub fn update_geometry(&mut self, cfg: &ChannelConfig, upa: &Upa, irs: &Point3, node: &Point3, los: bool) -> bool {
         let v = node - irs;
-        let d = v.norm();
-        let hop =
-            crate::pathloss::Hop { d3_m: d, d2_m: v.x.hypot(v.y), high_m: irs.z.max(node.z), low_m: irs.z.min(node.z) };
+        let hop = crate::pathloss::Hop::between(irs, node);
+        let d = hop.d3_m;
         let Some(loss_db) = cfg.pathloss.loss_db(&hop, los, cfg.carrier_hz) else {
             self.mark_absent();
             return false;
