@@ -9,7 +9,8 @@
 //! ```
 
 use airis::env::{UavIrsConfig, UavIrsEnv};
-use airis::rl::{AlgoConfig, NoCallback, OffPolicy, OffPolicyConfig, Sac};
+use airis::rl::offpolicy::OffPolicyParams;
+use airis::rl::{AlgoConfig, LoopConfig, NoCallback, OffPolicy, OffPolicyConfig, Sac, SacConfig};
 use clap::Parser;
 use std::time::Instant;
 
@@ -19,7 +20,7 @@ static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 /// Off-policy checkpoint size and save time.
 #[derive(Debug, Parser)]
 struct Args {
-    /// A shipped SAC, TD3 or DDPG variant (file stem under configs/).
+    /// A shipped SAC, TD3, DDPG or TQC variant (file stem under configs/).
     #[arg(long, default_value = "sac")]
     variant: String,
     /// Env steps before the saves (the buffer holds min(steps, buffer_size)).
@@ -45,12 +46,20 @@ fn main() -> std::process::ExitCode {
 fn run_main() -> Result<(), Box<dyn std::error::Error>> {
     let args = Args::parse();
     let variant = airis::variants::get(&args.variant)?;
-    let base: OffPolicyConfig = match &variant.learner {
-        AlgoConfig::Sac(c) | AlgoConfig::Td3(c) | AlgoConfig::Ddpg(c) => c.clone(),
-        AlgoConfig::Ppo(_) => return Err("--variant: needs an off-policy variant (sac, td3, ddpg)".into()),
+    fn parts<P: OffPolicyParams>(c: &OffPolicyConfig<P>) -> (LoopConfig, Vec<usize>) {
+        (c.run.clone(), c.algo.hidden().to_vec())
+    }
+    let (run, hidden) = match &variant.learner {
+        AlgoConfig::Sac(c) => parts(c),
+        AlgoConfig::Td3(c) => parts(c),
+        AlgoConfig::Ddpg(c) => parts(c),
+        AlgoConfig::Tqc(c) => parts(c),
+        AlgoConfig::Ppo(_) => return Err("--variant: needs an off-policy variant (sac, td3, ddpg, tqc)".into()),
     };
-    // Warm-up only: learning starts after the budget.
-    let cfg = OffPolicyConfig { total_steps: args.steps, learning_starts: args.steps + 1, ..base.clone() };
+    // Warm-up only: learning starts after the budget. The variant's loop and widths.
+    let run = LoopConfig { total_steps: args.steps, learning_starts: args.steps + 1, ..run };
+    let base = OffPolicyConfig { run, algo: SacConfig { hidden, ..SacConfig::default() } };
+    let cfg = base.clone();
     let scenario = UavIrsConfig { phase_mode: variant.phase_mode, ..UavIrsConfig::single_user() };
     // The networks' sizes do not depend on the algorithm's update, so SAC's loop
     // fills the buffer for any of the three; the buffer is the variant's.
@@ -71,7 +80,7 @@ fn run_main() -> Result<(), Box<dyn std::error::Error>> {
     let t = Instant::now();
     let (resumed, _) = OffPolicy::<_, Sac>::resume(
         UavIrsEnv::new(UavIrsConfig { phase_mode: variant.phase_mode, ..UavIrsConfig::single_user() })?,
-        OffPolicyConfig { total_steps: args.steps, learning_starts: args.steps + 1, ..base },
+        base,
         &dir,
     )?;
     let load_s = t.elapsed().as_secs_f64();

@@ -8,6 +8,7 @@
 //!
 //! `cargo run --release --example tuning` (resumable; `--plot-only` redraws).
 
+use airis::rl::AlgoConfig;
 use airis::study::{StudyArgs, StudyDef, Variant, run_cli};
 use clap::Parser;
 
@@ -38,17 +39,17 @@ fn run_main() -> Result<(), Box<dyn std::error::Error>> {
     }
     for (a, h) in [(1.0, -1.0), (0.01, -1.0), (0.01, -2.0)] {
         variants.push(setting("sac", &format!("SAC a{a} h{h}"), |v| {
-            if let Some(o) = v.learner.offpolicy_mut() {
-                (o.alpha_init, o.target_entropy_per_dim) = (a, h);
+            if let AlgoConfig::Sac(o) = &mut v.learner {
+                (o.algo.alpha_init, o.algo.target_entropy_per_dim) = (a, h);
             }
         })?);
     }
     for base in ["td3", "ddpg"] {
         for n in [0.05, 0.1, 0.3] {
-            variants.push(setting(base, &format!("{} n{n}", base.to_uppercase()), |v| {
-                if let Some(o) = v.learner.offpolicy_mut() {
-                    o.exploration_noise = n;
-                }
+            variants.push(setting(base, &format!("{} n{n}", base.to_uppercase()), |v| match &mut v.learner {
+                AlgoConfig::Td3(o) => o.algo.ddpg.exploration_noise = n,
+                AlgoConfig::Ddpg(o) => o.algo.exploration_noise = n,
+                _ => {}
             })?);
         }
     }

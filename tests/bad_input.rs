@@ -6,7 +6,7 @@ use airis::energy::{PropulsionConfig, PropulsionModel};
 use airis::env::{Env, Pendulum, Snapshot, UavIrsConfig, UavIrsEnv};
 use airis::geom::{Building, City, CityConfig, Point3};
 use airis::rl::ppo::checkpoint;
-use airis::rl::{NecsaConfig, OffPolicyConfig, PpoConfig, Trainer};
+use airis::rl::{LoopConfig, NecsaConfig, OffPolicyConfig, PpoConfig, SacConfig, Trainer};
 use airis::study::{Variant, parse_shard};
 
 /// `(name, what the message must contain, the case)`; a case returns the error
@@ -57,16 +57,16 @@ fn edited_resume(tag: &str, edit: fn(&mut serde_json::Value)) -> Option<String> 
 }
 
 /// A small SAC learner on Pendulum for checkpoint edits: two episodes of 200 steps.
-fn tiny_offpolicy() -> (OffPolicyConfig, airis::rl::OffPolicy<Pendulum, airis::rl::Sac>) {
-    let cfg = OffPolicyConfig {
+fn tiny_offpolicy() -> (OffPolicyConfig<SacConfig>, airis::rl::OffPolicy<Pendulum, airis::rl::Sac>) {
+    let run = LoopConfig {
         total_steps: 1000,
         learning_starts: 50,
         buffer_size: 1000,
         batch_size: 16,
-        hidden: vec![8, 8],
         steps_per_iteration: 200,
-        ..OffPolicyConfig::pendulum()
+        ..Default::default()
     };
+    let cfg = OffPolicyConfig { run, algo: SacConfig { hidden: vec![8, 8], ..Default::default() } };
     let mut t = airis::rl::OffPolicy::new(Pendulum::new(), cfg.clone()).unwrap();
     for _ in 0..2 {
         t.iterate(&mut airis::rl::NoCallback).unwrap();
@@ -275,7 +275,14 @@ fn cases() -> Vec<Case> {
             "necsa.grid_num",
             Box::new(move || ppo(|c| c.necsa = Some(NecsaConfig { grid_num: 0, ..Default::default() }))),
         ),
-        ("SAC tau 0", "tau", Box::new(|| err(OffPolicyConfig { tau: 0.0, ..OffPolicyConfig::pendulum() }.validate()))),
+        (
+            "SAC tau 0",
+            "tau",
+            Box::new(|| {
+                let run = LoopConfig { tau: 0.0, ..Default::default() };
+                err(OffPolicyConfig { run, algo: SacConfig::default() }.validate())
+            }),
+        ),
         (
             "unknown variant field",
             "unknown field",
@@ -384,11 +391,8 @@ fn cases() -> Vec<Case> {
             "replay buffer of 1e8 x 100-wide transitions",
             "buffer_size",
             Box::new(|| {
-                let cfg = OffPolicyConfig {
-                    buffer_size: 100_000_000,
-                    total_steps: 100_000_000,
-                    ..OffPolicyConfig::pendulum()
-                };
+                let run = LoopConfig { buffer_size: 100_000_000, total_steps: 100_000_000, ..Default::default() };
+                let cfg = OffPolicyConfig { run, algo: SacConfig::default() };
                 let env = UavIrsEnv::new(UavIrsConfig {
                     phase_mode: airis::env::PhaseMode::Learned,
                     ..UavIrsConfig::single_user()
@@ -573,8 +577,8 @@ fn cases() -> Vec<Case> {
             "SAC batch 100,000 through 16384-wide layers",
             "batch_size",
             Box::new(|| {
-                let cfg =
-                    OffPolicyConfig { hidden: vec![16384, 16384], batch_size: 100_000, ..OffPolicyConfig::pendulum() };
+                let run = LoopConfig { batch_size: 100_000, ..Default::default() };
+                let cfg = OffPolicyConfig { run, algo: SacConfig { hidden: vec![16384, 16384], ..Default::default() } };
                 err(airis::rl::OffPolicy::<_, airis::rl::Sac>::new(Pendulum::new(), cfg))
             }),
         ),

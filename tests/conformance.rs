@@ -83,7 +83,7 @@ fn every_shipped_variant_resumes_exactly_and_acts_inside_its_action_space() {
         let per_iteration = algo.ppo().map(|c| c.n_envs * c.n_steps).unwrap_or(0);
         let steps = if per_iteration > 0 { 3 * per_iteration } else { 1500 };
         algo = algo.for_run(5, steps);
-        if let Some(c) = algo.offpolicy_mut() {
+        if let Some(c) = algo.loop_mut() {
             c.steps_per_iteration = 500;
         }
         let bad = Arc::new(AtomicUsize::new(0));

@@ -109,3 +109,34 @@ fn three_shards_merged_give_the_unsharded_tables() {
     assert_eq!(without_wall_time(&a), without_wall_time(&b));
     let _ = std::fs::remove_dir_all(&root);
 }
+
+/// Every committed run of a shipped variant still reads as that variant: its stored
+/// `run.json` (the off-policy ones in the flat shape of airis 0.1, with every
+/// algorithm's fields) parses, and equals what `configs/` gives now, so re-running a
+/// study over `results/` recognises its finished runs.
+#[test]
+fn committed_runs_still_match_their_shipped_variants() {
+    let mut checked = std::collections::BTreeMap::new();
+    for study in std::fs::read_dir(results()).unwrap() {
+        let study = study.unwrap().path();
+        let Ok(runs) = std::fs::read_dir(&study) else { continue };
+        for run in runs {
+            let run = run.unwrap().path();
+            let Ok(text) = std::fs::read_to_string(run.join("run.json")) else { continue };
+            let name = run.file_name().unwrap().to_string_lossy().into_owned();
+            let stem = name.split("__").next().unwrap();
+            if !airis::variants::FILES.iter().any(|(s, _)| *s == stem) {
+                continue;
+            }
+            let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+            let stored: Variant =
+                serde_json::from_value(json["variant"].clone()).unwrap_or_else(|e| panic!("{}: {e}", run.display()));
+            let now = airis::variants::get(stem).unwrap();
+            assert_eq!(stored.learner, now.learner, "{}: the learner differs from configs/{stem}.toml", run.display());
+            *checked.entry(stored.learner.name()).or_insert(0) += 1;
+        }
+    }
+    for algo in ["ppo", "sac", "td3", "ddpg"] {
+        assert!(checked.get(algo).is_some_and(|n| *n >= 3), "too few committed {algo} runs: {checked:?}");
+    }
+}

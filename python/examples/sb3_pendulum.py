@@ -1,10 +1,15 @@
-"""Stable-Baselines3 on Pendulum-v1 with rl-zoo's settings, timed: the reference for
-airis's off-policy speed (``cargo run --release -p airis-rl --example
-offpolicy_pendulum -- --algo A``, with ``--learning-starts 10000`` for TD3 and DDPG).
+"""Stable-Baselines3 (and sb3-contrib's TQC) on Pendulum-v1 with rl-zoo's settings,
+timed: the reference for airis's off-policy speed (``cargo run --release -p airis-rl
+--example offpolicy_pendulum -- --algo A``, with ``--learning-starts 10000`` for TD3
+and DDPG, ``--gamma 0.99`` for SAC and TQC).
 
 rl-zoo (``hyperparams/{sac,td3,ddpg}.yml``, Pendulum-v1): 20k steps, lr 1e-3; SAC with
 256 x 256 networks, batch 256, 100 warm-up steps; TD3 and DDPG with 400 x 300, gamma
-0.98, a 200k buffer, 10k warm-up steps and Gaussian action noise 0.1.
+0.98, a 200k buffer, 10k warm-up steps and Gaussian action noise 0.1. TQC
+(``hyperparams/tqc.yml``): lr 1e-3 and sb3-contrib's defaults: 256 x 256, 2 critics of
+25 quantiles, 2 dropped per critic, batch 256, 100 warm-up steps, gamma 0.99.
+
+    pip install torch sb3-contrib gymnasium   # sb3-contrib only for --algo tqc
 
     python python/examples/sb3_pendulum.py --algo sac [--threads N]
 """
@@ -20,7 +25,7 @@ import numpy as np
 
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--algo", choices=["sac", "td3", "ddpg"], default="sac")
+    p.add_argument("--algo", choices=["sac", "td3", "ddpg", "tqc"], default="sac")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--threads", type=int, default=0, help="torch threads (0: torch's default)")
     a = p.parse_args()
@@ -34,6 +39,10 @@ def main() -> None:
     env = gym.make("Pendulum-v1")
     if a.algo == "sac":
         model = SAC("MlpPolicy", env, learning_rate=1e-3, seed=a.seed, device="cpu")
+    elif a.algo == "tqc":
+        from sb3_contrib import TQC
+
+        model = TQC("MlpPolicy", env, learning_rate=1e-3, seed=a.seed, device="cpu")
     else:
         cls = TD3 if a.algo == "td3" else DDPG
         noise = NormalActionNoise(np.zeros(1), 0.1 * np.ones(1))

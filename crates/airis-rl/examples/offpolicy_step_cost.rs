@@ -35,19 +35,19 @@ struct Args {
 fn cost<A: OffPolicyAlgorithm>(args: &Args) -> Result<f64, Box<dyn std::error::Error>> {
     let mut times = Vec::new();
     for r in 0..args.repeats.max(1) {
-        let cfg = OffPolicyConfig {
-            seed: 1 + r as u64,
-            total_steps: args.warmup + args.steps,
-            learning_starts: args.warmup,
-            buffer_size: 200_000,
-            batch_size: 64,
-            hidden: vec![64, 64],
-            actor_lr: 3e-4,
-            critic_lr: 3e-4,
-            gamma: 0.99,
-            steps_per_iteration: args.warmup,
-            ..OffPolicyConfig::pendulum()
-        };
+        // The flat table of the study variants' `[learner]`.
+        let cfg: OffPolicyConfig<A::Params> = serde_json::from_value(serde_json::json!({
+            "seed": 1 + r as u64,
+            "total_steps": args.warmup + args.steps,
+            "learning_starts": args.warmup,
+            "buffer_size": 200_000,
+            "batch_size": 64,
+            "hidden": [64, 64],
+            "actor_lr": 3e-4,
+            "critic_lr": 3e-4,
+            "gamma": 0.99,
+            "steps_per_iteration": args.warmup,
+        }))?;
         let env = UavIrsEnv::new(UavIrsConfig { phase_mode: PhaseMode::Learned, ..UavIrsConfig::single_user() })?;
         let mut l = OffPolicy::<_, A>::new(env, cfg)?;
         l.iterate(&mut NoCallback)?; // the warm-up

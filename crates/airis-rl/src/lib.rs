@@ -28,13 +28,16 @@ pub mod optim;
 pub mod ppo;
 pub mod tensor;
 
-pub use algo::AlgoConfig;
+pub use algo::{AlgoConfig, LearnerConfig};
 pub use demo::{Demonstrations, WarmStartConfig, WarmStartStats};
 pub use device::BackendKind;
 pub use error::RlError;
 pub use learner::{Learner, Policy, evaluate};
 pub use log::{Callback, Control, EpisodeLog, NoCallback, TrainLog};
-pub use offpolicy::{Ddpg, NoiseKind, OffPolicy, OffPolicyAgent, OffPolicyAlgorithm, OffPolicyConfig, Sac, Td3};
+pub use offpolicy::{
+    Ddpg, DdpgConfig, LoopConfig, NoiseKind, OffPolicy, OffPolicyAgent, OffPolicyAlgorithm, OffPolicyConfig, Sac,
+    SacConfig, Td3, Td3Config, Tqc, TqcConfig,
+};
 pub use ppo::{
     ActorCritic, ActorKind, Agent, Necsa, NecsaConfig, PpoConfig, PpoLearner, Squash, Trainer, UpdateStats, train,
 };

@@ -8,7 +8,7 @@
 //! now stored, as that build would have, and resumes it.
 
 use airis_env::Pendulum;
-use airis_rl::{NoCallback, OffPolicy, OffPolicyConfig, PpoConfig, Sac, Trainer};
+use airis_rl::{LoopConfig, NoCallback, OffPolicy, OffPolicyConfig, PpoConfig, Sac, SacConfig, Trainer};
 use serde::Serialize;
 use std::path::Path;
 
@@ -55,15 +55,15 @@ fn a_checkpoint_written_before_a_new_defaulted_field_resumes() {
     std::fs::remove_dir_all(&dir).ok();
 
     // SAC: the off-policy loop reads the same envelope.
-    let cfg = OffPolicyConfig {
+    let run = LoopConfig {
         total_steps: 800,
         learning_starts: 100,
         buffer_size: 1000,
         batch_size: 16,
-        hidden: vec![16, 16],
         steps_per_iteration: 200,
-        ..OffPolicyConfig::pendulum()
+        ..Default::default()
     };
+    let cfg = OffPolicyConfig { run, algo: SacConfig { hidden: vec![16, 16], ..Default::default() } };
     let mut whole = OffPolicy::<_, Sac>::new(Pendulum::new(), cfg.clone()).unwrap();
     whole.run(&mut NoCallback).unwrap();
     let mut first = OffPolicy::<_, Sac>::new(Pendulum::new(), cfg.clone()).unwrap();
@@ -71,7 +71,7 @@ fn a_checkpoint_written_before_a_new_defaulted_field_resumes() {
     first.iterate(&mut NoCallback).unwrap();
     let dir = temp("sac");
     first.save_checkpoint(&dir, serde_json::Value::Null).unwrap();
-    let removed = write_as_an_older_build::<OffPolicyConfig>(&dir);
+    let removed = write_as_an_older_build::<OffPolicyConfig<SacConfig>>(&dir);
     assert!(removed >= 5, "only {removed} off-policy fields are at their defaults");
     let (mut resumed, _) = OffPolicy::<_, Sac>::resume(Pendulum::new(), cfg, &dir).unwrap();
     resumed.run(&mut NoCallback).unwrap();
@@ -86,7 +86,8 @@ fn a_checkpoint_of_the_old_format_or_another_algorithm_is_refused_by_name() {
     let t = Trainer::new(vec![Pendulum::new()], cfg.clone()).unwrap();
     let dir = temp("refused");
     t.save_checkpoint(&dir, serde_json::Value::Null).unwrap();
-    let off = OffPolicyConfig { hidden: vec![8], buffer_size: 100, ..OffPolicyConfig::pendulum() };
+    let run = LoopConfig { buffer_size: 100, ..Default::default() };
+    let off = OffPolicyConfig { run, algo: SacConfig { hidden: vec![8], ..Default::default() } };
     let e = OffPolicy::<_, Sac>::resume(Pendulum::new(), off, &dir).unwrap_err().to_string();
     assert!(e.contains("written by `ppo`, this run is `sac`"), "{e}");
     // The format before the envelope (PPO's version 1) names its version.

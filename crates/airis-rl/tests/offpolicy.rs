@@ -8,7 +8,9 @@ use airis_rl::nn::ReluMlp;
 use airis_rl::offpolicy::td3::td3_target_actions;
 use airis_rl::offpolicy::{polyak, tanh_gaussian_log_prob, tanh_gaussian_log_prob_scalar};
 use airis_rl::tensor::{tensor2, to_vec};
-use airis_rl::{AlgoConfig, NoCallback, OffPolicyConfig, evaluate};
+use airis_rl::{
+    AlgoConfig, DdpgConfig, LoopConfig, NoCallback, OffPolicyConfig, SacConfig, Td3Config, TqcConfig, evaluate,
+};
 use burn::module::{Module, ModuleVisitor, Param};
 use burn::tensor::{Device, Tensor};
 use rand::SeedableRng;
@@ -160,14 +162,21 @@ fn random_return() -> f64 {
 /// hand-written ones: -812 to -207 over seeds 1 to 4), at 10k from -231 to -159 over
 /// seeds 1 to 4. `examples/offpolicy_pendulum.rs` runs the full rl-zoo settings.
 #[test]
-fn sac_td3_and_ddpg_learn_pendulum_on_a_short_budget() {
+fn sac_tqc_td3_and_ddpg_learn_pendulum_on_a_short_budget() {
     let random = random_return();
-    let small =
-        |c: OffPolicyConfig, total_steps| OffPolicyConfig { total_steps, hidden: vec![64, 64], batch_size: 64, ..c };
+    let run = |total_steps| LoopConfig { total_steps, batch_size: 64, ..Default::default() };
+    let (sac, ddpg) = (
+        SacConfig { hidden: vec![64, 64], ..Default::default() },
+        DdpgConfig { hidden: vec![64, 64], ..Default::default() },
+    );
     for algo in [
-        AlgoConfig::Sac(small(OffPolicyConfig::pendulum(), 6000)),
-        AlgoConfig::Td3(small(OffPolicyConfig::pendulum_td3(), 10_000)),
-        AlgoConfig::Ddpg(small(OffPolicyConfig::pendulum_td3(), 6000)),
+        AlgoConfig::Sac(OffPolicyConfig { run: run(6000), algo: sac.clone() }),
+        AlgoConfig::Tqc(OffPolicyConfig { run: run(6000), algo: TqcConfig { sac, ..Default::default() } }),
+        AlgoConfig::Td3(OffPolicyConfig {
+            run: run(10_000),
+            algo: Td3Config { ddpg: ddpg.clone(), ..Default::default() },
+        }),
+        AlgoConfig::Ddpg(OffPolicyConfig { run: run(6000), algo: ddpg }),
     ] {
         let mut l = algo.build(vec![Pendulum::new()]).unwrap();
         airis_rl::learner::run(l.as_mut(), &mut NoCallback).unwrap();
@@ -258,4 +267,44 @@ fn slice_adam_and_polyak_equal_the_module_versions_bit_for_bit() {
     let blended = polyak(other, &m.valid(), 0.005);
     polyak_slices(&mut q, &p, 0.005);
     assert_eq!(airis_rl::nn::params::flatten(&blended), q);
+}
+
+/// TQC's quantile Huber loss from prefix sums equals sb3-contrib's pairwise form
+/// (`quantile_huber_loss`: every quantile against every target) in value and gradient.
+#[test]
+fn tqc_quantile_huber_equals_the_pairwise_form() {
+    use airis_rl::offpolicy::tqc::SortedTargets;
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    let (b, n, m) = (9, 5, 8);
+    for spread in [0.3f32, 2.0, 40.0] {
+        let q: Vec<f32> = (0..b * n).map(|_| rng.random_range(-spread..spread)).collect();
+        let mut t = SortedTargets::default();
+        t.clear(m);
+        for _ in 0..b {
+            let mut row: Vec<f32> = (0..m).map(|_| rng.random_range(-spread..spread)).collect();
+            row.sort_by(f32::total_cmp);
+            t.push_row(row.into_iter());
+        }
+        let scale = 1.0 / (b * n * m) as f32;
+        let mut dq = Vec::new();
+        let sum = t.quantile_huber(&q, n, scale, &mut dq);
+        let (mut want, mut want_dq) = (0.0f64, vec![0.0f64; b * n]);
+        for i in 0..b {
+            for j in 0..n {
+                let tau = (j as f64 + 0.5) / n as f64;
+                let qv = q[i * n + j] as f64;
+                for k in 0..m {
+                    let d = t.y[i * m + k] as f64 - qv;
+                    let w = (tau - f64::from(u8::from(d < 0.0))).abs();
+                    want += w * if d.abs() > 1.0 { d.abs() - 0.5 } else { 0.5 * d * d };
+                    want_dq[i * n + j] -= w * d.clamp(-1.0, 1.0) * scale as f64;
+                }
+            }
+        }
+        assert!((sum - want).abs() <= 1e-9 * want.abs().max(1.0), "spread {spread}: loss {sum} vs {want}");
+        for (g, w) in dq.iter().zip(&want_dq) {
+            assert!((*g as f64 - w).abs() <= 1e-6 * w.abs().max(1e-3), "spread {spread}: gradient {g} vs {w}");
+        }
+    }
 }

@@ -10,7 +10,7 @@
 //!    buffers.
 
 use super::nets::{DenseCritics, Net, tanh};
-use super::{AlgoState, Devices, ExplorationNoise, OffPolicyConfig};
+use super::{AlgoState, DdpgConfig, Devices, ExplorationNoise};
 use crate::buffer::replay::Batch;
 use crate::error::RlError;
 use crate::optim::SliceAdam;
@@ -51,7 +51,7 @@ impl DeterministicActorCritic {
     /// `obs_dim -> hidden -> act_dim` actor and `n_critics` critics, drawn from `init`
     /// in that order.
     pub fn new(
-        cfg: &OffPolicyConfig,
+        hidden: &[usize],
         obs_dim: usize,
         act_dim: usize,
         n_critics: usize,
@@ -59,10 +59,10 @@ impl DeterministicActorCritic {
         dev: &Devices,
     ) -> Self {
         let mut sizes = vec![obs_dim];
-        sizes.extend(&cfg.hidden);
+        sizes.extend(hidden);
         sizes.push(act_dim);
         let actor = Net::new(&sizes, init, &dev.inner);
-        let critics = DenseCritics::new(n_critics, obs_dim, act_dim, &cfg.hidden, init, &dev.inner);
+        let critics = DenseCritics::new(n_critics, obs_dim, act_dim, hidden, 1, init, &dev.inner);
         Self {
             actor_target: actor.clone(),
             critics_target: critics.clone(),
@@ -78,8 +78,8 @@ impl DeterministicActorCritic {
         }
     }
 
-    /// `clip(tanh(mu(s)) + noise, -1, 1)`.
-    pub fn explore(&mut self, cfg: &OffPolicyConfig, obs: &[f64], rng: &mut ChaCha8Rng, out: &mut [f64]) {
+    /// `clip(tanh(mu(s)) + noise, -1, 1)`, the noise as `cfg` sets it.
+    pub fn explore(&mut self, cfg: &DdpgConfig, obs: &[f64], rng: &mut ChaCha8Rng, out: &mut [f64]) {
         let mu = self.actor.forward_one(obs, &mut self.one);
         self.noise.apply(cfg, mu, rng, out);
     }

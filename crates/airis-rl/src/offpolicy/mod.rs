@@ -42,15 +42,12 @@
 //! [`OffPolicyAlgorithm`]: [`ddpg`], [`td3`], [`sac`].
 
 use crate::buffer::replay::Batch;
-use crate::device::BackendKind;
-use crate::error::{RlError, cfg_err};
+use crate::error::RlError;
 use crate::learner::Policy;
-use crate::memory::Estimate;
 use crate::nn::LN_2PI;
 use crate::nn::{ReluMlp, RnnState};
 use crate::tensor::{tensor2, to_vec};
 use airis_env::BoxSpace;
-use airis_validate::{at_least_one, finite, fraction, non_negative, positive, unit_interval};
 use burn::module::Module;
 use burn::tensor::activation::softplus;
 use burn::tensor::{Device, Tensor};
@@ -58,16 +55,21 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
+pub mod config;
 pub mod ddpg;
 pub mod deterministic;
 pub mod nets;
 pub mod sac;
+pub mod squashed;
 pub mod td3;
+pub mod tqc;
 mod trainer;
 
+pub use config::{DdpgConfig, LoopConfig, OffPolicyConfig, OffPolicyParams, SacConfig, Td3Config, TqcConfig};
 pub use ddpg::Ddpg;
 pub use sac::Sac;
 pub use td3::Td3;
+pub use tqc::Tqc;
 pub use trainer::OffPolicy;
 pub(crate) use trainer::single;
 
@@ -83,157 +85,6 @@ pub enum NoiseKind {
     Gaussian,
     /// Ornstein-Uhlenbeck, theta 0.15, dt 0.01.
     OrnsteinUhlenbeck,
-}
-
-/// Off-policy hyperparameters, shared by DDPG, TD3 and SAC (each field says which
-/// algorithms read it); [`OffPolicyConfig::pendulum`] gives rl-zoo's SAC settings,
-/// [`OffPolicyConfig::pendulum_td3`] its TD3 and DDPG settings, and the default is the
-/// former.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct OffPolicyConfig {
-    /// Backend of the inference copy of the actor (default flex); the training
-    /// networks are the hand-written dense nets of [`nets`], on the CPU.
-    pub backend: BackendKind,
-    /// Seed of init, exploration, sampling and env resets.
-    pub seed: u64,
-    /// Env steps.
-    pub total_steps: usize,
-    /// Uniform-random warm-up steps before learning.
-    pub learning_starts: usize,
-    /// Replay capacity, in transitions.
-    pub buffer_size: usize,
-    /// Minibatch size.
-    pub batch_size: usize,
-    /// Discount.
-    pub gamma: f64,
-    /// Polyak coefficient.
-    pub tau: f64,
-    /// Actor learning rate.
-    pub actor_lr: f64,
-    /// Critic learning rate.
-    pub critic_lr: f64,
-    /// Hidden widths of actor and critics.
-    pub hidden: Vec<usize>,
-    /// Exploration noise std in `[-1, 1]` action units (DDPG, TD3).
-    pub exploration_noise: f64,
-    /// Exploration noise process (DDPG, TD3).
-    pub noise: NoiseKind,
-    /// TD3 actor and target delay.
-    pub policy_delay: usize,
-    /// TD3 target smoothing std.
-    pub target_noise: f64,
-    /// TD3 target smoothing clip.
-    pub noise_clip: f64,
-    /// SAC: tune alpha automatically (else fixed at `alpha_init`).
-    pub autotune: bool,
-    /// SAC initial alpha.
-    pub alpha_init: f64,
-    /// Env steps per training iteration, the unit at which a run can checkpoint
-    /// (default 1000).
-    pub steps_per_iteration: usize,
-    /// SAC target entropy per action dimension, in nats: the tuned alpha drives the
-    /// policy's entropy towards `A x target_entropy_per_dim` (default -1, i.e. `-A`,
-    /// SAC's heuristic).
-    pub target_entropy_per_dim: f64,
-}
-
-impl Default for OffPolicyConfig {
-    fn default() -> Self {
-        Self::pendulum()
-    }
-}
-
-impl OffPolicyConfig {
-    /// The estimate for an off-policy learner (SAC, TD3, DDPG: an actor, two critics and
-    /// their targets) on an env of `obs_dim` observations and `act_dim` actions, or an
-    /// error naming the fields when it passes [`crate::memory::MAX_MEMORY_BYTES`].
-    ///
-    /// ```
-    /// use airis_rl::OffPolicyConfig;
-    /// assert!(OffPolicyConfig::pendulum().memory_estimate(3, 1).is_ok());
-    /// let big = OffPolicyConfig { hidden: vec![16384, 16384], batch_size: 100_000, ..OffPolicyConfig::pendulum() };
-    /// assert!(big.memory_estimate(108, 103).unwrap_err().to_string().contains("batch_size"));
-    /// ```
-    pub fn memory_estimate(&self, obs_dim: usize, act_dim: usize) -> Result<Estimate, RlError> {
-        let cfg = self;
-        let (od, ad) = (obs_dim as u64, act_dim as u64);
-        let actor = crate::memory::mlp_params(&crate::memory::widths(obs_dim, &cfg.hidden, 2 * act_dim));
-        let critic = crate::memory::mlp_params(&crate::memory::widths(obs_dim + act_dim, &cfg.hidden, 1));
-        let networks = actor.saturating_mul(2).saturating_add(critic.saturating_mul(4)).saturating_mul(4 * 4);
-        let cap = cfg.buffer_size.min(cfg.total_steps.max(1)) as u64;
-        let data = cap.saturating_mul(2 * od + ad + 2).saturating_mul(4);
-        let width: u64 = cfg.hidden.iter().map(|w| *w as u64).sum::<u64>() + od + 2 * ad;
-        let activations = (cfg.batch_size as u64).saturating_mul(width).saturating_mul(6 * 2 * 4);
-        Estimate { networks, data, activations }.check("hidden, batch_size, buffer_size")
-    }
-
-    /// rl-zoo's Pendulum-v1 settings for TD3 and DDPG: those of
-    /// [`OffPolicyConfig::pendulum`] with 400 x 300 networks.
-    pub fn pendulum_td3() -> Self {
-        Self { hidden: vec![400, 300], ..Self::pendulum() }
-    }
-
-    /// rl-zoo's Pendulum-v1 settings for SAC: 20k steps, lr 1e-3, batch 256, buffer
-    /// 1e6, 256 x 256 networks, gamma 0.98 (and Gaussian noise 0.1 for TD3 and DDPG).
-    pub fn pendulum() -> Self {
-        let hidden = vec![256, 256];
-        Self {
-            backend: BackendKind::Flex,
-            seed: 1,
-            total_steps: 20_000,
-            learning_starts: 100,
-            buffer_size: 1_000_000,
-            batch_size: 256,
-            gamma: 0.98,
-            tau: 0.005,
-            actor_lr: 1e-3,
-            critic_lr: 1e-3,
-            hidden,
-            exploration_noise: 0.1,
-            noise: NoiseKind::Gaussian,
-            policy_delay: 2,
-            target_noise: 0.2,
-            noise_clip: 0.5,
-            autotune: true,
-            alpha_init: 1.0,
-            target_entropy_per_dim: -1.0,
-            steps_per_iteration: 1000,
-        }
-    }
-
-    /// Checks every field.
-    pub fn validate(&self) -> Result<(), RlError> {
-        for (f, v) in [
-            ("total_steps", self.total_steps),
-            ("buffer_size", self.buffer_size),
-            ("batch_size", self.batch_size),
-            ("policy_delay", self.policy_delay),
-            ("steps_per_iteration", self.steps_per_iteration),
-        ] {
-            at_least_one(f, v)?;
-        }
-        unit_interval("gamma", self.gamma)?;
-        fraction("tau", self.tau)?;
-        positive("actor_lr", self.actor_lr)?;
-        positive("critic_lr", self.critic_lr)?;
-        positive("alpha_init", self.alpha_init)?;
-        finite("target_entropy_per_dim", self.target_entropy_per_dim)?;
-        non_negative("exploration_noise", self.exploration_noise)?;
-        non_negative("target_noise", self.target_noise)?;
-        non_negative("noise_clip", self.noise_clip)?;
-        crate::nn::limits::check_hidden(&self.hidden)?;
-        for (f, v, max) in [
-            ("buffer_size", self.buffer_size, 100_000_000),
-            ("batch_size", self.batch_size, 1_000_000),
-            ("policy_delay", self.policy_delay, 1_000_000),
-        ] {
-            if v > max {
-                return Err(cfg_err(f, v, format!("at most {max}")));
-            }
-        }
-        Ok(())
-    }
 }
 
 /// `log pi(tanh(u))` for `u ~ N(mean, exp(log_std))`, summed over actions:
@@ -368,14 +219,29 @@ pub struct AlgoState {
 /// minibatch. The loop around it (env steps, warm-up, the replay buffer, logging,
 /// checkpoints) is [`OffPolicy`]'s.
 pub trait OffPolicyAlgorithm: Sized {
+    /// The algorithm's own settings.
+    type Params: OffPolicyParams<Algo = Self>;
     /// The config tag, e.g. `sac`.
     const NAME: &'static str;
 
     /// Builds the networks for `obs_dim -> act_dim`, drawing their weights from `init`.
-    fn new(cfg: &OffPolicyConfig, obs_dim: usize, act_dim: usize, init: &mut ChaCha8Rng, dev: &Devices) -> Self;
+    fn new(
+        cfg: &OffPolicyConfig<Self::Params>,
+        obs_dim: usize,
+        act_dim: usize,
+        init: &mut ChaCha8Rng,
+        dev: &Devices,
+    ) -> Self;
 
     /// The exploration action in `[-1, 1]^A` for `obs` (after the warm-up).
-    fn explore(&mut self, cfg: &OffPolicyConfig, obs: &[f64], rng: &mut ChaCha8Rng, dev: &Devices, out: &mut [f64]);
+    fn explore(
+        &mut self,
+        cfg: &OffPolicyConfig<Self::Params>,
+        obs: &[f64],
+        rng: &mut ChaCha8Rng,
+        dev: &Devices,
+        out: &mut [f64],
+    );
 
     /// Called when an episode starts (resets noise processes).
     fn episode_start(&mut self) {}
@@ -384,7 +250,7 @@ pub trait OffPolicyAlgorithm: Sized {
     /// step's losses.
     fn update(
         &mut self,
-        cfg: &OffPolicyConfig,
+        cfg: &OffPolicyConfig<Self::Params>,
         batch: &Batch,
         rng: &mut ChaCha8Rng,
         dev: &Devices,
@@ -428,7 +294,7 @@ impl ExplorationNoise {
     }
 
     /// `tanh(mu(s)) + noise`, clamped to `[-1, 1]`, from the actor output `out`.
-    pub fn apply(&mut self, cfg: &OffPolicyConfig, out: &[f32], rng: &mut ChaCha8Rng, act: &mut [f64]) {
+    pub fn apply(&mut self, cfg: &DdpgConfig, out: &[f32], rng: &mut ChaCha8Rng, act: &mut [f64]) {
         if self.ou.len() != act.len() {
             self.ou = vec![0.0; act.len()];
         }

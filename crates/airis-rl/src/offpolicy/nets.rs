@@ -120,18 +120,20 @@ impl DenseCritics {
         self.q.iter().flat_map(Net::param_lens).collect()
     }
 
-    /// `n` critics `obs + act -> hidden -> 1`, drawn from `init` one after another.
+    /// `n` critics `obs + act -> hidden -> out` (`out` 1 for a Q value, the number of
+    /// quantiles for a distributional critic), drawn from `init` one after another.
     pub fn new(
         n: usize,
         obs_dim: usize,
         act_dim: usize,
         hidden: &[usize],
+        out: usize,
         init: &mut ChaCha8Rng,
         inner: &Device,
     ) -> Self {
         let mut sizes = vec![obs_dim + act_dim];
         sizes.extend(hidden);
-        sizes.push(1);
+        sizes.push(out);
         let q = (0..n).map(|_| Net::new(&sizes, init, inner)).collect();
         Self { q, x: Vec::new(), adam: SliceAdam::new(1e-8), dq: Vec::new() }
     }
@@ -188,14 +190,35 @@ impl DenseCritics {
             .map(|q| q.cache.output().iter().zip(y).map(|(q, y)| ((q - y) as f64).powi(2)).sum::<f64>() / n)
             .sum();
         let q_mean = self.q[0].cache.output().iter().map(|v| *v as f64).sum::<f64>() / n;
-        for q in &mut self.q {
+        self.step_by(lr, |_, out, dq| dq.extend(out.iter().zip(y).map(|(q, y)| 2.0 * (q - y) / b)));
+        (loss, q_mean)
+    }
+
+    /// One Adam step of every critic on a loss whose gradient with respect to critic
+    /// `k`'s outputs of the last forward (`[rows, out]`) `grad(k, outputs, dq)`
+    /// writes into the emptied `dq`.
+    pub fn step_by(&mut self, lr: f64, mut grad: impl FnMut(usize, &[f32], &mut Vec<f32>)) {
+        for (k, q) in self.q.iter_mut().enumerate() {
             self.dq.clear();
-            self.dq.extend(q.cache.output().iter().zip(y).map(|(q, y)| 2.0 * (q - y) / b));
+            grad(k, q.cache.output(), &mut self.dq);
             q.mlp.backward(&mut q.cache, &self.dq, Some(&mut q.grads), false);
         }
         let mut groups: Vec<ParamGroup<'_>> = self.q.iter_mut().map(|n| (n.mlp.params_mut(), &n.grads[..])).collect();
         self.adam.step_groups(lr, &mut groups);
-        (loss, q_mean)
+    }
+
+    /// `dL/d action` rows (`[B, ad]`) of a loss that is `coef` times the sum of every
+    /// output of every critic (the critics frozen; the last forward's input).
+    pub fn action_grad_all(&mut self, coef: f32, od: usize, ad: usize, out: &mut [f32]) {
+        out.fill(0.0);
+        for q in &mut self.q {
+            self.dq.clear();
+            self.dq.resize(q.cache.output().len(), coef);
+            q.mlp.backward(&mut q.cache, &self.dq, None, true);
+            for (o, g) in out.chunks_exact_mut(ad).zip(q.cache.input_grad().chunks_exact(od + ad)) {
+                o.iter_mut().zip(&g[od..]).for_each(|(o, g)| *o += g);
+            }
+        }
     }
 
     /// `dL/d action` rows (`[B, ad]`) of a loss that is `coef` times `Q_k` for the

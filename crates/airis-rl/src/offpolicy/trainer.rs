@@ -1,8 +1,10 @@
-//! The off-policy loop shared by DDPG, TD3 and SAC: env steps, warm-up, the replay
-//! buffer, one gradient step per env step, the log and exact checkpoints.
+//! The off-policy loop shared by DDPG, TD3, SAC and TQC: env steps, warm-up, the
+//! replay buffer, `gradient_steps` gradient steps after every `train_freq` env steps,
+//! the log and exact checkpoints.
 
 use super::{
-    AlgoState, Devices, LossSums, OffPolicyAgent, OffPolicyAlgorithm, OffPolicyConfig, OffPolicyMetrics, rescale,
+    AlgoState, Devices, LoopConfig, LossSums, OffPolicyAgent, OffPolicyAlgorithm, OffPolicyConfig, OffPolicyMetrics,
+    rescale,
 };
 use crate::buffer::replay::{Batch, ReplayBuffer};
 use crate::checkpoint::{Checkpoint, all_finite, err, get_f32s, get_u64, put_f32s};
@@ -21,7 +23,7 @@ pub const MAX_BUFFER_BYTES: usize = 32 << 30;
 /// The off-policy learner `A` and its training loop over one env (a [`VecEnv`] of one
 /// copy, so that auto-reset, episode statistics and snapshots are the PPO trainer's).
 pub struct OffPolicy<E: Env, A: OffPolicyAlgorithm> {
-    cfg: OffPolicyConfig,
+    cfg: OffPolicyConfig<A::Params>,
     venv: VecEnv<E>,
     algo: A,
     buffer: ReplayBuffer,
@@ -64,23 +66,24 @@ struct LoopState<S> {
 
 impl<E: Env, A: OffPolicyAlgorithm> OffPolicy<E, A> {
     /// Builds the learner for `env` and resets it with `child_seed(seed, TrainEnv, 0)`.
-    pub fn new(env: E, cfg: OffPolicyConfig) -> Result<Self, RlError> {
+    pub fn new(env: E, cfg: OffPolicyConfig<A::Params>) -> Result<Self, RlError> {
         cfg.validate()?;
         let mut venv = VecEnv::new(vec![env])?;
         let (od, ad) = (venv.observation_space().dim(), venv.action_space().dim());
-        let cap = cfg.buffer_size.min(cfg.total_steps.max(1));
+        let run = &cfg.run;
+        let cap = run.buffer_size.min(run.total_steps.max(1));
         let bytes = cap.saturating_mul(2 * od + ad + 2).saturating_mul(4);
         if bytes > MAX_BUFFER_BYTES {
             return Err(cfg_err(
                 "buffer_size",
-                cfg.buffer_size,
+                run.buffer_size,
                 format!("a buffer of at most {} GiB for these widths ({bytes} bytes asked)", MAX_BUFFER_BYTES >> 30),
             ));
         }
         cfg.memory_estimate(od, ad)?;
-        let dev = Devices { train: cfg.backend.train_device()?, inner: cfg.backend.device()? };
-        let algo = A::new(&cfg, od, ad, &mut ChaCha8Rng::seed_from_u64(cfg.seed), &dev);
-        let obs = venv.reset(cfg.seed).to_vec();
+        let dev = Devices { train: run.backend.train_device()?, inner: run.backend.device()? };
+        let algo = A::new(&cfg, od, ad, &mut ChaCha8Rng::seed_from_u64(run.seed), &dev);
+        let obs = venv.reset(run.seed).to_vec();
         let log = TrainLog {
             metric_names: venv.metric_names().to_vec(),
             update_names: OffPolicyMetrics::NAMES.iter().map(|s| s.to_string()).collect(),
@@ -89,7 +92,7 @@ impl<E: Env, A: OffPolicyAlgorithm> OffPolicy<E, A> {
         Ok(Self {
             buffer: ReplayBuffer::new(cap, od, ad),
             batch: Batch::default(),
-            rng: ChaCha8Rng::seed_from_u64(cfg.seed ^ 0x0ff),
+            rng: ChaCha8Rng::seed_from_u64(cfg.run.seed ^ 0x0ff),
             steps: 0,
             updates: 0,
             clipped: 0,
@@ -133,7 +136,7 @@ impl<E: Env, A: OffPolicyAlgorithm> OffPolicy<E, A> {
 
     /// Trains to `total_steps` or until a callback stops.
     pub fn run(&mut self, cb: &mut dyn Callback) -> Result<(), RlError> {
-        while self.steps < self.cfg.total_steps {
+        while self.steps < self.cfg.run.total_steps {
             if self.iterate(cb)? == Control::Stop {
                 break;
             }
@@ -144,8 +147,8 @@ impl<E: Env, A: OffPolicyAlgorithm> OffPolicy<E, A> {
     /// Runs env steps up to the next multiple of `steps_per_iteration` (or the budget),
     /// then logs the iteration's metrics row ([`OffPolicyMetrics`]).
     pub fn iterate(&mut self, cb: &mut dyn Callback) -> Result<Control, RlError> {
-        let spi = self.cfg.steps_per_iteration;
-        let end = ((self.steps / spi + 1) * spi).min(self.cfg.total_steps);
+        let spi = self.cfg.run.steps_per_iteration;
+        let end = ((self.steps / spi + 1) * spi).min(self.cfg.run.total_steps);
         let (t0, s0) = (std::time::Instant::now(), self.steps);
         let mut control = Control::Continue;
         while self.steps < end && control == Control::Continue {
@@ -160,10 +163,12 @@ impl<E: Env, A: OffPolicyAlgorithm> OffPolicy<E, A> {
         Ok(control)
     }
 
-    /// One env step (uniform-random during the warm-up), its transition stored, then
-    /// one gradient step once `learning_starts` steps are done.
+    /// One env step (uniform-random during the warm-up), its transition stored, then,
+    /// once `learning_starts` steps are done, `gradient_steps` gradient steps after
+    /// every `train_freq`-th.
     fn env_step(&mut self, cb: &mut dyn Callback) -> Result<Control, RlError> {
-        if self.steps < self.cfg.learning_starts {
+        let run = &self.cfg.run;
+        if self.steps < run.learning_starts {
             self.a_norm.iter_mut().for_each(|a| *a = self.rng.random_range(-1.0..=1.0));
         } else {
             self.algo.explore(&self.cfg, &self.obs, &mut self.rng, &self.dev, &mut self.a_norm);
@@ -187,12 +192,14 @@ impl<E: Env, A: OffPolicyAlgorithm> OffPolicy<E, A> {
         if done && self.log_episodes(cb) == Control::Stop {
             return Ok(Control::Stop);
         }
-        if self.steps >= self.cfg.learning_starts {
-            self.buffer.sample(self.cfg.batch_size, &mut self.rng, &mut self.batch);
-            let update = self.updates;
-            self.updates += 1;
-            let losses = self.algo.update(&self.cfg, &self.batch, &mut self.rng, &self.dev, update)?;
-            self.losses.add(losses);
+        if self.steps >= self.cfg.run.learning_starts && self.steps.is_multiple_of(self.cfg.run.train_freq) {
+            for _ in 0..self.cfg.run.gradient_steps {
+                self.buffer.sample(self.cfg.run.batch_size, &mut self.rng, &mut self.batch);
+                let update = self.updates;
+                self.updates += 1;
+                let losses = self.algo.update(&self.cfg, &self.batch, &mut self.rng, &self.dev, update)?;
+                self.losses.add(losses);
+            }
         }
         Ok(Control::Continue)
     }
@@ -253,7 +260,11 @@ impl<E: Snapshot, A: OffPolicyAlgorithm> OffPolicy<E, A> {
     /// Rebuilds the learner from `env` and `cfg` (the run's own) and loads the
     /// checkpoint in `dir` (or its `.old` copy); returns it with the caller data.
     /// Training then continues exactly as the saved run would have.
-    pub fn resume(env: E, cfg: OffPolicyConfig, dir: impl AsRef<Path>) -> Result<(Self, serde_json::Value), RlError> {
+    pub fn resume(
+        env: E,
+        cfg: OffPolicyConfig<A::Params>,
+        dir: impl AsRef<Path>,
+    ) -> Result<(Self, serde_json::Value), RlError> {
         let mut t = Self::new(env, cfg)?;
         let ck = Checkpoint::open(dir.as_ref(), A::NAME)?;
         let bad = |reason: String| err(ck.dir(), reason);
@@ -265,7 +276,7 @@ impl<E: Snapshot, A: OffPolicyAlgorithm> OffPolicy<E, A> {
         let nets = ck.read("nets.bin", nets_max)?;
         let buffer = ck.read("buffer.bin", t.buffer.max_bytes())?;
         let s: LoopState<E::State> = ck.extra()?;
-        check_counters(&t.cfg, &s).map_err(bad)?;
+        check_counters(&t.cfg.run, &s).map_err(bad)?;
         let mut pos = 0;
         let n = get_u64(&nets, &mut pos).ok_or_else(|| bad("nets.bin ends early".into()))? as usize;
         let tensors = (0..n.min(1 << 16))
@@ -301,11 +312,11 @@ impl<E: Snapshot, A: OffPolicyAlgorithm> Learner for OffPolicy<E, A> {
     }
 
     fn iterations(&self) -> usize {
-        self.steps.div_ceil(self.cfg.steps_per_iteration)
+        self.steps.div_ceil(self.cfg.run.steps_per_iteration)
     }
 
     fn total_iterations(&self) -> usize {
-        self.cfg.total_steps.div_ceil(self.cfg.steps_per_iteration)
+        self.cfg.run.total_steps.div_ceil(self.cfg.run.steps_per_iteration)
     }
 
     fn steps(&self) -> usize {
@@ -326,11 +337,11 @@ impl<E: Snapshot, A: OffPolicyAlgorithm> Learner for OffPolicy<E, A> {
 }
 
 /// Checks a checkpoint's counters against its own log and the config: the steps
-/// within the budget; the updates those steps make (one per step from
-/// `learning_starts` on, or one fewer after a callback's stop); the
+/// within the budget; the updates those steps make ([`LoopConfig::updates_after`],
+/// or up to `gradient_steps` fewer after a callback's stop); the
 /// episodes numbered 0, 1, ... in order, each of at least one step, ending at
 /// increasing steps that add up to their lengths, with finite returns.
-fn check_counters<S>(cfg: &OffPolicyConfig, s: &LoopState<S>) -> Result<(), String> {
+fn check_counters<S>(cfg: &LoopConfig, s: &LoopState<S>) -> Result<(), String> {
     let fail = |what: String| Err(format!("counters disagree with the log: {what}"));
     if s.steps > cfg.total_steps {
         return Err(format!("counters ({} steps) past the budget of {}", s.steps, cfg.total_steps));
@@ -352,11 +363,11 @@ fn check_counters<S>(cfg: &OffPolicyConfig, s: &LoopState<S>) -> Result<(), Stri
         ended = ep.steps;
     }
     // A callback that stops the run at an episode's end skips that step's update.
-    let full = s.steps.saturating_sub(cfg.learning_starts.max(1) - 1);
-    if s.updates > full || s.updates + 1 < full {
+    let full = cfg.updates_after(s.steps);
+    if s.updates > full || s.updates + cfg.gradient_steps < full {
         return fail(format!(
-            "{} updates after {} steps (learning starts at {}: need {full})",
-            s.updates, s.steps, cfg.learning_starts
+            "{} updates after {} steps (learning starts at {}, train_freq {}, gradient_steps {}: need {full})",
+            s.updates, s.steps, cfg.learning_starts, cfg.train_freq, cfg.gradient_steps
         ));
     }
     if s.clipped > s.steps - ended {
