@@ -4,7 +4,7 @@ use airis_channel::Fading;
 use airis_env::Snapshot;
 use airis_env::wrappers::{EpisodeStatistics, NormalizeObservation, RescaleAction, TimeLimit};
 use airis_env::{Env, EnvError, Pendulum, PhaseMode, UavIrsConfig, UavIrsEnv, VecEnv, check_env, jain_index};
-use airis_geom::{Point3, RoadNetwork};
+use airis_geom::Point3;
 use proptest::prelude::*;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -332,7 +332,7 @@ proptest! {
     #[test]
     fn uav_and_users_stay_in_bounds_under_random_actions(seed in any::<u64>(), users in 1usize..6, scale in 0.5f64..4.0) {
         let cfg = UavIrsConfig { horizon: 150, ..UavIrsConfig::multi_user(users).unwrap() };
-        let roads = RoadNetwork::new(&cfg.city).unwrap();
+        let roads = cfg.city.road_network().unwrap();
         let mut env = UavIrsEnv::new(cfg).unwrap();
         let space = env.observation_space().clone();
         let mut rng = ChaCha8Rng::seed_from_u64(seed);

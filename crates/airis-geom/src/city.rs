@@ -112,6 +112,12 @@ impl CityConfig {
         }
     }
 
+    /// The street graph of this config's roads, once the config validates.
+    pub fn road_network(&self) -> Result<RoadNetwork, GeomError> {
+        self.validate()?;
+        Ok(RoadNetwork::from_lines(self.road_x_m.clone(), self.road_y_m.clone(), self.size_x_m, self.size_y_m))
+    }
+
     /// Checks every field; returns the first problem found.
     pub fn validate(&self) -> Result<(), GeomError> {
         positive("size_x_m", self.size_x_m)?;
@@ -328,7 +334,7 @@ impl City {
             }
         }
         let los = LineOfSight::new(buildings);
-        let roads = RoadNetwork::new(config)?;
+        let roads = config.road_network()?;
         Ok(Self { config: config.clone(), los, roads })
     }
 

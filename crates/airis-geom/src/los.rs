@@ -66,6 +66,97 @@ const INSERT_MARGIN: Real = 1e-6;
 /// 64 MiB of `u32`): overlapping buildings make the grid coarser, never larger.
 pub const MAX_INDEX_ENTRIES: u64 = 1 << 24;
 
+/// A uniform grid over the buildings' ground footprint: its corner, size in cells
+/// and inverse cell side.
+#[derive(Debug, Clone, Copy)]
+struct Grid {
+    x0: Real,
+    y0: Real,
+    nx: usize,
+    ny: usize,
+    inv_cell: Real,
+}
+
+impl Grid {
+    /// The grid of `cell`-metre cells over a `w x h` rectangle from `(x0, y0)`.
+    fn new(x0: Real, y0: Real, w: Real, h: Real, cell: Real) -> Self {
+        let nx = ((w / cell).ceil() as usize).max(1);
+        let ny = ((h / cell).ceil() as usize).max(1);
+        Self { x0, y0, nx, ny, inv_cell: 1.0 / cell }
+    }
+
+    /// The cells `(i0, i1, j0, j1)`, inclusive, that `b`'s footprint (widened by
+    /// [`INSERT_MARGIN`]) covers.
+    fn span(&self, b: &Building) -> (usize, usize, usize, usize) {
+        let clampi = |v: Real, n: usize| (v.floor().max(0.0) as usize).min(n - 1);
+        (
+            clampi((b.min.x - INSERT_MARGIN - self.x0) * self.inv_cell, self.nx),
+            clampi((b.max.x + INSERT_MARGIN - self.x0) * self.inv_cell, self.nx),
+            clampi((b.min.y - INSERT_MARGIN - self.y0) * self.inv_cell, self.ny),
+            clampi((b.max.y + INSERT_MARGIN - self.y0) * self.inv_cell, self.ny),
+        )
+    }
+
+    /// The (cell, building) entries and cells the index of `buildings` would hold.
+    fn entries(&self, buildings: &[Building]) -> u64 {
+        let covered: u64 = buildings
+            .iter()
+            .map(|b| {
+                let (i0, i1, j0, j1) = self.span(b);
+                (i1 - i0 + 1) as u64 * (j1 - j0 + 1) as u64
+            })
+            .sum();
+        covered + (self.nx * self.ny) as u64
+    }
+
+    /// The CSR index of `buildings`: offsets per cell, building indices, and the
+    /// tallest roof per cell.
+    fn index(&self, buildings: &[Building]) -> (Vec<u32>, Vec<u32>, Vec<Real>) {
+        let cells = self.nx * self.ny;
+        let mut count = vec![0u32; cells];
+        let mut top = vec![Real::NEG_INFINITY; cells];
+        self.visit(buildings, |c, _, b| {
+            count[c] += 1;
+            top[c] = top[c].max(b.max.z);
+        });
+        let mut start = vec![0u32; cells + 1];
+        for c in 0..cells {
+            start[c + 1] = start[c] + count[c];
+        }
+        let mut fill = start.clone();
+        let mut items = vec![0u32; start[cells] as usize];
+        self.visit(buildings, |c, k, _| {
+            items[fill[c] as usize] = k as u32;
+            fill[c] += 1;
+        });
+        (start, items, top)
+    }
+
+    /// Calls `f(cell, k, building)` for every cell each building `k` covers, building
+    /// by building, `i` then `j`.
+    fn visit(&self, buildings: &[Building], mut f: impl FnMut(usize, usize, &Building)) {
+        for (k, b) in buildings.iter().enumerate() {
+            let (i0, i1, j0, j1) = self.span(b);
+            for i in i0..=i1 {
+                for j in j0..=j1 {
+                    f(j * self.nx + i, k, b);
+                }
+            }
+        }
+    }
+}
+
+/// The buildings' ground bounds `[x0, y0, x1, y1]` and tallest roof, in metres.
+fn footprint(buildings: &[Building]) -> ([Real; 4], Real) {
+    let mut r = [Real::INFINITY, Real::INFINITY, Real::NEG_INFINITY, Real::NEG_INFINITY];
+    let mut max_height = Real::NEG_INFINITY;
+    for b in buildings {
+        r = [r[0].min(b.min.x), r[1].min(b.min.y), r[2].max(b.max.x), r[3].max(b.max.y)];
+        max_height = max_height.max(b.max.z);
+    }
+    (r, max_height)
+}
+
 impl LineOfSight {
     /// Indexes `buildings` (which must be valid boxes; [`crate::City`] checks them).
     pub fn new(buildings: Vec<Building>) -> Self {
@@ -84,79 +175,34 @@ impl LineOfSight {
                 max_height: Real::NEG_INFINITY,
             };
         }
-        let (mut x0, mut y0, mut x1, mut y1) = (Real::INFINITY, Real::INFINITY, Real::NEG_INFINITY, Real::NEG_INFINITY);
-        let mut max_height = Real::NEG_INFINITY;
-        for b in &buildings {
-            x0 = x0.min(b.min.x);
-            y0 = y0.min(b.min.y);
-            x1 = x1.max(b.max.x);
-            y1 = y1.max(b.max.y);
-            max_height = max_height.max(b.max.z);
-        }
+        let ([x0, y0, x1, y1], max_height) = footprint(&buildings);
         let (w, h) = ((x1 - x0).max(1e-3), (y1 - y0).max(1e-3));
         // About one building per cell; coarser (doubling the cell) while overlapping
         // buildings would put more than MAX_INDEX_ENTRIES entries in the index, so
         // its memory stays bounded and its u32 offsets cannot wrap. One cell over the
         // whole city holds each building once, so the loop ends.
         let mut cell = (w * h / n as Real).sqrt().max(1e-3);
-        let grid = |cell: Real| {
-            let nx = ((w / cell).ceil() as usize).max(1);
-            let ny = ((h / cell).ceil() as usize).max(1);
-            (nx, ny, 1.0 / cell)
-        };
-        let clampi = |v: Real, n: usize| (v.floor().max(0.0) as usize).min(n - 1);
-        let span = |b: &Building, nx: usize, ny: usize, inv_cell: Real| {
-            (
-                clampi((b.min.x - INSERT_MARGIN - x0) * inv_cell, nx),
-                clampi((b.max.x + INSERT_MARGIN - x0) * inv_cell, nx),
-                clampi((b.min.y - INSERT_MARGIN - y0) * inv_cell, ny),
-                clampi((b.max.y + INSERT_MARGIN - y0) * inv_cell, ny),
-            )
-        };
         loop {
-            let (nx, ny, inv_cell) = grid(cell);
-            let entries: u64 = buildings
-                .iter()
-                .map(|b| {
-                    let (i0, i1, j0, j1) = span(b, nx, ny, inv_cell);
-                    (i1 - i0 + 1) as u64 * (j1 - j0 + 1) as u64
-                })
-                .sum();
-            if entries + (nx * ny) as u64 <= MAX_INDEX_ENTRIES || nx * ny == 1 {
+            let g = Grid::new(x0, y0, w, h, cell);
+            if g.entries(&buildings) <= MAX_INDEX_ENTRIES || g.nx * g.ny == 1 {
                 break;
             }
             cell *= 2.0;
         }
-        let (nx, ny, inv_cell) = grid(cell);
-        let span = |b: &Building| span(b, nx, ny, inv_cell);
-        let mut count = vec![0u32; nx * ny];
-        let mut top = vec![Real::NEG_INFINITY; nx * ny];
-        for b in &buildings {
-            let (i0, i1, j0, j1) = span(b);
-            for i in i0..=i1 {
-                for j in j0..=j1 {
-                    count[j * nx + i] += 1;
-                    top[j * nx + i] = top[j * nx + i].max(b.max.z);
-                }
-            }
+        let g = Grid::new(x0, y0, w, h, cell);
+        let (start, items, top) = g.index(&buildings);
+        Self {
+            buildings,
+            origin: [x0, y0],
+            cell,
+            inv_cell: g.inv_cell,
+            nx: g.nx,
+            ny: g.ny,
+            start,
+            items,
+            top,
+            max_height,
         }
-        let mut start = vec![0u32; nx * ny + 1];
-        for c in 0..nx * ny {
-            start[c + 1] = start[c] + count[c];
-        }
-        let mut fill = start.clone();
-        let mut items = vec![0u32; start[nx * ny] as usize];
-        for (k, b) in buildings.iter().enumerate() {
-            let (i0, i1, j0, j1) = span(b);
-            for i in i0..=i1 {
-                for j in j0..=j1 {
-                    let c = j * nx + i;
-                    items[fill[c] as usize] = k as u32;
-                    fill[c] += 1;
-                }
-            }
-        }
-        Self { buildings, origin: [x0, y0], cell, inv_cell, nx, ny, start, items, top, max_height }
     }
 
     /// The indexed buildings.
@@ -200,14 +246,11 @@ impl LineOfSight {
         best.map(|(building, t)| Hit { building, t, point: a + (b - a) * t })
     }
 
-    /// Walks the grid cells crossed by the segment. With `any`, returns at the
-    /// first blocking box; otherwise returns the box with the smallest entry `t`.
-    fn walk(&self, a: &Point3, b: &Point3, any: bool) -> Option<(usize, Real)> {
-        if self.nx == 0 || a.z.min(b.z) > self.max_height {
-            return None;
-        }
+    /// The segment's parameter range `[ts, te]` whose ground track lies over the grid
+    /// rectangle, or `None` when it misses it.
+    #[inline]
+    fn clip(&self, a: &Point3, b: &Point3) -> Option<(Real, Real)> {
         let d = b - a;
-        // Clip the segment's ground track to the grid rectangle.
         let (gx0, gy0) = (self.origin[0], self.origin[1]);
         let (gx1, gy1) = (gx0 + self.cell * self.nx as Real, gy0 + self.cell * self.ny as Real);
         let (mut ts, mut te) = (0.0 as Real, 1.0 as Real);
@@ -225,9 +268,37 @@ impl LineOfSight {
                 te = te.min(t1);
             }
         }
-        if ts > te {
+        (ts <= te).then_some((ts, te))
+    }
+
+    /// Tests the buildings of cell `c` against the segment, keeping the nearest hit in
+    /// `best` (ties to the lower index); with `any`, returns the first hit at once.
+    #[inline]
+    fn scan(&self, c: usize, a: &Point3, b: &Point3, any: bool, best: &mut Option<(usize, Real)>) -> bool {
+        for &k in &self.items[self.start[c] as usize..self.start[c + 1] as usize] {
+            let k = k as usize;
+            if let Some(t) = self.buildings[k].segment_hit(a, b) {
+                if any {
+                    *best = Some((k, t));
+                    return true;
+                }
+                if best.is_none_or(|(bk, bt)| t < bt || (t == bt && k < bk)) {
+                    *best = Some((k, t));
+                }
+            }
+        }
+        false
+    }
+
+    /// Walks the grid cells crossed by the segment. With `any`, returns at the
+    /// first blocking box; otherwise returns the box with the smallest entry `t`.
+    fn walk(&self, a: &Point3, b: &Point3, any: bool) -> Option<(usize, Real)> {
+        if self.nx == 0 || a.z.min(b.z) > self.max_height {
             return None;
         }
+        let d = b - a;
+        let (ts, te) = self.clip(a, b)?;
+        let (gx0, gy0) = (self.origin[0], self.origin[1]);
         let tm = 0.5 * (ts + te);
         let cell_of = |v: Real, o: Real, n: usize| (((v - o) * self.inv_cell).floor().max(0.0) as usize).min(n - 1);
         // Start in the cell of the clipped start point (midpoint guard for grazing starts).
@@ -251,26 +322,11 @@ impl LineOfSight {
             let t_out = tmx.min(tmy).min(te);
             let c = iy as usize * self.nx + ix as usize;
             let z_lo = (a.z + d.z * t_in).min(a.z + d.z * t_out) - 1e-9;
-            if z_lo <= self.top[c] {
-                for &k in &self.items[self.start[c] as usize..self.start[c + 1] as usize] {
-                    let k = k as usize;
-                    if let Some(t) = self.buildings[k].segment_hit(a, b) {
-                        if any {
-                            return Some((k, t));
-                        }
-                        if best.is_none_or(|(bk, bt)| t < bt || (t == bt && k < bk)) {
-                            best = Some((k, t));
-                        }
-                    }
-                }
-            }
-            // Everything nearer than this cell's exit has been seen.
-            if let Some((_, bt)) = best
-                && bt <= t_out
-            {
+            if z_lo <= self.top[c] && self.scan(c, a, b, any, &mut best) {
                 return best;
             }
-            if t_out >= te {
+            // Everything nearer than this cell's exit has been seen.
+            if best.is_some_and(|(_, bt)| bt <= t_out) || t_out >= te {
                 return best;
             }
             if tmx <= tmy {

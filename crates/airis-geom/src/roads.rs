@@ -11,7 +11,6 @@
 //! 4. Positions on nodes are snapped exactly to the node coordinates, so a walker
 //!    never drifts off the centre line, and never leaves the area.
 
-use crate::city::CityConfig;
 use crate::error::GeomError;
 use crate::math::{Point2, Real};
 use rand::{Rng, RngExt};
@@ -59,7 +58,7 @@ pub const ON_ROAD_TOLERANCE_M: Real = 1e-6;
 /// ```
 /// use airis_geom::{CityConfig, RoadNetwork, Point2};
 /// use rand::SeedableRng;
-/// let roads = RoadNetwork::new(&CityConfig::default()).unwrap();
+/// let roads = CityConfig::default().road_network().unwrap();
 /// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
 /// let mut w = roads.spawn(Point2::new(305.0, 205.0), &mut rng).unwrap();
 /// for _ in 0..1000 {
@@ -80,23 +79,17 @@ pub struct RoadNetwork {
 }
 
 impl RoadNetwork {
-    /// Builds the graph from a validated city config.
-    pub fn new(config: &CityConfig) -> Result<Self, GeomError> {
-        config.validate()?;
+    /// The graph of the roads `x = road_x[i]` and `y = road_y[j]` over the area
+    /// `[0, size_x] x [0, size_y]`, in metres, from a validated city config
+    /// ([`crate::CityConfig::road_network`] is the checked way in).
+    pub(crate) fn from_lines(road_x: Vec<Real>, road_y: Vec<Real>, size_x: Real, size_y: Real) -> Self {
         let nodes = |roads: &[Real], size: Real| {
             let mut v = vec![0.0];
             v.extend(roads.iter().copied().filter(|&c| c > 0.0 && c < size));
             v.push(size);
             v
         };
-        Ok(Self {
-            road_x: config.road_x_m.clone(),
-            road_y: config.road_y_m.clone(),
-            size_x: config.size_x_m,
-            size_y: config.size_y_m,
-            node_x: nodes(&config.road_x_m, config.size_x_m),
-            node_y: nodes(&config.road_y_m, config.size_y_m),
-        })
+        Self { node_x: nodes(&road_x, size_x), node_y: nodes(&road_y, size_y), road_x, road_y, size_x, size_y }
     }
 
     /// Centre lines x = c of the north-south roads, in metres.

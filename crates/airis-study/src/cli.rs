@@ -72,10 +72,9 @@ pub fn parse_shard(s: &str) -> Result<(usize, usize), StudyError> {
     Ok((i, k))
 }
 
-/// Runs a study from the command line: trains the missing runs of this shard, then
-/// draws the figures and the summary from every finished run in the study folder.
-/// Returns the study folder.
-pub fn run_cli(def: &StudyDef, args: &StudyArgs) -> Result<PathBuf, StudyError> {
+/// The episodes per run that `args` ask for, or an error naming the argument that is
+/// out of range for `def`.
+fn check_args(def: &StudyDef, args: &StudyArgs) -> Result<usize, StudyError> {
     let episodes = if args.full { FULL_EPISODES } else { args.episodes.unwrap_or(def.quick_episodes) };
     if episodes == 0 {
         return Err(crate::error::invalid("--episodes", 0, "at least 1"));
@@ -102,6 +101,14 @@ pub fn run_cli(def: &StudyDef, args: &StudyArgs) -> Result<PathBuf, StudyError> 
     if args.jobs == 0 {
         return Err(crate::error::invalid("--jobs", 0, "at least 1"));
     }
+    Ok(episodes)
+}
+
+/// Runs a study from the command line: trains the missing runs of this shard, then
+/// draws the figures and the summary from every finished run in the study folder.
+/// Returns the study folder.
+pub fn run_cli(def: &StudyDef, args: &StudyArgs) -> Result<PathBuf, StudyError> {
+    let episodes = check_args(def, args)?;
     let shard = parse_shard(&args.shard)?;
     let dir = args.out.join(&def.name);
     let protocol = eval::EvalProtocol { every: args.eval_every, episodes: args.eval_episodes };

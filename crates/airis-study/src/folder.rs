@@ -141,6 +141,23 @@ fn first_diff(a: &serde_json::Value, b: &serde_json::Value, path: &str) -> Optio
     }
 }
 
+/// The JSON text of `v`'s value at `field` (`a.b[2].c`, as [`first_diff`] names it),
+/// `null` where it has none.
+fn at_path(v: &serde_json::Value, field: &str) -> String {
+    let mut cur = v;
+    for part in field.split('.') {
+        let (key, idx) = match part.split_once('[') {
+            Some((k, i)) => (k, i.trim_end_matches(']').parse::<usize>().ok()),
+            None => (part, None),
+        };
+        cur = cur.get(key).unwrap_or(&serde_json::Value::Null);
+        if let Some(i) = idx {
+            cur = cur.get(i).unwrap_or(&serde_json::Value::Null);
+        }
+    }
+    cur.to_string()
+}
+
 fn json(v: &impl Serialize) -> serde_json::Value {
     // A RunSpec is plain data with string keys: it always has a JSON form.
     serde_json::to_value(v).unwrap_or(serde_json::Value::Null)
@@ -192,28 +209,12 @@ pub fn check_identity(dir: &Path, spec: &RunSpec) -> Result<bool, StudyError> {
     }
     match first_diff(&a, &b, "") {
         None => Ok(true),
-        Some(field) => {
-            let pick = |v: &serde_json::Value| {
-                let mut cur = v;
-                for part in field.split('.') {
-                    let (key, idx) = match part.split_once('[') {
-                        Some((k, i)) => (k, i.trim_end_matches(']').parse::<usize>().ok()),
-                        None => (part, None),
-                    };
-                    cur = cur.get(key).unwrap_or(&serde_json::Value::Null);
-                    if let Some(i) = idx {
-                        cur = cur.get(i).unwrap_or(&serde_json::Value::Null);
-                    }
-                }
-                cur.to_string()
-            };
-            Err(StudyError::Identity {
-                dir: airis_validate::clip(&dir.display().to_string()),
-                field: field.clone(),
-                stored: airis_validate::clip(&pick(&a)),
-                requested: airis_validate::clip(&pick(&b)),
-            })
-        }
+        Some(field) => Err(StudyError::Identity {
+            dir: airis_validate::clip(&dir.display().to_string()),
+            stored: airis_validate::clip(&at_path(&a, &field)),
+            requested: airis_validate::clip(&at_path(&b, &field)),
+            field,
+        }),
     }
 }
 

@@ -52,6 +52,54 @@ fn paths(study_dir: &Path, scenario: &str) -> (PathBuf, PathBuf) {
     (dir.join(format!("{tag}.csv")), dir.join(format!("{tag}.json")))
 }
 
+/// Flies every planner on the held-out episodes `0..episodes` of `cfg`, on `jobs`
+/// threads; returns `(planner, row)` sorted by planner and episode, or the first
+/// error.
+fn fly_all(
+    planners: &[Planner],
+    cfg: &UavIrsConfig,
+    episodes: usize,
+    jobs: usize,
+) -> Result<Vec<(usize, EvalRow)>, StudyError> {
+    let tasks: Vec<(usize, usize)> = (0..planners.len()).flat_map(|p| (0..episodes).map(move |k| (p, k))).collect();
+    let queue = Mutex::new(tasks.iter().copied());
+    let results = Mutex::new(Vec::new());
+    let first_err = Mutex::new(None);
+    let fail = |e: StudyError| {
+        if let Ok(mut f) = first_err.lock() {
+            f.get_or_insert(e);
+        }
+    };
+    std::thread::scope(|scope| {
+        for _ in 0..jobs.max(1) {
+            scope.spawn(|| {
+                let mut env = match UavIrsEnv::new(cfg.clone()) {
+                    Ok(e) => e,
+                    Err(e) => return fail(StudyError::from(e)),
+                };
+                while let Some((p, k)) = queue.lock().ok().and_then(|mut q| q.next()) {
+                    let mut m = EpisodeMetrics::default();
+                    let res = planners[p].fly(&mut env, held_out_seed(k), |r, i| m.observe(r, i));
+                    match res.map_err(StudyError::from).and_then(|_| check_finite(&m.summary())) {
+                        Ok(()) => {
+                            if let Ok(mut v) = results.lock() {
+                                v.push((p, EvalRow { train_episode: 0, episode: k, m: m.summary() }));
+                            }
+                        }
+                        Err(e) => fail(e),
+                    }
+                }
+            });
+        }
+    });
+    if let Some(e) = first_err.into_inner().map_err(|_| StudyError::Worker)? {
+        return Err(e);
+    }
+    let mut rows = results.into_inner().map_err(|_| StudyError::Worker)?;
+    rows.sort_by_key(|(p, r)| (*p, r.episode));
+    Ok(rows)
+}
+
 /// Runs (or keeps) the planners on `scenario` (named `name`) under `study_dir`, with
 /// `jobs` threads; returns the seconds spent (0 when kept).
 pub fn run_planners(
@@ -76,48 +124,7 @@ pub fn run_planners(
         return Ok(0.0);
     }
     let t0 = std::time::Instant::now();
-    let tasks: Vec<(usize, usize)> =
-        (0..planners.len()).flat_map(|p| (0..protocol.episodes).map(move |k| (p, k))).collect();
-    let queue = Mutex::new(tasks.iter().copied());
-    let results = Mutex::new(Vec::new());
-    let first_err = Mutex::new(None);
-    std::thread::scope(|scope| {
-        for _ in 0..jobs.max(1) {
-            scope.spawn(|| {
-                let mut env = match UavIrsEnv::new(cfg.clone()) {
-                    Ok(e) => e,
-                    Err(e) => {
-                        if let Ok(mut f) = first_err.lock() {
-                            f.get_or_insert(StudyError::from(e));
-                        }
-                        return;
-                    }
-                };
-                while let Some((p, k)) = queue.lock().ok().and_then(|mut q| q.next()) {
-                    let mut m = EpisodeMetrics::default();
-                    let res = planners[p].fly(&mut env, held_out_seed(k), |r, i| m.observe(r, i));
-                    let res = res.map_err(StudyError::from).and_then(|_| check_finite(&m.summary()));
-                    match res {
-                        Ok(()) => {
-                            if let Ok(mut v) = results.lock() {
-                                v.push((p, EvalRow { train_episode: 0, episode: k, m: m.summary() }));
-                            }
-                        }
-                        Err(e) => {
-                            if let Ok(mut f) = first_err.lock() {
-                                f.get_or_insert(e);
-                            }
-                        }
-                    }
-                }
-            });
-        }
-    });
-    if let Some(e) = first_err.into_inner().map_err(|_| StudyError::Worker)? {
-        return Err(e);
-    }
-    let mut rows = results.into_inner().map_err(|_| StudyError::Worker)?;
-    rows.sort_by_key(|(p, r)| (*p, r.episode));
+    let rows = fly_all(&planners, &cfg, protocol.episodes, jobs)?;
     let mut text = format!("planner,{}\n", crate::eval::EVAL_HEADER);
     for (p, r) in &rows {
         let mut line = Vec::new();

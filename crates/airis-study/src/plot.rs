@@ -60,6 +60,27 @@ fn draw_err<E: std::fmt::Debug>(e: E) -> String {
     format!("{e:?}")
 }
 
+/// The y range that holds every finite `mean +- std` of `stats` (`0..1` when none
+/// is finite; at least 1 wide).
+fn band_range(stats: &[(Vec<f64>, Vec<f64>)]) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for (m, s) in stats {
+        for (a, b) in m.iter().zip(s) {
+            if a.is_finite() && b.is_finite() {
+                lo = lo.min(a - b);
+                hi = hi.max(a + b);
+            }
+        }
+    }
+    if !lo.is_finite() || !hi.is_finite() {
+        (lo, hi) = (0.0, 1.0);
+    }
+    if hi - lo < 1e-9 {
+        hi = lo + 1.0;
+    }
+    (lo, hi)
+}
+
 /// Plots smoothed curves (window `window`), the mean over seeds with a band of one
 /// standard deviation, one colour per series.
 pub fn curves(path: &Path, title: &str, y_label: &str, series: &[Series], window: usize) -> Result<(), String> {
@@ -73,22 +94,7 @@ pub fn curves(path: &Path, title: &str, y_label: &str, series: &[Series], window
         })
         .collect();
     let n = stats.iter().map(|(m, _)| m.len()).max().unwrap_or(1).max(2);
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for (m, s) in &stats {
-        for (a, b) in m.iter().zip(s) {
-            if a.is_finite() && b.is_finite() {
-                lo = lo.min(a - b);
-                hi = hi.max(a + b);
-            }
-        }
-    }
-    if !lo.is_finite() || !hi.is_finite() {
-        lo = 0.0;
-        hi = 1.0;
-    }
-    if hi - lo < 1e-9 {
-        hi = lo + 1.0;
-    }
+    let (lo, hi) = band_range(&stats);
     let pad = 0.05 * (hi - lo);
     let mut chart = ChartBuilder::on(&root)
         .caption(title, ("sans-serif", 22))

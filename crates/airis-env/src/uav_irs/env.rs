@@ -89,6 +89,28 @@ pub struct UavIrsInfo {
     pub phases: Vec<PhaseShifts>,
 }
 
+impl UavIrsInfo {
+    /// The info before the first step for `n` users: zeros, no LoS, each user's
+    /// phases `phases`.
+    fn empty(n: usize, phases: PhaseShifts) -> Self {
+        Self {
+            t: 0,
+            rates_mbps: vec![0.0; n],
+            user_los: vec![false; n],
+            source_los: false,
+            energy_j: 0.0,
+            violation: false,
+            full_move: false,
+            speed_m_s: 0.0,
+            fairness: 0.0,
+            rate_term: 0.0,
+            uav_m: [0.0; 3],
+            users_m: vec![[0.0; 3]; n],
+            phases: vec![phases; n],
+        }
+    }
+}
+
 impl StepInfo for UavIrsInfo {
     fn scalar_names(&self) -> Vec<String> {
         let mut v: Vec<String> =
@@ -173,34 +195,43 @@ pub struct UavIrsEnv {
     needs_reset: bool,
 }
 
+/// The scenario's city, generated or loaded, with every user start on a road.
+fn city_of(cfg: &UavIrsConfig) -> Result<City, EnvError> {
+    let city = match &cfg.buildings_file {
+        Some(p) => City::from_json_file(&cfg.city, p)?,
+        None => City::generate(&cfg.city)?,
+    };
+    for (i, u) in cfg.users_m.iter().enumerate() {
+        if !city.roads().is_on_road(&Point2::new(u[0], u[1])) {
+            return Err(EnvError::Config {
+                field: format!("users_m[{i}]"),
+                reason: format!("({}, {}) is not on a road centre line", u[0], u[1]),
+            });
+        }
+    }
+    Ok(city)
+}
+
+/// The observation's width: the paper's `3 + 2N` positions, then the options'
+/// slots in their order (relative positions, LoS flags, the last moves, the time).
+fn obs_width(cfg: &UavIrsConfig) -> usize {
+    let n = cfg.users_m.len();
+    let moves = if cfg.obs_velocity { 3 + 2 * n } else { 0 };
+    3 + 2 * n + 2 * n * cfg.obs_relative as usize + (1 + n) * cfg.obs_los as usize + moves + cfg.time_in_obs as usize
+}
+
 impl UavIrsEnv {
     /// Validates `cfg`, builds (or loads) the city and the models.
     pub fn new(cfg: UavIrsConfig) -> Result<Self, EnvError> {
         cfg.validate()?;
-        let city = match &cfg.buildings_file {
-            Some(p) => City::from_json_file(&cfg.city, p)?,
-            None => City::generate(&cfg.city)?,
-        };
-        for (i, u) in cfg.users_m.iter().enumerate() {
-            if !city.roads().is_on_road(&Point2::new(u[0], u[1])) {
-                return Err(EnvError::Config {
-                    field: format!("users_m[{i}]"),
-                    reason: format!("({}, {}) is not on a road centre line", u[0], u[1]),
-                });
-            }
-        }
+        let city = city_of(&cfg)?;
         let channel = ChannelModel::new(cfg.channel)?;
         let energy = PropulsionModel::new(cfg.energy)?;
         let (box_lo, box_hi) = city.flight_box();
         let n = cfg.users_m.len();
         let m = channel.elements();
         let moves = if cfg.obs_velocity { 3 + 2 * n } else { 0 };
-        let obs_dim = 3
-            + 2 * n
-            + 2 * n * cfg.obs_relative as usize
-            + (1 + n) * cfg.obs_los as usize
-            + moves
-            + cfg.time_in_obs as usize;
+        let obs_dim = obs_width(&cfg);
         let act_dim = 3 + if cfg.phase_mode == PhaseMode::Learned { m } else { 0 };
         let mut streams = Streams::from_seed(0);
         let walkers = cfg
@@ -208,21 +239,7 @@ impl UavIrsEnv {
             .iter()
             .map(|u| city.roads().spawn(Point2::new(u[0], u[1]), &mut streams.start))
             .collect::<Result<Vec<_>, _>>()?;
-        let info = UavIrsInfo {
-            t: 0,
-            rates_mbps: vec![0.0; n],
-            user_los: vec![false; n],
-            source_los: false,
-            energy_j: 0.0,
-            violation: false,
-            full_move: false,
-            speed_m_s: 0.0,
-            fairness: 0.0,
-            rate_term: 0.0,
-            uav_m: [0.0; 3],
-            users_m: vec![[0.0; 3]; n],
-            phases: vec![channel.phases(); n],
-        };
+        let info = UavIrsInfo::empty(n, channel.phases());
         Ok(Self {
             source: Point3::from(cfg.source_m),
             obs_space: BoxSpace::uniform(obs_dim, -1.0, 1.0),

@@ -165,46 +165,69 @@ impl BeamSearch {
         self.layers[0].push(Node { pos, value: 0.0, parent: 0 });
         self.find_spots(model, users);
         let mut evals = 0;
+        for (t, us) in users.iter().enumerate() {
+            evals += self.expand(model, us, t);
+            self.prune(t);
+        }
+        let best = self.backtrack(depth, path);
+        (best, evals)
+    }
+
+    /// Expands layer `t` into layer `t + 1`: every node by every move, the users at
+    /// `users_t`; one node per cell, the best. Returns the slot evaluations.
+    fn expand(&mut self, model: &SlotModel<'_>, users_t: &[Point2], t: usize) -> usize {
         let (lo, hi, s) = (self.lo, self.hi, self.cfg.cell_m);
-        for t in 0..depth {
-            let (done, rest) = self.layers.split_at_mut(t + 1);
-            let (prev, next) = (&done[t], &mut rest[0]);
-            next.clear();
-            self.cells.clear();
-            for (pi, n) in prev.iter().enumerate() {
-                for d in &self.moves {
-                    let p = n.pos + d;
-                    let to = Point3::new(p.x.clamp(lo.x, hi.x), p.y.clamp(lo.y, hi.y), p.z.clamp(lo.z, hi.z));
-                    let value = n.value + model.reward(&n.pos, &to, &users[t], &mut self.rates);
-                    evals += 1;
-                    let key = ((to.x / s).floor() as i64, (to.y / s).floor() as i64, (to.z / s).floor() as i64);
-                    let node = Node { pos: to, value, parent: pi as u32 };
-                    match self.cells.get(&key) {
-                        Some(&i) if next[i as usize].value >= value => {}
-                        Some(&i) => next[i as usize] = node,
-                        None => {
-                            self.cells.insert(key, next.len() as u32);
-                            next.push(node);
-                        }
+        let (done, rest) = self.layers.split_at_mut(t + 1);
+        let (prev, next) = (&done[t], &mut rest[0]);
+        next.clear();
+        self.cells.clear();
+        let mut evals = 0;
+        for (pi, n) in prev.iter().enumerate() {
+            for d in &self.moves {
+                let p = n.pos + d;
+                let to = Point3::new(p.x.clamp(lo.x, hi.x), p.y.clamp(lo.y, hi.y), p.z.clamp(lo.z, hi.z));
+                let value = n.value + model.reward(&n.pos, &to, users_t, &mut self.rates);
+                evals += 1;
+                let key = ((to.x / s).floor() as i64, (to.y / s).floor() as i64, (to.z / s).floor() as i64);
+                let node = Node { pos: to, value, parent: pi as u32 };
+                match self.cells.get(&key) {
+                    Some(&i) if next[i as usize].value >= value => {}
+                    Some(&i) => next[i as usize] = node,
+                    None => {
+                        self.cells.insert(key, next.len() as u32);
+                        next.push(node);
                     }
                 }
             }
-            if next.len() > self.cfg.beam {
-                let (r_ref, d_max) = (self.r_ref, self.d_max);
-                let spots = &self.spots[t];
-                let (rank, order) = (&mut self.rank, &mut self.order);
-                rank.clear();
-                rank.extend(next.iter().map(|n| guided(n, spots, r_ref, d_max)));
-                order.clear();
-                order.extend(0..next.len());
-                order.sort_by(|&a, &b| rank[b].total_cmp(&rank[a]).then(a.cmp(&b)));
-                order.truncate(self.cfg.beam);
-                order.sort_unstable();
-                self.kept.clear();
-                self.kept.extend(order.iter().map(|&i| next[i]));
-                std::mem::swap(next, &mut self.kept);
-            }
         }
+        evals
+    }
+
+    /// Keeps the `beam` nodes of layer `t + 1` that rank best by [`guided`] (ties to
+    /// the earlier node), in their order.
+    fn prune(&mut self, t: usize) {
+        let next = &mut self.layers[t + 1];
+        if next.len() <= self.cfg.beam {
+            return;
+        }
+        let (r_ref, d_max) = (self.r_ref, self.d_max);
+        let spots = &self.spots[t];
+        let (rank, order) = (&mut self.rank, &mut self.order);
+        rank.clear();
+        rank.extend(next.iter().map(|n| guided(n, spots, r_ref, d_max)));
+        order.clear();
+        order.extend(0..next.len());
+        order.sort_by(|&a, &b| rank[b].total_cmp(&rank[a]).then(a.cmp(&b)));
+        order.truncate(self.cfg.beam);
+        order.sort_unstable();
+        self.kept.clear();
+        self.kept.extend(order.iter().map(|&i| next[i]));
+        std::mem::swap(next, &mut self.kept);
+    }
+
+    /// Writes the path to the last layer's best node (by [`guided`], ties to the
+    /// earlier) into `path`; returns its modelled return (0 with no node).
+    fn backtrack(&self, depth: usize, path: &mut Vec<Point3>) -> f64 {
         let last = &self.layers[depth];
         let (r_ref, d_max) = (self.r_ref, self.d_max);
         let Some((mut i, best)) = last
@@ -214,7 +237,7 @@ impl BeamSearch {
             .max_by(|(a, _, x), (b, _, y)| x.total_cmp(y).then(b.cmp(a)))
             .map(|(i, v, _)| (i, v))
         else {
-            return (0.0, evals);
+            return 0.0;
         };
         for t in (1..=depth).rev() {
             let n = self.layers[t][i];
@@ -222,7 +245,7 @@ impl BeamSearch {
             i = n.parent as usize;
         }
         path.reverse();
-        (best, evals)
+        best
     }
 
     /// The clear spots of every depth (module docs, item 3).
