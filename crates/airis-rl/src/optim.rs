@@ -28,7 +28,6 @@ use burn::module::{Module, ModuleMapper, ModuleVisitor, Param};
 use burn::optim::GradientsParams;
 use burn::tensor::{Tensor, TensorData};
 use serde::{Deserialize, Serialize};
-use std::collections::VecDeque;
 
 /// Adam's first and second moments of one parameter.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -232,34 +231,6 @@ impl FusedAdam {
         };
         module.map(&mut mapper)
     }
-}
-
-/// Polyak averaging `target <- tau online + (1 - tau) target` over every float
-/// parameter, one fused pass each (the two modules must have the same structure;
-/// `online` may live on the autodiff device, `target` on the inner one).
-pub fn polyak<M: Module>(target: M, online: &M, tau: f64) -> M {
-    struct Collect(VecDeque<Vec<f32>>);
-    impl ModuleVisitor for Collect {
-        fn visit_float<const D: usize>(&mut self, p: &Param<Tensor<D>>) {
-            self.0.push_back(data_f32(p.val().inner().into_data()));
-        }
-    }
-    struct Blend(VecDeque<Vec<f32>>, f32);
-    impl ModuleMapper for Blend {
-        fn map_float<const D: usize>(&mut self, p: Param<Tensor<D>>) -> Param<Tensor<D>> {
-            let Some(src) = self.0.pop_front() else { return p };
-            let tau = self.1;
-            p.map(|t| {
-                let (device, shape) = (t.device(), t.shape());
-                let mut w = data_f32(t.into_data());
-                polyak_pass(&mut w, &src, tau);
-                Tensor::from_data(TensorData::new(w, shape), &device)
-            })
-        }
-    }
-    let mut c = Collect(VecDeque::new());
-    online.visit(&mut c);
-    target.map(&mut Blend(c.0, tau as f32))
 }
 
 /// Adam on one scalar (SAC's `log_alpha`), betas (0.9, 0.999), epsilon 1e-8.

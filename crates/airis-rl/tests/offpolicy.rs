@@ -5,8 +5,9 @@
 use airis_env::Pendulum;
 use airis_rl::buffer::replay::{Batch, ReplayBuffer};
 use airis_rl::nn::ReluMlp;
+use airis_rl::offpolicy::tanh_gaussian_log_prob_scalar;
 use airis_rl::offpolicy::td3::td3_target_actions;
-use airis_rl::offpolicy::{polyak, tanh_gaussian_log_prob, tanh_gaussian_log_prob_scalar};
+use airis_rl::optim::polyak_slices;
 use airis_rl::tensor::{tensor2, to_vec};
 use airis_rl::{
     AlgoConfig, DdpgConfig, LoopConfig, NoCallback, OffPolicyConfig, SacConfig, Td3Config, TqcConfig, evaluate,
@@ -16,22 +17,27 @@ use burn::tensor::{Device, Tensor};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
+/// SAC's and TQC's head (`SquashedGaussian::sample`) gives the log-density of its
+/// sample that the change of variables gives, and that a numeric density confirms.
 #[test]
 fn tanh_squashed_log_prob_matches_a_numeric_change_of_variables() {
-    let d = Device::flex();
-    let u = [0.3f64, -1.7, 2.5, 0.0, -0.2, 4.0];
+    use airis_rl::offpolicy::squashed::SquashedGaussian;
     let m = [0.1f64, -1.0, 1.0, 0.5, 0.0, 2.0];
     let ls = [-0.3f64, 0.2, 0.5, -1.0, 0.0, 0.7];
-    let f = |v: &[f64]| v.iter().map(|x| *x as f32).collect::<Vec<_>>();
-    let lp =
-        to_vec(tanh_gaussian_log_prob(tensor2(f(&u), 2, 3, &d), tensor2(f(&m), 2, 3, &d), tensor2(f(&ls), 2, 3, &d)));
+    // The actor's output rows `[mean | log_std]`.
+    let out: Vec<f32> =
+        (0..2).flat_map(|r| [&m[r * 3..r * 3 + 3], &ls[r * 3..r * 3 + 3]].concat()).map(|x| x as f32).collect();
+    let mut head = SquashedGaussian::default();
+    head.sample(&out, 3, &mut ChaCha8Rng::seed_from_u64(5));
     for row in 0..2 {
         let r = row * 3..row * 3 + 3;
-        let want = tanh_gaussian_log_prob_scalar(&u[r.clone()], &m[r.clone()], &ls[r.clone()]);
+        let u: Vec<f64> = r.clone().map(|k| m[k] + ls[k].exp() * head.eps[k] as f64).collect();
+        let want = tanh_gaussian_log_prob_scalar(&u, &m[r.clone()], &ls[r.clone()]);
         // Numeric density of a = tanh(u): P(a in [a - h, a + h]) / 2h via the Gaussian CDF of u.
         let mut num = 0.0;
-        for k in r.clone() {
-            let a = u[k].tanh();
+        for (i, k) in r.clone().enumerate() {
+            let a = u[i].tanh();
+            assert!((a - head.a[k] as f64).abs() < 1e-5);
             let h = 1e-6;
             let (lo, hi) = ((a - h).atanh(), (a + h).atanh());
             let s = ls[k].exp();
@@ -41,7 +47,7 @@ fn tanh_squashed_log_prob_matches_a_numeric_change_of_variables() {
             num += (mass / (2.0 * h)).ln();
         }
         assert!((want - num).abs() < 1e-3, "scalar {want} vs numeric {num}");
-        assert!((lp[row] as f64 - want).abs() < 1e-3, "tensor {} vs {want}", lp[row]);
+        assert!((head.logp[row] as f64 - want).abs() < 1e-3, "head {} vs {want}", head.logp[row]);
     }
 }
 
@@ -62,16 +68,17 @@ fn flat<M: Module>(m: &M) -> Vec<f32> {
 
 #[test]
 fn polyak_update_blends_every_parameter_by_tau() {
+    use airis_rl::nn::params::flatten;
     let d = Device::flex();
-    let a = ReluMlp::new(&[3, 5, 2], 1.0, &mut ChaCha8Rng::seed_from_u64(1), &d);
-    let b = ReluMlp::new(&[3, 5, 2], 1.0, &mut ChaCha8Rng::seed_from_u64(2), &d);
-    let (fa, fb) = (flat(&a), flat(&b));
-    let c = polyak(b, &a, 0.25);
-    for ((x, y), z) in fa.iter().zip(&fb).zip(flat(&c)) {
+    let a = flatten(&ReluMlp::new(&[3, 5, 2], 1.0, &mut ChaCha8Rng::seed_from_u64(1), &d));
+    let b = flatten(&ReluMlp::new(&[3, 5, 2], 1.0, &mut ChaCha8Rng::seed_from_u64(2), &d));
+    let mut c = b.clone();
+    polyak_slices(&mut c, &a, 0.25);
+    for ((x, y), z) in a.iter().flatten().zip(b.iter().flatten()).zip(c.iter().flatten()) {
         assert!((z - (0.25 * x + 0.75 * y)).abs() < 1e-6);
     }
-    let same = polyak(c, &a, 1.0);
-    assert_eq!(flat(&same), fa);
+    polyak_slices(&mut c, &a, 1.0);
+    assert_eq!(c, a);
 }
 
 /// A small regression problem's loss for `m` (autodiff device).
@@ -238,8 +245,8 @@ fn dense_mlp_matches_burn_forward_and_gradients() {
 }
 
 #[test]
-fn slice_adam_and_polyak_equal_the_module_versions_bit_for_bit() {
-    use airis_rl::optim::{SliceAdam, polyak_slices};
+fn slice_adam_equals_the_module_adam_bit_for_bit() {
+    use airis_rl::optim::SliceAdam;
     let d = Device::flex().autodiff();
     let mut m = ReluMlp::new(&[3, 16, 2], 1.0, &mut ChaCha8Rng::seed_from_u64(4), &d);
     let mut p = airis_rl::nn::params::flatten(&m);
@@ -262,11 +269,6 @@ fn slice_adam_and_polyak_equal_the_module_versions_bit_for_bit() {
         slice.step(3e-3, &mut p, &g);
         assert_eq!(airis_rl::nn::params::flatten(&m), p, "step {k}");
     }
-    let other = ReluMlp::new(&[3, 16, 2], 1.0, &mut ChaCha8Rng::seed_from_u64(9), &Device::flex());
-    let mut q = airis_rl::nn::params::flatten(&other);
-    let blended = polyak(other, &m.valid(), 0.005);
-    polyak_slices(&mut q, &p, 0.005);
-    assert_eq!(airis_rl::nn::params::flatten(&blended), q);
 }
 
 /// TQC's quantile Huber loss from prefix sums equals sb3-contrib's pairwise form

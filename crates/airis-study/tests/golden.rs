@@ -48,6 +48,14 @@ fn cpu_features() -> String {
     format!("{} {}", std::env::consts::ARCH, f.join(","))
 }
 
+/// A teacher at the golden budget: 2 demonstrated episodes, no DAgger (the planner's
+/// search is the variant's).
+fn tiny_teacher(variant: &mut Variant) {
+    if let Some(t) = &mut variant.teacher {
+        (t.episodes, t.dagger_rounds) = (2, 0);
+    }
+}
+
 /// `(file stem, spec)` for every golden case.
 fn cases() -> Vec<(String, RunSpec)> {
     let short = UavIrsConfig { horizon: HORIZON, ..UavIrsConfig::single_user() };
@@ -59,7 +67,8 @@ fn cases() -> Vec<(String, RunSpec)> {
         .collect();
     paths.sort();
     for p in paths {
-        let variant = Variant::from_file(&p).unwrap();
+        let mut variant = Variant::from_file(&p).unwrap();
+        tiny_teacher(&mut variant);
         let stem = p.file_stem().unwrap().to_string_lossy().into_owned();
         let spec = RunSpec {
             variant,

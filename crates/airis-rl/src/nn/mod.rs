@@ -15,4 +15,4 @@ pub use dense::{DenseCache, DenseMlp};
 pub use gaussian::{LN_2PI, gaussian_entropy, gaussian_log_prob, gaussian_log_prob_scalar};
 pub use mlp::Mlp;
 pub use recurrent::{GruCell, LstmCell, MogMatrix, MogrifierLstm, Rnn, RnnState};
-pub use relu_mlp::{Critics, ReluMlp};
+pub use relu_mlp::ReluMlp;

@@ -46,38 +46,3 @@ impl ReluMlp {
         Self { layers: std::mem::take(&mut self.layers) }
     }
 }
-
-/// One or two Q critics on `[obs, action]`.
-#[derive(Module, Debug)]
-pub struct Critics {
-    /// The critics.
-    pub q: Vec<ReluMlp>,
-}
-
-impl Critics {
-    /// `n` critics `obs + act -> hidden -> 1`, drawn from `rng` one after another.
-    pub fn new(n: usize, obs_dim: usize, act_dim: usize, hidden: &[usize], rng: &mut ChaCha8Rng, dev: &Device) -> Self {
-        let mut sizes = vec![obs_dim + act_dim];
-        sizes.extend(hidden);
-        sizes.push(1);
-        Self { q: (0..n).map(|_| ReluMlp::new(&sizes, 1.0, rng, dev)).collect() }
-    }
-
-    /// Each critic's Q values, `[B, 1]`.
-    pub fn forward(&self, obs: Tensor<2>, act: Tensor<2>) -> Vec<Tensor<2>> {
-        let x = Tensor::cat(vec![obs, act], 1);
-        self.q.iter().map(|q| q.forward(x.clone())).collect()
-    }
-
-    /// `min_k Q_k` (the only critic's Q for a single critic).
-    pub fn min(&self, obs: Tensor<2>, act: Tensor<2>) -> Tensor<2> {
-        let mut qs = self.forward(obs, act).into_iter();
-        let first = qs.next().expect("at least one critic");
-        qs.fold(first, |a, b| a.min_pair(b))
-    }
-
-    /// The critics, moved out of `self` (see [`ReluMlp::take`]).
-    pub fn take(&mut self) -> Self {
-        Self { q: std::mem::take(&mut self.q) }
-    }
-}

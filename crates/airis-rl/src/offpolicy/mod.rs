@@ -1,12 +1,14 @@
-//! DDPG, TD3 and SAC: the paper's off-policy baselines.
+//! DDPG, TD3 and SAC, the paper's off-policy baselines, and TQC beside them.
 //!
-//! Implementation details common to all three are listed here; each algorithm's own
+//! Implementation details common to all four are listed here; each algorithm's own
 //! are in its module.
 //!
 //! Implementation details:
-//! 1. Shared (all three, as CleanRL and SB3): one env, a preallocated
-//!    [`ReplayBuffer`](crate::buffer::replay::ReplayBuffer), `learning_starts` uniform-random warm-up steps, one gradient
-//!    step per env step, target networks updated by Polyak averaging
+//! 1. Shared (all four, as CleanRL and SB3): one env, a preallocated
+//!    [`ReplayBuffer`](crate::buffer::replay::ReplayBuffer), `learning_starts`
+//!    uniform-random warm-up steps, then `gradient_steps` gradient steps after every
+//!    `train_freq`-th env step (SB3's knobs; both 1 by default, one gradient step per
+//!    env step, as the paper's baselines), target networks updated by Polyak averaging
 //!    `theta' <- tau theta + (1 - tau) theta'`, Adam with epsilon 1e-8. Both run
 //!    fused, one pass per parameter ([`crate::optim`]). Actions are
 //!    handled in `[-1, 1]^A` and rescaled affinely to the env's box; the buffer stores
@@ -25,21 +27,28 @@
 //!    `min(Q1', Q2') - alpha log pi(a'|s')`; automatic entropy tuning towards
 //!    `A x target_entropy_per_dim` (default `-A`) with `alpha = exp(log_alpha)`
 //!    learned by Adam (a scalar, on the CPU).
-//! 5. Networks: ReLU MLPs (rl-zoo: 256 x 256 for SAC, 400 x 300 for TD3 and DDPG),
+//! 5. TQC (Kuznetsov et al. 2020): SAC's actor ([`squashed`]); `n_critics`
+//!    critics of `n_quantiles` outputs; the target pools their atoms and drops the
+//!    top `top_quantiles_to_drop_per_net` per critic; the quantile Huber loss
+//!    ([`tqc`]).
+//! 6. Networks: ReLU MLPs (rl-zoo: 256 x 256 for SAC and TQC, 400 x 300 for TD3 and
+//!    DDPG),
 //!    initialised from the seeded RNG like the PPO networks: the actor first, then
-//!    the critics ([`crate::nn::ReluMlp`], [`crate::nn::Critics`]).
-//! 6. The networks are hand-written dense nets ([`nets`], [`crate::nn::DenseMlp`]):
+//!    the critics ([`crate::nn::ReluMlp`]).
+//! 7. The networks are hand-written dense nets ([`nets`], [`crate::nn::DenseMlp`]):
 //!    forward and backward by hand, the products on gemm, no autodiff graph. At the
 //!    paper's sizes burn's per-op overhead was about half of a step
 //!    (`docs/performance.md`); the nets convert to burn [`ReluMlp`]s for inference.
-//! 7. Randomness: the networks are drawn from `ChaCha8Rng::seed_from_u64(seed)`;
+//! 8. Randomness: the networks are drawn from `ChaCha8Rng::seed_from_u64(seed)`;
 //!    warm-up actions, exploration noise, minibatch indices and the SAC and TD3
 //!    target noise from one stream `seed ^ 0x0ff`, in that order within a step; the
 //!    env is reset with `child_seed(seed, TrainEnv, 0)`.
 //!
 //! Layout: the loop, the replay buffer and the checkpoints are shared
-//! ([`OffPolicy`], in `trainer.rs`); each algorithm is one file implementing
-//! [`OffPolicyAlgorithm`]: [`ddpg`], [`td3`], [`sac`].
+//! ([`OffPolicy`], in `trainer.rs`), and so are the loop's knobs ([`LoopConfig`],
+//! in [`config`]); each algorithm is one file holding its own settings (an
+//! [`OffPolicyParams`]) and its networks (an [`OffPolicyAlgorithm`]): [`ddpg`],
+//! [`td3`], [`sac`], [`tqc`].
 
 use crate::buffer::replay::Batch;
 use crate::error::RlError;
@@ -49,8 +58,7 @@ use crate::nn::{ReluMlp, RnnState};
 use crate::tensor::{tensor2, to_vec};
 use airis_env::BoxSpace;
 use burn::module::Module;
-use burn::tensor::activation::softplus;
-use burn::tensor::{Device, Tensor};
+use burn::tensor::Device;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
@@ -73,9 +81,6 @@ pub use tqc::Tqc;
 pub use trainer::OffPolicy;
 pub(crate) use trainer::single;
 
-/// Polyak averaging of the target networks (fused, from [`crate::optim`]).
-pub use crate::optim::polyak;
-
 /// Exploration noise of DDPG and TD3.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -87,16 +92,9 @@ pub enum NoiseKind {
     OrnsteinUhlenbeck,
 }
 
-/// `log pi(tanh(u))` for `u ~ N(mean, exp(log_std))`, summed over actions:
-/// `log N(u) - sum 2 (ln 2 - u - softplus(-2 u))`. Shapes `[B, A] -> [B, 1]`.
-pub fn tanh_gaussian_log_prob(u: Tensor<2>, mean: Tensor<2>, log_std: Tensor<2>) -> Tensor<2> {
-    let base = crate::nn::gaussian_log_prob(u.clone(), mean, log_std);
-    let corr = (softplus(u.clone().mul_scalar(-2.0), 1.0) + u).neg().add_scalar(std::f64::consts::LN_2).mul_scalar(2.0);
-    base - corr.sum_dim(1)
-}
-
-/// Scalar reference of [`tanh_gaussian_log_prob`], written as the change of variables
-/// `log N(u) - sum ln(1 - tanh(u)^2)`.
+/// The log-density of `tanh(u)` for `u ~ N(mean, exp(log_std))`, summed over actions,
+/// written as the change of variables `log N(u) - sum ln(1 - tanh(u)^2)`: the scalar
+/// reference of the stable form in [`squashed`].
 pub fn tanh_gaussian_log_prob_scalar(u: &[f64], mean: &[f64], log_std: &[f64]) -> f64 {
     let mut s = 0.0;
     for ((x, m), l) in u.iter().zip(mean).zip(log_std) {
@@ -109,12 +107,10 @@ pub fn tanh_gaussian_log_prob_scalar(u: &[f64], mean: &[f64], log_std: &[f64]) -
 /// TD3's smoothed target actions (defined in [`td3`]).
 pub use td3::td3_target_actions;
 
-/// The training and inference devices of a learner.
+/// The devices of a learner.
 #[derive(Debug, Clone)]
 pub struct Devices {
-    /// The autodiff device the losses are built on.
-    pub train: Device,
-    /// The graph-free device for exploration and critic targets.
+    /// The graph-free device of the burn inference copy of the actor.
     pub inner: Device,
 }
 

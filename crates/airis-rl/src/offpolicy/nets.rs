@@ -7,7 +7,7 @@
 //!    init, the same order), then held as plain parameters; [`Net::to_burn`] gives
 //!    the burn network back for inference and evaluation.
 //! 2. The critics `Q_k` of one algorithm share one input buffer `[obs, action]` and
-//!    one Adam ([`SliceAdam::step_groups`]), as the burn `Critics` module did.
+//!    one Adam ([`SliceAdam::step_groups`]).
 //! 3. `tanh` is `1 - 2 / (exp(2x) + 1)` on `[-15, 15]`, the form of
 //!    [`crate::nn::activation`].
 

@@ -7,7 +7,7 @@
 //!    `a = tanh(u)`, `u = mean + exp(log_std) eps`, `eps ~ N(0, 1)`.
 //! 2. Log-probability with the stable tanh correction
 //!    `log pi(a) = log N(u) - sum 2 (ln 2 - u - softplus(-2 u))`
-//!    ([`super::tanh_gaussian_log_prob`] is its tensor form); `tanh(u)` and
+//!    ([`super::tanh_gaussian_log_prob_scalar`] is its scalar reference); `tanh(u)` and
 //!    `softplus(-2u)` share one exponential `e = exp(-2|u|)`.
 //! 3. The gradient by hand (reparameterised): with `z = (u - mean) / std`,
 //!    `d log pi / du = -z / std + 2 tanh(u)`, `d log pi / d mean = z / std`,

@@ -81,7 +81,7 @@ impl<E: Env, A: OffPolicyAlgorithm> OffPolicy<E, A> {
             ));
         }
         cfg.memory_estimate(od, ad)?;
-        let dev = Devices { train: run.backend.train_device()?, inner: run.backend.device()? };
+        let dev = Devices { inner: run.backend.device()? };
         let algo = A::new(&cfg, od, ad, &mut ChaCha8Rng::seed_from_u64(run.seed), &dev);
         let obs = venv.reset(run.seed).to_vec();
         let log = TrainLog {
