@@ -108,10 +108,6 @@ impl OffPolicyAlgorithm for Ddpg {
         self.0.explore(&cfg.algo, obs, rng, out);
     }
 
-    fn episode_start(&mut self) {
-        self.0.noise.reset();
-    }
-
     fn update(
         &mut self,
         cfg: &OffPolicyConfig<DdpgConfig>,
@@ -133,15 +129,5 @@ impl OffPolicyAlgorithm for Ddpg {
         Ok(StepLosses { critic_loss, q_mean, actor_loss, alpha: None })
     }
 
-    fn actor(&self) -> Result<ReluMlp, RlError> {
-        self.0.actor.to_burn()
-    }
-
-    fn save(&self) -> Result<AlgoState, RlError> {
-        self.0.save()
-    }
-
-    fn load(&mut self, state: AlgoState) -> Result<(), String> {
-        self.0.load(state)
-    }
+    forward_to_deterministic!();
 }

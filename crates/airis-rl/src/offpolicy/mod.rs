@@ -63,6 +63,59 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
+/// The trait methods of an algorithm whose networks are a
+/// [`deterministic::DeterministicActorCritic`] in its field `.0` (DDPG, TD3): noise
+/// reset, the burn actor, save and load, forwarded to it.
+macro_rules! forward_to_deterministic {
+    () => {
+        fn episode_start(&mut self) {
+            self.0.noise.reset();
+        }
+
+        fn actor(&self) -> Result<ReluMlp, RlError> {
+            self.0.actor.to_burn()
+        }
+
+        fn save(&self) -> Result<AlgoState, RlError> {
+            self.0.save()
+        }
+
+        fn load(&mut self, state: AlgoState) -> Result<(), String> {
+            self.0.load(state)
+        }
+    };
+}
+
+/// The trait methods of an algorithm with a [`squashed::SquashedActor`] `actor` and
+/// critics `critics`, `critics_target` (SAC, TQC): exploration, the burn actor, save
+/// and load.
+macro_rules! forward_to_squashed {
+    ($params:ty) => {
+        fn explore(
+            &mut self,
+            _cfg: &OffPolicyConfig<$params>,
+            obs: &[f64],
+            rng: &mut ChaCha8Rng,
+            _dev: &Devices,
+            out: &mut [f64],
+        ) {
+            self.actor.explore(obs, rng, out);
+        }
+
+        fn actor(&self) -> Result<ReluMlp, RlError> {
+            self.actor.net.to_burn()
+        }
+
+        fn save(&self) -> Result<AlgoState, RlError> {
+            super::sac::save_squashed(&self.actor, &self.critics, &self.critics_target)
+        }
+
+        fn load(&mut self, st: AlgoState) -> Result<(), String> {
+            super::sac::load_squashed(&mut self.actor, &mut self.critics, &mut self.critics_target, st)
+        }
+    };
+}
+
 pub mod config;
 pub mod ddpg;
 pub mod deterministic;

@@ -156,17 +156,6 @@ impl OffPolicyAlgorithm for Sac {
         Self { critics_target: critics.clone(), actor, critics, rows: Vec::new() }
     }
 
-    fn explore(
-        &mut self,
-        _cfg: &OffPolicyConfig<SacConfig>,
-        obs: &[f64],
-        rng: &mut ChaCha8Rng,
-        _dev: &Devices,
-        out: &mut [f64],
-    ) {
-        self.actor.explore(obs, rng, out);
-    }
-
     fn update(
         &mut self,
         cfg: &OffPolicyConfig<SacConfig>,
@@ -193,17 +182,7 @@ impl OffPolicyAlgorithm for Sac {
         Ok(StepLosses { critic_loss, q_mean, actor_loss: Some(actor_loss), alpha: Some(self.alpha()) })
     }
 
-    fn actor(&self) -> Result<ReluMlp, RlError> {
-        self.actor.net.to_burn()
-    }
-
-    fn save(&self) -> Result<AlgoState, RlError> {
-        save_squashed(&self.actor, &self.critics, &self.critics_target)
-    }
-
-    fn load(&mut self, st: AlgoState) -> Result<(), String> {
-        load_squashed(&mut self.actor, &mut self.critics, &mut self.critics_target, st)
-    }
+    forward_to_squashed!(SacConfig);
 }
 
 /// The checkpoint state of a squashed-Gaussian learner (SAC, TQC): actor, critics

@@ -119,10 +119,6 @@ impl OffPolicyAlgorithm for Td3 {
         self.0.explore(&cfg.algo.ddpg, obs, rng, out);
     }
 
-    fn episode_start(&mut self) {
-        self.0.noise.reset();
-    }
-
     fn update(
         &mut self,
         cfg: &OffPolicyConfig<Td3Config>,
@@ -149,15 +145,5 @@ impl OffPolicyAlgorithm for Td3 {
         Ok(StepLosses { critic_loss, q_mean, actor_loss, alpha: None })
     }
 
-    fn actor(&self) -> Result<ReluMlp, RlError> {
-        self.0.actor.to_burn()
-    }
-
-    fn save(&self) -> Result<AlgoState, RlError> {
-        self.0.save()
-    }
-
-    fn load(&mut self, state: AlgoState) -> Result<(), String> {
-        self.0.load(state)
-    }
+    forward_to_deterministic!();
 }

@@ -28,7 +28,6 @@
 
 use super::config::OffPolicyParams;
 use super::nets::DenseCritics;
-use super::sac::{load_squashed, save_squashed};
 use super::squashed::SquashedActor;
 use super::{AlgoState, Devices, OFFPOLICY_CAUSES, OffPolicyAlgorithm, OffPolicyConfig, SacConfig, StepLosses};
 use crate::buffer::replay::Batch;
@@ -271,17 +270,6 @@ impl OffPolicyAlgorithm for Tqc {
         Self { critics_target: critics.clone(), actor, critics, pool: Vec::new(), y: SortedTargets::default() }
     }
 
-    fn explore(
-        &mut self,
-        _cfg: &OffPolicyConfig<TqcConfig>,
-        obs: &[f64],
-        rng: &mut ChaCha8Rng,
-        _dev: &Devices,
-        out: &mut [f64],
-    ) {
-        self.actor.explore(obs, rng, out);
-    }
-
     fn update(
         &mut self,
         cfg: &OffPolicyConfig<TqcConfig>,
@@ -309,15 +297,5 @@ impl OffPolicyAlgorithm for Tqc {
         Ok(StepLosses { critic_loss, q_mean, actor_loss: Some(actor_loss), alpha: Some(self.alpha()) })
     }
 
-    fn actor(&self) -> Result<ReluMlp, RlError> {
-        self.actor.net.to_burn()
-    }
-
-    fn save(&self) -> Result<AlgoState, RlError> {
-        save_squashed(&self.actor, &self.critics, &self.critics_target)
-    }
-
-    fn load(&mut self, st: AlgoState) -> Result<(), String> {
-        load_squashed(&mut self.actor, &mut self.critics, &mut self.critics_target, st)
-    }
+    forward_to_squashed!(TqcConfig);
 }
