@@ -3,7 +3,8 @@
 For each setting, each seed's final evaluation on the 20 held-out episodes (eval.csv),
 its fraction of the causal planner's return on the same episodes (the committed
 results/planner_gap/planners/single_user.csv: sum of returns over sum of the planner's),
-then the mean and Student-t 95% interval over seeds.
+then the mean and Student-t 95% interval over seeds. `--planners CSV` names another
+planners file (e.g. results/diag_issue28/planners/5_users.csv for the 5-user runs).
 """
 import csv, math, pathlib, statistics, sys
 
@@ -46,12 +47,17 @@ def fractions(root, sc, causal):
             for rows in final_rows(root, sc)]
 
 
+PLANNERS = "results/planner_gap/planners/single_user.csv"
+
+
+def causal_returns():
+    """The causal planner's return per held-out episode."""
+    return {int(r["episode"]): float(r["return"]) for r in csv.DictReader(open(PLANNERS)) if r["planner"] == "causal"}
+
+
 def main(out, settings):
     root = pathlib.Path(out)
-    causal = {}
-    for r in csv.DictReader(open("results/planner_gap/planners/single_user.csv")):
-        if r["planner"] == "causal":
-            causal[int(r["episode"])] = float(r["return"])
+    causal = causal_returns()
     print("| observation | seeds | return | fraction of the causal planner (per seed) | rate (Mbit/s) | energy (J/slot) | speed (m/s) | blocked |")
     print("|---|---|---|---|---|---|---|---|")
     for sc in settings:
@@ -79,8 +85,7 @@ def main(out, settings):
 def against(out, base, settings):
     """Welch differences of each setting's fraction against `base`'s."""
     root = pathlib.Path(out)
-    causal = {int(r["episode"]): float(r["return"])
-              for r in csv.DictReader(open("results/planner_gap/planners/single_user.csv")) if r["planner"] == "causal"}
+    causal = causal_returns()
     a = fractions(root, base, causal)
     print(f"| change against {base} | difference in the fraction of the causal planner |")
     print("|---|---|")
@@ -90,6 +95,10 @@ def against(out, base, settings):
 
 
 if __name__ == "__main__":
+    if "--planners" in sys.argv:
+        i = sys.argv.index("--planners")
+        PLANNERS = sys.argv[i + 1]
+        del sys.argv[i:i + 2]
     if len(sys.argv) > 3 and sys.argv[2] == "--against":
         against(sys.argv[1], sys.argv[3], sys.argv[4:])
     else:
