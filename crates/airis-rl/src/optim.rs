@@ -22,7 +22,8 @@
 //!    they are and keep their moments.
 //! 3. Parameters go to the inner backend as `TensorData`, are updated in place, and
 //!    come back as leaves that require gradients (as burn's optimiser does).
-//! 4. [`polyak`] blends `target <- tau online + (1 - tau) target` the same way.
+//! 4. [`polyak_slices`] blends `target <- tau online + (1 - tau) target` in one
+//!    fused pass per parameter, on parameters held as plain slices.
 
 use burn::module::{Module, ModuleMapper, ModuleVisitor, Param};
 use burn::optim::GradientsParams;
@@ -171,7 +172,8 @@ fn polyak_pass(target: &mut [f32], online: &[f32], tau: f32) {
     }
 }
 
-/// [`polyak`] on parameters held as plain slices, parameter by parameter.
+/// Polyak averaging `target <- tau online + (1 - tau) target` on parameters held as
+/// plain slices, parameter by parameter (one fused pass each).
 pub fn polyak_slices(target: &mut [Vec<f32>], online: &[Vec<f32>], tau: f64) {
     for (t, o) in target.iter_mut().zip(online) {
         polyak_pass(t, o, tau as f32);

@@ -2,7 +2,7 @@
 //! and resume.
 //!
 //! Output of one run, in `<out>/<run dir>/`:
-//! - `run.json`: the exact [`RunSpec`] (variant, scenario, seed, episodes);
+//! - `run.json`: the exact [`RunSpec`](crate::spec::RunSpec) (variant, scenario, seed, episodes);
 //! - `variant.toml` and `scenario.toml`: the configs used, readable by the loaders;
 //! - `episodes.csv`: one line per training episode, flushed as it finishes;
 //! - `eval.csv`: the evaluation protocol's rows ([`crate::eval`]): the deterministic
