@@ -4,7 +4,8 @@ For each setting, each seed's final evaluation on the 20 held-out episodes (eval
 its fraction of the causal planner's return on the same episodes (the committed
 results/planner_gap/planners/single_user.csv: sum of returns over sum of the planner's),
 then the mean and Student-t 95% interval over seeds. `--planners CSV` names another
-planners file (e.g. results/diag_issue28/planners/5_users.csv for the 5-user runs).
+planners file (e.g. results/diag_issue28/planners/5_users.csv for the 5-user runs),
+`--planner clairvoyant` the other planner as the yardstick.
 """
 import csv, math, pathlib, statistics, sys
 
@@ -48,24 +49,25 @@ def fractions(root, sc, causal):
 
 
 PLANNERS = "results/planner_gap/planners/single_user.csv"
+PLANNER = "causal"
 
 
 def causal_returns():
-    """The causal planner's return per held-out episode."""
-    return {int(r["episode"]): float(r["return"]) for r in csv.DictReader(open(PLANNERS)) if r["planner"] == "causal"}
+    """The yardstick planner's (by default the causal one's) return per held-out episode."""
+    return {int(r["episode"]): float(r["return"]) for r in csv.DictReader(open(PLANNERS)) if r["planner"] == PLANNER}
 
 
 def main(out, settings):
     root = pathlib.Path(out)
     causal = causal_returns()
-    print("| observation | seeds | return | fraction of the causal planner (per seed) | rate (Mbit/s) | energy (J/slot) | speed (m/s) | blocked |")
-    print("|---|---|---|---|---|---|---|---|")
+    print(f"| observation | seeds | return | fraction of the {PLANNER} planner (per seed) | rate (Mbit/s) | energy (J/slot) | speed (m/s) | blocked | violations per episode |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for sc in settings:
         per = []
         for rows in final_rows(root, sc):
             m = lambda k: statistics.mean(float(r[k]) for r in rows)
             frac = sum(float(r["return"]) for r in rows) / sum(causal[int(r["episode"])] for r in rows)
-            per.append((m("return"), frac, m("rate_mbps"), m("energy_j"), m("speed_m_s"), m("blocked")))
+            per.append((m("return"), frac, m("rate_mbps"), m("energy_j"), m("speed_m_s"), m("blocked"), m("violations")))
         if not per:
             continue
         n = len(per)
@@ -79,7 +81,7 @@ def main(out, settings):
             return f"{mu:{fmt}} [{mu - h:{fmt}}, {mu + h:{fmt}}]"
 
         seeds = ", ".join(f"{p[1]:.3f}" for p in per)
-        print(f"| {sc} | {n} | {ci(0, '.2f')} | {ci(1, '.3f')} ({seeds}) | {ci(2, '.2f')} | {ci(3, '.1f')} | {ci(4, '.2f')} | {ci(5, '.3f')} |")
+        print(f"| {sc} | {n} | {ci(0, '.2f')} | {ci(1, '.3f')} ({seeds}) | {ci(2, '.2f')} | {ci(3, '.1f')} | {ci(4, '.2f')} | {ci(5, '.3f')} | {ci(6, '.1f')} |")
 
 
 def against(out, base, settings):
@@ -98,6 +100,10 @@ if __name__ == "__main__":
     if "--planners" in sys.argv:
         i = sys.argv.index("--planners")
         PLANNERS = sys.argv[i + 1]
+        del sys.argv[i:i + 2]
+    if "--planner" in sys.argv:
+        i = sys.argv.index("--planner")
+        PLANNER = sys.argv[i + 1]
         del sys.argv[i:i + 2]
     if len(sys.argv) > 3 and sys.argv[2] == "--against":
         against(sys.argv[1], sys.argv[3], sys.argv[4:])

@@ -6,8 +6,8 @@
 //! Implementation details:
 //! 1. The TOML and JSON form is flat, as before the split: `learning_starts = 1000`
 //!    and `actor_lr = 3e-4` sit side by side under `[learner]`. Each key goes to the
-//!    part that names it ([`LoopConfig::FIELDS`], [`OffPolicyParams::FIELDS`]); a
-//!    missing key takes that part's default.
+//!    part that names it: a part's keys are those its default serialises to, so they
+//!    cannot drift from the struct; a missing key takes that part's default.
 //! 2. The flat config of airis 0.1 wrote every off-policy field for every algorithm
 //!    (SAC's files held `policy_delay`, never read). Such a key is dropped when it
 //!    holds that old default (it never changed a run); any other value is an error
@@ -79,21 +79,6 @@ impl Default for LoopConfig {
 }
 
 impl LoopConfig {
-    /// The keys of the loop's part of the flat table.
-    pub const FIELDS: &'static [&'static str] = &[
-        "backend",
-        "seed",
-        "total_steps",
-        "learning_starts",
-        "buffer_size",
-        "batch_size",
-        "gamma",
-        "tau",
-        "train_freq",
-        "gradient_steps",
-        "steps_per_iteration",
-    ];
-
     /// Checks every field.
     pub fn validate(&self) -> Result<(), RlError> {
         for (f, v) in [
@@ -148,9 +133,6 @@ pub trait OffPolicyParams:
 {
     /// The algorithm these settings are for.
     type Algo: super::OffPolicyAlgorithm<Params = Self> + 'static;
-    /// The keys of this part of the flat table.
-    const FIELDS: &'static [&'static str];
-
     /// Checks every field.
     fn validate(&self) -> Result<(), RlError>;
 
@@ -242,14 +224,23 @@ fn same(a: &Value, b: &Value) -> bool {
     }
 }
 
+/// The keys of a part of the flat table: those its default serialises to.
+fn keys_of<T: Default + Serialize>() -> Vec<String> {
+    match serde_json::to_value(T::default()) {
+        Ok(Value::Object(m)) => m.into_iter().map(|(k, _)| k).collect(),
+        _ => Vec::new(),
+    }
+}
+
 /// Splits a flat table into the loop's part and the algorithm's.
 fn split<P: OffPolicyParams>(map: Map<String, Value>) -> Result<OffPolicyConfig<P>, String> {
     let name = <P::Algo as super::OffPolicyAlgorithm>::NAME;
+    let (loop_keys, own_keys) = (keys_of::<LoopConfig>(), keys_of::<P>());
     let (mut run, mut own) = (Map::new(), Map::new());
     for (k, v) in map {
-        if LoopConfig::FIELDS.contains(&k.as_str()) {
+        if loop_keys.contains(&k) {
             run.insert(k, v);
-        } else if P::FIELDS.contains(&k.as_str()) {
+        } else if own_keys.contains(&k) {
             own.insert(k, v);
         } else if let Some((_, old, readers)) = OLD_FLAT.iter().find(|(name, ..)| *name == k) {
             // A default of the old flat shape: it never changed a run.
@@ -259,8 +250,8 @@ fn split<P: OffPolicyParams>(map: Map<String, Value>) -> Result<OffPolicyConfig<
         } else {
             return Err(format!(
                 "unknown field `{k}` of {name}: the loop's fields are {}; {name}'s own are {}",
-                LoopConfig::FIELDS.join(", "),
-                P::FIELDS.join(", ")
+                loop_keys.join(", "),
+                own_keys.join(", ")
             ));
         }
     }

@@ -60,8 +60,6 @@ impl DdpgConfig {
 
 impl OffPolicyParams for DdpgConfig {
     type Algo = Ddpg;
-    const FIELDS: &'static [&'static str] = &["actor_lr", "critic_lr", "hidden", "exploration_noise", "noise"];
-
     fn validate(&self) -> Result<(), RlError> {
         self.check()
     }

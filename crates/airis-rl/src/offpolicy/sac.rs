@@ -73,9 +73,6 @@ impl SacConfig {
 
 impl OffPolicyParams for SacConfig {
     type Algo = Sac;
-    const FIELDS: &'static [&'static str] =
-        &["actor_lr", "critic_lr", "hidden", "autotune", "alpha_init", "target_entropy_per_dim"];
-
     fn validate(&self) -> Result<(), RlError> {
         self.check()
     }

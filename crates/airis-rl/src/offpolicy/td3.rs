@@ -45,17 +45,6 @@ impl Default for Td3Config {
 
 impl OffPolicyParams for Td3Config {
     type Algo = Td3;
-    const FIELDS: &'static [&'static str] = &[
-        "actor_lr",
-        "critic_lr",
-        "hidden",
-        "exploration_noise",
-        "noise",
-        "policy_delay",
-        "target_noise",
-        "noise_clip",
-    ];
-
     fn validate(&self) -> Result<(), RlError> {
         self.ddpg.check()?;
         airis_validate::at_least_one("policy_delay", self.policy_delay)?;

@@ -68,18 +68,6 @@ impl TqcConfig {
 
 impl OffPolicyParams for TqcConfig {
     type Algo = Tqc;
-    const FIELDS: &'static [&'static str] = &[
-        "actor_lr",
-        "critic_lr",
-        "hidden",
-        "autotune",
-        "alpha_init",
-        "target_entropy_per_dim",
-        "n_quantiles",
-        "n_critics",
-        "top_quantiles_to_drop_per_net",
-    ];
-
     fn validate(&self) -> Result<(), RlError> {
         self.sac.check()?;
         for (f, v, max) in [("n_quantiles", self.n_quantiles, 1000), ("n_critics", self.n_critics, 100)] {
