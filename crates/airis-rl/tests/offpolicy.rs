@@ -2,6 +2,7 @@
 
 #![allow(clippy::needless_range_loop)] // index loops read like the formulas here
 
+mod common;
 use airis_env::Pendulum;
 use airis_rl::buffer::replay::{Batch, ReplayBuffer};
 use airis_rl::nn::ReluMlp;
@@ -14,6 +15,7 @@ use airis_rl::{
 };
 use burn::module::{Module, ModuleVisitor, Param};
 use burn::tensor::{Device, Tensor};
+use common::{rel_diff, values};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -193,18 +195,6 @@ fn sac_tqc_td3_and_ddpg_learn_pendulum_on_a_short_budget() {
         println!("{name}: eval {mean:.1}, random {random:.1}");
         assert!(mean > random + 400.0, "{name}: eval {mean} vs random {random}");
     }
-}
-
-/// Every float of a burn tensor.
-fn values<const D: usize>(t: Tensor<D>) -> Vec<f32> {
-    t.into_data().convert::<f32>().try_into_vec::<f32>().unwrap()
-}
-
-/// Largest relative difference between two vectors, scaled by their largest entry.
-fn rel_diff(a: &[f32], b: &[f32]) -> f32 {
-    assert_eq!(a.len(), b.len());
-    let scale = a.iter().chain(b).fold(1e-6f32, |m, v| m.max(v.abs()));
-    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f32::max) / scale
 }
 
 #[test]

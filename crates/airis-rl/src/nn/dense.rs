@@ -1,5 +1,6 @@
-//! A ReLU MLP on plain `f32` slices, with its forward and backward pass written by
-//! hand: the off-policy networks without a tensor framework's per-op overhead.
+//! An MLP on plain `f32` slices (ReLU or tanh), with its forward and backward pass
+//! written by hand: the off-policy networks and PPO's recurrent actor-critic
+//! ([`crate::ppo::kernels`]) without a tensor framework's per-op overhead.
 //!
 //! At the paper's off-policy sizes (64 x 64, batch 64) a burn step spends about half
 //! its time outside the matrix products (`docs/performance.md`, "The floor at the
@@ -10,8 +11,10 @@
 //!
 //! Implementation details:
 //! 1. Parameters `[W_0, b_0, W_1, b_1, ...]`, `W_l` row-major `[in, out]` (burn's
-//!    `Linear` layout), `b_l` `[out]`; `y = x W + b`, ReLU between layers, none
-//!    after the last.
+//!    `Linear` layout), `b_l` `[out]`; `y = x W + b`, the [`Activation`] between
+//!    layers, and after the last only when `act_last` (PPO's tanh bodies,
+//!    [`crate::nn::Mlp`]). tanh is `1 - 2 / (exp(2x) + 1)` on `[-15, 15]`, the
+//!    form of [`crate::nn::activation`]; its derivative is taken as `1 - y^2`.
 //! 2. `y = x W` on gemm, then `+ b` and the ReLU in one pass (burn's order of
 //!    operations, so the outputs equal burn's). Forward keeps every layer's output in a [`DenseCache`] (reused between calls:
 //!    no allocation once it has grown to the batch).
@@ -78,11 +81,59 @@ pub fn matmul(m: usize, k: usize, n: usize, a: &[f32], a_t: bool, b: &[f32], b_t
     }
 }
 
-/// A ReLU MLP `sizes[0] -> ... -> sizes[L]` as plain parameter vectors.
+/// The activation of a [`DenseMlp`]'s layers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Activation {
+    /// `max(x, 0)`.
+    Relu,
+    /// `tanh(x)` (in the clamped exp form of [`crate::nn::activation`]).
+    Tanh,
+}
+
+impl Activation {
+    /// The activation of `z`.
+    #[inline]
+    pub fn apply(self, z: f32) -> f32 {
+        match self {
+            Self::Relu => z.max(0.0),
+            Self::Tanh => 1.0 - 2.0 / ((2.0 * z.clamp(-15.0, 15.0)).exp() + 1.0),
+        }
+    }
+
+    /// `tanh(z)` and its derivative `4 e / (e + 1)^2` (`e = exp(2z)`, 0 outside the
+    /// clamp), the derivative burn's autodiff takes of this form: `1 - y^2` from the
+    /// rounded `y` loses up to 3e-4 of it at saturated units.
+    #[inline]
+    pub fn tanh_and_slope(z: f32) -> (f32, f32) {
+        let e = (2.0 * z.clamp(-15.0, 15.0)).exp();
+        let r = 1.0 / (e + 1.0);
+        let slope = if (-15.0..=15.0).contains(&z) { 4.0 * e * r * r } else { 0.0 };
+        (1.0 - 2.0 * r, slope)
+    }
+
+    /// The derivative at the pre-activation whose output is `y`.
+    #[inline]
+    pub fn grad_from_output(self, y: f32) -> f32 {
+        match self {
+            Self::Relu => {
+                if y > 0.0 {
+                    1.0
+                } else {
+                    0.0
+                }
+            }
+            Self::Tanh => 1.0 - y * y,
+        }
+    }
+}
+
+/// An MLP `sizes[0] -> ... -> sizes[L]` as plain parameter vectors.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DenseMlp {
     sizes: Vec<usize>,
     params: Vec<Vec<f32>>,
+    act: Activation,
+    act_last: bool,
 }
 
 /// The activations and backward deltas of one batch, reused between calls.
@@ -96,6 +147,8 @@ pub struct DenseCache {
     deltas: Vec<Vec<f32>>,
     /// A transposed activation, for the weight gradients.
     scratch: Vec<f32>,
+    /// tanh layers: `slopes[l + 1]` the derivative at layer `l`'s units.
+    slopes: Vec<Vec<f32>>,
 }
 
 impl DenseCache {
@@ -127,7 +180,27 @@ impl DenseMlp {
             }
             sizes.push(d_out);
         }
-        Self { sizes, params }
+        Self { sizes, params, act: Activation::Relu, act_last: false }
+    }
+
+    /// An MLP of layer widths `sizes` (input first) with the parameters `params`
+    /// (`[W_0, b_0, ...]`, as the module docs), `act` between layers and after the
+    /// last when `act_last`; or why the parameters do not fit the widths.
+    pub fn new(sizes: Vec<usize>, params: Vec<Vec<f32>>, act: Activation, act_last: bool) -> Result<Self, String> {
+        if sizes.is_empty() || params.len() != 2 * (sizes.len() - 1) {
+            return Err(format!("{} parameter tensors for {} layer widths", params.len(), sizes.len()));
+        }
+        for l in 0..sizes.len() - 1 {
+            let (w, b) = (sizes[l] * sizes[l + 1], sizes[l + 1]);
+            if params[2 * l].len() != w || params[2 * l + 1].len() != b {
+                return Err(format!(
+                    "layer {l}: {}/{} values, need {w}/{b}",
+                    params[2 * l].len(),
+                    params[2 * l + 1].len()
+                ));
+            }
+        }
+        Ok(Self { sizes, params, act, act_last })
     }
 
     /// `template` (a [`ReluMlp`] of the same sizes) with these parameters.
@@ -172,6 +245,12 @@ impl DenseMlp {
             cache.deltas[l].resize(rows * w, 0.0);
         }
         cache.acts[0].copy_from_slice(x);
+        if self.act == Activation::Tanh {
+            cache.slopes.resize_with(n + 1, Vec::new);
+            for (l, w) in self.sizes.iter().enumerate() {
+                cache.slopes[l].resize(rows * w, 0.0);
+            }
+        }
         for l in 0..n {
             let (i, o) = (self.sizes[l], self.sizes[l + 1]);
             let (w, b) = (&self.params[2 * l], &self.params[2 * l + 1]);
@@ -179,11 +258,23 @@ impl DenseMlp {
             let y = &mut hi[0];
             // `x W`, then `+ b` (and the ReLU) in one pass, in burn's order.
             matmul(rows, i, o, &lo[l], false, w, false, y, false);
-            let relu = l + 1 < n;
-            for row in y.chunks_exact_mut(o) {
-                for (v, b) in row.iter_mut().zip(b) {
-                    let z = *v + b;
-                    *v = if relu { z.max(0.0) } else { z };
+            let act = (l + 1 < n || self.act_last).then_some(self.act);
+            match act {
+                Some(Activation::Tanh) => {
+                    let slope = &mut cache.slopes[l + 1];
+                    for (row, srow) in y.chunks_exact_mut(o).zip(slope.chunks_exact_mut(o)) {
+                        for ((v, b), sl) in row.iter_mut().zip(b).zip(srow) {
+                            (*v, *sl) = Activation::tanh_and_slope(*v + b);
+                        }
+                    }
+                }
+                _ => {
+                    for row in y.chunks_exact_mut(o) {
+                        for (v, b) in row.iter_mut().zip(b) {
+                            let z = *v + b;
+                            *v = act.map_or(z, |a| a.apply(z));
+                        }
+                    }
                 }
             }
         }
@@ -199,6 +290,12 @@ impl DenseMlp {
         let n = self.sizes.len() - 1;
         let rows = cache.rows;
         cache.deltas[n].copy_from_slice(dout);
+        if self.act_last && n > 0 {
+            match self.act {
+                Activation::Tanh => cache.deltas[n].iter_mut().zip(&cache.slopes[n]).for_each(|(d, s)| *d *= s),
+                a => cache.deltas[n].iter_mut().zip(&cache.acts[n]).for_each(|(d, y)| *d *= a.grad_from_output(*y)),
+            }
+        }
         for l in (0..n).rev() {
             let (i, o) = (self.sizes[l], self.sizes[l + 1]);
             if let Some(g) = grads.as_deref_mut() {
@@ -222,10 +319,12 @@ impl DenseMlp {
             if l > 0 || input {
                 let (lo, hi) = cache.deltas.split_at_mut(l + 1);
                 matmul(rows, o, i, &hi[0], false, &self.params[2 * l], true, &mut lo[l], false);
-                if l > 0 {
+                if l > 0 && self.act == Activation::Relu {
                     // Through the ReLU that produced acts[l]; a select, not a
                     // branch (a branch mispredicts on about half the units).
                     lo[l].iter_mut().zip(&cache.acts[l]).for_each(|(d, a)| *d = if *a > 0.0 { *d } else { 0.0 });
+                } else if l > 0 {
+                    lo[l].iter_mut().zip(&cache.slopes[l]).for_each(|(d, s)| *d *= s);
                 }
             }
         }

@@ -1,5 +1,7 @@
 //! PPO's checkpoint: the shared envelope ([`crate::checkpoint`]) with two payloads,
-//! `model.bpk` (the actor-critic, burnpack) and `optim.bpk` (the Adam state).
+//! `model.bpk` (the actor-critic, burnpack) and `optim.bpk` (burn's Adam state),
+//! and for a recurrent actor a third, `adam.json` (the Adam state of the kernels,
+//! [`crate::ppo::kernels::RecurrentEngine`]).
 
 use crate::checkpoint::{Checkpoint, all_finite, err, write};
 use crate::error::RlError;
@@ -23,7 +25,14 @@ pub fn save(
     let dir = dir.as_ref();
     let model = learner.model.clone().into_record().into_bytes().map_err(|e| err(dir, format!("model: {e:?}")))?;
     let optim = learner.optim.into_bytes().map_err(|e| err(dir, format!("optimiser: {e:?}")))?;
-    let payloads: [(&str, &[u8]); 2] = [("model.bpk", &model), ("optim.bpk", &optim)];
+    let adam = match &learner.engine {
+        Some(e) => serde_json::to_vec(&e.adam).map_err(|e| err(dir, format!("adam.json: {e}")))?,
+        None => Vec::new(),
+    };
+    let mut payloads: Vec<(&str, &[u8])> = vec![("model.bpk", &model), ("optim.bpk", &optim)];
+    if learner.engine.is_some() {
+        payloads.push(("adam.json", &adam));
+    }
     write(dir, PPO_TAG, (obs_dim, act_dim), &learner.cfg, extra, &payloads)
 }
 
@@ -52,5 +61,14 @@ pub fn load(dir: impl AsRef<Path>, expect: Option<&PpoConfig>) -> Result<(PpoLea
     learner.optim = optim
         .from_bytes(burn::tensor::Bytes::from_bytes_vec(optim_bytes))
         .map_err(|e| err(&dir, format!("optim.bpk: {e:?}")))?;
+    if let Some(engine) = &mut learner.engine {
+        // JSON of two moments per float: at most about 30 bytes per float each.
+        let bytes = ck.read("adam.json", (1 << 20) + 64 * floats)?;
+        let adam: crate::optim::SliceAdam =
+            serde_json::from_slice(&bytes).map_err(|e| err(&dir, format!("adam.json: {e}")))?;
+        adam.check("adam.json", &engine.param_lens()).map_err(|e| err(&dir, e))?;
+        engine.adam = adam;
+        engine.sync_from(&learner.model)?;
+    }
     Ok((learner, ck))
 }

@@ -26,11 +26,15 @@
 //!     `seq_len` steps per env, starting from the stored state, with the state
 //!     zeroed inside a chunk where an episode starts. Minibatches hold
 //!     `minibatch_size / seq_len` chunks.
+//! 14. Recurrent actors train and roll out on hand-written kernels ([`kernels`]):
+//!     forward and truncated BPTT on gemm, with gradients equal to burn's autodiff
+//!     (a test); the burn module stays the model of record, the inference path and
+//!     the checkpoint format.
 //!
 //! The files, in the order of the algorithm: [`config`] (the hyperparameters),
 //! [`policy`] (the actor-critic), [`rollout`] and [`trainer`] (collecting
 //! experience), [`gae`] (advantages), [`minibatch`], [`loss`] and [`update`] (the
-//! gradient steps), [`normalize`], [`necsa`] (the state-abstraction bonus),
+//! gradient steps), [`kernels`] (the recurrent actor-critic's kernels), [`normalize`], [`necsa`] (the state-abstraction bonus),
 //! [`agent`] (the trained policy), [`checkpoint`] and [`warm_start`] (behaviour
 //! cloning from demonstrations).
 
@@ -38,6 +42,7 @@ pub mod agent;
 pub mod checkpoint;
 pub mod config;
 pub mod gae;
+pub mod kernels;
 pub mod loss;
 pub mod minibatch;
 pub mod necsa;

@@ -267,7 +267,13 @@ impl<E: Env> Trainer<E> {
             boot: vec![0.0; n],
             trunc: Vec::with_capacity(n),
             xs: Vec::with_capacity(n * od),
+            mean: vec![0.0; n * ad],
+            log_std: vec![0.0; n * ad],
+            values: vec![0.0; n],
         };
+        if let Some(e) = &mut self.learner.engine {
+            e.sync_from(&self.learner.model)?;
+        }
         let mut control = Control::Continue;
         for _ in 0..self.learner.cfg.n_steps {
             let base = self.ro.len();
@@ -293,8 +299,7 @@ impl<E: Env> Trainer<E> {
         let base = self.ro.len();
         self.ro.obs.extend_from_slice(&sc.x);
         self.ro.starts.extend_from_slice(&self.starts);
-        let obs_t = tensor2(sc.x.clone(), n, od, dev);
-        let (mean, log_std) = if hd > 0 {
+        if hd > 0 {
             for e in 0..n {
                 if self.starts[e] {
                     self.h[e * hd..(e + 1) * hd].fill(0.0);
@@ -303,16 +308,40 @@ impl<E: Env> Trainer<E> {
             }
             self.ro.h.extend_from_slice(&self.h);
             self.ro.c.extend_from_slice(&self.c);
-            let s = RnnState { h: tensor2(self.h.clone(), n, hd, dev), c: tensor2(self.c.clone(), n, hd, dev) };
-            let (m, ls, s) = model.actor_step(obs_t.clone(), s);
-            self.h = to_vec(s.h);
-            self.c = to_vec(s.c);
-            (m, ls)
-        } else {
-            model.actor(obs_t.clone())
-        };
-        let values = to_vec(model.value(obs_t));
-        let (mean, log_std) = (to_vec(mean), to_vec(log_std));
+        }
+        match &mut self.learner.engine {
+            Some(eng) => {
+                let net = &mut eng.net;
+                net.step(&sc.x, &self.h, &self.c, n);
+                self.h.copy_from_slice(&net.cell.hs()[..n * hd]);
+                self.c.copy_from_slice(&net.cell.cs()[..n * hd]);
+                let (out, w) = (net.head_out(), net.head.sizes()[1]);
+                for e in 0..n {
+                    for j in 0..ad {
+                        sc.mean[e * ad + j] = out[e * w + j];
+                        sc.log_std[e * ad + j] =
+                            if w == 2 * ad { out[e * w + ad + j].clamp(-20.0, 2.0) } else { net.log_std[j] };
+                    }
+                }
+                sc.values.copy_from_slice(net.values());
+            }
+            None => {
+                let obs_t = tensor2(sc.x.clone(), n, od, dev);
+                let (mean, log_std) = if hd > 0 {
+                    let s = RnnState { h: tensor2(self.h.clone(), n, hd, dev), c: tensor2(self.c.clone(), n, hd, dev) };
+                    let (m, ls, s) = model.actor_step(obs_t.clone(), s);
+                    self.h = to_vec(s.h);
+                    self.c = to_vec(s.c);
+                    (m, ls)
+                } else {
+                    model.actor(obs_t.clone())
+                };
+                sc.values.copy_from_slice(&to_vec(model.value(obs_t)));
+                sc.mean.copy_from_slice(&to_vec(mean));
+                sc.log_std.copy_from_slice(&to_vec(log_std));
+            }
+        }
+        let (mean, log_std) = (&sc.mean, &sc.log_std);
         for i in 0..n * ad {
             let eps: f64 = StandardNormal.sample(&mut self.rng);
             let a = mean[i] as f64 + (log_std[i] as f64).exp() * eps;
@@ -335,7 +364,7 @@ impl<E: Env> Trainer<E> {
             }
             squash.apply(&mut sc.actions[r], space);
         }
-        self.ro.values.extend_from_slice(&values);
+        self.ro.values.extend_from_slice(&sc.values);
         Ok(())
     }
 
@@ -464,6 +493,10 @@ struct Scratch {
     trunc: Vec<usize>,
     /// Their normalised final observations.
     xs: Vec<f32>,
+    /// The policy's means and log-stds `[N * A]`, and the values `[N]`.
+    mean: Vec<f32>,
+    log_std: Vec<f32>,
+    values: Vec<f32>,
 }
 
 impl<E: Snapshot> Trainer<E> {

@@ -7,6 +7,7 @@ use crate::log::Metrics;
 use crate::nn::{RnnState, gaussian_entropy, gaussian_log_prob};
 use crate::optim::clip_global_grad_norm;
 use crate::ppo::config::{PPO_CAUSES, PpoConfig};
+use crate::ppo::kernels::engine::RecurrentEngine;
 use crate::ppo::loss::{clipped_surrogate, value_loss};
 use crate::ppo::minibatch::Minibatch;
 use crate::ppo::policy::ActorCritic;
@@ -108,6 +109,9 @@ pub struct PpoLearner {
     pub optim: ModuleOptimizer,
     /// Training device.
     pub device: Device,
+    /// The recurrent actor-critic on the kernels, which trains and rolls out a
+    /// recurrent actor ([`crate::ppo::kernels`]; `None` for an MLP actor).
+    pub engine: Option<RecurrentEngine>,
 }
 
 impl std::fmt::Debug for PpoLearner {
@@ -123,7 +127,11 @@ impl PpoLearner {
         let device = cfg.backend.train_device()?;
         let model = ActorCritic::new(&cfg.policy_spec(obs_dim, act_dim), cfg.seed, &device);
         let optim = Self::make_optim(&cfg);
-        Ok(Self { cfg, model, optim, device })
+        let engine = match model.is_recurrent() {
+            true => Some(RecurrentEngine::new(&model, cfg.adam_eps as f32)?),
+            false => None,
+        };
+        Ok(Self { cfg, model, optim, device, engine })
     }
 
     pub(crate) fn make_optim(cfg: &PpoConfig) -> ModuleOptimizer {
@@ -144,15 +152,25 @@ impl PpoLearner {
         let per_mb = (self.cfg.minibatch_size / seq).max(1);
         let mut sums = [0.0f64; 6];
         let mut count = 0.0;
+        if let Some(e) = &mut self.engine {
+            e.sync_from(&self.model)?;
+        }
         for (epoch, order) in orders.iter().enumerate() {
             for mb in order.chunks(per_mb) {
                 let batch = Minibatch::gather(ro, mb, seq, self.cfg.norm_adv);
                 let last_epoch = epoch + 1 == orders.len();
-                if let Some(st) = self.step(&batch, lr, last_epoch, update)? {
+                let st = match &mut self.engine {
+                    Some(e) => e.step(&batch, lr, &self.cfg, last_epoch, update)?,
+                    None => self.step(&batch, lr, last_epoch, update)?,
+                };
+                if let Some(st) = st {
                     sums.iter_mut().zip(st).for_each(|(s, v)| *s += v);
                     count += 1.0;
                 }
             }
+        }
+        if let Some(e) = &self.engine {
+            self.model = e.write_to(self.model.clone())?;
         }
         let mut stats = UpdateStats { update, learning_rate: lr, ..Default::default() };
         stats.explained_variance = explained_variance(&ro.returns, &ro.values);

@@ -1,0 +1,245 @@
+//! The recurrent actor-critic on slices: `obs -> tanh MLP -> cell -> Linear` for
+//! the actor, `obs -> tanh MLP -> Linear -> V` for the critic
+//! ([`crate::ppo::policy`]), with the parameters of the burn module.
+
+use super::mogrifier::MogShape;
+use super::{BackIo, DenseCell, DenseGru, DenseLstm, DenseMogrifier};
+use crate::nn::dense::{Activation, DenseCache, DenseMlp};
+use crate::nn::{Rnn, params};
+use crate::ppo::ActorCritic;
+
+/// The recurrent actor-critic as plain parameters, with its caches and gradients.
+#[derive(Debug, Clone)]
+pub struct DenseActorCritic {
+    /// The actor's tanh body (every layer activated).
+    pub pre: DenseMlp,
+    /// The recurrent cell.
+    pub cell: DenseCell,
+    /// The mean (and state-dependent log-std) head.
+    pub head: DenseMlp,
+    /// The state-independent log-std, `[A]`.
+    pub log_std: Vec<f32>,
+    /// The critic: its tanh body and value head as one MLP.
+    pub critic: DenseMlp,
+    /// The parameter gradients of the last backward, in the module's order.
+    pub grads: Vec<Vec<f32>>,
+    act_dim: usize,
+    caches: [DenseCache; 3],
+    /// Gradient scratch: the cell's input gradient and its initial states'.
+    dz: Vec<f32>,
+    dh0: Vec<f32>,
+    dc0: Vec<f32>,
+    ones: Vec<f32>,
+}
+
+/// A `Linear`'s `[in, out]`.
+fn dims(l: &burn::nn::Linear) -> [usize; 2] {
+    l.weight.dims()
+}
+
+/// The MLP of `layers` (each `[W, b]`) from `input`, as widths.
+fn widths(input: usize, layers: &[burn::nn::Linear]) -> Vec<usize> {
+    std::iter::once(input).chain(layers.iter().map(|l| dims(l)[1])).collect()
+}
+
+impl DenseActorCritic {
+    /// The parameters of `m` (a recurrent actor-critic), copied; or why `m` has no
+    /// recurrent actor.
+    pub fn from_module(m: &ActorCritic) -> Result<Self, String> {
+        let Some(rnn) = &m.rnn else { return Err("the actor has no recurrent cell".into()) };
+        let mut flat = params::flatten(m).into_iter();
+        let mut take = |n: usize| -> Vec<Vec<f32>> { flat.by_ref().take(n).collect() };
+        let obs_dim = m.critic.layers.first().map_or_else(|| dims(&m.value_head)[0], |l| dims(l)[0]);
+        let pre_w = widths(obs_dim, &m.pre.layers);
+        let pre = DenseMlp::new(pre_w.clone(), take(2 * m.pre.layers.len()), Activation::Tanh, true)?;
+        let d = *pre_w.last().unwrap_or(&obs_dim);
+        let hidden = rnn.hidden_size();
+        let cell = match rnn {
+            Rnn::Lstm(_) => DenseCell::Lstm(DenseLstm { input: d, hidden, p: take(3), tape: Default::default() }),
+            Rnn::Gru(_) => DenseCell::Gru(DenseGru { input: d, hidden, p: take(4), tape: Default::default() }),
+            Rnn::Mogrifier(c) => {
+                let mut first = 3;
+                let mut shapes: Vec<MogShape> =
+                    c.q.iter()
+                        .chain(&c.r)
+                        .map(|mm| {
+                            let [from, k] = dims(&mm.a);
+                            let (to, rank) = mm.b.as_ref().map_or((k, None), |b| (dims(b)[1], Some(k)));
+                            let s = MogShape { from, to, rank, first };
+                            first += if rank.is_some() { 3 } else { 2 };
+                            s
+                        })
+                        .collect();
+                // Round i uses Q^{i/2} (even i) or R^{i/2} (odd i).
+                let rs = shapes.split_off(c.q.len());
+                let rounds = (0..c.rounds()).map(|i| if i % 2 == 0 { shapes[i / 2] } else { rs[i / 2] }).collect();
+                let p = take(first);
+                DenseCell::Mogrifier(DenseMogrifier { input: d, hidden, p, rounds, tape: Default::default() })
+            }
+        };
+        let [hi, ho] = dims(&m.head);
+        let head = DenseMlp::new(vec![hi, ho], take(2), Activation::Tanh, false)?;
+        let log_std = take(1).pop().unwrap_or_default();
+        let mut cw = widths(obs_dim, &m.critic.layers);
+        cw.push(1);
+        let critic = DenseMlp::new(cw, take(2 * m.critic.layers.len() + 2), Activation::Tanh, false)?;
+        let act_dim = log_std.len();
+        let mut s = Self {
+            pre,
+            cell,
+            head,
+            log_std,
+            critic,
+            grads: Vec::new(),
+            act_dim,
+            caches: Default::default(),
+            dz: Vec::new(),
+            dh0: Vec::new(),
+            dc0: Vec::new(),
+            ones: Vec::new(),
+        };
+        s.grads = s.params().iter().map(|p| vec![0.0; p.len()]).collect();
+        Ok(s)
+    }
+
+    /// Action width.
+    pub fn act_dim(&self) -> usize {
+        self.act_dim
+    }
+
+    /// Whether the head also gives the log-std (`2 A` outputs).
+    pub fn state_dependent_std(&self) -> bool {
+        self.head.sizes()[1] == 2 * self.act_dim
+    }
+
+    /// Every parameter, in the module's visiting order (for [`params::load`]).
+    pub fn params(&self) -> Vec<Vec<f32>> {
+        let mut v: Vec<Vec<f32>> = self.pre.params().to_vec();
+        v.extend_from_slice(self.cell.params());
+        v.extend_from_slice(self.head.params());
+        v.push(self.log_std.clone());
+        v.extend_from_slice(self.critic.params());
+        v
+    }
+
+    /// Replaces every parameter by `flat` (the module's order, as [`params::flatten`]
+    /// of a module of this shape gives), or says which does not fit.
+    pub fn load(&mut self, flat: Vec<Vec<f32>>) -> Result<(), String> {
+        if flat.len() != self.grads.len() {
+            return Err(format!("{} parameter tensors, the network has {}", flat.len(), self.grads.len()));
+        }
+        if let Some(i) = flat.iter().zip(&self.grads).position(|(a, b)| a.len() != b.len()) {
+            return Err(format!(
+                "parameter {i} has {} values, the network needs {}",
+                flat[i].len(),
+                self.grads[i].len()
+            ));
+        }
+        let mut it = flat.into_iter();
+        for dst in self.split().0.into_iter().flatten() {
+            if let Some(src) = it.next() {
+                *dst = src;
+            }
+        }
+        Ok(())
+    }
+
+    /// The parameter groups (pre, cell, head, log-std, critic), mutable, in order,
+    /// and the gradients.
+    fn split(&mut self) -> ([&mut [Vec<f32>]; 5], &[Vec<f32>]) {
+        let groups = [
+            self.pre.params_mut(),
+            self.cell.params_mut(),
+            self.head.params_mut(),
+            std::slice::from_mut(&mut self.log_std),
+            self.critic.params_mut(),
+        ];
+        (groups, &self.grads)
+    }
+
+    /// The parameter groups with their gradients, for [`crate::optim::SliceAdam::step_groups`].
+    pub fn groups(&mut self) -> [crate::optim::ParamGroup<'_>; 5] {
+        let (groups, grads) = self.split();
+        let mut start = 0;
+        groups.map(|p| {
+            let n = p.len();
+            start += n;
+            (p, &grads[start - n..start])
+        })
+    }
+
+    /// Forward of the actor over `len` steps of `batch` rows (time-major `obs`
+    /// `[len * batch, O]`, `keep` `[len * batch]`, initial states `[batch, H]`) and
+    /// of the critic on every row: the head is [`DenseActorCritic::head_out`], the
+    /// values [`DenseActorCritic::values`].
+    pub fn forward(&mut self, obs: &[f32], keep: &[f32], h0: &[f32], c0: &[f32], len: usize, batch: usize) {
+        let [pc, hc, cc] = &mut self.caches;
+        self.pre.forward(obs, pc);
+        self.cell.forward(pc.output(), keep, h0, c0, len, batch);
+        self.head.forward(self.cell.hs(), hc);
+        self.critic.forward(obs, cc);
+    }
+
+    /// One rollout step of `batch` rows from states `(h, c)` (already zeroed where an
+    /// episode starts): the forward with `len = 1`; the new states are
+    /// [`DenseCell::hs`] and [`DenseCell::cs`] of [`DenseActorCritic::cell`].
+    pub fn step(&mut self, obs: &[f32], h: &[f32], c: &[f32], batch: usize) {
+        let mut ones = std::mem::take(&mut self.ones);
+        ones.resize(batch, 1.0);
+        self.forward(obs, &ones, h, c, 1, batch);
+        self.ones = ones;
+    }
+
+    /// The head's output of the last forward, `[rows, A]` or `[rows, 2 A]`.
+    pub fn head_out(&self) -> &[f32] {
+        self.caches[1].output()
+    }
+
+    /// The critic's values of the last forward, `[rows]`.
+    pub fn values(&self) -> &[f32] {
+        self.caches[2].output()
+    }
+
+    /// Backward of the last forward from `dout = dL/d head`, `dls = dL/d log_std`
+    /// (the parameter) and `dv = dL/dV`: fills [`DenseActorCritic::grads`], and
+    /// returns the initial states' gradients `(dh0, dc0)`.
+    /// With `obs_grad`, the observation gradient is kept too
+    /// ([`DenseActorCritic::obs_grad`]).
+    #[allow(clippy::too_many_arguments)]
+    pub fn backward(
+        &mut self,
+        dout: &[f32],
+        dls: &[f32],
+        dv: &[f32],
+        keep: &[f32],
+        len: usize,
+        batch: usize,
+        obs_grad: bool,
+    ) -> (&[f32], &[f32]) {
+        let n = [self.pre.params().len(), self.cell.params().len(), self.head.params().len(), 1];
+        let (gp, rest) = self.grads.split_at_mut(n[0]);
+        let (gc, rest) = rest.split_at_mut(n[1]);
+        let (gh, rest) = rest.split_at_mut(n[2]);
+        let (gl, gv) = rest.split_at_mut(n[3]);
+        let [pc, hc, cc] = &mut self.caches;
+        self.head.backward(hc, dout, Some(gh), true);
+        let (rows, hd) = (len * batch, self.cell.hidden());
+        self.dz.resize(rows * self.cell.input(), 0.0);
+        self.dh0.resize(batch * hd, 0.0);
+        self.dc0.resize(batch * hd, 0.0);
+        let io =
+            BackIo { dhs: hc.input_grad(), grads: gc, dx: &mut self.dz, dh: &mut self.dh0, dc: &mut self.dc0, keep };
+        self.cell.backward(io, len, batch);
+        self.pre.backward(pc, &self.dz, Some(gp), obs_grad);
+        gl[0].copy_from_slice(dls);
+        self.critic.backward(cc, dv, Some(gv), obs_grad);
+        (&self.dh0, &self.dc0)
+    }
+
+    /// `dL/d obs` (through the actor and the critic) of the last backward that asked
+    /// for it.
+    pub fn obs_grad(&self) -> Vec<f32> {
+        let (a, c) = (self.caches[0].input_grad(), self.caches[2].input_grad());
+        a.iter().zip(c).map(|(a, c)| a + c).collect()
+    }
+}

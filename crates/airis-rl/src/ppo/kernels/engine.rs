@@ -1,0 +1,201 @@
+//! One PPO gradient step of a recurrent actor-critic on the kernels: forward, the
+//! loss gradient, BPTT, the global gradient-norm clip and Adam (CleanRL's details
+//! 6 to 9), with the state that carries between steps.
+//!
+//! Implementation details:
+//! 1. The burn module stays the model of record: [`RecurrentEngine::sync_from`]
+//!    copies its parameters in before a rollout or an update, and
+//!    [`RecurrentEngine::write_to`] writes them back after the update.
+//! 2. The clip scales every gradient by `max_norm / (norm + 1e-6)` when the global
+//!    norm exceeds `max_norm` ([`crate::optim::clip_global_grad_norm`]'s rule).
+//! 3. Adam is [`SliceAdam`], the arithmetic of burn's Adam pass for pass; its
+//!    moments are checkpointed as JSON beside the model.
+
+use super::DenseActorCritic;
+use super::loss::{LossGrads, ppo_loss};
+use crate::error::RlError;
+use crate::nn::params;
+use crate::optim::SliceAdam;
+use crate::ppo::ActorCritic;
+use crate::ppo::config::{PPO_CAUSES, PpoConfig};
+use crate::ppo::minibatch::Minibatch;
+
+/// The recurrent actor-critic on the kernels, its Adam and its loss buffers.
+#[derive(Debug, Clone)]
+pub struct RecurrentEngine {
+    /// The network.
+    pub net: DenseActorCritic,
+    /// Adam's state.
+    pub adam: SliceAdam,
+    loss: LossGrads,
+}
+
+fn state_err(e: String) -> RlError {
+    RlError::State(format!("recurrent actor-critic: {e}"))
+}
+
+impl RecurrentEngine {
+    /// The engine of `model` (a recurrent actor-critic) with a fresh Adam of `eps`.
+    pub fn new(model: &ActorCritic, eps: f32) -> Result<Self, RlError> {
+        let net = DenseActorCritic::from_module(model).map_err(state_err)?;
+        Ok(Self { net, adam: SliceAdam::new(eps), loss: LossGrads::default() })
+    }
+
+    /// Copies `model`'s parameters in.
+    pub fn sync_from(&mut self, model: &ActorCritic) -> Result<(), RlError> {
+        self.net.load(params::flatten(model)).map_err(state_err)
+    }
+
+    /// `model` with this engine's parameters.
+    pub fn write_to(&self, model: ActorCritic) -> Result<ActorCritic, RlError> {
+        params::load(model, self.net.params()).map_err(state_err)
+    }
+
+    /// The parameter lengths, in the order Adam runs through them.
+    pub fn param_lens(&self) -> Vec<usize> {
+        self.net.grads.iter().map(Vec::len).collect()
+    }
+
+    /// One gradient step on a minibatch of chunks; with `stats`, returns
+    /// `[pg_loss, v_loss, entropy, approx_kl, clip_frac, std]`.
+    pub(crate) fn step(
+        &mut self,
+        b: &Minibatch,
+        lr: f64,
+        cfg: &PpoConfig,
+        stats: bool,
+        update: usize,
+    ) -> Result<Option<[f64; 6]>, RlError> {
+        let Some((h0, c0, hd)) = &b.state else {
+            return Err(RlError::State("recurrent step on a minibatch without states".into()));
+        };
+        let chunks = h0.len() / hd;
+        let len = b.rows / chunks.max(1);
+        let net = &mut self.net;
+        net.forward(&b.obs, &b.keep, h0, c0, len, chunks);
+        let [pg, vl, ent, sd] = ppo_loss(net.head_out(), &net.log_std, net.values(), b, cfg, &mut self.loss);
+        if !(pg.is_finite() && vl.is_finite()) {
+            return Err(RlError::NonFinite { what: "loss", update, causes: PPO_CAUSES });
+        }
+        let l = &self.loss;
+        net.backward(&l.dout, &l.dls, &l.dv, &b.keep, len, chunks, false);
+        let norm = net.grads.iter().flatten().map(|g| (*g as f64) * (*g as f64)).sum::<f64>().sqrt();
+        if norm > cfg.max_grad_norm {
+            let f = (cfg.max_grad_norm / (norm + 1e-6)) as f32;
+            net.grads.iter_mut().flatten().for_each(|g| *g *= f);
+        }
+        self.adam.step_groups(lr, &mut net.groups());
+        if !stats {
+            return Ok(None);
+        }
+        let n = l.log_ratio.len().max(1) as f64;
+        let kl = l.log_ratio.iter().map(|l| ((*l as f64).exp() - 1.0) - *l as f64).sum::<f64>() / n;
+        let cf = l.log_ratio.iter().filter(|l| ((**l as f64).exp() - 1.0).abs() > cfg.clip_coef).count() as f64 / n;
+        Ok(Some([pg, vl, ent, kl, cf, sd]))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::nn::{RnnState, gaussian_entropy, gaussian_log_prob};
+    use crate::ppo::ActorKind;
+    use crate::ppo::loss::{clipped_surrogate, value_loss};
+    use crate::ppo::policy::PolicySpec;
+    use crate::tensor::tensor2;
+    use burn::module::{Module, ModuleVisitor, Param};
+    use burn::tensor::{Device, Gradients, Tensor};
+
+    fn fill(n: usize, k: usize, scale: f32) -> Vec<f32> {
+        (0..n).map(|i| scale * (((i * 7 + k * 13) as f32) * 0.377).sin()).collect()
+    }
+
+    fn grads_of(m: &ActorCritic, g: &Gradients) -> Vec<Vec<f32>> {
+        struct V<'a>(&'a Gradients, Vec<Vec<f32>>);
+        impl ModuleVisitor for V<'_> {
+            fn visit_float<const D: usize>(&mut self, p: &Param<Tensor<D>>) {
+                let n = p.val().shape().num_elements();
+                let g = p.val().grad(self.0).map(|t| t.into_data().convert::<f32>().try_into_vec::<f32>().unwrap());
+                self.1.push(g.unwrap_or(vec![0.0; n]));
+            }
+        }
+        let mut v = V(g, Vec::new());
+        m.visit(&mut v);
+        v.1
+    }
+
+    /// PPO's whole loss (surrogate, value, entropy) differentiated by the kernels
+    /// equals burn's autodiff of the burn path ([`crate::ppo::PpoLearner`]'s step).
+    #[test]
+    fn the_ppo_loss_gradient_equals_burns() {
+        let d = Device::flex().autodiff();
+        let (len, chunks, od, ad, hd) = (20, 15, 12, 3, 64);
+        let rows = len * chunks;
+        for (k, (clip_vloss, sd, actor)) in
+            [(false, false, ActorKind::Mogrifier), (true, true, ActorKind::Lstm), (true, false, ActorKind::Gru)]
+                .into_iter()
+                .enumerate()
+        {
+            let spec = PolicySpec {
+                obs_dim: od,
+                act_dim: ad,
+                hidden: vec![64, 64],
+                actor,
+                rnn_hidden: hd,
+                mogrifier_rounds: 5,
+                mogrifier_rank: None,
+                log_std_init: -1.0,
+                state_dependent_std: sd,
+            };
+            let cfg = PpoConfig { clip_vloss, ent_coef: 0.01, vf_coef: 0.5, ..PpoConfig::default() };
+            let model = ActorCritic::new(&spec, 7 + k as u64, &d);
+            // Actions near the means (ratios near 1, some clipped), mixed advantages.
+            let keep: Vec<f32> = (0..rows).map(|i| if i % 41 == 3 { 0.0 } else { 1.0 }).collect();
+            let b = Minibatch {
+                rows,
+                obs_dim: od,
+                act_dim: ad,
+                obs: fill(rows * od, k, 1.0),
+                act: fill(rows * ad, k + 1, 0.4),
+                logp: fill(rows, k + 2, 0.3).iter().map(|v| v - 1.0).collect(),
+                adv: fill(rows, k + 3, 1.5),
+                ret: fill(rows, k + 4, 1.0),
+                val: fill(rows, k + 5, 0.9),
+                keep: keep.clone(),
+                state: Some((fill(chunks * hd, k + 6, 0.5), fill(chunks * hd, k + 7, 0.5), hd)),
+            };
+            // burn: the loss of PpoLearner's step.
+            let (h0, c0, _) = b.state.as_ref().unwrap();
+            let st = RnnState { h: tensor2(h0.clone(), chunks, hd, &d), c: tensor2(c0.clone(), chunks, hd, &d) };
+            let obs_t = tensor2(b.obs.clone(), rows, od, &d);
+            let (mean, log_std) = model.actor_seq(obs_t.clone(), tensor2(keep.clone(), rows, 1, &d), st, len);
+            let logp = gaussian_log_prob(tensor2(b.act.clone(), rows, ad, &d), mean, log_std.clone());
+            let ratio = (logp - tensor2(b.logp.clone(), rows, 1, &d)).exp();
+            let pg = clipped_surrogate(ratio, tensor2(b.adv.clone(), rows, 1, &d), cfg.clip_coef);
+            let v = model.value(obs_t);
+            let old = tensor2(b.val.clone(), rows, 1, &d);
+            let vl = value_loss(v, tensor2(b.ret.clone(), rows, 1, &d), old, clip_vloss.then_some(cfg.clip_coef));
+            let ent = gaussian_entropy(log_std).mean();
+            let loss = pg.clone() - ent.clone().mul_scalar(cfg.ent_coef) + vl.clone().mul_scalar(cfg.vf_coef);
+            let (pg_b, vl_b, ent_b): (f32, f32, f32) =
+                (pg.clone().into_scalar(), vl.clone().into_scalar(), ent.clone().into_scalar());
+            let want = grads_of(&model, &loss.backward());
+            // The kernels.
+            let mut e = RecurrentEngine::new(&model, 1e-8).unwrap();
+            e.net.forward(&b.obs, &b.keep, h0, c0, len, chunks);
+            let terms = ppo_loss(e.net.head_out(), &e.net.log_std, e.net.values(), &b, &cfg, &mut e.loss);
+            for (got, w, what) in
+                [(terms[0], pg_b, "pg_loss"), (terms[1], vl_b, "v_loss"), (terms[2], ent_b, "entropy")]
+            {
+                assert!((got - w as f64).abs() < 1e-5 * (1.0 + w.abs() as f64), "{actor:?}: {what} {got} vs burn {w}");
+            }
+            let l = &e.loss;
+            e.net.backward(&l.dout, &l.dls, &l.dv, &b.keep, len, chunks, false);
+            for (i, (g, w)) in e.net.grads.iter().zip(&want).enumerate() {
+                let scale = g.iter().chain(w).fold(1e-6f32, |m, v| m.max(v.abs()));
+                let diff = g.iter().zip(w).map(|(a, b)| (a - b).abs()).fold(0.0, f32::max) / scale;
+                assert!(diff < 1e-5, "{actor:?} (clip_vloss {clip_vloss}, sd {sd}): parameter {i} differs by {diff:e}");
+            }
+        }
+    }
+}

@@ -1,0 +1,110 @@
+//! PPO's loss and its gradient with respect to the network outputs, written out
+//! (Schulman et al. 2017, Eq. 7 and 9; CleanRL's details 6 to 8): the same terms as
+//! [`crate::ppo::loss`] and [`crate::nn::gaussian`], in one pass over the rows.
+
+use crate::nn::LN_2PI;
+use crate::ppo::PpoConfig;
+use crate::ppo::minibatch::Minibatch;
+
+/// The loss gradients of one minibatch, sized once and reused.
+#[derive(Debug, Clone, Default)]
+pub struct LossGrads {
+    /// `dL/d head`, `[rows, A]` or `[rows, 2 A]`.
+    pub dout: Vec<f32>,
+    /// `dL/d log_std` of the state-independent parameter, `[A]`.
+    pub dls: Vec<f32>,
+    /// `dL/dV`, `[rows]`.
+    pub dv: Vec<f32>,
+    /// `log pi(a) - log pi_old(a)` per row.
+    pub log_ratio: Vec<f32>,
+}
+
+/// The loss terms of one minibatch: `[pg_loss, v_loss, entropy, mean std]`.
+pub type LossTerms = [f64; 4];
+
+/// PPO's loss on the head outputs `out` (`[rows, w]`, `w = A` or `2 A`), the
+/// state-independent `log_std` and the values `v`; writes its gradients into `g`
+/// and returns the terms.
+pub(crate) fn ppo_loss(
+    out: &[f32],
+    log_std: &[f32],
+    v: &[f32],
+    b: &Minibatch,
+    cfg: &PpoConfig,
+    g: &mut LossGrads,
+) -> LossTerms {
+    let (rows, ad) = (b.rows, b.act_dim);
+    let w = out.len() / rows.max(1);
+    let sd = w == 2 * ad;
+    g.dout.resize(rows * w, 0.0);
+    g.dls.resize(ad, 0.0);
+    g.dls.fill(0.0);
+    g.dv.resize(rows, 0.0);
+    g.log_ratio.resize(rows, 0.0);
+    let n = rows as f32;
+    let (eps, ent) = (cfg.clip_coef as f32, cfg.ent_coef as f32);
+    let (mut pg, mut entropy, mut std) = (0.0f64, 0.0f64, 0.0f64);
+    #[allow(clippy::needless_range_loop)]
+    for i in 0..rows {
+        let o = &out[i * w..(i + 1) * w];
+        let ls_of = |j: usize| if sd { o[ad + j].clamp(-20.0, 2.0) } else { log_std[j] };
+        let mut logp = -0.5 * ad as f32 * LN_2PI as f32;
+        for j in 0..ad {
+            let ls = ls_of(j);
+            let z = (b.act[i * ad + j] - o[j]) / ls.exp();
+            logp += -0.5 * z * z - ls;
+            entropy += (ls as f64) + 0.5 * (LN_2PI + 1.0);
+            std += (ls as f64).exp();
+        }
+        let lr = logp - b.logp[i];
+        g.log_ratio[i] = lr;
+        let (r, a) = (lr.exp(), b.adv[i]);
+        let (pg1, pg2) = (-a * r, -a * r.clamp(1.0 - eps, 1.0 + eps));
+        pg += pg1.max(pg2) as f64;
+        // burn's max_pair sends ties to the unclipped term; the clamp passes the
+        // gradient inside its range.
+        let pass = pg1 >= pg2 || (1.0 - eps..=1.0 + eps).contains(&r);
+        let dlogp = if pass { -a * r / n } else { 0.0 };
+        let d = &mut g.dout[i * w..(i + 1) * w];
+        for j in 0..ad {
+            let (ls, raw) = (ls_of(j), if sd { o[ad + j] } else { 0.0 });
+            let sig = ls.exp();
+            let z = (b.act[i * ad + j] - o[j]) / sig;
+            d[j] = dlogp * z / sig;
+            let dls = dlogp * (z * z - 1.0) - ent / n;
+            if sd {
+                d[ad + j] = if (-20.0..=2.0).contains(&raw) { dls } else { 0.0 };
+            } else {
+                g.dls[j] += dls;
+            }
+        }
+    }
+    let vl = value_grad(v, b, cfg, &mut g.dv);
+    let cells = (rows * ad).max(1) as f64;
+    [pg / n as f64, vl, entropy / n as f64, std / cells]
+}
+
+/// The value loss `vf_coef`-scaled gradient into `dv`; returns the loss itself.
+fn value_grad(v: &[f32], b: &Minibatch, cfg: &PpoConfig, dv: &mut [f32]) -> f64 {
+    let n = b.rows as f32;
+    let c = cfg.vf_coef as f32;
+    let mut loss = 0.0f64;
+    for i in 0..b.rows {
+        let (vi, r, old) = (v[i], b.ret[i], b.val[i]);
+        let a = (vi - r) * (vi - r);
+        dv[i] = c * (vi - r) / n;
+        if cfg.clip_vloss {
+            let e = cfg.clip_coef as f32;
+            let vc = old + (vi - old).clamp(-e, e);
+            let cc = (vc - r) * (vc - r);
+            if a < cc {
+                let inside = (-e..=e).contains(&(vi - old));
+                dv[i] = if inside { c * (vc - r) / n } else { 0.0 };
+                loss += 0.5 * cc as f64;
+                continue;
+            }
+        }
+        loss += 0.5 * a as f64;
+    }
+    loss / n as f64
+}

@@ -1,0 +1,190 @@
+//! PPO's recurrent actor-critic on hand-written kernels: forward and backward
+//! (truncated BPTT over `seq_len`) of the LSTM, GRU and Mogrifier LSTM cells, the
+//! tanh bodies, the heads and PPO's loss, on plain `f32` slices and gemm.
+//!
+//! burn's fixed cost per op (a few microseconds) dominates a recurrent step at the
+//! paper's widths (64): the Mogrifier's five gating rounds alone are about 20 ops a
+//! step, each step of a 20-step chunk is recorded on the autodiff tape, and the
+//! rollout steps the cell one env step at a time. These kernels do the same
+//! arithmetic with one gemm call per matrix product and fused elementwise loops.
+//!
+//! Implementation details:
+//! 1. The parameters are the burn [`crate::ppo::ActorCritic`]'s, in its visiting
+//!    order ([`actor_critic::DenseActorCritic::from_module`]), so burn's module stays
+//!    the inference path and the checkpoint format; a test checks that the
+//!    gradients equal burn's autodiff to 1e-5 (weights, biases, inputs, initial
+//!    states) on the paper's shapes.
+//! 2. Sequences are time-major, `[len * batch, width]` (row `t * batch + b`), as
+//!    [`crate::ppo::ActorCritic::actor_seq`]; `keep[t * batch + b] = 0` zeroes the
+//!    state before step `t` where an episode starts.
+//! 3. Each cell keeps a tape of every step's values, sized once and reused: no
+//!    allocation per step or per minibatch once it has grown.
+//! 4. The loss gradient ([`loss`]) is PPO's (CleanRL's details 6 to 8) written out:
+//!    `d pg / d log pi = -A r / N` where the unclipped term is the larger (burn's
+//!    `max_pair` sends ties to it) or the ratio lies inside the clip range, else 0;
+//!    `d log pi / d mu = z / sigma`, `d log pi / d log sigma = z^2 - 1`.
+//! 5. `sigmoid(x) = 1 / (1 + exp(-x))` and `tanh` in the exp form of
+//!    [`crate::nn::activation`], inputs clamped to `[-15, 15]`.
+
+pub mod actor_critic;
+pub mod engine;
+pub mod gru;
+pub mod loss;
+pub mod lstm;
+pub mod mogrifier;
+
+pub use actor_critic::DenseActorCritic;
+pub use engine::RecurrentEngine;
+pub use gru::DenseGru;
+pub use lstm::DenseLstm;
+pub use mogrifier::DenseMogrifier;
+
+use crate::nn::dense::Activation;
+
+/// `1 / (1 + exp(-x))`, `x` clamped to `[-15, 15]`.
+#[inline]
+pub(crate) fn sigmoid(x: f32) -> f32 {
+    1.0 / (1.0 + (-x.clamp(-15.0, 15.0)).exp())
+}
+
+/// `tanh` in the form of [`crate::nn::activation::tanh`].
+#[inline]
+pub(crate) fn tanh(x: f32) -> f32 {
+    Activation::Tanh.apply(x)
+}
+
+/// Adds `bias` to every row of `y`.
+pub(crate) fn add_bias(y: &mut [f32], bias: &[f32]) {
+    for row in y.chunks_exact_mut(bias.len()) {
+        row.iter_mut().zip(bias).for_each(|(v, b)| *v += b);
+    }
+}
+
+/// `out = sum over rows of d` (`d` of width `w`).
+pub(crate) fn col_sums(d: &[f32], w: usize, out: &mut [f32]) {
+    out.fill(0.0);
+    for row in d.chunks_exact(w) {
+        out.iter_mut().zip(row).for_each(|(o, v)| *o += v);
+    }
+}
+
+/// `dst[b] = src[b] * keep[b]` per row of width `w`.
+pub(crate) fn mask_rows(dst: &mut [f32], src: &[f32], keep: &[f32], w: usize) {
+    for ((d, s), k) in dst.chunks_exact_mut(w).zip(src.chunks_exact(w)).zip(keep) {
+        d.iter_mut().zip(s).for_each(|(d, s)| *d = s * k);
+    }
+}
+
+/// `dh *= keep`, `dc *= keep` per row of width `w`: the gradients of the states
+/// before the episode-start mask.
+pub(crate) fn mask_in_place(dh: &mut [f32], dc: &mut [f32], keep: &[f32], w: usize) {
+    for ((h, c), k) in dh.chunks_exact_mut(w).zip(dc.chunks_exact_mut(w)).zip(keep) {
+        h.iter_mut().for_each(|v| *v *= k);
+        c.iter_mut().for_each(|v| *v *= k);
+    }
+}
+
+/// What a cell's backward reads and writes.
+pub(crate) struct BackIo<'a> {
+    /// `dL/dh_t` from outside the recurrence (the head), `[len * batch, hidden]`.
+    pub(crate) dhs: &'a [f32],
+    /// The cell's parameter gradients, shaped as its parameters (overwritten).
+    pub(crate) grads: &'a mut [Vec<f32>],
+    /// The input gradient, `[len * batch, input]` (overwritten).
+    pub(crate) dx: &'a mut [f32],
+    /// The initial states' gradients, `[batch, hidden]` each (overwritten).
+    pub(crate) dh: &'a mut [f32],
+    pub(crate) dc: &'a mut [f32],
+    /// The episode-start mask of the forward.
+    pub(crate) keep: &'a [f32],
+}
+
+/// Any of the recurrent cells on slices.
+#[derive(Debug, Clone)]
+pub enum DenseCell {
+    /// LSTM.
+    Lstm(DenseLstm),
+    /// GRU.
+    Gru(DenseGru),
+    /// Mogrifier LSTM.
+    Mogrifier(DenseMogrifier),
+}
+
+impl DenseCell {
+    /// Input width.
+    pub fn input(&self) -> usize {
+        match self {
+            Self::Lstm(c) => c.input,
+            Self::Gru(c) => c.input,
+            Self::Mogrifier(c) => c.input,
+        }
+    }
+
+    /// Hidden width.
+    pub fn hidden(&self) -> usize {
+        match self {
+            Self::Lstm(c) => c.hidden,
+            Self::Gru(c) => c.hidden,
+            Self::Mogrifier(c) => c.hidden,
+        }
+    }
+
+    /// The parameters, in the burn cell's visiting order.
+    pub fn params(&self) -> &[Vec<f32>] {
+        match self {
+            Self::Lstm(c) => &c.p,
+            Self::Gru(c) => &c.p,
+            Self::Mogrifier(c) => &c.p,
+        }
+    }
+
+    /// The parameters, to update in place.
+    pub fn params_mut(&mut self) -> &mut [Vec<f32>] {
+        match self {
+            Self::Lstm(c) => &mut c.p,
+            Self::Gru(c) => &mut c.p,
+            Self::Mogrifier(c) => &mut c.p,
+        }
+    }
+
+    /// Forward over `len` steps of `batch` rows: `x` `[len * batch, input]`,
+    /// `keep` `[len * batch]`, initial states `h0`, `c0` `[batch, hidden]`. The
+    /// outputs are [`DenseCell::hs`] and [`DenseCell::cs`].
+    ///
+    /// # Panics
+    /// If a slice is shorter than its shape.
+    pub fn forward(&mut self, x: &[f32], keep: &[f32], h0: &[f32], c0: &[f32], len: usize, batch: usize) {
+        match self {
+            Self::Lstm(c) => c.forward(x, keep, h0, c0, len, batch),
+            Self::Gru(c) => c.forward(x, keep, h0, c0, len, batch),
+            Self::Mogrifier(c) => c.forward(x, keep, h0, c0, len, batch),
+        }
+    }
+
+    /// The hidden states `h_t` of the last forward, `[len * batch, hidden]`.
+    pub fn hs(&self) -> &[f32] {
+        match self {
+            Self::Lstm(c) => &c.tape.hs,
+            Self::Gru(c) => &c.tape.hs,
+            Self::Mogrifier(c) => &c.tape.lstm.hs,
+        }
+    }
+
+    /// The cell states `c_t` of the last forward (the GRU's carried state).
+    pub fn cs(&self) -> &[f32] {
+        match self {
+            Self::Lstm(c) => &c.tape.cs,
+            Self::Gru(c) => &c.tape.cs,
+            Self::Mogrifier(c) => &c.tape.lstm.cs,
+        }
+    }
+
+    /// Backward of the last forward (`len`, `batch` as it ran).
+    pub(crate) fn backward(&mut self, io: BackIo<'_>, len: usize, batch: usize) {
+        match self {
+            Self::Lstm(c) => c.backward(io, len, batch),
+            Self::Gru(c) => c.backward(io, len, batch),
+            Self::Mogrifier(c) => c.backward(io, len, batch),
+        }
+    }
+}
