@@ -32,14 +32,13 @@ fn param_grads(m: &ActorCritic, g: &Gradients) -> Vec<Vec<f32>> {
     v.1
 }
 
-fn spec(actor: ActorKind, rank: Option<usize>, state_dependent_std: bool) -> PolicySpec {
-    // The single-user task's widths: 12 observations, 3 actions; the paper's 64s.
+fn spec(actor: ActorKind, rank: Option<usize>, state_dependent_std: bool, hidden: &[usize], rnn: usize) -> PolicySpec {
     PolicySpec {
         obs_dim: 12,
         act_dim: 3,
-        hidden: vec![64, 64],
+        hidden: hidden.to_vec(),
         actor,
-        rnn_hidden: 64,
+        rnn_hidden: rnn,
         mogrifier_rounds: 5,
         mogrifier_rank: rank,
         log_std_init: -0.5,
@@ -53,15 +52,22 @@ fn recurrent_kernels_equal_burns_autodiff_on_the_papers_shapes() {
     // EPPO's minibatch: 15 chunks of 20 steps.
     let (len, batch) = (20, 15);
     let rows = len * batch;
+    // The paper's widths (bodies of 64, a cell of 64), then unequal widths (so that a
+    // body width used for the cell's, or the reverse, fails) and no body at all.
+    let paper: &[usize] = &[64, 64];
     let cases = [
-        (ActorKind::Lstm, None, false),
-        (ActorKind::Gru, None, false),
-        (ActorKind::Mogrifier, None, false),
-        (ActorKind::Mogrifier, Some(8), true),
-        (ActorKind::Lstm, None, true),
+        (ActorKind::Lstm, None, false, paper, 64),
+        (ActorKind::Gru, None, false, paper, 64),
+        (ActorKind::Mogrifier, None, false, paper, 64),
+        (ActorKind::Mogrifier, Some(8), true, paper, 64),
+        (ActorKind::Lstm, None, true, paper, 64),
+        (ActorKind::Mogrifier, Some(5), false, &[40, 40], 24),
+        (ActorKind::Gru, None, false, &[40], 24),
+        (ActorKind::Lstm, None, false, &[], 24),
+        (ActorKind::Mogrifier, None, true, &[], 24),
     ];
-    for (k, (actor, rank, sd)) in cases.into_iter().enumerate() {
-        let s = spec(actor, rank, sd);
+    for (k, (actor, rank, sd, hidden, rnn)) in cases.into_iter().enumerate() {
+        let s = spec(actor, rank, sd, hidden, rnn);
         let model = ActorCritic::new(&s, 3 + k as u64, &d);
         let (od, hd) = (s.obs_dim, s.rnn_hidden);
         let w = if sd { 2 * s.act_dim } else { s.act_dim };

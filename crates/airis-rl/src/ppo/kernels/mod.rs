@@ -17,8 +17,9 @@
 //! 2. Sequences are time-major, `[len * batch, width]` (row `t * batch + b`), as
 //!    [`crate::ppo::ActorCritic::actor_seq`]; `keep[t * batch + b] = 0` zeroes the
 //!    state before step `t` where an episode starts.
-//! 3. Each cell keeps a tape of every step's values, sized once and reused: no
-//!    allocation per step or per minibatch once it has grown.
+//! 3. Each cell keeps a tape of every step's values, sized once and reused: the
+//!    kernels allocate nothing once warm (gemm itself takes and frees a small
+//!    packing buffer per product; `tests/kernels_no_alloc.rs` checks both).
 //! 4. The loss gradient ([`loss`]) is PPO's (CleanRL's details 6 to 8) written out:
 //!    `d pg / d log pi = -A r / N` where the unclipped term is the larger (burn's
 //!    `max_pair` sends ties to it) or the ratio lies inside the clip range, else 0;
