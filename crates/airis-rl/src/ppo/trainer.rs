@@ -16,7 +16,6 @@ use crate::demo::{Demonstrations, WarmStartConfig, WarmStartStats};
 use crate::error::RlError;
 use crate::learner::{Learner, Policy};
 use crate::log::{Callback, Control, EpisodeLog, Metrics, TrainLog};
-use crate::nn::RnnState;
 use crate::ppo::agent::Agent;
 use crate::ppo::necsa::{Necsa, NecsaState};
 use crate::ppo::normalize::{ObsNormalizer, RewardScaler};
@@ -325,17 +324,10 @@ impl<E: Env> Trainer<E> {
                 }
                 sc.values.copy_from_slice(net.values());
             }
+            // No engine: an MLP actor (every recurrent one has an engine), on burn.
             None => {
                 let obs_t = tensor2(sc.x.clone(), n, od, dev);
-                let (mean, log_std) = if hd > 0 {
-                    let s = RnnState { h: tensor2(self.h.clone(), n, hd, dev), c: tensor2(self.c.clone(), n, hd, dev) };
-                    let (m, ls, s) = model.actor_step(obs_t.clone(), s);
-                    self.h = to_vec(s.h);
-                    self.c = to_vec(s.c);
-                    (m, ls)
-                } else {
-                    model.actor(obs_t.clone())
-                };
+                let (mean, log_std) = model.actor(obs_t.clone());
                 sc.values.copy_from_slice(&to_vec(model.value(obs_t)));
                 sc.mean.copy_from_slice(&to_vec(mean));
                 sc.log_std.copy_from_slice(&to_vec(log_std));
