@@ -14,10 +14,10 @@
 //! Run: `cargo run --release -p airis-rl --example recurrent_floor -- [--reps 20]`
 
 use airis_env::{Env, PhaseMode, UavIrsConfig, UavIrsEnv};
+use airis_rl::PpoConfig;
 use airis_rl::nn::dense::matmul;
 use airis_rl::optim::SliceAdam;
 use airis_rl::ppo::kernels::DenseActorCritic;
-use airis_rl::ppo::policy::PolicySpec;
 use airis_rl::{ActorCritic, ActorKind};
 use burn::tensor::Device;
 use clap::Parser;
@@ -130,17 +130,15 @@ fn floor_ms(shapes: &[Shape], times: usize, reps: usize) -> f64 {
 /// The measured time of one update's gradient steps and one rollout's steps on the
 /// kernels, in ms each.
 fn measured_ms(kind: ActorKind, s: &Sizes, reps: usize) -> (f64, f64) {
-    let spec = PolicySpec {
-        obs_dim: s.obs,
-        act_dim: s.act,
+    let cfg = PpoConfig {
         hidden: vec![s.hidden; 2],
         actor: kind,
         rnn_hidden: s.rnn,
         mogrifier_rounds: s.rounds,
-        mogrifier_rank: None,
         log_std_init: -2.0,
-        state_dependent_std: false,
+        ..PpoConfig::default()
     };
+    let spec = cfg.policy_spec(s.obs, s.act);
     let model = ActorCritic::new(&spec, 1, &Device::flex());
     let mut net = DenseActorCritic::from_module(&model).expect("a recurrent actor");
     let mut adam = SliceAdam::new(1e-8);

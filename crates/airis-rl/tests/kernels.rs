@@ -3,6 +3,7 @@
 //! states) of the recurrent actor-critic, on the paper's shapes.
 
 mod common;
+use airis_rl::PpoConfig;
 use airis_rl::nn::RnnState;
 use airis_rl::ppo::kernels::DenseActorCritic;
 use airis_rl::ppo::policy::PolicySpec;
@@ -33,17 +34,16 @@ fn param_grads(m: &ActorCritic, g: &Gradients) -> Vec<Vec<f32>> {
 }
 
 fn spec(actor: ActorKind, rank: Option<usize>, state_dependent_std: bool, hidden: &[usize], rnn: usize) -> PolicySpec {
-    PolicySpec {
-        obs_dim: 12,
-        act_dim: 3,
+    let cfg = PpoConfig {
         hidden: hidden.to_vec(),
         actor,
         rnn_hidden: rnn,
-        mogrifier_rounds: 5,
         mogrifier_rank: rank,
         log_std_init: -0.5,
         state_dependent_std,
-    }
+        ..PpoConfig::default()
+    };
+    cfg.policy_spec(12, 3)
 }
 
 #[test]

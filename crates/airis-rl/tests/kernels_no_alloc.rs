@@ -11,9 +11,9 @@
 // A global allocator is the one place unsafe code is needed: it only counts.
 #![allow(unsafe_code)]
 
+use airis_rl::PpoConfig;
 use airis_rl::optim::SliceAdam;
 use airis_rl::ppo::kernels::DenseActorCritic;
-use airis_rl::ppo::policy::PolicySpec;
 use airis_rl::{ActorCritic, ActorKind};
 use burn::tensor::Device;
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -50,17 +50,8 @@ fn recurrent_kernels_keep_no_memory_once_warm() {
     let (len, batch, od, ad, hd) = (20, 15, 5, 3, 64);
     let rows = len * batch;
     for actor in [ActorKind::Lstm, ActorKind::Gru, ActorKind::Mogrifier] {
-        let spec = PolicySpec {
-            obs_dim: od,
-            act_dim: ad,
-            hidden: vec![64, 64],
-            actor,
-            rnn_hidden: hd,
-            mogrifier_rounds: 5,
-            mogrifier_rank: None,
-            log_std_init: -2.0,
-            state_dependent_std: false,
-        };
+        let cfg = PpoConfig { actor, rnn_hidden: hd, log_std_init: -2.0, ..PpoConfig::default() };
+        let spec = cfg.policy_spec(od, ad);
         let model = ActorCritic::new(&spec, 1, &Device::flex());
         let mut net = DenseActorCritic::from_module(&model).unwrap();
         let mut adam = SliceAdam::new(1e-8);

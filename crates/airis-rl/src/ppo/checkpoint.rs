@@ -25,14 +25,10 @@ pub fn save(
     let dir = dir.as_ref();
     let model = learner.model.clone().into_record().into_bytes().map_err(|e| err(dir, format!("model: {e:?}")))?;
     let optim = learner.optim.into_bytes().map_err(|e| err(dir, format!("optimiser: {e:?}")))?;
-    let adam = match &learner.engine {
-        Some(e) => serde_json::to_vec(&e.adam).map_err(|e| err(dir, format!("adam.json: {e}")))?,
-        None => Vec::new(),
-    };
+    let adam = learner.engine.as_ref().map(|e| serde_json::to_vec(&e.adam)).transpose();
+    let adam = adam.map_err(|e| err(dir, format!("adam.json: {e}")))?;
     let mut payloads: Vec<(&str, &[u8])> = vec![("model.bpk", &model), ("optim.bpk", &optim)];
-    if learner.engine.is_some() {
-        payloads.push(("adam.json", &adam));
-    }
+    payloads.extend(adam.as_deref().map(|a| ("adam.json", a)));
     write(dir, PPO_TAG, (obs_dim, act_dim), &learner.cfg, extra, &payloads)
 }
 

@@ -20,6 +20,11 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
+/// The clamp of a state-dependent log-std head's output, `[LOG_STD_MIN, LOG_STD_MAX]`.
+pub const LOG_STD_MIN: f32 = -20.0;
+/// See [`LOG_STD_MIN`].
+pub const LOG_STD_MAX: f32 = 2.0;
+
 /// The actor's body.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -166,7 +171,7 @@ impl ActorCritic {
         let [b, w] = out.dims();
         if w == 2 * act_dim {
             let mean = out.clone().narrow(1, 0, act_dim);
-            let ls = out.narrow(1, act_dim, act_dim).clamp(-20.0, 2.0);
+            let ls = out.narrow(1, act_dim, act_dim).clamp(LOG_STD_MIN, LOG_STD_MAX);
             (mean, ls)
         } else {
             let ls = self.log_std.val().unsqueeze::<2>().expand([b, act_dim]);

@@ -314,12 +314,11 @@ impl<E: Env> Trainer<E> {
                 net.step(&sc.x, &self.h, &self.c, n);
                 self.h.copy_from_slice(&net.cell.hs()[..n * hd]);
                 self.c.copy_from_slice(&net.cell.cs()[..n * hd]);
-                let (out, w) = (net.head_out(), net.head.sizes()[1]);
+                let out = net.head_out();
+                let w = out.len() / n;
                 for e in 0..n {
                     for j in 0..ad {
-                        sc.mean[e * ad + j] = out[e * w + j];
-                        sc.log_std[e * ad + j] =
-                            if w == 2 * ad { out[e * w + ad + j].clamp(-20.0, 2.0) } else { net.log_std[j] };
+                        (sc.mean[e * ad + j], sc.log_std[e * ad + j]) = net.mean_log_std(&out[e * w..(e + 1) * w], j);
                     }
                 }
                 sc.values.copy_from_slice(net.values());

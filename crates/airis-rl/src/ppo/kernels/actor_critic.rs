@@ -7,6 +7,7 @@ use super::{BackIo, DenseCell, DenseGru, DenseLstm, DenseMogrifier};
 use crate::nn::dense::{Activation, DenseCache, DenseMlp};
 use crate::nn::{Rnn, params};
 use crate::ppo::ActorCritic;
+use crate::ppo::policy::{LOG_STD_MAX, LOG_STD_MIN};
 
 /// The recurrent actor-critic as plain parameters, with its caches and gradients.
 #[derive(Debug, Clone)]
@@ -30,6 +31,14 @@ pub struct DenseActorCritic {
     dh0: Vec<f32>,
     dc0: Vec<f32>,
     ones: Vec<f32>,
+}
+
+/// `(mean, log_std)` of entry `j` of a head row (`[A]`, or `[2 A]` with a
+/// state-dependent log-std, then clamped) and the state-independent `log_std` (`[A]`).
+pub(crate) fn log_std_split(row: &[f32], log_std: &[f32], j: usize) -> (f32, f32) {
+    let ad = log_std.len();
+    let ls = if row.len() == 2 * ad { row[ad + j].clamp(LOG_STD_MIN, LOG_STD_MAX) } else { log_std[j] };
+    (row[j], ls)
 }
 
 /// A `Linear`'s `[in, out]`.
@@ -193,6 +202,13 @@ impl DenseActorCritic {
     /// The head's output of the last forward, `[rows, A]` or `[rows, 2 A]`.
     pub fn head_out(&self) -> &[f32] {
         self.caches[1].output()
+    }
+
+    /// `(mean, log_std)` of action entry `j` in one row of [`DenseActorCritic::head_out`]
+    /// (the log-std clamped as [`crate::ppo::policy::LOG_STD_MIN`] says, or the
+    /// state-independent parameter).
+    pub fn mean_log_std(&self, row: &[f32], j: usize) -> (f32, f32) {
+        log_std_split(row, &self.log_std, j)
     }
 
     /// The critic's values of the last forward, `[rows]`.

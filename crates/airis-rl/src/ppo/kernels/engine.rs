@@ -101,7 +101,6 @@ mod tests {
     use crate::nn::{RnnState, gaussian_entropy, gaussian_log_prob};
     use crate::ppo::ActorKind;
     use crate::ppo::loss::{clipped_surrogate, value_loss};
-    use crate::ppo::policy::PolicySpec;
     use crate::tensor::tensor2;
     use burn::module::{Module, ModuleVisitor, Param};
     use burn::tensor::{Device, Gradients, Tensor};
@@ -136,17 +135,14 @@ mod tests {
                 .into_iter()
                 .enumerate()
         {
-            let spec = PolicySpec {
-                obs_dim: od,
-                act_dim: ad,
-                hidden: vec![64, 64],
+            let base = PpoConfig {
                 actor,
                 rnn_hidden: hd,
-                mogrifier_rounds: 5,
-                mogrifier_rank: None,
                 log_std_init: -1.0,
                 state_dependent_std: sd,
+                ..PpoConfig::default()
             };
+            let spec = base.policy_spec(od, ad);
             let cfg = PpoConfig { clip_vloss, ent_coef: 0.01, vf_coef: 0.5, ..PpoConfig::default() };
             let model = ActorCritic::new(&spec, 7 + k as u64, &d);
             // Actions near the means (ratios near 1, some clipped), mixed advantages.

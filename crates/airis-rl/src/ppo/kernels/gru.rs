@@ -12,7 +12,7 @@
 //!    recurrence; the weight gradients `X^T dA`, `H^T dE` and the input gradient
 //!    `dA W_x^T` after it.
 
-use super::{BackIo, add_bias, col_sums, mask_in_place, mask_rows, sigmoid, tanh};
+use super::{BackIo, add_bias, col_sums, mask_in_place, mask_rows, prev_state, sigmoid, tanh};
 use crate::nn::dense::matmul;
 
 /// A GRU cell as plain parameters `[W_x [in, 3H], b_x [3H], W_h [H, 3H], b_h [3H]]`
@@ -62,15 +62,10 @@ impl DenseGru {
         for s in 0..len {
             let (cur, cur3) = (s * bn..(s + 1) * bn, s * b3..(s + 1) * b3);
             let k = &keep[s * batch..(s + 1) * batch];
-            if s == 0 {
-                mask_rows(&mut t.hin[cur.clone()], h0, k, hd);
-                mask_rows(&mut t.cs[cur.clone()], c0, k, hd);
-            } else {
-                let prev = (s - 1) * bn..s * bn;
-                mask_rows(&mut t.hin[cur.clone()], &t.hs[prev.clone()], k, hd);
-                let (cdone, crest) = t.cs.split_at_mut(cur.start);
-                mask_rows(&mut crest[..bn], &cdone[prev], k, hd);
-            }
+            mask_rows(&mut t.hin[cur.clone()], prev_state(s, bn, h0, &t.hs), k, hd);
+            // The carried c: from the previous step of the same buffer.
+            let (cdone, crest) = t.cs.split_at_mut(cur.start);
+            mask_rows(&mut crest[..bn], prev_state(s, bn, c0, cdone), k, hd);
             let gh = &mut t.gh[cur3.clone()];
             matmul(batch, hd, 3 * hd, &t.hin[cur.clone()], false, &self.p[2], false, gh, false);
             add_bias(gh, &self.p[3]);

@@ -4,7 +4,9 @@
 
 use crate::nn::LN_2PI;
 use crate::ppo::PpoConfig;
+use crate::ppo::kernels::actor_critic::log_std_split;
 use crate::ppo::minibatch::Minibatch;
+use crate::ppo::policy::{LOG_STD_MAX, LOG_STD_MIN};
 
 /// The loss gradients of one minibatch, sized once and reused.
 #[derive(Debug, Clone, Default)]
@@ -47,11 +49,10 @@ pub(crate) fn ppo_loss(
     #[allow(clippy::needless_range_loop)]
     for i in 0..rows {
         let o = &out[i * w..(i + 1) * w];
-        let ls_of = |j: usize| if sd { o[ad + j].clamp(-20.0, 2.0) } else { log_std[j] };
         let mut logp = -0.5 * ad as f32 * LN_2PI as f32;
         for j in 0..ad {
-            let ls = ls_of(j);
-            let z = (b.act[i * ad + j] - o[j]) / ls.exp();
+            let (m, ls) = log_std_split(o, log_std, j);
+            let z = (b.act[i * ad + j] - m) / ls.exp();
             logp += -0.5 * z * z - ls;
             entropy += (ls as f64) + 0.5 * (LN_2PI + 1.0);
             std += (ls as f64).exp();
@@ -67,13 +68,13 @@ pub(crate) fn ppo_loss(
         let dlogp = if pass { -a * r / n } else { 0.0 };
         let d = &mut g.dout[i * w..(i + 1) * w];
         for j in 0..ad {
-            let (ls, raw) = (ls_of(j), if sd { o[ad + j] } else { 0.0 });
+            let (m, ls) = log_std_split(o, log_std, j);
             let sig = ls.exp();
-            let z = (b.act[i * ad + j] - o[j]) / sig;
+            let z = (b.act[i * ad + j] - m) / sig;
             d[j] = dlogp * z / sig;
             let dls = dlogp * (z * z - 1.0) - ent / n;
             if sd {
-                d[ad + j] = if (-20.0..=2.0).contains(&raw) { dls } else { 0.0 };
+                d[ad + j] = if (LOG_STD_MIN..=LOG_STD_MAX).contains(&o[ad + j]) { dls } else { 0.0 };
             } else {
                 g.dls[j] += dls;
             }

@@ -10,7 +10,7 @@
 //! 3. The plain LSTM runs `x W_x + b` for every step of the sequence in one product
 //!    before the recurrence, and the weight gradients `X^T dA`, `H^T dA` after it.
 
-use super::{col_sums, mask_rows, sigmoid, tanh};
+use super::{col_sums, mask_rows, prev_state, sigmoid, tanh};
 use crate::nn::dense::matmul;
 
 /// One LSTM step for `batch` rows of width `hd`: `gates` holds `x W_x + b` on entry
@@ -110,14 +110,8 @@ impl LstmTape {
         let n = batch * hd;
         let cur = s * n..(s + 1) * n;
         let k = &keep[s * batch..(s + 1) * batch];
-        if s == 0 {
-            mask_rows(&mut self.hin[cur.clone()], h0, k, hd);
-            mask_rows(&mut self.cin[cur], c0, k, hd);
-        } else {
-            let prev = (s - 1) * n..s * n;
-            mask_rows(&mut self.hin[cur.clone()], &self.hs[prev.clone()], k, hd);
-            mask_rows(&mut self.cin[cur], &self.cs[prev], k, hd);
-        }
+        mask_rows(&mut self.hin[cur.clone()], prev_state(s, n, h0, &self.hs), k, hd);
+        mask_rows(&mut self.cin[cur], prev_state(s, n, c0, &self.cs), k, hd);
     }
 
     /// Runs [`forward_step`] on step `s` (its gates already hold `x W_x + b`).

@@ -76,6 +76,12 @@ pub(crate) fn mask_rows(dst: &mut [f32], src: &[f32], keep: &[f32], w: usize) {
     }
 }
 
+/// The state entering step `s` before its mask: `init` at `s = 0`, else step
+/// `s - 1`'s rows (`n` values a step) of the sequence `seq`.
+pub(crate) fn prev_state<'a>(s: usize, n: usize, init: &'a [f32], seq: &'a [f32]) -> &'a [f32] {
+    if s == 0 { init } else { &seq[(s - 1) * n..s * n] }
+}
+
 /// `dh *= keep`, `dc *= keep` per row of width `w`: the gradients of the states
 /// before the episode-start mask.
 pub(crate) fn mask_in_place(dh: &mut [f32], dc: &mut [f32], keep: &[f32], w: usize) {

@@ -14,7 +14,7 @@
 //!    whole sequence after it.
 
 use super::lstm::LstmTape;
-use super::{BackIo, add_bias, col_sums, mask_in_place, mask_rows, sigmoid};
+use super::{BackIo, add_bias, col_sums, mask_in_place, mask_rows, prev_state, sigmoid};
 use crate::nn::dense::matmul;
 
 /// One gating matrix's shape: `from -> to`, full rank or rank `k`, and the index of
@@ -107,13 +107,8 @@ impl DenseMogrifier {
         for s in 0..len {
             let (sx, sh) = (s * bx..(s + 1) * bx, s * bh..(s + 1) * bh);
             let k = &keep[s * batch..(s + 1) * batch];
-            let (hp, cp) = if s == 0 {
-                (h0, c0)
-            } else {
-                (&t.lstm.hs[sh.start - bh..sh.start], &t.lstm.cs[sh.start - bh..sh.start])
-            };
-            mask_rows(&mut t.hv[0][sh.clone()], hp, k, hd);
-            mask_rows(&mut t.lstm.cin[sh.clone()], cp, k, hd);
+            mask_rows(&mut t.hv[0][sh.clone()], prev_state(s, bh, h0, &t.lstm.hs), k, hd);
+            mask_rows(&mut t.lstm.cin[sh.clone()], prev_state(s, bh, c0, &t.lstm.cs), k, hd);
             for (i, m) in self.rounds.iter().copied().enumerate() {
                 let j = i / 2;
                 if i % 2 == 0 {
