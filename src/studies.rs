@@ -3,9 +3,9 @@
 //!
 //! | study | paper | variants x scenarios |
 //! |---|---|---|
-//! | `single_user` | Fig. 4 | EPPO, PPO, PPO+PC, PPO+NECSA, DDPG, TD3, SAC on one user |
+//! | `single_user` | Fig. 4 | EPPO, PPO, PPO+PC, PPO+NECSA, DDPG, TD3, SAC on one user, and AIRIS-PPO (ours) |
 //! | `ablation` | Fig. 5 | the eight PPO-family variants on one user |
-//! | `multi_user` | Figs. 7-8 | all five algorithms with 5 users; EPPO alone with 2 to 4 |
+//! | `multi_user` | Figs. 7-8 | all five algorithms and AIRIS-PPO (ours) with 5 users; EPPO alone with 2 to 4 |
 //! | `irs_elements` | Fig. 9 | EPPO with M = 16, 36, 64, 100, 144 |
 //! | `user_count` | Fig. 10 | EPPO with 2 to 5 users |
 //! | `planner_gap` | (ours) | EPPO and PPO+PC on one user, beside the reference planners on the held-out episodes |
@@ -16,9 +16,10 @@ use airis_study::StudyDef;
 /// A study definition, or the error of a shipped config.
 pub type Study = Result<StudyDef, Box<dyn std::error::Error>>;
 
-/// Fig. 4: EPPO against the baselines, one user.
+/// Fig. 4: EPPO against the baselines, one user, and airis's own variant
+/// (`configs/airis_ppo.toml`, issue 28) as an extra row.
 pub fn single_user() -> Study {
-    let variants = crate::variants::many(&["eppo", "ppo", "ppo_pc", "ppo_necsa", "ddpg", "td3", "sac"])?;
+    let variants = crate::variants::many(&["eppo", "ppo", "ppo_pc", "ppo_necsa", "ddpg", "td3", "sac", "airis_ppo"])?;
     Ok(StudyDef::single_user("single_user", variants, 100))
 }
 
@@ -37,13 +38,14 @@ pub fn ablation() -> Study {
     Ok(StudyDef::single_user("ablation", variants, 100))
 }
 
-/// Figs. 7 and 8: five algorithms with 5 users, and EPPO's trajectories with 2 to 4.
+/// Figs. 7 and 8: five algorithms with 5 users, and EPPO's trajectories with 2 to 4;
+/// airis's own variant (`configs/airis_ppo.toml`) as an extra row with 5 users.
 pub fn multi_user() -> Study {
     let scenarios = (2..=5)
         .rev()
         .map(|n| Ok((format!("{n}_users"), UavIrsConfig::multi_user(n)?)))
         .collect::<Result<Vec<_>, airis_env::EnvError>>()?;
-    let variants = crate::variants::many(&["eppo", "ppo", "sac", "td3", "ddpg"])?;
+    let variants = crate::variants::many(&["eppo", "ppo", "sac", "td3", "ddpg", "airis_ppo"])?;
     // EPPO alone with 2 to 4 users; all five algorithms with 5.
     let eppo = vec![variants[0].name.clone()];
     let only = (2..=4).map(|n| (format!("{n}_users"), eppo.clone())).collect();

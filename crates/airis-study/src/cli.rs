@@ -5,8 +5,10 @@
 use crate::error::StudyError;
 use crate::report::{export, report};
 use crate::runner::{RunOptions, run_study};
+use crate::spec::RunSpec;
 use crate::study::{FULL_EPISODES, StudyDef};
 use crate::{eval, planners, spec};
+use airis_rl::AlgoConfig;
 use clap::Parser;
 use std::path::PathBuf;
 
@@ -25,6 +27,10 @@ pub struct StudyArgs {
     /// Seeds per (variant, scenario): N seeds from the study's first (1..=N).
     #[arg(long, default_value_t = 2)]
     pub seeds: u64,
+    /// Seeds for the off-policy variants (DDPG, TD3, SAC, TQC), whose runs cost about
+    /// ten times a PPO run's: the first N of `--seeds` (default: all of them).
+    #[arg(long, value_name = "N")]
+    pub offpolicy_seeds: Option<u64>,
     /// Parallel runs.
     #[arg(long, default_value_t = 2)]
     pub jobs: usize,
@@ -98,25 +104,45 @@ fn check_args(def: &StudyDef, args: &StudyArgs) -> Result<usize, StudyError> {
             ));
         }
     }
+    if let Some(n) = args.offpolicy_seeds
+        && (n == 0 || n > args.seeds)
+    {
+        return Err(crate::error::invalid("--offpolicy-seeds", n, format!("in 1..={} (at most --seeds)", args.seeds)));
+    }
     if args.jobs == 0 {
         return Err(crate::error::invalid("--jobs", 0, "at least 1"));
     }
     Ok(episodes)
 }
 
+/// The runs that `args` ask of `def`, every one with the evaluation protocol of
+/// `args`: the grid of [`StudyDef::runs`], less the off-policy runs (every learner
+/// but PPO's family) past the first `--offpolicy-seeds` seeds. An error names the
+/// argument that is out of range.
+pub fn planned_runs(def: &StudyDef, args: &StudyArgs) -> Result<Vec<RunSpec>, StudyError> {
+    let episodes = check_args(def, args)?;
+    let protocol = eval::EvalProtocol { every: args.eval_every, episodes: args.eval_episodes };
+    protocol.validate()?;
+    let mut runs = def.runs(args.seeds, episodes);
+    if let Some(n) = args.offpolicy_seeds {
+        let last = def.first_seed + (n - 1);
+        runs.retain(|r| matches!(r.variant.learner, AlgoConfig::Ppo(_)) || r.seed <= last);
+    }
+    for r in &mut runs {
+        r.eval = protocol;
+    }
+    Ok(runs)
+}
+
 /// Runs a study from the command line: trains the missing runs of this shard, then
 /// draws the figures and the summary from every finished run in the study folder.
 /// Returns the study folder.
 pub fn run_cli(def: &StudyDef, args: &StudyArgs) -> Result<PathBuf, StudyError> {
-    let episodes = check_args(def, args)?;
+    let runs = planned_runs(def, args)?;
+    let episodes = runs.first().map_or(0, |r| r.episodes);
     let shard = parse_shard(&args.shard)?;
     let dir = args.out.join(&def.name);
     let protocol = eval::EvalProtocol { every: args.eval_every, episodes: args.eval_episodes };
-    protocol.validate()?;
-    let mut runs = def.runs(args.seeds, episodes);
-    for r in &mut runs {
-        r.eval = protocol;
-    }
     if !args.plot_only {
         let opts = RunOptions {
             out: dir.clone(),
@@ -152,4 +178,44 @@ pub fn run_cli(def: &StudyDef, args: &StudyArgs) -> Result<PathBuf, StudyError> 
         println!("exported {n} finished runs to {}", to.join(&def.name).display());
     }
     Ok(dir)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spec::Variant;
+
+    fn study() -> StudyDef {
+        let v = |algo: &str| {
+            Variant::from_toml_str(&format!(
+                "name = \"{algo}\"\nphase_mode = \"control\"\n[learner]\nalgo = \"{algo}\"\n"
+            ))
+            .unwrap()
+        };
+        StudyDef::single_user("t", vec![v("ppo"), v("sac"), v("td3")], 10)
+    }
+
+    fn seeds_of(runs: &[RunSpec], name: &str) -> Vec<u64> {
+        runs.iter().filter(|r| r.variant.name == name).map(|r| r.seed).collect()
+    }
+
+    #[test]
+    fn offpolicy_seeds_keeps_every_ppo_seed_and_the_first_off_policy_ones() {
+        let args = StudyArgs::parse_from(["study", "--seeds", "4", "--offpolicy-seeds", "2"]);
+        let runs = planned_runs(&study(), &args).unwrap();
+        assert_eq!(seeds_of(&runs, "ppo"), [1, 2, 3, 4]);
+        assert_eq!(seeds_of(&runs, "sac"), [1, 2]);
+        assert_eq!(seeds_of(&runs, "td3"), [1, 2]);
+        let all = planned_runs(&study(), &StudyArgs::parse_from(["study", "--seeds", "4"])).unwrap();
+        assert_eq!(seeds_of(&all, "sac"), [1, 2, 3, 4]);
+    }
+
+    #[test]
+    fn offpolicy_seeds_outside_one_to_seeds_is_an_error_naming_the_flag() {
+        for n in ["0", "5"] {
+            let args = StudyArgs::parse_from(["study", "--seeds", "4", "--offpolicy-seeds", n]);
+            let e = planned_runs(&study(), &args).unwrap_err().to_string();
+            assert!(e.contains("--offpolicy-seeds") && e.contains("1..=4"), "{e}");
+        }
+    }
 }
