@@ -3,13 +3,16 @@
 //! rate, energy per slot and violations per episode. Each seed contributes its mean
 //! over its last 100 episodes; the difference of the seed means comes with its
 //! Welch 95% interval ([`airis::study::summary::welch_ci95`]). An interval that
-//! excludes 0 is beyond the seed spread.
+//! excludes 0 is beyond the seed spread. The last row is the episodes to 90% of the rise
+//! ([`airis::study::summary::convergence_episode`], window 50), over the seeds that
+//! have one. `--upto E` cuts every log after episode E first, for a claim about a
+//! point in training (the mean over episodes E - last + 1 to E).
 //!
 //! `cargo run --release --example compare -- results/single_user eppo ppo ddpg`;
 //! `--scenario 5_users` picks one scenario of a study that has several.
 
 use airis::study::log::EpisodeRow;
-use airis::study::summary::{VERDICT_METRICS, tail_means, welch_ci95};
+use airis::study::summary::{VERDICT_METRICS, convergence_episode, tail_means, welch_ci95};
 use airis::study::{load_runs, slug};
 use clap::Parser;
 use std::path::PathBuf;
@@ -30,6 +33,9 @@ struct Args {
     /// Episodes at the end of each seed's log that make its mean.
     #[arg(long, default_value_t = 100)]
     last: usize,
+    /// Cut every log after this episode first (default: the whole log).
+    #[arg(long)]
+    upto: Option<usize>,
 }
 
 fn main() -> std::process::ExitCode {
@@ -63,7 +69,8 @@ fn run_main() -> Result<(), Box<dyn std::error::Error>> {
             ));
         }
         let names = mine.iter().map(|r| r.dir.file_name().unwrap_or_default().to_string_lossy().into_owned());
-        Ok((mine.iter().map(|r| r.rows.clone()).collect(), names.collect()))
+        let upto = |rows: &[EpisodeRow]| rows[..args.upto.unwrap_or(rows.len()).min(rows.len())].to_vec();
+        Ok((mine.iter().map(|r| upto(&r.rows)).collect(), names.collect()))
     };
     let (a, names) = seeds(&args.first)?;
     println!("{}: {}", args.first, names.join(", "));
@@ -74,6 +81,25 @@ fn run_main() -> Result<(), Box<dyn std::error::Error>> {
             let (d, h) = welch_ci95(&tail_means(&a, args.last, f), &tail_means(&b, args.last, f));
             let verdict = if d - h > 0.0 || d + h < 0.0 { "beyond the spread" } else { "inside the spread" };
             println!("  {label:<19} {d:+10.3} [{:+.3}, {:+.3}]  {verdict}", d - h, d + h);
+        }
+        let conv = |v: &[Vec<EpisodeRow>]| -> Vec<f64> {
+            v.iter()
+                .filter_map(|rows| convergence_episode(&rows.iter().map(|r| r.ret).collect::<Vec<_>>(), 50))
+                .map(|e| e as f64)
+                .collect()
+        };
+        let (ca, cb) = (conv(&a), conv(&b));
+        if ca.len() >= 2 && cb.len() >= 2 {
+            let (d, h) = welch_ci95(&ca, &cb);
+            let verdict = if d - h > 0.0 || d + h < 0.0 { "beyond the spread" } else { "inside the spread" };
+            println!(
+                "  {:<27} {d:+10.1} [{:+.1}, {:+.1}]  {verdict} ({} and {} seeds)",
+                "episodes to 90% of the rise",
+                d - h,
+                d + h,
+                ca.len(),
+                cb.len()
+            );
         }
     }
     Ok(())
