@@ -27,10 +27,32 @@ if [ -z "$BIN" ]; then
   cargo build --release --examples
   BIN=target/release/examples
 fi
+# Copies the finished runs of a committed results folder `src` (compressed logs, as
+# `--export` writes them) into the run folder `dst`, decompressed, with the planners'
+# files: a run already in `dst` is kept.
+unpack() {
+  local src=$1 dst=$2 d
+  [ -d "$src" ] || return 0
+  mkdir -p "$dst"
+  for d in "$src"/*/; do
+    d=${d%/}
+    [ -f "$d/done.json" ] && [ -f "$d/episodes.csv.gz" ] && [ ! -e "$dst/$(basename "$d")" ] || continue
+    cp -r "$d" "$dst/"
+    gunzip -c "$d/episodes.csv.gz" > "$dst/$(basename "$d")/episodes.csv"
+    rm "$dst/$(basename "$d")/episodes.csv.gz"
+  done
+  if [ -d "$src/planners" ]; then
+    mkdir -p "$dst/planners"
+    cp -n "$src/planners"/* "$dst/planners/"
+  fi
+  return 0
+}
 # Copies the finished runs `from/<variant>__<scenario>__s*` into study `to`: the same
-# config, scenario and seeds, so trained once.
+# config, scenario and seeds, so trained once. On a machine where study `from` has
+# not run, its committed results (results/<from>) stand in for its run folder.
 reuse() {
   local from=$1 to=$2 pattern=$3
+  [ -d "$OUT/$from" ] || unpack "results/$from" "$OUT/$from"
   [ -d "$OUT/$from" ] || return 0
   mkdir -p "$OUT/$to"
   for d in "$OUT/$from"/$pattern; do
@@ -49,26 +71,9 @@ if [ -n "$save" ]; then
   "$BIN/$save" "${flags[@]}" --plot-only --export results/in_progress
   exit 0
 fi
-# Copies back the finished runs that an earlier session saved with --save.
-restore() {
-  local s=$1 d
-  [ -d "results/in_progress/$s" ] || return 0
-  mkdir -p "$OUT/$s"
-  for d in "results/in_progress/$s"/*/; do
-    d=${d%/}
-    [ -f "$d/done.json" ] && [ ! -e "$OUT/$s/$(basename "$d")" ] || continue
-    cp -r "$d" "$OUT/$s/"
-    gunzip -c "$d/episodes.csv.gz" > "$OUT/$s/$(basename "$d")/episodes.csv"
-    rm "$OUT/$s/$(basename "$d")/episodes.csv.gz"
-  done
-  if [ -d "results/in_progress/$s/planners" ]; then
-    mkdir -p "$OUT/$s/planners"
-    cp -n "results/in_progress/$s/planners"/* "$OUT/$s/planners/"
-  fi
-  return 0
-}
 for s in "${studies[@]}"; do
-  restore "$s"
+  # The finished runs that an earlier session saved with --save.
+  unpack "results/in_progress/$s" "$OUT/$s"
   case $s in
     # EPPO, PPO, PPO+PC and PPO+NECSA on one user are the ablation's runs.
     single_user) for v in eppo ppo ppo_pc ppo_necsa; do reuse ablation single_user "${v}__single_user__s*"; done ;;
