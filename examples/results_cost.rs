@@ -9,6 +9,8 @@
 
 use airis::study::load_runs;
 use clap::Parser;
+use std::fmt::Write as _;
+use std::io::Write as _;
 use std::path::PathBuf;
 
 /// Prints the CPU time of the committed runs, per study.
@@ -27,7 +29,7 @@ fn run_main() -> Result<(), Box<dyn std::error::Error>> {
     let args = Args::parse();
     let mut seen: Vec<String> = Vec::new();
     let mut total = 0.0;
-    println!("| study | run folders | held by an earlier study | CPU-hours |\n|---|---|---|---|");
+    let mut out = String::from("| study | run folders | held by an earlier study | CPU-hours |\n|---|---|---|---|\n");
     for def in airis::studies::all()? {
         let runs = load_runs(&args.results.join(&def.name))?;
         let (mut shared, mut cpu_s) = (0, 0.0);
@@ -43,14 +45,19 @@ fn run_main() -> Result<(), Box<dyn std::error::Error>> {
                 cpu_s += r.done.wall_s;
             }
         }
-        println!("| {} | {} | {shared} | {:.2} |", def.name, runs.len(), cpu_s / 3600.0);
+        writeln!(out, "| {} | {} | {shared} | {:.2} |", def.name, runs.len(), cpu_s / 3600.0)?;
         total += cpu_s;
     }
-    println!(
+    writeln!(
+        out,
         "| **total** | {} distinct runs | | **{:.2}** |\n\nAt two runs at a time on 2 cores: about {:.2} h of wall time.",
         seen.len(),
         total / 3600.0,
         total / 7200.0
-    );
-    Ok(())
+    )?;
+    // One write, so that a reader that stops early (`| head`) ends it quietly.
+    match std::io::stdout().lock().write_all(out.as_bytes()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e.into()),
+        _ => Ok(()),
+    }
 }

@@ -7,7 +7,7 @@
 //!
 //! `cargo run --release --example trend -- results/irs_elements eppo --x m`
 
-use airis::study::eval::final_rows;
+use airis::study::eval::final_mean;
 use airis::study::load_runs;
 use airis::study::stats::slope_test;
 use airis::study::summary::EVAL_METRICS;
@@ -74,13 +74,7 @@ fn run_main() -> Result<(), Box<dyn std::error::Error>> {
         runs.len()
     );
     for (label, f) in EVAL_METRICS {
-        let y: Vec<f64> = runs
-            .iter()
-            .map(|r| {
-                let last = final_rows(&r.eval);
-                last.iter().map(|e| f(&e.m)).sum::<f64>() / last.len() as f64
-            })
-            .collect();
+        let y: Vec<f64> = runs.iter().map(|r| final_mean(&r.eval, f)).collect();
         let s = slope_test(&x, &y);
         let verdict = if s.lo > 0.0 {
             "rises"

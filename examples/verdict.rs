@@ -11,7 +11,7 @@
 //!
 //! `cargo run --release --example verdict -- results/planner_gap eppo ppo_pc --margin 0.1`
 
-use airis::study::eval::final_rows;
+use airis::study::eval::final_mean;
 use airis::study::stats::{iqm, probability_of_improvement, stratified_bootstrap_ci, tost, welch};
 use airis::study::summary::EVAL_METRICS;
 use airis::study::{load_runs, slug};
@@ -49,10 +49,7 @@ fn run_main() -> Result<(), Box<dyn std::error::Error>> {
             .iter()
             .filter(|r| r.spec.variant.slug() == variant)
             .filter(|r| args.scenario.as_ref().is_none_or(|s| slug(&r.spec.scenario_name) == *s))
-            .map(|r| {
-                let last = final_rows(&r.eval);
-                last.iter().map(|e| f(&e.m)).sum::<f64>() / last.len().max(1) as f64
-            })
+            .map(|r| final_mean(&r.eval, f))
             .collect();
         v
     };

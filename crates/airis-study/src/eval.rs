@@ -136,6 +136,25 @@ pub fn final_rows(rows: &[EvalRow]) -> &[EvalRow] {
     &rows[start..]
 }
 
+/// The mean of `f` over the final policy's held-out episodes ([`final_rows`]), in the
+/// units of `f`; NaN when the run has no evaluation rows.
+///
+/// ```
+/// use airis_study::eval::{EvalRow, final_mean};
+/// let row = |train_episode, ret| {
+///     let mut r = EvalRow { train_episode, episode: 0, m: Default::default() };
+///     r.m.ret = ret;
+///     r
+/// };
+/// let rows = [row(100, 1.0), row(200, 2.0), row(200, 4.0)];
+/// assert_eq!(final_mean(&rows, |m| m.ret), 3.0);
+/// assert!(final_mean(&[], |m| m.ret).is_nan());
+/// ```
+pub fn final_mean(rows: &[EvalRow], f: impl Fn(&EvalEpisode) -> f64) -> f64 {
+    let last = final_rows(rows);
+    last.iter().map(|e| f(&e.m)).sum::<f64>() / last.len() as f64
+}
+
 /// Evaluates `policy` on the first `episodes` held-out episodes of `cfg`, after
 /// `train_episode` training episodes. A non-finite figure is an error naming it.
 pub fn evaluate_policy(
