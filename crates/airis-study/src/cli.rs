@@ -121,7 +121,7 @@ fn check_args(def: &StudyDef, args: &StudyArgs) -> Result<usize, StudyError> {
 /// argument that is out of range.
 pub fn planned_runs(def: &StudyDef, args: &StudyArgs) -> Result<Vec<RunSpec>, StudyError> {
     let episodes = check_args(def, args)?;
-    let protocol = eval::EvalProtocol { every: args.eval_every, episodes: args.eval_episodes };
+    let protocol = protocol(args);
     protocol.validate()?;
     let mut runs = def.runs(args.seeds, episodes);
     if let Some(n) = args.offpolicy_seeds {
@@ -134,6 +134,11 @@ pub fn planned_runs(def: &StudyDef, args: &StudyArgs) -> Result<Vec<RunSpec>, St
     Ok(runs)
 }
 
+/// The evaluation protocol that `args` ask for (`--eval-every`, `--eval-episodes`).
+fn protocol(args: &StudyArgs) -> eval::EvalProtocol {
+    eval::EvalProtocol { every: args.eval_every, episodes: args.eval_episodes }
+}
+
 /// Runs a study from the command line: trains the missing runs of this shard, then
 /// draws the figures and the summary from every finished run in the study folder.
 /// Returns the study folder.
@@ -142,7 +147,7 @@ pub fn run_cli(def: &StudyDef, args: &StudyArgs) -> Result<PathBuf, StudyError> 
     let episodes = runs.first().map_or(0, |r| r.episodes);
     let shard = parse_shard(&args.shard)?;
     let dir = args.out.join(&def.name);
-    let protocol = eval::EvalProtocol { every: args.eval_every, episodes: args.eval_episodes };
+    let protocol = protocol(args);
     if !args.plot_only {
         let opts = RunOptions {
             out: dir.clone(),
