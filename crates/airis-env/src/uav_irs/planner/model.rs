@@ -66,20 +66,45 @@ impl<'a> SlotModel<'a> {
     /// ```
     pub fn reward(&self, from: &Point3, to: &Point3, users: &[Point2], rates: &mut [f64]) -> f64 {
         let energy = self.energy_j(from, to);
+        self.rate_term(to, users, rates) / energy
+    }
+
+    /// The source hop of a UAV at `to`: its geometry and whether it is in line of
+    /// sight. It depends on `to` only, so a planner over a fixed lattice computes it
+    /// once per point.
+    pub fn source_hop(&self, to: &Point3) -> (Hop, bool) {
+        (Hop::between(&self.source, to), !self.env.city().los().is_blocked(&self.source, to))
+    }
+
+    /// The numerator of the slot's reward at `to`: `xi sum R` in Mbit/s (Eq. M1
+    /// before the division by the energy), 0 when no user has a link; `rates`
+    /// receives each user's modelled rate in Mbit/s. `reward` is this over
+    /// [`SlotModel::energy_j`], bit for bit.
+    pub fn rate_term(&self, to: &Point3, users: &[Point2], rates: &mut [f64]) -> f64 {
+        let (g, src_los) = self.source_hop(to);
+        self.rate_term_via(to, &g, src_los, users, rates)
+    }
+
+    /// [`SlotModel::rate_term`] with the source hop given ([`SlotModel::source_hop`]
+    /// of `to`). Without a source link no user is served, and the users' line of
+    /// sight is not queried.
+    pub fn rate_term_via(&self, to: &Point3, g: &Hop, src_los: bool, users: &[Point2], rates: &mut [f64]) -> f64 {
         let ch = self.env.channel();
+        if !ch.link_exists(src_los) {
+            rates.iter_mut().for_each(|r| *r = 0.0);
+            return 0.0;
+        }
         let los = self.env.city().los();
-        let src_los = !los.is_blocked(&self.source, to);
-        let g = Hop::between(&self.source, to);
         let mut any = false;
         for (r, u) in rates.iter_mut().zip(users) {
             let user = Point3::new(u.x, u.y, 0.0);
             let user_los = !los.is_blocked(&user, to);
-            *r = ch.mean_aligned_rate_bps(&g, src_los, &Hop::between(to, &user), user_los) / 1e6;
-            any |= ch.link_exists(src_los) && ch.link_exists(user_los);
+            *r = ch.mean_aligned_rate_bps(g, src_los, &Hop::between(to, &user), user_los) / 1e6;
+            any |= ch.link_exists(user_los);
         }
         if !any {
             return 0.0;
         }
-        jain_index(rates) * rates.iter().sum::<f64>() / energy
+        jain_index(rates) * rates.iter().sum::<f64>()
     }
 }
