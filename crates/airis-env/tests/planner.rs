@@ -3,7 +3,7 @@
 //! model is the env's reward when the fading is deterministic.
 
 use airis_env::seeding::{HELD_OUT_ROOT, SeedPurpose, child_seed};
-use airis_env::uav_irs::planner::{Foresight, Planner, SearchConfig};
+use airis_env::uav_irs::planner::{Foresight, LatticeConfig, Method, Planner, SearchConfig};
 use airis_env::{EnvError, PhaseMode, UavIrsConfig, UavIrsEnv, UavIrsInfo, run_episode};
 
 fn short() -> UavIrsConfig {
@@ -14,11 +14,28 @@ fn effort() -> SearchConfig {
     SearchConfig { beam: 8, headings: 8, horizon: 5, ..SearchConfig::default() }
 }
 
+/// A cheap lattice effort: 20 m, 3 levels, one refinement, a touch-up.
+fn lattice() -> LatticeConfig {
+    LatticeConfig { cell_m: 20.0, levels: 3, refine: 1, touch_up: 2, ..LatticeConfig::default() }
+}
+
+/// Every planner kind: both foresights, beam and lattice (the causal lattice also
+/// with a short horizon, so that it plans again when half its plan is flown).
+fn all_planners() -> Vec<Planner> {
+    let mut v = Vec::new();
+    for f in [Foresight::Clairvoyant, Foresight::Causal] {
+        v.push(Planner::new(f, effort()).unwrap());
+        v.push(Planner::lattice(f, lattice()).unwrap());
+    }
+    v.push(Planner::lattice(Foresight::Causal, LatticeConfig { horizon: 12, ..lattice() }).unwrap());
+    v
+}
+
 #[test]
 fn planner_return_is_the_env_reward_of_its_replayed_actions() {
     for cfg in [short(), UavIrsConfig { horizon: 60, ..UavIrsConfig::multi_user(3).unwrap() }] {
-        for foresight in [Foresight::Clairvoyant, Foresight::Causal] {
-            let p = Planner::new(foresight, effort()).unwrap();
+        for p in all_planners() {
+            let foresight = p.name();
             let mut env = UavIrsEnv::new(cfg.clone()).unwrap();
             let seed = child_seed(HELD_OUT_ROOT, SeedPurpose::HeldOut, 2);
             let mut flown: Vec<UavIrsInfo> = Vec::new();
@@ -66,8 +83,8 @@ fn planner_return_is_the_env_reward_of_its_replayed_actions() {
 #[test]
 fn planners_are_deterministic_and_beat_hovering() {
     let cfg = short();
-    for foresight in [Foresight::Clairvoyant, Foresight::Causal] {
-        let p = Planner::new(foresight, effort()).unwrap();
+    for p in all_planners() {
+        let foresight = p.name();
         let mut env = UavIrsEnv::new(cfg.clone()).unwrap();
         for k in 0..3 {
             let seed = child_seed(HELD_OUT_ROOT, SeedPurpose::HeldOut, k);
@@ -100,6 +117,67 @@ fn bad_efforts_and_learned_phases_are_typed_errors() {
     let mut env = UavIrsEnv::new(learned).unwrap();
     let p = Planner::new(Foresight::Causal, effort()).unwrap();
     assert_eq!(field(p.fly(&mut env, 1, |_, _| {}).unwrap_err()), "phase_mode");
+    let lattices = [
+        (LatticeConfig { cell_m: -1.0, ..lattice() }, "planner.cell_m"),
+        (LatticeConfig { levels: 1, ..lattice() }, "planner.levels"),
+        (LatticeConfig { window: 0, ..lattice() }, "planner.window"),
+    ];
+    for (l, want) in lattices {
+        assert_eq!(field(Planner::lattice(Foresight::Clairvoyant, l).unwrap_err()), want);
+        assert_eq!(field(Planner::with_method(Foresight::Causal, Method::Lattice(l)).unwrap_err()), want);
+    }
+    let p = Planner::lattice(Foresight::Causal, lattice()).unwrap();
+    assert_eq!(field(p.fly(&mut env, 1, |_, _| {}).unwrap_err()), "phase_mode");
+}
+
+#[test]
+fn the_exact_lattice_beats_the_beam_search_and_the_causal_lattice_plans_again_when_users_turn() {
+    // Whole episodes of the paper's scenario at the default efforts: the clairvoyant
+    // lattice beats the clairvoyant beam; the causal lattice, planning the rest of the
+    // episode, plans once at the start, again once it has seen the user walk, and
+    // again at every turn the constant-velocity prediction missed.
+    let cfg = UavIrsConfig::single_user();
+    let mut env = UavIrsEnv::new(cfg).unwrap();
+    let beam = Planner::new(Foresight::Clairvoyant, SearchConfig::default()).unwrap();
+    let exact = Planner::lattice(Foresight::Clairvoyant, LatticeConfig::default()).unwrap();
+    let causal = Planner::lattice(Foresight::Causal, LatticeConfig::default()).unwrap();
+    for k in 0..2 {
+        let seed = child_seed(HELD_OUT_ROOT, SeedPurpose::HeldOut, k);
+        let (b, e) = (beam.fly(&mut env, seed, |_, _| {}).unwrap(), exact.fly(&mut env, seed, |_, _| {}).unwrap());
+        assert!(e.ret > b.ret, "episode {k}: lattice {} against beam {}", e.ret, b.ret);
+        assert_eq!(e.plans, 1);
+        let mut turns = 0;
+        let mut last: Option<[f64; 2]> = None;
+        let mut before: Option<[f64; 2]> = None;
+        let c = causal
+            .fly(&mut env, seed, |_, i| {
+                let u = [i.users_m[0][0], i.users_m[0][1]];
+                if let (Some(a), Some(b)) = (before, last) {
+                    let (d1, d2) = ([b[0] - a[0], b[1] - a[1]], [u[0] - b[0], u[1] - b[1]]);
+                    turns += ((d1[0] - d2[0]).abs() + (d1[1] - d2[1]).abs() > 1e-6) as usize;
+                }
+                (before, last) = (last, Some(u));
+            })
+            .unwrap();
+        assert!(c.plans >= 2 && c.plans <= 2 + turns, "episode {k}: {} plans, {turns} turns", c.plans);
+        assert!(c.ret > b.ret, "episode {k}: the causal lattice {} against the clairvoyant beam {}", c.ret, b.ret);
+    }
+}
+
+#[test]
+fn a_lattice_pilot_labels_states_another_policy_flies_into() {
+    use airis_env::Env;
+    // DAgger's use: a policy (here: always climb east) flies; the pilot labels every
+    // state it reaches, planning again since the UAV is never where its plan put it.
+    let mut env = UavIrsEnv::new(UavIrsConfig { horizon: 12, ..UavIrsConfig::single_user() }).unwrap();
+    env.reset(Some(5));
+    let mut pilot = Planner::lattice(Foresight::Clairvoyant, lattice()).unwrap().pilot(&env).unwrap();
+    for _ in 0..12 {
+        let (label, modelled, evals) = pilot.plan(&env);
+        let norm = label.iter().map(|a| a * a).sum::<f64>().sqrt();
+        assert!(norm <= 1.0 && modelled.is_finite() && evals > 0, "{label:?} {modelled} {evals}");
+        env.step(&[0.3, 0.0, 0.2]).unwrap();
+    }
 }
 
 #[test]

@@ -1,7 +1,8 @@
 //! The reference planners on a study's held-out episodes.
 //!
 //! For each scenario of a study, [`run_planners`] flies the clairvoyant and the causal
-//! planner ([`airis_env::uav_irs::planner`]) on the protocol's held-out episodes
+//! lattice planners ([`airis_env::uav_irs::planner`], the exact yardstick; the beam
+//! search is the fast planner, not run here) on the protocol's held-out episodes
 //! ([`crate::eval`]) and writes `planners/<scenario>.csv` (the columns of `eval.csv`,
 //! with the planner's name first) and `planners/<scenario>.json` (what they were run
 //! on: the scenario, the efforts and the episodes). A file whose identity matches is
@@ -12,18 +13,19 @@ use crate::error::{StudyError, file_err};
 use crate::eval::{EvalProtocol, EvalRow, check_finite, held_out_seed};
 use crate::folder::{refuse_symlink, write_atomic};
 use airis_env::uav_irs::metrics::EpisodeMetrics;
-use airis_env::uav_irs::planner::{Foresight, Planner, SearchConfig};
+use airis_env::uav_irs::planner::{Foresight, LatticeConfig, Method, Planner};
 use airis_env::{PhaseMode, UavIrsConfig, UavIrsEnv};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-/// The planners every study runs: both foresights at the default effort, which the
-/// effort ladder of `docs/model.md` shows within 1% of the largest tried.
+/// The planners every study runs: the lattice planner of both foresights at the
+/// default effort (the causal one planning the rest of the episode), which the effort
+/// curves of `docs/reproduction.md` show where the return stops growing.
 pub fn reference_planners() -> Vec<Planner> {
     [Foresight::Clairvoyant, Foresight::Causal]
         .into_iter()
-        .filter_map(|f| Planner::new(f, SearchConfig::default()).ok())
+        .filter_map(|f| Planner::lattice(f, LatticeConfig::default()).ok())
         .collect()
 }
 
@@ -33,7 +35,7 @@ pub fn reference_planners() -> Vec<Planner> {
 struct PlannerIdentity {
     airis_version: String,
     scenario: UavIrsConfig,
-    efforts: Vec<(String, SearchConfig)>,
+    efforts: Vec<(String, Method)>,
     episodes: usize,
 }
 
@@ -115,7 +117,7 @@ pub fn run_planners(
     let identity = PlannerIdentity {
         airis_version: env!("CARGO_PKG_VERSION").into(),
         scenario: cfg.clone(),
-        efforts: planners.iter().map(|p| (p.foresight().name().to_string(), p.search())).collect(),
+        efforts: planners.iter().map(|p| (p.name(), p.method())).collect(),
         episodes: protocol.episodes,
     };
     let (csv, json) = paths(study_dir, name);
@@ -129,7 +131,7 @@ pub fn run_planners(
     for (p, r) in &rows {
         let mut line = Vec::new();
         r.write(&mut line).map_err(|e| file_err(&csv, e))?;
-        text.push_str(&format!("{},{}", planners[*p].foresight().name(), String::from_utf8_lossy(&line)));
+        text.push_str(&format!("{},{}", planners[*p].name(), String::from_utf8_lossy(&line)));
     }
     let dir = study_dir.join("planners");
     refuse_symlink(&dir)?;

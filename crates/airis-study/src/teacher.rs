@@ -8,7 +8,8 @@
 //! 2. Its flights are replayed (the user paths are exogenous, so a replay meets the
 //!    same users) to record the observation before each action, the action and the
 //!    reward: the learner sees exactly what it would have seen flying them.
-//! 3. The planner needs `phase_mode = "control"` and displacement actions.
+//! 3. The planner (the beam search by default, the lattice planner with `lattice`)
+//!    needs `phase_mode = "control"` and displacement actions.
 //! 4. With `dagger_rounds` (DAgger, Ross et al. 2011, with the learner flying alone
 //!    after the first round): each round the warm-started policy flies
 //!    `dagger_episodes` further episodes of the same stream, the planner labels every
@@ -20,7 +21,7 @@
 //!    `teacher.json` in the run folder says how many, and the return they reached.
 
 use crate::error::StudyError;
-use airis_env::uav_irs::planner::{Foresight, Planner, SearchConfig};
+use airis_env::uav_irs::planner::{Foresight, LatticeConfig, Method, Planner, SearchConfig};
 use airis_env::{Env, SeedPurpose, UavIrsConfig, UavIrsEnv, child_seed};
 use airis_rl::{Demonstrations, Learner, WarmStartConfig, WarmStartStats};
 use serde::{Deserialize, Serialize};
@@ -34,9 +35,13 @@ pub struct TeacherConfig {
     pub foresight: Foresight,
     /// Episodes it demonstrates (default 100).
     pub episodes: usize,
-    /// Its search effort (default beam 8, 8 headings, horizon 5: 98.9% of the
-    /// default planners' return at a fifth of their cost, docs/reproduction.md).
+    /// Its beam-search effort (default beam 8, 8 headings, horizon 5: 98.9% of the
+    /// default beam planners' return at a fifth of their cost, docs/reproduction.md).
     pub search: SearchConfig,
+    /// The lattice planner's effort instead of the beam search (default none: the
+    /// beam). Serialised only when set.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lattice: Option<LatticeConfig>,
     /// How the learner trains on the demonstrations.
     pub warm_start: WarmStartConfig,
     /// DAgger rounds after the first fit (default 0: behaviour cloning only).
@@ -53,6 +58,7 @@ impl Default for TeacherConfig {
             foresight: Foresight::Causal,
             episodes: 100,
             search: SearchConfig { beam: 8, headings: 8, horizon: 5, ..SearchConfig::default() },
+            lattice: None,
             warm_start: WarmStartConfig::default(),
             dagger_rounds: 0,
             dagger_episodes: 50,
@@ -78,9 +84,15 @@ impl TeacherConfig {
         if self.dagger_epochs == 0 || self.dagger_epochs > 10_000 {
             return Err(crate::error::invalid("teacher.dagger_epochs", self.dagger_epochs, "1 to 10000"));
         }
-        Planner::new(self.foresight, self.search)?;
+        self.planner()?;
         self.warm_start.validate()?;
         Ok(())
+    }
+
+    /// The planner it flies: the lattice with `lattice` set, the beam otherwise.
+    pub fn planner(&self) -> Result<Planner, StudyError> {
+        let method = self.lattice.map_or(Method::Beam(self.search), Method::Lattice);
+        Ok(Planner::with_method(self.foresight, method)?)
     }
 }
 
@@ -109,7 +121,7 @@ pub fn demonstrations(
     teacher: &TeacherConfig,
     seed: u64,
 ) -> Result<(Demonstrations, f64), StudyError> {
-    let planner = Planner::new(teacher.foresight, teacher.search)?;
+    let planner = teacher.planner()?;
     let mut env = UavIrsEnv::new(scenario.clone())?;
     let (od, ad) = (env.observation_space().dim(), env.action_space().dim());
     let mut demos = Demonstrations::new(od, ad);
@@ -141,7 +153,7 @@ pub fn warm_start(
     let t0 = std::time::Instant::now();
     let (mut demos, mean_return) = demonstrations(scenario, teacher, seed)?;
     let mut fit = learner.warm_start(&demos, &teacher.warm_start)?;
-    let planner = Planner::new(teacher.foresight, teacher.search)?;
+    let planner = teacher.planner()?;
     let mut env = UavIrsEnv::new(scenario.clone())?;
     let refit = WarmStartConfig { epochs: teacher.dagger_epochs, value: false, ..teacher.warm_start.clone() };
     let mut dagger_returns = Vec::new();

@@ -70,7 +70,7 @@ impl Default for LatticeConfig {
     }
 }
 
-/// Most moves a stage may have (the move index is stored in 16 bits).
+/// Most moves a stage may have.
 const MAX_MOVES: usize = 60_000;
 
 /// Most lattice points a stage's window may have.
@@ -221,9 +221,6 @@ impl Moves {
     }
 }
 
-/// No move: a state from which the next window is out of reach.
-const NONE: u16 = u16::MAX;
-
 /// The lattice planner's search over one scenario (module docs).
 #[derive(Debug, Clone)]
 pub struct LatticeSearch {
@@ -235,14 +232,11 @@ pub struct LatticeSearch {
     stages: Vec<(Grid, Moves)>,
     /// The coarse lattice's source hops (module docs, item 6).
     coarse_source: Vec<(Hop, bool)>,
-    /// Per slot, each window state's best move (`NONE` when none).
-    best_move: Vec<Vec<u16>>,
+    /// Per slot, each window state's value `G_t` (module docs, item 2).
+    values: Vec<Vec<f64>>,
     windows: Vec<Window>,
-    /// The rate terms of the next slot's window, the values of the next slot and of
-    /// this one.
+    /// The rate terms of the window being swept into.
     rate_next: Vec<f64>,
-    value_next: Vec<f64>,
-    value: Vec<f64>,
     rates: Vec<f64>,
 }
 
@@ -291,11 +285,9 @@ impl LatticeSearch {
             reach,
             stages,
             coarse_source,
-            best_move: Vec::new(),
+            values: Vec::new(),
             windows: Vec::new(),
             rate_next: Vec::new(),
-            value_next: Vec::new(),
-            value: Vec::new(),
             rates: vec![0.0; env.users()],
         })
     }
@@ -357,7 +349,9 @@ impl LatticeSearch {
     }
 
     /// Stage `k`'s exact DP over `self.windows` (module docs, item 2): the path into
-    /// `path`, its modelled return, and the rate terms evaluated.
+    /// `path`, its modelled return, and the rate terms evaluated. The backward pass
+    /// keeps only the values; the forward pass finds each slot's best move again
+    /// from them, by the same arithmetic, so it picks the move the max took.
     fn solve(
         &mut self,
         model: &SlotModel<'_>,
@@ -367,21 +361,19 @@ impl LatticeSearch {
         path: &mut Vec<Point3>,
     ) -> (f64, usize) {
         let slots = users.len();
-        self.best_move.resize_with(slots, Vec::new);
+        self.values.resize_with(slots, Vec::new);
         let mut evals = 0;
-        let last = self.windows[slots - 1];
-        self.value_next.clear();
-        self.value_next.resize(last.len(), 0.0);
+        let last = self.windows[slots - 1].len();
+        self.values[slots - 1].clear();
+        self.values[slots - 1].resize(last, 0.0);
         for t in (0..slots - 1).rev() {
             let (win, next) = (self.windows[t], self.windows[t + 1]);
             evals += self.fill_rate_terms(model, k, &next, &users[t + 1]);
-            self.value.clear();
-            self.value.resize(win.len(), f64::NEG_INFINITY);
-            let best = &mut self.best_move[t];
-            best.clear();
-            best.resize(win.len(), NONE);
-            sweep(&self.stages[k].1, &win, &next, &self.rate_next, &self.value_next, &mut self.value, best);
-            std::mem::swap(&mut self.value, &mut self.value_next);
+            let (done, later) = self.values.split_at_mut(t + 1);
+            let value = &mut done[t];
+            value.clear();
+            value.resize(win.len(), f64::NEG_INFINITY);
+            sweep(&self.stages[k].1, &win, &next, &self.rate_next, &later[0], value);
         }
         // The first move, from the continuous start, to the best point in reach.
         let (grid, _) = self.stages[k];
@@ -390,23 +382,42 @@ impl LatticeSearch {
         let mut pick = None;
         for j in 0..first.len() {
             let q = grid.point(first.index(j));
-            if (q - start).norm() > self.reach || self.value_next[j] == f64::NEG_INFINITY {
+            let g = self.values[0][j];
+            if (q - start).norm() > self.reach || g == f64::NEG_INFINITY {
                 continue;
             }
-            let v = self.rate_next[j] / model.energy_j(&start, &q) + self.value_next[j];
+            let v = self.rate_next[j] / model.energy_j(&start, &q) + g;
             if pick.is_none_or(|(_, b)| v > b) {
                 pick = Some((j, v));
             }
         }
-        let Some((mut j, value)) = pick else { return (f64::NEG_INFINITY, evals) };
+        let Some((j, value)) = pick else { return (f64::NEG_INFINITY, evals) };
         let mut at = first.index(j);
         path.push(grid.point(at));
-        let offsets = &self.stages[k].1.offsets;
         for t in 0..slots - 1 {
-            let m = self.best_move[t][j];
-            let d = offsets[m as usize];
-            at = std::array::from_fn(|a| (at[a] as i64 + d[a]) as usize);
-            j = self.windows[t + 1].local(at);
+            let next = self.windows[t + 1];
+            let mut best: Option<([usize; 3], f64)> = None;
+            let (offsets, inv_energy) = (&self.stages[k].1.offsets, &self.stages[k].1.inv_energy);
+            for (d, inv_e) in offsets.iter().zip(inv_energy) {
+                let b: [i64; 3] = std::array::from_fn(|a| at[a] as i64 + d[a]);
+                if (0..3).any(|a| b[a] < next.lo[a] as i64 || b[a] > next.hi[a] as i64) {
+                    continue;
+                }
+                let b = b.map(|v| v as usize);
+                let g = self.values[t + 1][next.local(b)];
+                if g == f64::NEG_INFINITY {
+                    continue;
+                }
+                let r = rate_term_at(model, &grid, k, &self.coarse_source, b, &users[t + 1], &mut self.rates);
+                evals += 1;
+                let c = r * inv_e + g;
+                if best.is_none_or(|(_, v)| c > v) {
+                    best = Some((b, c));
+                }
+            }
+            // A state of finite value has a move of that value: the backward max took it.
+            let Some((b, _)) = best else { return (f64::NEG_INFINITY, evals) };
+            at = b;
             path.push(grid.point(at));
         }
         (value, evals)
@@ -416,16 +427,9 @@ impl LatticeSearch {
     /// `users` into `self.rate_next`; returns how many it computed.
     fn fill_rate_terms(&mut self, model: &SlotModel<'_>, k: usize, win: &Window, users: &[Point2]) -> usize {
         let grid = self.stages[k].0;
-        let coarse = (k == 0).then(|| grid.whole());
         self.rate_next.clear();
         for j in 0..win.len() {
-            let i = win.index(j);
-            let q = grid.point(i);
-            let (g, src) = match coarse {
-                Some(w) => self.coarse_source[w.local(i)],
-                None => model.source_hop(&q),
-            };
-            let r = model.rate_term_via(&q, &g, src, users, &mut self.rates);
+            let r = rate_term_at(model, &grid, k, &self.coarse_source, win.index(j), users, &mut self.rates);
             self.rate_next.push(r);
         }
         win.len()
@@ -493,19 +497,27 @@ impl LatticeSearch {
     }
 }
 
+/// The rate term of lattice point `i` of stage `k` (the coarse stage reads its
+/// source hop from `coarse_source`).
+fn rate_term_at(
+    model: &SlotModel<'_>,
+    grid: &Grid,
+    k: usize,
+    coarse_source: &[(Hop, bool)],
+    i: [usize; 3],
+    users: &[Point2],
+    rates: &mut [f64],
+) -> f64 {
+    let q = grid.point(i);
+    let (g, src) = if k == 0 { coarse_source[grid.whole().local(i)] } else { model.source_hop(&q) };
+    model.rate_term_via(&q, &g, src, users, rates)
+}
+
 /// One backward step (module docs, item 2): for every move, the states of `win`
-/// whose target lies in `next`, row by row; `value` and `best` are `win`'s.
-fn sweep(
-    moves: &Moves,
-    win: &Window,
-    next: &Window,
-    rate: &[f64],
-    value_next: &[f64],
-    value: &mut [f64],
-    best: &mut [u16],
-) {
+/// whose target lies in `next`, row by row, take the max; `value` is `win`'s.
+fn sweep(moves: &Moves, win: &Window, next: &Window, rate: &[f64], value_next: &[f64], value: &mut [f64]) {
     let (wd, nd) = (win.dims(), next.dims());
-    for (m, (d, &inv_e)) in moves.offsets.iter().zip(&moves.inv_energy).enumerate() {
+    for (d, &inv_e) in moves.offsets.iter().zip(&moves.inv_energy) {
         // The source range along each axis: a in win with a + d in next.
         let mut lo = [0usize; 3];
         let mut hi = [0usize; 3];
@@ -524,20 +536,17 @@ fn sweep(
             continue;
         }
         let run = hi[0] + 1 - lo[0];
+        let bx = (lo[0] as i64 + d[0]) as usize;
         for z in lo[2]..=hi[2] {
             for y in lo[1]..=hi[1] {
                 let a0 = (lo[0] - win.lo[0]) + wd[0] * ((y - win.lo[1]) + wd[1] * (z - win.lo[2]));
                 let (by, bz) = ((y as i64 + d[1]) as usize, (z as i64 + d[2]) as usize);
-                let bx = (lo[0] as i64 + d[0]) as usize;
                 let b0 = (bx - next.lo[0]) + nd[0] * ((by - next.lo[1]) + nd[1] * (bz - next.lo[2]));
-                let (vs, bs) = (&mut value[a0..a0 + run], &mut best[a0..a0 + run]);
+                let vs = &mut value[a0..a0 + run];
                 let (rs, gs) = (&rate[b0..b0 + run], &value_next[b0..b0 + run]);
-                for (((v, b), r), g) in vs.iter_mut().zip(bs.iter_mut()).zip(rs).zip(gs) {
+                for ((v, r), g) in vs.iter_mut().zip(rs).zip(gs) {
                     let c = r * inv_e + g;
-                    if c > *v {
-                        *v = c;
-                        *b = m as u16;
-                    }
+                    *v = if c > *v { c } else { *v };
                 }
             }
         }
