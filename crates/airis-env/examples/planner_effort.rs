@@ -62,12 +62,9 @@ fn parse(s: &str) -> Result<Planner, EnvError> {
             touch_up: num(6)?,
             horizon: num(7)?,
         }),
-        Some("beam") if f.len() == 5 => Method::Beam(SearchConfig {
-            beam: num(2)?,
-            headings: num(3)?,
-            horizon: num(4)?,
-            ..SearchConfig::default()
-        }),
+        Some("beam") if f.len() == 5 => {
+            Method::Beam(SearchConfig { beam: num(2)?, headings: num(3)?, horizon: num(4)?, ..SearchConfig::default() })
+        }
         _ => return Err(bad()),
     };
     Planner::with_method(foresight, method)

@@ -55,7 +55,7 @@ pub struct LatticeConfig {
     pub levels: usize,
     /// Refinement stages after the coarse one, each at half the spacing (default 2).
     pub refine: usize,
-    /// Half-width of a refinement window, in that stage's cells (default 2).
+    /// Half-width of a refinement window, in that stage's cells (default 4).
     pub window: usize,
     /// Passes of the continuous touch-up (default 4; 0: none).
     pub touch_up: usize,
@@ -66,7 +66,7 @@ pub struct LatticeConfig {
 
 impl Default for LatticeConfig {
     fn default() -> Self {
-        Self { cell_m: 10.0, levels: 5, refine: 2, window: 2, touch_up: 4, horizon: 0 }
+        Self { cell_m: 10.0, levels: 5, refine: 2, window: 4, touch_up: 4, horizon: 0 }
     }
 }
 
@@ -470,7 +470,9 @@ impl LatticeSearch {
                         };
                         let mut c = q;
                         c[axis] = (c[axis] + sign * delta[axis]).clamp(self.lo[axis], self.hi[axis]);
-                        if c == q || (c - p).norm() > self.reach || path.get(t + 1).is_some_and(|n| (n - c).norm() > self.reach)
+                        if c == q
+                            || (c - p).norm() > self.reach
+                            || path.get(t + 1).is_some_and(|n| (n - c).norm() > self.reach)
                         {
                             continue;
                         }
@@ -595,8 +597,7 @@ mod tests {
         // 5 x 5 x 2 points, 3 slots, moves up to 260 m; two users, so blockage and the
         // fairness index both matter.
         for seed in [3, 11] {
-            let cfg =
-                UavIrsConfig { horizon: 3, max_displacement_m: 260.0, ..UavIrsConfig::multi_user(2).unwrap() };
+            let cfg = UavIrsConfig { horizon: 3, max_displacement_m: 260.0, ..UavIrsConfig::multi_user(2).unwrap() };
             let mut env = UavIrsEnv::new(cfg).unwrap();
             env.reset(Some(seed));
             let model = SlotModel::new(&env);
@@ -624,9 +625,12 @@ mod tests {
             assert!(w >= v * (1.0 - 1e-12), "the finer lattice holds the coarser path: {w} < {v}");
             // The whole plan (with the touch-up) is no worse than its best stage.
             let mut planned = Vec::new();
-            let (p, _) = LatticeSearch::new(&model, LatticeConfig { touch_up: 3, ..effort })
-                .unwrap()
-                .plan(&model, start, &users, &mut planned);
+            let (p, _) = LatticeSearch::new(&model, LatticeConfig { touch_up: 3, ..effort }).unwrap().plan(
+                &model,
+                start,
+                &users,
+                &mut planned,
+            );
             assert!(p >= w * (1.0 - 1e-12) && (value_of(&model, start, &planned, &users) - p).abs() <= 1e-9 * p);
         }
     }

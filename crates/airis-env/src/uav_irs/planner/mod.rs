@@ -243,7 +243,7 @@ impl Planner {
         self.check(env)?;
         let model = SlotModel::new(env);
         let search = match self.method {
-            Method::Beam(b) => Search::Beam(BeamSearch::new(&model, b)),
+            Method::Beam(b) => Search::Beam(Box::new(BeamSearch::new(&model, b))),
             Method::Lattice(l) => Search::Lattice(Box::new(LatticeSearch::new(&model, l)?)),
         };
         Ok(Pilot {
@@ -260,7 +260,7 @@ impl Planner {
 
 #[derive(Debug, Clone)]
 enum Search {
-    Beam(BeamSearch),
+    Beam(Box<BeamSearch>),
     Lattice(Box<LatticeSearch>),
 }
 
@@ -285,7 +285,7 @@ pub struct Pilot {
 /// each axis if `fold`.
 fn predict(now: &[Point2], last: &[Point2], slots: usize, fold: Option<(f64, f64)>, out: &mut Vec<Vec<Point2>>) {
     let reflect = |v: f64, size: f64| {
-        if !(size > 0.0) {
+        if size.is_nan() || size <= 0.0 {
             return v;
         }
         let m = v.rem_euclid(2.0 * size);
@@ -358,8 +358,7 @@ impl Pilot {
             && t >= self.plan_t
             && k < self.path.len()
             && (k == 0 || (self.path[k - 1] - here).norm() <= 1e-6)
-            && (k == 0
-                || self.ahead[k - 1].iter().zip(now).all(|(a, b)| (a - b).norm() <= 1e-6))
+            && (k == 0 || self.ahead[k - 1].iter().zip(now).all(|(a, b)| (a - b).norm() <= 1e-6))
             && (self.path.len() == remaining + k || 2 * k < self.path.len());
         if holds && k > 0 {
             return 0;
