@@ -314,11 +314,7 @@ impl Pilot {
         let model = SlotModel::new(env);
         let (target, users, evals) = match &mut self.search {
             Search::Beam(beam) => {
-                let h = match self.planner.method {
-                    Method::Beam(b) => b.horizon,
-                    Method::Lattice(_) => 1,
-                };
-                let h = h.min(env.config().horizon.saturating_sub(env.info().t)).max(1);
+                let h = beam.config().horizon.min(env.config().horizon.saturating_sub(env.info().t)).max(1);
                 match self.planner.foresight {
                     Foresight::Clairvoyant => self.ahead = env.future_user_paths(h),
                     Foresight::Causal => predict(&now, &self.last, h, None, &mut self.ahead),

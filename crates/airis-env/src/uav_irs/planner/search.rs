@@ -138,6 +138,11 @@ impl BeamSearch {
         }
     }
 
+    /// The effort.
+    pub fn config(&self) -> SearchConfig {
+        self.cfg
+    }
+
     /// The number of candidate moves per node.
     pub fn moves(&self) -> usize {
         self.moves.len()
