@@ -8,8 +8,9 @@
 //! - `config.json`: the learner's config, as JSON;
 //! - `extra.json`: the trainer's state (counters, RNG, normalisers, env snapshot, log
 //!   and the caller's data), as JSON;
-//! - the algorithm's binary payloads: PPO's `model.bpk` (burnpack) and `optim.bpk`
-//!   (the Adam state), the off-policy learners' `nets.bin` and `buffer.bin`.
+//! - the algorithm's payloads: PPO's `model.bin` (the native actor-critic's
+//!   parameter tensors) and `adam.json` (its Adam state), the off-policy learners'
+//!   `nets.bin` and `buffer.bin`.
 //!
 //! Writing ([`write()`]) and verifying ([`Checkpoint`]) are written once, for every
 //! algorithm. The hashes are taken over the stored bytes, and the stored config is
@@ -36,9 +37,13 @@ use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-/// The checkpoint format version: 3 is the envelope (PPO's checkpoints were version 1,
-/// the off-policy ones version 2).
-pub const FORMAT_VERSION: u32 = 3;
+/// The checkpoint format version: 4 is PPO's native network (`model.bin`) and one
+/// Adam (`adam.json`), in the envelope of version 3 (PPO's checkpoints were version
+/// 1, the off-policy ones version 2). Version 3 held PPO's burn module and burn's
+/// Adam (`model.bpk`, `optim.bpk`): this build refuses such a PPO checkpoint with an
+/// error naming the version, and still reads an off-policy one, whose files did not
+/// change.
+pub const FORMAT_VERSION: u32 = 4;
 
 /// The envelope's file: its presence makes a checkpoint copy complete.
 pub const ENVELOPE_FILE: &str = "state.json";
@@ -143,6 +148,12 @@ impl Checkpoint {
     /// Opens the checkpoint in `dir` (or its `.old` copy, see [`latest`]) and checks
     /// that its format version is this build's and that `algo` wrote it.
     pub fn open(dir: &Path, algo: &str) -> Result<Self, RlError> {
+        Self::open_since(dir, algo, FORMAT_VERSION)
+    }
+
+    /// [`Checkpoint::open`], accepting the versions from `oldest` to this build's
+    /// (those in which `algo`'s files are unchanged).
+    pub fn open_since(dir: &Path, algo: &str, oldest: u32) -> Result<Self, RlError> {
         let dir = latest(dir);
         let text = read_bounded(&dir, ENVELOPE_FILE, MAX_SMALL_BYTES)?;
         #[derive(Deserialize)]
@@ -151,8 +162,10 @@ impl Checkpoint {
         }
         let corrupt = |e: serde_json::Error| err(&dir, format!("{ENVELOPE_FILE} is corrupt: {e}"));
         let Version { version } = serde_json::from_slice(&text).map_err(corrupt)?;
-        if version != FORMAT_VERSION {
-            return Err(err(&dir, format!("format version {version} (this build reads {FORMAT_VERSION})")));
+        if !(oldest..=FORMAT_VERSION).contains(&version) {
+            let reads =
+                if oldest == FORMAT_VERSION { format!("{oldest}") } else { format!("{oldest} to {FORMAT_VERSION}") };
+            return Err(err(&dir, format!("format version {version} (this build reads {reads} for `{algo}`)")));
         }
         let envelope: Envelope = serde_json::from_slice(&text).map_err(corrupt)?;
         if envelope.algo != algo {
@@ -264,9 +277,53 @@ pub(crate) fn get_f32s(bytes: &[u8], pos: &mut usize) -> Option<Vec<f32>> {
     Some(body.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect())
 }
 
+/// Parameter tensors as bytes: a little-endian `u64` count, then each tensor as
+/// [`put_f32s`] writes it (`nets.bin`, `model.bin`).
+pub(crate) fn tensors_to_bytes(tensors: &[Vec<f32>]) -> Vec<u8> {
+    let mut out = Vec::with_capacity(8 + tensors.iter().map(|t| 8 + 4 * t.len()).sum::<usize>());
+    out.extend_from_slice(&(tensors.len() as u64).to_le_bytes());
+    for t in tensors {
+        put_f32s(&mut out, t);
+    }
+    out
+}
+
+/// The largest file [`tensors_to_bytes`] writes for tensors of `lens`.
+pub(crate) fn tensors_max_bytes(lens: impl IntoIterator<Item = usize>) -> u64 {
+    8 + lens.into_iter().map(|n| 8 + 4 * n as u64).sum::<u64>()
+}
+
+/// Reads what [`tensors_to_bytes`] wrote in the payload `name`: every tensor, each
+/// checked finite, and the bytes used up exactly; or why not.
+pub(crate) fn tensors_from_bytes(bytes: &[u8], name: &str) -> Result<Vec<Vec<f32>>, String> {
+    let mut pos = 0;
+    let n = get_u64(bytes, &mut pos).ok_or_else(|| format!("{name} ends early"))? as usize;
+    let tensors = (0..n.min(1 << 16))
+        .map(|_| get_f32s(bytes, &mut pos).ok_or_else(|| format!("{name} ends early")))
+        .collect::<Result<Vec<_>, _>>()?;
+    if tensors.len() != n || pos != bytes.len() {
+        return Err(format!("{name}: {n} tensors declared, {} bytes left over", bytes.len().saturating_sub(pos)));
+    }
+    if let Some(i) = tensors.iter().position(|v| !all_finite(v)) {
+        return Err(format!("{name}: tensor {i} holds a non-finite value"));
+    }
+    Ok(tensors)
+}
+
 /// Reads a little-endian `u64` at `*pos`, advancing it.
 pub(crate) fn get_u64(bytes: &[u8], pos: &mut usize) -> Option<u64> {
     let b = bytes.get(*pos..*pos + 8)?;
     *pos += 8;
     Some(u64::from_le_bytes(b.try_into().ok()?))
+}
+
+/// Splits checkpointed tensors into consecutive groups of `counts[i]` tensors (one
+/// group per network), or says that the total does not fit.
+pub(crate) fn split_tensors(tensors: Vec<Vec<f32>>, counts: &[usize]) -> Result<Vec<Vec<Vec<f32>>>, String> {
+    let want: usize = counts.iter().sum();
+    if tensors.len() != want {
+        return Err(format!("{} parameter tensors, the networks have {want}", tensors.len()));
+    }
+    let mut it = tensors.into_iter();
+    Ok(counts.iter().map(|&n| it.by_ref().take(n).collect()).collect())
 }

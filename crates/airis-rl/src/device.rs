@@ -1,10 +1,18 @@
-//! The one place that picks the compute backend.
+//! The one place that picks burn's backend, for what runs on burn (the `burn`
+//! feature): the conversions between the native networks and burn modules, and the
+//! gradient oracle of the tests.
 //!
-//! burn 0.22 modules and tensors carry no backend type: the runtime [`Device`] picks
-//! it, and `device.autodiff()` turns on training. Algorithm code takes a
-//! [`BackendKind`] from its config and never names a backend itself.
+//! The learners train, roll out and evaluate on the native engine
+//! ([`crate::ppo::kernels`], [`crate::nn::dense`]) whatever `backend` says; the
+//! field stays in the configs so that every run's identity (its serialised config)
+//! is unchanged. A config naming `ndarray` in a build without that feature is
+//! refused by the config's validation ([`BackendKind::check`]).
+//!
+//! burn 0.22 modules and tensors carry no backend type: the runtime device picks it,
+//! and `device.autodiff()` turns on training.
 
 use crate::error::RlError;
+#[cfg(feature = "burn")]
 use burn::tensor::Device;
 use serde::{Deserialize, Serialize};
 
@@ -29,7 +37,18 @@ impl BackendKind {
         }
     }
 
+    /// Whether this build has the backend: `flex` always, `ndarray` only with that
+    /// feature (otherwise a typed error naming the feature).
+    pub fn check(self) -> Result<(), RlError> {
+        match self {
+            Self::Flex => Ok(()),
+            Self::Ndarray if cfg!(feature = "ndarray") => Ok(()),
+            Self::Ndarray => Err(RlError::Backend("ndarray")),
+        }
+    }
+
     /// The inference device (no autodiff).
+    #[cfg(feature = "burn")]
     pub fn device(self) -> Result<Device, RlError> {
         match self {
             Self::Flex => Ok(Device::flex()),
@@ -44,6 +63,7 @@ impl BackendKind {
     }
 
     /// The training device: [`BackendKind::device`] with autodiff.
+    #[cfg(feature = "burn")]
     pub fn train_device(self) -> Result<Device, RlError> {
         Ok(self.device()?.autodiff())
     }

@@ -12,18 +12,39 @@
 use crate::demo::{Demonstrations, WarmStartConfig, WarmStartStats};
 use crate::error::RlError;
 use crate::log::{Callback, Control, TrainLog};
-use crate::nn::RnnState;
 use airis_env::{Env, EnvError, SeedPurpose, child_seed, run_episode};
 use std::path::Path;
 
+/// A policy's recurrent state between two steps: the hidden state `h` and the cell
+/// state `c` (the GRU carries `c` unchanged), `[hidden]` each; both empty for a
+/// feed-forward policy.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PolicyState {
+    /// Hidden state.
+    pub h: Vec<f32>,
+    /// Cell state.
+    pub c: Vec<f32>,
+}
+
+impl PolicyState {
+    /// The zero state of a `hidden`-wide cell (empty for 0).
+    ///
+    /// ```
+    /// let s = airis_rl::PolicyState::zeros(3);
+    /// assert_eq!((s.h, s.c), (vec![0.0; 3], vec![0.0; 3]));
+    /// ```
+    pub fn zeros(hidden: usize) -> Self {
+        Self { h: vec![0.0; hidden], c: vec![0.0; hidden] }
+    }
+}
+
 /// A deterministic policy: observation and recurrent state in, action out.
 pub trait Policy {
-    /// The recurrent state at an episode's start (a 1 x 1 zero state for
-    /// feed-forward policies).
-    fn initial_state(&self) -> RnnState;
+    /// The recurrent state at an episode's start (empty for feed-forward policies).
+    fn initial_state(&self) -> PolicyState;
 
     /// The action for `obs` (in the env's action space) and the next state.
-    fn act(&mut self, obs: &[f64], state: RnnState) -> (Vec<f64>, RnnState);
+    fn act(&mut self, obs: &[f64], state: PolicyState) -> (Vec<f64>, PolicyState);
 }
 
 /// Runs one episode of `policy` on `env` reset with `seed`, carrying its recurrent

@@ -1,7 +1,8 @@
 #![doc = include_str!("../README.md")]
 //!
-//! The backend is chosen in one place, [`device::BackendKind`] in the config:
-//! burn's `flex` CPU backend by default, burn-ndarray with the `ndarray` feature.
+//! Every network is a native object on hand-written kernels ([`nn::dense`],
+//! [`ppo::kernels`]); burn is the optional oracle and interop (the `burn` feature,
+//! [`device`]).
 //!
 //! ```no_run
 //! use airis_env::Pendulum;
@@ -26,18 +27,19 @@ pub mod nn;
 pub mod offpolicy;
 pub mod optim;
 pub mod ppo;
+#[cfg(feature = "burn")]
 pub mod tensor;
 
 pub use algo::{AlgoConfig, LearnerConfig};
 pub use demo::{Demonstrations, WarmStartConfig, WarmStartStats};
 pub use device::BackendKind;
 pub use error::RlError;
-pub use learner::{Learner, Policy, evaluate};
+pub use learner::{Learner, Policy, PolicyState, evaluate};
 pub use log::{Callback, Control, EpisodeLog, NoCallback, TrainLog};
 pub use offpolicy::{
     Ddpg, DdpgConfig, LoopConfig, NoiseKind, OffPolicy, OffPolicyAgent, OffPolicyAlgorithm, OffPolicyConfig, Sac,
     SacConfig, Td3, Td3Config, Tqc, TqcConfig,
 };
-pub use ppo::{
-    ActorCritic, ActorKind, Agent, Necsa, NecsaConfig, PpoConfig, PpoLearner, Squash, Trainer, UpdateStats, train,
-};
+#[cfg(feature = "burn")]
+pub use ppo::ActorCritic;
+pub use ppo::{ActorKind, Agent, Necsa, NecsaConfig, PpoConfig, PpoLearner, Squash, Trainer, UpdateStats, train};

@@ -5,8 +5,9 @@
 //! batch and width, `n_envs = 4096` with a long `n_steps`): the process would then
 //! abort in the allocator, with nothing said. The estimate, in bytes (`f32` = 4), adds:
 //! 1. every network's parameters times the copies training keeps: weights, gradients
-//!    and Adam's two moments, and for PPO burn's autodiff graph (x6 for PPO; x4 for
-//!    the off-policy networks, whose target copies count as networks);
+//!    and Adam's two moments, and for PPO the inference copy an evaluation holds
+//!    with its buffers (x6 for PPO; x4 for the off-policy networks, whose target
+//!    copies count as networks);
 //! 2. the rollout (PPO: observations, actions and six scalars per sample, and the
 //!    recurrent states) or the replay buffer (off-policy);
 //! 3. one minibatch's activations through every layer, forward and backward.

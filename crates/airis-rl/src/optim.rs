@@ -1,4 +1,6 @@
-//! Fused parameter updates: Adam and Polyak averaging in one pass per parameter.
+//! Fused parameter updates: Adam and Polyak averaging in one pass per parameter, on
+//! parameters held as plain slices (the networks of [`crate::nn::dense`] and
+//! [`crate::ppo::kernels`]).
 //!
 //! burn's `Adam` runs about 13 tensor ops per parameter and step (moments, bias
 //! corrections, square root, division, the update), each a pass over memory and most
@@ -8,26 +10,22 @@
 //! moments once and write the result once.
 //!
 //! Implementation details:
-//! 1. [`FusedAdam`] computes exactly burn's Adam (`burn::optim::Adam`, no weight
-//!    decay, no AMSGrad): `m <- b1 m + (1 - b1) g`, `v <- b2 v + (1 - b2) g^2`, then
+//! 1. [`SliceAdam`] computes burn's Adam (`burn::optim::Adam`, no weight decay, no
+//!    AMSGrad): `m <- b1 m + (1 - b1) g`, `v <- b2 v + (1 - b2) g^2`, then
 //!    `w <- w - lr (m c) / (sqrt(v) + eps s)` with `s = sqrt(1 - b2^t)` and
-//!    `c = s / (1 - b1^t)`. Only the f32 rounding order differs (a test bounds it).
-//!    Moments below 1e-30 in magnitude are flushed to 0: the moments of parameters
-//!    whose gradient stays 0 (dead ReLU units) decay geometrically into the
-//!    subnormal range, where x86 arithmetic runs through microcode assists; this
-//!    flush made the SAC benchmark 1.28x faster. Its effect on an update is below
-//!    `sqrt(1e-30) = 1e-15` against the `eps s` term in the denominator.
-//! 2. Moments are kept per float parameter in the module's visiting order, which is
-//!    fixed by the module's structure; parameters without a gradient are left as
-//!    they are and keep their moments.
-//! 3. Parameters go to the inner backend as `TensorData`, are updated in place, and
-//!    come back as leaves that require gradients (as burn's optimiser does).
-//! 4. [`polyak_slices`] blends `target <- tau online + (1 - tau) target` in one
-//!    fused pass per parameter, on parameters held as plain slices.
+//!    `c = s / (1 - b1^t)`. Only the f32 rounding order differs (a test with the
+//!    `burn` feature bounds it). Moments below 1e-30 in magnitude are flushed to 0:
+//!    the moments of parameters whose gradient stays 0 (dead ReLU units) decay
+//!    geometrically into the subnormal range, where x86 arithmetic runs through
+//!    microcode assists; this flush made the SAC benchmark 1.28x faster. Its effect
+//!    on an update is below `sqrt(1e-30) = 1e-15` against the `eps s` term in the
+//!    denominator.
+//! 2. Moments are kept per parameter tensor in the network's order. A parameter
+//!    whose gradient is 0 keeps moments that decay and moves by 0.
+//! 3. [`polyak_slices`] blends `target <- tau online + (1 - tau) target` in one
+//!    fused pass per parameter.
+//! 4. [`ScalarAdam`] is the same rule in f64 on one scalar (SAC's `log_alpha`).
 
-use burn::module::{Module, ModuleMapper, ModuleVisitor, Param};
-use burn::optim::GradientsParams;
-use burn::tensor::{Tensor, TensorData};
 use serde::{Deserialize, Serialize};
 
 /// Adam's first and second moments of one parameter.
@@ -37,9 +35,10 @@ struct Moments {
     v: Vec<f32>,
 }
 
-/// Adam with one fused pass per parameter (see the module docs).
+/// Adam's settings, step count and moments (see the module docs), as
+/// [`SliceAdam`] checkpoints them.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct FusedAdam {
+pub struct AdamState {
     /// First-moment decay (0.9).
     pub beta_1: f32,
     /// Second-moment decay (0.999).
@@ -51,27 +50,10 @@ pub struct FusedAdam {
     moments: Vec<Moments>,
 }
 
-impl Default for FusedAdam {
+impl Default for AdamState {
     fn default() -> Self {
-        Self::new(1e-8)
+        SliceAdam::new(1e-8).cfg
     }
-}
-
-fn data_f32(t: TensorData) -> Vec<f32> {
-    // Parameters and gradients here are f32; anything else converts first, so the
-    // read cannot fail.
-    t.convert::<f32>().try_into_vec::<f32>().unwrap_or_default()
-}
-
-struct AdamMapper<'a> {
-    grads: &'a mut GradientsParams,
-    moments: &'a mut Vec<Moments>,
-    index: usize,
-    lr: f32,
-    b1: f32,
-    b2: f32,
-    step_size: f32,
-    eps_hat: f32,
 }
 
 /// One fused Adam pass over a parameter `w` with gradient `g` and moments `m`, `v`:
@@ -91,13 +73,12 @@ pub fn adam_pass(w: &mut [f32], g: &[f32], m: &mut [f32], v: &mut [f32], c: [f32
 /// A network's parameters and their gradients, for [`SliceAdam::step_groups`].
 pub type ParamGroup<'a> = (&'a mut [Vec<f32>], &'a [Vec<f32>]);
 
-/// [`FusedAdam`] on parameters held as plain slices (the hand-written networks of
-/// [`crate::nn::dense`]): the same arithmetic, pass for pass, and the same JSON.
+/// Adam on parameters held as plain slices (see the module docs).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(transparent)]
 pub struct SliceAdam {
-    /// Betas, epsilon and the step count (as [`FusedAdam`]).
-    pub cfg: FusedAdam,
+    /// Betas, epsilon, the step count and the moments.
+    pub cfg: AdamState,
 }
 
 impl SliceAdam {
@@ -134,7 +115,7 @@ impl SliceAdam {
 
     /// Adam with betas (0.9, 0.999) and the given epsilon.
     pub fn new(epsilon: f32) -> Self {
-        Self { cfg: FusedAdam::new(epsilon) }
+        Self { cfg: AdamState { beta_1: 0.9, beta_2: 0.999, epsilon, t: 0, moments: Vec::new() } }
     }
 
     /// One step with learning rate `lr` of every parameter `params[k]` by `grads[k]`.
@@ -143,7 +124,7 @@ impl SliceAdam {
     }
 
     /// One step of several networks as one optimiser (the moments run through the
-    /// groups in order, as [`FusedAdam`] runs through a module of several networks).
+    /// groups in order).
     pub fn step_groups(&mut self, lr: f64, groups: &mut [ParamGroup<'_>]) {
         let a = &mut self.cfg;
         a.t += 1;
@@ -180,61 +161,6 @@ pub fn polyak_slices(target: &mut [Vec<f32>], online: &[Vec<f32>], tau: f64) {
     }
 }
 
-impl ModuleMapper for AdamMapper<'_> {
-    fn map_float<const D: usize>(&mut self, param: Param<Tensor<D>>) -> Param<Tensor<D>> {
-        let k = self.index;
-        self.index += 1;
-        let (id, tensor, mapper) = param.consume();
-        let Some(grad) = self.grads.remove::<D>(id) else {
-            return Param::from_mapped_value(id, tensor, mapper);
-        };
-        let require_grad = tensor.is_require_grad();
-        let inner = tensor.inner();
-        let device = inner.device();
-        let shape = inner.shape();
-        let mut w = data_f32(inner.into_data());
-        let g = data_f32(grad.into_data());
-        if self.moments.len() <= k {
-            self.moments.resize_with(k + 1, Moments::default);
-        }
-        let mo = &mut self.moments[k];
-        if mo.m.len() != w.len() {
-            mo.m = vec![0.0; w.len()];
-            mo.v = vec![0.0; w.len()];
-        }
-        adam_pass(&mut w, &g, &mut mo.m, &mut mo.v, [self.b1, self.b2, self.lr, self.step_size, self.eps_hat]);
-        let updated = Tensor::<D>::from_inner(Tensor::from_data(TensorData::new(w, shape), &device));
-        let updated = if require_grad { updated.require_grad() } else { updated };
-        Param::from_mapped_value(id, updated, mapper)
-    }
-}
-
-impl FusedAdam {
-    /// Adam with betas (0.9, 0.999) and the given epsilon.
-    pub fn new(epsilon: f32) -> Self {
-        Self { beta_1: 0.9, beta_2: 0.999, epsilon, t: 0, moments: Vec::new() }
-    }
-
-    /// One Adam step with learning rate `lr` on every parameter of `module` that has
-    /// a gradient in `grads`; returns the updated module.
-    pub fn step<M: Module>(&mut self, lr: f64, module: M, mut grads: GradientsParams) -> M {
-        self.t += 1;
-        let t = self.t.min(i32::MAX as u64) as i32;
-        let s = (1.0 - self.beta_2.powi(t)).sqrt();
-        let mut mapper = AdamMapper {
-            grads: &mut grads,
-            moments: &mut self.moments,
-            index: 0,
-            lr: lr as f32,
-            b1: self.beta_1,
-            b2: self.beta_2,
-            step_size: s / (1.0 - self.beta_1.powi(t)),
-            eps_hat: self.epsilon * s,
-        };
-        module.map(&mut mapper)
-    }
-}
-
 /// Adam on one scalar (SAC's `log_alpha`), betas (0.9, 0.999), epsilon 1e-8.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct ScalarAdam {
@@ -263,50 +189,4 @@ impl ScalarAdam {
         let vh = self.v / (1.0 - 0.999f64.powi(self.t));
         *x -= lr * mh / (vh.sqrt() + 1e-8);
     }
-}
-
-/// Collects every gradient of a module, flattened, for one global norm.
-struct GradNormVisitor<'a> {
-    grads: &'a GradientsParams,
-    flat: Vec<Tensor<1>>,
-}
-
-impl ModuleVisitor for GradNormVisitor<'_> {
-    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
-        if let Some(g) = self.grads.get::<D>(param.id) {
-            let n = g.shape().num_elements();
-            self.flat.push(g.reshape([n]));
-        }
-    }
-}
-
-/// Scales every gradient of a module by a factor.
-struct GradScaleVisitor<'a> {
-    grads: &'a mut GradientsParams,
-    factor: f64,
-}
-
-impl ModuleVisitor for GradScaleVisitor<'_> {
-    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
-        if let Some(g) = self.grads.remove::<D>(param.id) {
-            self.grads.register(param.id, g.mul_scalar(self.factor));
-        }
-    }
-}
-
-/// Clips the global norm of `grads` to `max_norm`; returns the norm before clipping.
-pub fn clip_global_grad_norm<M: Module>(module: &M, grads: &mut GradientsParams, max_norm: f64) -> f64 {
-    let mut v = GradNormVisitor { grads, flat: Vec::new() };
-    module.visit(&mut v);
-    // One concatenation and one reduction: burn's fixed cost per op dominates here.
-    let norm = if v.flat.is_empty() {
-        0.0
-    } else {
-        (Tensor::cat(v.flat, 0).square().sum().into_scalar::<f32>() as f64).sqrt()
-    };
-    if norm > max_norm {
-        let mut s = GradScaleVisitor { grads, factor: max_norm / (norm + 1e-6) };
-        module.visit(&mut s);
-    }
-    norm
 }

@@ -11,11 +11,10 @@
 // A global allocator is the one place unsafe code is needed: it only counts.
 #![allow(unsafe_code)]
 
+use airis_rl::ActorKind;
 use airis_rl::PpoConfig;
 use airis_rl::optim::SliceAdam;
 use airis_rl::ppo::kernels::DenseActorCritic;
-use airis_rl::{ActorCritic, ActorKind};
-use burn::tensor::Device;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -52,8 +51,7 @@ fn recurrent_kernels_keep_no_memory_once_warm() {
     for actor in [ActorKind::Lstm, ActorKind::Gru, ActorKind::Mogrifier] {
         let cfg = PpoConfig { actor, rnn_hidden: hd, log_std_init: -2.0, ..PpoConfig::default() };
         let spec = cfg.policy_spec(od, ad);
-        let model = ActorCritic::new(&spec, 1, &Device::flex());
-        let mut net = DenseActorCritic::from_module(&model).unwrap();
+        let mut net = DenseActorCritic::new(&spec, 1);
         let mut adam = SliceAdam::new(1e-8);
         let obs: Vec<f32> = (0..rows * od).map(|i| (i as f32 * 0.37).sin()).collect();
         let keep: Vec<f32> = (0..rows).map(|i| if i % 17 == 3 { 0.0 } else { 1.0 }).collect();

@@ -8,11 +8,12 @@
 //! (every case), or name the cases to re-record, `AIRIS_BLESS=ppo,eppo` (file stems):
 //! the others are still compared. Name the change in the commit.
 //!
-//! Matrix products dispatch on the CPU's vector units at run time (gemm, pulp), so the
-//! bits can differ between CPU models. `tests/golden/cpu.txt` names the features of the
-//! recording machine: on a machine with the same ones the logs must match bit for bit;
-//! on another the test compares the episodes collected before the first update (the
-//! initial policy and the env only) to 1e-6 relative, and says so.
+//! Matrix products dispatch on the CPU's vector units at run time (gemm), and their
+//! inner dimension is summed in blocks that do not depend on the machine
+//! (`airis_rl::nn::dense::K_BLOCK`): so every machine whose kernels run on the same
+//! instruction set (x86-64-v3, AVX2 and FMA, without the `avx512` feature) computes
+//! the same bits. `tests/golden/cpu.txt` names that set for the recording; the logs
+//! must match bit for bit, and on a machine of another set the test fails, saying so.
 
 use airis_env::UavIrsConfig;
 use airis_study::{RunSpec, Variant};
@@ -31,21 +32,10 @@ fn golden_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
 }
 
+/// The arithmetic the logs depend on: the architecture and the instruction set the
+/// gemm kernels run on ([`airis_rl::nn::dense::kernel_isa`]).
 fn cpu_features() -> String {
-    let mut f: Vec<&str> = Vec::new();
-    #[cfg(target_arch = "x86_64")]
-    {
-        for (name, on) in [
-            ("avx512f", std::arch::is_x86_feature_detected!("avx512f")),
-            ("avx2", std::arch::is_x86_feature_detected!("avx2")),
-            ("fma", std::arch::is_x86_feature_detected!("fma")),
-        ] {
-            if on {
-                f.push(name);
-            }
-        }
-    }
-    format!("{} {}", std::env::consts::ARCH, f.join(","))
+    format!("{} {}", std::env::consts::ARCH, airis_rl::nn::dense::kernel_isa())
 }
 
 /// A teacher at the golden budget: 2 demonstrated episodes, no DAgger (the planner's
@@ -101,18 +91,6 @@ fn read(p: &Path) -> String {
     std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
-/// The first `n` data rows of a CSV, as numbers.
-fn rows(text: &str, n: usize) -> Vec<Vec<f64>> {
-    text.lines().skip(1).take(n).map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap_or(f64::NAN)).collect()).collect()
-}
-
-fn close(a: &[Vec<f64>], b: &[Vec<f64>]) -> bool {
-    a.len() == b.len()
-        && a.iter().zip(b).all(|(x, y)| {
-            x.len() == y.len() && x.iter().zip(y).all(|(u, v)| (u - v).abs() <= 1e-6 * u.abs().max(v.abs()).max(1.0))
-        })
-}
-
 #[test]
 fn every_shipped_config_reproduces_its_golden_log() {
     let bless_var = std::env::var("AIRIS_BLESS").unwrap_or_default();
@@ -129,10 +107,12 @@ fn every_shipped_config_reproduces_its_golden_log() {
         std::fs::create_dir_all(&gdir).unwrap();
         std::fs::write(gdir.join("cpu.txt"), format!("{cpu}\n")).unwrap();
     }
-    let same_cpu = read(&gdir.join("cpu.txt")).trim() == cpu;
-    if !same_cpu {
-        eprintln!("golden logs were recorded on another CPU ({cpu} here): comparing the pre-update episodes to 1e-6");
-    }
+    let recorded = read(&gdir.join("cpu.txt")).trim().to_string();
+    assert_eq!(
+        recorded, cpu,
+        "the golden logs were recorded with the kernels on `{recorded}`, this machine runs them on `{cpu}`: \
+         they cannot be compared bit for bit here (run the test on such a machine, or re-record them)"
+    );
     let tmp = std::env::temp_dir().join(format!("airis-golden-{}", std::process::id()));
     let mut failures = Vec::new();
     for (stem, spec) in cases() {
@@ -147,17 +127,7 @@ fn every_shipped_config_reproduces_its_golden_log() {
                 std::fs::write(&path, &got).unwrap();
                 continue;
             }
-            let want = read(&path);
-            let ok = if same_cpu {
-                got == want
-            } else if file == "episodes.csv" {
-                // PPO collects 24 episodes of 50 slots before its first update; the
-                // off-policy learners start learning after 1000 steps (20 episodes).
-                close(&rows(&got, 20), &rows(&want, 20))
-            } else {
-                true
-            };
-            if !ok {
+            if got != read(&path) {
                 failures.push(format!("{stem}.{file}"));
             }
         }

@@ -88,7 +88,7 @@ fn done_result(out: &Path) -> (u64, u64, u64, u64) {
 
 #[test]
 fn sigkill_at_random_points_then_resume_loses_and_duplicates_no_episode() {
-    kill_and_resume("ppo", VARIANT, "model.bpk");
+    kill_and_resume("ppo", VARIANT, "model.bin");
 }
 
 #[test]

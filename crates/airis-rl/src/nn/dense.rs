@@ -5,16 +5,16 @@
 //! At the paper's off-policy sizes (64 x 64, batch 64) a burn step spends about half
 //! its time outside the matrix products (`docs/performance.md`, "The floor at the
 //! paper's sizes"); this module is the building block that removes that half. It
-//! holds exactly the parameters of a [`ReluMlp`], in the order
-//! [`crate::nn::params::flatten`] gives them, so the two convert both ways and a
+//! holds exactly the parameters of a `ReluMlp`, in the order
+//! `crate::nn::params::flatten` gives them, so the two convert both ways and a
 //! test checks that they compute the same outputs and gradients.
 //!
 //! Implementation details:
 //! 1. Parameters `[W_0, b_0, W_1, b_1, ...]`, `W_l` row-major `[in, out]` (burn's
 //!    `Linear` layout), `b_l` `[out]`; `y = x W + b`, the [`Activation`] between
 //!    layers, and after the last only when `act_last` (PPO's tanh bodies,
-//!    [`crate::nn::Mlp`]). tanh is `1 - 2 / (exp(2x) + 1)` on `[-15, 15]`, the
-//!    form of [`crate::nn::activation`]; its derivative is taken as `1 - y^2`.
+//!    `crate::nn::Mlp`). tanh is `1 - 2 / (exp(2x) + 1)` on `[-15, 15]`, the
+//!    form of `crate::nn::activation`; its derivative is taken as `1 - y^2`.
 //! 2. `y = x W` on gemm, then `+ b` and the ReLU in one pass (burn's order of
 //!    operations, so the outputs equal burn's). Forward keeps every layer's output in a [`DenseCache`] (reused between calls:
 //!    no allocation once it has grown to the batch).
@@ -25,6 +25,7 @@
 //! 4. Products run on gemm, the kernels burn-flex calls, through [`matmul`], the
 //!    one `unsafe` call, behind length checks.
 
+#[cfg(feature = "burn")]
 use crate::nn::{ReluMlp, params};
 
 /// `c = a' b'` (`acc`: `c += a' b'`) for row-major `a` (`[m, k]`, or `[k, m]` read
@@ -52,33 +53,66 @@ pub fn matmul(m: usize, k: usize, n: usize, a: &[f32], a_t: bool, b: &[f32], b_t
     }
     let (a_rs, a_cs) = if a_t { (1, m as isize) } else { (k as isize, 1) };
     let (b_rs, b_cs) = if b_t { (1, k as isize) } else { (n as isize, 1) };
-    #[allow(unsafe_code)]
-    // SAFETY: the assert above bounds every element the strides address by the
-    // slices' lengths (with checked products: m k, k n and m n fit in usize and in
-    // the slices, so each stride below is at most a slice's length, within isize); `c` is a unique borrow, so it aliases neither `a` nor `b`.
-    unsafe {
-        gemm::gemm(
-            m,
-            n,
-            k,
-            c.as_mut_ptr(),
-            1,
-            n as isize,
-            acc,
-            a.as_ptr(),
-            a_cs,
-            a_rs,
-            b.as_ptr(),
-            b_cs,
-            b_rs,
-            if acc { 1.0 } else { 0.0 },
-            1.0,
-            false,
-            false,
-            false,
-            gemm::Parallelism::None,
-        );
+    // The inner dimension runs in fixed blocks of at most K_BLOCK, each added onto
+    // the last: gemm splits k by the machine's cache sizes only above 512, so the
+    // summation order is then the same on every machine.
+    let mut k0 = 0;
+    while k0 < k.max(1) {
+        let kb = K_BLOCK.min(k - k0);
+        let read = acc || k0 > 0;
+        #[allow(unsafe_code)]
+        // SAFETY: the assert above bounds every element the strides address by the
+        // slices' lengths (with checked products: m k, k n and m n fit in usize and in
+        // the slices, so each stride below is at most a slice's length, within isize);
+        // the block `k0..k0 + kb` of the inner dimension starts `k0` columns into `a`
+        // (`k0` rows when `a_t`) and `k0` rows into `b` (`k0` columns when `b_t`), a
+        // sub-block of each; `c` is a unique borrow, so it aliases neither `a` nor `b`.
+        unsafe {
+            gemm::gemm(
+                m,
+                n,
+                kb,
+                c.as_mut_ptr(),
+                1,
+                n as isize,
+                read,
+                a.as_ptr().add(k0 * a_cs as usize),
+                a_cs,
+                a_rs,
+                b.as_ptr().add(k0 * b_rs as usize),
+                b_cs,
+                b_rs,
+                if read { 1.0 } else { 0.0 },
+                1.0,
+                false,
+                false,
+                false,
+                gemm::Parallelism::None,
+            );
+        }
+        k0 += kb.max(1);
     }
+}
+
+/// The largest inner dimension one gemm call of [`matmul`] sums over: gemm's
+/// cache-derived block is never smaller (`gemm-common`'s `kernel_params`), so no
+/// call is split by the machine.
+pub const K_BLOCK: usize = 512;
+
+/// The instruction set the gemm kernels of [`matmul`] run on here: `"x86-64-v4"`
+/// (AVX-512, only with the `avx512` feature), `"x86-64-v3"` (AVX2 and FMA), or
+/// `"other"`. Two machines of the same level compute the same bits.
+pub fn kernel_isa() -> &'static str {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if cfg!(feature = "avx512") && std::arch::is_x86_feature_detected!("avx512f") {
+            return "x86-64-v4";
+        }
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+            return "x86-64-v3";
+        }
+    }
+    "other"
 }
 
 /// The activation of a [`DenseMlp`]'s layers.
@@ -86,7 +120,7 @@ pub fn matmul(m: usize, k: usize, n: usize, a: &[f32], a_t: bool, b: &[f32], b_t
 pub enum Activation {
     /// `max(x, 0)`.
     Relu,
-    /// `tanh(x)` (in the clamped exp form of [`crate::nn::activation`]).
+    /// `tanh(x)` (in the clamped exp form of `crate::nn::activation`).
     Tanh,
 }
 
@@ -170,6 +204,7 @@ impl DenseCache {
 
 impl DenseMlp {
     /// The parameters of `m`, copied.
+    #[cfg(feature = "burn")]
     pub fn from_relu_mlp(m: &ReluMlp) -> Self {
         let params = params::flatten(m);
         let mut sizes = Vec::with_capacity(m.layers.len() + 1);
@@ -203,9 +238,15 @@ impl DenseMlp {
         Ok(Self { sizes, params, act, act_last })
     }
 
-    /// `template` (a [`ReluMlp`] of the same sizes) with these parameters.
+    /// `template` (a `ReluMlp` of the same sizes) with these parameters.
+    #[cfg(feature = "burn")]
     pub fn to_relu_mlp(&self, template: ReluMlp) -> Result<ReluMlp, String> {
         params::load(template, self.params.clone())
+    }
+
+    /// The activation between layers.
+    pub fn activation(&self) -> Activation {
+        self.act
     }
 
     /// Layer widths, input first.

@@ -4,6 +4,7 @@
 //! entropy `sum log sigma + (A/2) ln(2 pi e)`, written by hand (burn has no
 //! distributions module) and tested against the scalar formula.
 
+#[cfg(feature = "burn")]
 use burn::tensor::Tensor;
 
 /// `ln(2 pi)`.
@@ -11,6 +12,7 @@ pub const LN_2PI: f64 = 1.837_877_066_409_345_3;
 
 /// Gaussian log-density of `actions` under `(mean, log_std)`, summed over the action
 /// dimension: `[B, A] -> [B, 1]`.
+#[cfg(feature = "burn")]
 pub fn gaussian_log_prob(actions: Tensor<2>, mean: Tensor<2>, log_std: Tensor<2>) -> Tensor<2> {
     let a = mean.dims()[1] as f64;
     let z = (actions - mean) / log_std.clone().exp();
@@ -18,6 +20,7 @@ pub fn gaussian_log_prob(actions: Tensor<2>, mean: Tensor<2>, log_std: Tensor<2>
 }
 
 /// Gaussian entropy summed over the action dimension: `[B, A] -> [B, 1]`.
+#[cfg(feature = "burn")]
 pub fn gaussian_entropy(log_std: Tensor<2>) -> Tensor<2> {
     let a = log_std.dims()[1] as f64;
     log_std.sum_dim(1).add_scalar(0.5 * a * (LN_2PI + 1.0))

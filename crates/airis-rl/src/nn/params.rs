@@ -53,14 +53,3 @@ pub fn load<M: Module>(m: M, data: Vec<Vec<f32>>) -> Result<M, String> {
     }
     Ok(m.map(&mut Put(data.into_iter())))
 }
-
-/// Splits checkpointed tensors into consecutive groups of `counts[i]` tensors (one
-/// group per network), or says that the total does not fit.
-pub fn split(tensors: Vec<Vec<f32>>, counts: &[usize]) -> Result<Vec<Vec<Vec<f32>>>, String> {
-    let want: usize = counts.iter().sum();
-    if tensors.len() != want {
-        return Err(format!("{} parameter tensors, the networks have {want}", tensors.len()));
-    }
-    let mut it = tensors.into_iter();
-    Ok(counts.iter().map(|&n| it.by_ref().take(n).collect()).collect())
-}

@@ -33,8 +33,9 @@ pub use super::tqc::TqcConfig;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LoopConfig {
-    /// Backend of the inference copy of the actor (default `flex`); the training
-    /// networks are the hand-written dense nets of [`super::nets`], on the CPU.
+    /// burn's backend for conversions to burn modules (default `flex`, see
+    /// [`crate::device`]); the networks are the hand-written dense nets of
+    /// [`super::nets`], on the CPU, whatever it says.
     pub backend: BackendKind,
     /// Seed of init, exploration, sampling and env resets (default 1).
     pub seed: u64,
@@ -81,6 +82,7 @@ impl Default for LoopConfig {
 impl LoopConfig {
     /// Checks every field.
     pub fn validate(&self) -> Result<(), RlError> {
+        self.backend.check()?;
         for (f, v) in [
             ("total_steps", self.total_steps),
             ("buffer_size", self.buffer_size),

@@ -11,10 +11,9 @@
 
 use super::config::{OffPolicyParams, check_actor_critic};
 use super::deterministic::DeterministicActorCritic;
-use super::{AlgoState, Devices, NoiseKind, OffPolicyAlgorithm, OffPolicyConfig, td_targets};
+use super::{AlgoState, NoiseKind, OffPolicyAlgorithm, OffPolicyConfig, td_targets};
 use crate::buffer::replay::Batch;
 use crate::error::RlError;
-use crate::nn::ReluMlp;
 use crate::offpolicy::StepLosses;
 use airis_validate::non_negative;
 use rand_chacha::ChaCha8Rng;
@@ -85,24 +84,11 @@ impl OffPolicyAlgorithm for Ddpg {
     type Params = DdpgConfig;
     const NAME: &'static str = "ddpg";
 
-    fn new(
-        cfg: &OffPolicyConfig<DdpgConfig>,
-        obs_dim: usize,
-        act_dim: usize,
-        init: &mut ChaCha8Rng,
-        dev: &Devices,
-    ) -> Self {
-        Self(DeterministicActorCritic::new(&cfg.algo.hidden, obs_dim, act_dim, 1, init, dev))
+    fn new(cfg: &OffPolicyConfig<DdpgConfig>, obs_dim: usize, act_dim: usize, init: &mut ChaCha8Rng) -> Self {
+        Self(DeterministicActorCritic::new(&cfg.algo.hidden, obs_dim, act_dim, 1, init))
     }
 
-    fn explore(
-        &mut self,
-        cfg: &OffPolicyConfig<DdpgConfig>,
-        obs: &[f64],
-        rng: &mut ChaCha8Rng,
-        _dev: &Devices,
-        out: &mut [f64],
-    ) {
+    fn explore(&mut self, cfg: &OffPolicyConfig<DdpgConfig>, obs: &[f64], rng: &mut ChaCha8Rng, out: &mut [f64]) {
         self.0.explore(&cfg.algo, obs, rng, out);
     }
 
@@ -111,7 +97,6 @@ impl OffPolicyAlgorithm for Ddpg {
         cfg: &OffPolicyConfig<DdpgConfig>,
         batch: &Batch,
         _rng: &mut ChaCha8Rng,
-        _dev: &Devices,
         update: usize,
     ) -> Result<StepLosses, RlError> {
         let n = &mut self.0;

@@ -10,7 +10,7 @@
 //!    buffers.
 
 use super::nets::{DenseCritics, Net, tanh};
-use super::{AlgoState, DdpgConfig, Devices, ExplorationNoise};
+use super::{AlgoState, DdpgConfig, ExplorationNoise};
 use crate::buffer::replay::Batch;
 use crate::error::RlError;
 use crate::optim::SliceAdam;
@@ -50,19 +50,12 @@ struct OptimState {
 impl DeterministicActorCritic {
     /// `obs_dim -> hidden -> act_dim` actor and `n_critics` critics, drawn from `init`
     /// in that order.
-    pub fn new(
-        hidden: &[usize],
-        obs_dim: usize,
-        act_dim: usize,
-        n_critics: usize,
-        init: &mut ChaCha8Rng,
-        dev: &Devices,
-    ) -> Self {
+    pub fn new(hidden: &[usize], obs_dim: usize, act_dim: usize, n_critics: usize, init: &mut ChaCha8Rng) -> Self {
         let mut sizes = vec![obs_dim];
         sizes.extend(hidden);
         sizes.push(act_dim);
-        let actor = Net::new(&sizes, init, &dev.inner);
-        let critics = DenseCritics::new(n_critics, obs_dim, act_dim, hidden, 1, init, &dev.inner);
+        let actor = Net::new(&sizes, init);
+        let critics = DenseCritics::new(n_critics, obs_dim, act_dim, hidden, 1, init);
         Self {
             actor_target: actor.clone(),
             critics_target: critics.clone(),
@@ -169,7 +162,7 @@ impl DeterministicActorCritic {
     pub fn load(&mut self, st: AlgoState) -> Result<(), String> {
         let s: OptimState = serde_json::from_value(st.state).map_err(|e| e.to_string())?;
         let (na, nc) = (self.actor.tensors(), self.critics.tensors());
-        let mut g = crate::nn::params::split(st.tensors, &[na, na, nc, nc])?.into_iter();
+        let mut g = crate::checkpoint::split_tensors(st.tensors, &[na, na, nc, nc])?.into_iter();
         let mut next = || g.next().unwrap_or_default();
         self.actor.load(next())?;
         self.actor_target.load(next())?;

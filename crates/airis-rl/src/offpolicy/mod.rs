@@ -34,11 +34,11 @@
 //! 6. Networks: ReLU MLPs (rl-zoo: 256 x 256 for SAC and TQC, 400 x 300 for TD3 and
 //!    DDPG),
 //!    initialised from the seeded RNG like the PPO networks: the actor first, then
-//!    the critics ([`crate::nn::ReluMlp`]).
+//!    the critics (`crate::nn::ReluMlp`).
 //! 7. The networks are hand-written dense nets ([`nets`], [`crate::nn::DenseMlp`]):
 //!    forward and backward by hand, the products on gemm, no autodiff graph. At the
 //!    paper's sizes burn's per-op overhead was about half of a step
-//!    (`docs/performance.md`); the nets convert to burn [`ReluMlp`]s for inference.
+//!    (`docs/performance.md`); evaluation runs on the same nets.
 //! 8. Randomness: the networks are drawn from `ChaCha8Rng::seed_from_u64(seed)`;
 //!    warm-up actions, exploration noise, minibatch indices and the SAC and TD3
 //!    target noise from one stream `seed ^ 0x0ff`, in that order within a step; the
@@ -52,28 +52,25 @@
 
 use crate::buffer::replay::Batch;
 use crate::error::RlError;
-use crate::learner::Policy;
+use crate::learner::{Policy, PolicyState};
 use crate::nn::LN_2PI;
-use crate::nn::{ReluMlp, RnnState};
-use crate::tensor::{tensor2, to_vec};
+use crate::nn::{DenseCache, DenseMlp};
 use airis_env::BoxSpace;
-use burn::module::Module;
-use burn::tensor::Device;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
 /// The trait methods of an algorithm whose networks are a
 /// [`deterministic::DeterministicActorCritic`] in its field `.0` (DDPG, TD3): noise
-/// reset, the burn actor, save and load, forwarded to it.
+/// reset, the actor, save and load, forwarded to it.
 macro_rules! forward_to_deterministic {
     () => {
         fn episode_start(&mut self) {
             self.0.noise.reset();
         }
 
-        fn actor(&self) -> Result<ReluMlp, RlError> {
-            self.0.actor.to_burn()
+        fn actor(&self) -> $crate::nn::DenseMlp {
+            self.0.actor.mlp.clone()
         }
 
         fn save(&self) -> Result<AlgoState, RlError> {
@@ -87,23 +84,16 @@ macro_rules! forward_to_deterministic {
 }
 
 /// The trait methods of an algorithm with a [`squashed::SquashedActor`] `actor` and
-/// critics `critics`, `critics_target` (SAC, TQC): exploration, the burn actor, save
+/// critics `critics`, `critics_target` (SAC, TQC): exploration, the actor, save
 /// and load.
 macro_rules! forward_to_squashed {
     ($params:ty) => {
-        fn explore(
-            &mut self,
-            _cfg: &OffPolicyConfig<$params>,
-            obs: &[f64],
-            rng: &mut ChaCha8Rng,
-            _dev: &Devices,
-            out: &mut [f64],
-        ) {
+        fn explore(&mut self, _cfg: &OffPolicyConfig<$params>, obs: &[f64], rng: &mut ChaCha8Rng, out: &mut [f64]) {
             self.actor.explore(obs, rng, out);
         }
 
-        fn actor(&self) -> Result<ReluMlp, RlError> {
-            self.actor.net.to_burn()
+        fn actor(&self) -> $crate::nn::DenseMlp {
+            self.actor.net.mlp.clone()
         }
 
         fn save(&self) -> Result<AlgoState, RlError> {
@@ -159,13 +149,6 @@ pub fn tanh_gaussian_log_prob_scalar(u: &[f64], mean: &[f64], log_std: &[f64]) -
 
 /// TD3's smoothed target actions (defined in [`td3`]).
 pub use td3::td3_target_actions;
-
-/// The devices of a learner.
-#[derive(Debug, Clone)]
-pub struct Devices {
-    /// The graph-free device of the burn inference copy of the actor.
-    pub inner: Device,
-}
 
 /// One off-policy gradient step's figures (CleanRL's `qf_loss`, `qf1_values`,
 /// `actor_loss`, `alpha`).
@@ -258,7 +241,7 @@ impl LossSums {
 /// An algorithm's networks and optimiser state as a checkpoint holds them.
 #[derive(Debug, Clone, Default)]
 pub struct AlgoState {
-    /// Every network's parameters ([`crate::nn::params::flatten`]), in a fixed order.
+    /// Every network's parameters (`crate::nn::params::flatten`), in a fixed order.
     pub tensors: Vec<Vec<f32>>,
     /// Everything else (optimiser moments, alpha, noise state), as JSON.
     pub state: serde_json::Value,
@@ -274,23 +257,10 @@ pub trait OffPolicyAlgorithm: Sized {
     const NAME: &'static str;
 
     /// Builds the networks for `obs_dim -> act_dim`, drawing their weights from `init`.
-    fn new(
-        cfg: &OffPolicyConfig<Self::Params>,
-        obs_dim: usize,
-        act_dim: usize,
-        init: &mut ChaCha8Rng,
-        dev: &Devices,
-    ) -> Self;
+    fn new(cfg: &OffPolicyConfig<Self::Params>, obs_dim: usize, act_dim: usize, init: &mut ChaCha8Rng) -> Self;
 
     /// The exploration action in `[-1, 1]^A` for `obs` (after the warm-up).
-    fn explore(
-        &mut self,
-        cfg: &OffPolicyConfig<Self::Params>,
-        obs: &[f64],
-        rng: &mut ChaCha8Rng,
-        dev: &Devices,
-        out: &mut [f64],
-    );
+    fn explore(&mut self, cfg: &OffPolicyConfig<Self::Params>, obs: &[f64], rng: &mut ChaCha8Rng, out: &mut [f64]);
 
     /// Called when an episode starts (resets noise processes).
     fn episode_start(&mut self) {}
@@ -302,14 +272,12 @@ pub trait OffPolicyAlgorithm: Sized {
         cfg: &OffPolicyConfig<Self::Params>,
         batch: &Batch,
         rng: &mut ChaCha8Rng,
-        dev: &Devices,
         update: usize,
     ) -> Result<StepLosses, RlError>;
 
-    /// The deterministic actor as a burn network on the inner device: its first `A`
-    /// outputs, through tanh, are the action; an error if its parameters no longer
-    /// fit the network.
-    fn actor(&self) -> Result<ReluMlp, RlError>;
+    /// A copy of the deterministic actor: its first `A` outputs, through tanh, are
+    /// the action.
+    fn actor(&self) -> DenseMlp;
 
     /// The state to checkpoint, or an error if it cannot be serialised.
     fn save(&self) -> Result<AlgoState, RlError>;
@@ -317,12 +285,6 @@ pub trait OffPolicyAlgorithm: Sized {
     /// Restores a state that [`OffPolicyAlgorithm::save`] wrote for the same config,
     /// or says what does not fit.
     fn load(&mut self, state: AlgoState) -> Result<(), String>;
-}
-
-/// The actor's output for one observation, on the inner device.
-pub(crate) fn actor_output(actor: &ReluMlp, obs: &[f64], inner: &Device) -> Vec<f32> {
-    let x: Vec<f32> = obs.iter().map(|v| *v as f32).collect();
-    to_vec(actor.valid().forward(tensor2(x, 1, obs.len(), inner)))
 }
 
 /// The exploration noise of DDPG and TD3, Gaussian or Ornstein-Uhlenbeck.
@@ -391,20 +353,24 @@ pub(crate) fn rescale(space: &BoxSpace, i: usize, a: f64) -> f64 {
 /// A trained off-policy actor for inference.
 #[derive(Debug, Clone)]
 pub struct OffPolicyAgent {
-    actor: ReluMlp,
+    actor: DenseMlp,
     space: BoxSpace,
-    device: Device,
+    cache: DenseCache,
+    x: Vec<f32>,
 }
 
 impl OffPolicyAgent {
     /// An agent acting by `tanh` of the first `A` outputs of `actor`, rescaled to `space`.
-    pub fn new(actor: ReluMlp, space: BoxSpace, device: Device) -> Self {
-        Self { actor, space, device }
+    pub fn new(actor: DenseMlp, space: BoxSpace) -> Self {
+        Self { actor, space, cache: DenseCache::default(), x: Vec::new() }
     }
 
     /// The deterministic action (SAC: `tanh(mean)`), rescaled to the env's box.
-    pub fn act(&self, obs: &[f64]) -> Vec<f64> {
-        let out = actor_output(&self.actor, obs, &self.device);
+    pub fn act(&mut self, obs: &[f64]) -> Vec<f64> {
+        self.x.clear();
+        self.x.extend(obs.iter().map(|v| *v as f32));
+        self.actor.forward(&self.x, &mut self.cache);
+        let out = self.cache.output();
         (0..self.space.dim()).map(|i| rescale(&self.space, i, (out[i] as f64).tanh())).collect()
     }
 
@@ -421,11 +387,11 @@ impl OffPolicyAgent {
 }
 
 impl Policy for OffPolicyAgent {
-    fn initial_state(&self) -> RnnState {
-        RnnState::zeros(1, 1, &self.device)
+    fn initial_state(&self) -> PolicyState {
+        PolicyState::default()
     }
 
-    fn act(&mut self, obs: &[f64], state: RnnState) -> (Vec<f64>, RnnState) {
+    fn act(&mut self, obs: &[f64], state: PolicyState) -> (Vec<f64>, PolicyState) {
         (OffPolicyAgent::act(self, obs), state)
     }
 }

@@ -3,18 +3,18 @@
 //! update shares (critic inputs, TD targets' inputs, tanh and its derivative).
 //!
 //! Implementation details:
-//! 1. Each network is drawn as the burn [`ReluMlp`] it replaces (the same seeded
-//!    init, the same order), then held as plain parameters; [`Net::to_burn`] gives
-//!    the burn network back for inference and evaluation.
+//! 1. Each network is drawn by [`crate::nn::init::mlp`] (PyTorch's default init,
+//!    from the seeded stream, layer after layer: the draws of the burn
+//!    `crate::nn::ReluMlp` it replaced) and held as plain parameters, which train,
+//!    explore, evaluate and are checkpointed.
 //! 2. The critics `Q_k` of one algorithm share one input buffer `[obs, action]` and
 //!    one Adam ([`SliceAdam::step_groups`]).
 //! 3. `tanh` is `1 - 2 / (exp(2x) + 1)` on `[-15, 15]`, the form of
-//!    [`crate::nn::activation`].
+//!    `crate::nn::activation`.
 
-use crate::error::RlError;
-use crate::nn::{DenseCache, DenseMlp, ReluMlp, params};
+use crate::nn::dense::Activation;
+use crate::nn::{DenseCache, DenseMlp};
 use crate::optim::{ParamGroup, SliceAdam, polyak_slices};
-use burn::tensor::Device;
 use rand_chacha::ChaCha8Rng;
 
 /// `tanh(x) = 1 - 2 / (exp(2x) + 1)`, its input clamped to `[-15, 15]`.
@@ -32,24 +32,17 @@ pub struct Net {
     pub cache: DenseCache,
     /// The last backward's parameter gradients.
     pub grads: Vec<Vec<f32>>,
-    /// A burn network of the same shape (inner device), to convert back.
-    template: ReluMlp,
 }
 
 impl Net {
-    /// `sizes[0] -> ... -> sizes[L]`, drawn from `init` as [`ReluMlp::new`] draws it.
-    pub fn new(sizes: &[usize], init: &mut ChaCha8Rng, inner: &Device) -> Self {
-        let template = ReluMlp::new(sizes, 1.0, init, inner);
-        let mlp = DenseMlp::from_relu_mlp(&template);
+    /// A ReLU MLP `sizes[0] -> ... -> sizes[L]` (at least one layer), drawn from
+    /// `init` by [`crate::nn::init::mlp`].
+    pub fn new(sizes: &[usize], init: &mut ChaCha8Rng) -> Self {
+        let params = crate::nn::init::mlp(init, sizes, 1.0);
+        // The draws are made for these widths, so they always fit.
+        let mlp = DenseMlp::new(sizes.to_vec(), params, Activation::Relu, false).expect("the draws fit the widths");
         let grads = mlp.zero_grads();
-        Self { mlp, cache: DenseCache::default(), grads, template }
-    }
-
-    /// The network as a burn [`ReluMlp`] on the inner device, or an error if its
-    /// parameters no longer have the template's shapes (never the untrained template
-    /// in their place).
-    pub fn to_burn(&self) -> Result<ReluMlp, RlError> {
-        self.mlp.to_relu_mlp(self.template.clone()).map_err(|e| RlError::State(format!("actor network: {e}")))
+        Self { mlp, cache: DenseCache::default(), grads }
     }
 
     /// Forward of the rows of `x`; the output is `self.cache.output()`.
@@ -77,15 +70,15 @@ impl Net {
         polyak_slices(self.mlp.params_mut(), online.mlp.params(), tau);
     }
 
-    /// The parameters as flat tensors (the order of [`params::flatten`]).
+    /// The parameters as flat tensors (layer after layer, `[W_0, b_0, ...]`).
     pub fn flatten(&self) -> Vec<Vec<f32>> {
         self.mlp.params().to_vec()
     }
 
     /// Loads tensors that [`Net::flatten`] wrote, or says what does not fit.
     pub fn load(&mut self, data: Vec<Vec<f32>>) -> Result<(), String> {
-        let m = params::load(self.template.clone(), data)?;
-        self.mlp = DenseMlp::from_relu_mlp(&m);
+        let (sizes, act) = (self.mlp.sizes().to_vec(), self.mlp.activation());
+        self.mlp = DenseMlp::new(sizes, data, act, false)?;
         Ok(())
     }
 
@@ -122,19 +115,11 @@ impl DenseCritics {
 
     /// `n` critics `obs + act -> hidden -> out` (`out` 1 for a Q value, the number of
     /// quantiles for a distributional critic), drawn from `init` one after another.
-    pub fn new(
-        n: usize,
-        obs_dim: usize,
-        act_dim: usize,
-        hidden: &[usize],
-        out: usize,
-        init: &mut ChaCha8Rng,
-        inner: &Device,
-    ) -> Self {
+    pub fn new(n: usize, obs_dim: usize, act_dim: usize, hidden: &[usize], out: usize, init: &mut ChaCha8Rng) -> Self {
         let mut sizes = vec![obs_dim + act_dim];
         sizes.extend(hidden);
         sizes.push(out);
-        let q = (0..n).map(|_| Net::new(&sizes, init, inner)).collect();
+        let q = (0..n).map(|_| Net::new(&sizes, init)).collect();
         Self { q, x: Vec::new(), adam: SliceAdam::new(1e-8), dq: Vec::new() }
     }
 
@@ -253,7 +238,7 @@ impl DenseCritics {
     /// Loads what [`DenseCritics::flatten`] wrote.
     pub fn load(&mut self, data: Vec<Vec<f32>>) -> Result<(), String> {
         let counts: Vec<usize> = self.q.iter().map(Net::tensors).collect();
-        for (q, d) in self.q.iter_mut().zip(params::split(data, &counts)?) {
+        for (q, d) in self.q.iter_mut().zip(crate::checkpoint::split_tensors(data, &counts)?) {
             q.load(d)?;
         }
         Ok(())

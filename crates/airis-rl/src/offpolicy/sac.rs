@@ -18,10 +18,9 @@
 use super::config::{OffPolicyParams, check_actor_critic};
 use super::nets::DenseCritics;
 use super::squashed::SquashedActor;
-use super::{AlgoState, Devices, OffPolicyAlgorithm, OffPolicyConfig, td_targets};
+use super::{AlgoState, OffPolicyAlgorithm, OffPolicyConfig, td_targets};
 use crate::buffer::replay::Batch;
 use crate::error::RlError;
-use crate::nn::ReluMlp;
 use crate::offpolicy::StepLosses;
 use crate::optim::{ScalarAdam, SliceAdam};
 use rand_chacha::ChaCha8Rng;
@@ -141,15 +140,9 @@ impl OffPolicyAlgorithm for Sac {
     type Params = SacConfig;
     const NAME: &'static str = "sac";
 
-    fn new(
-        cfg: &OffPolicyConfig<SacConfig>,
-        obs_dim: usize,
-        act_dim: usize,
-        init: &mut ChaCha8Rng,
-        dev: &Devices,
-    ) -> Self {
-        let actor = SquashedActor::new(&cfg.algo, obs_dim, act_dim, init, &dev.inner);
-        let critics = DenseCritics::new(2, obs_dim, act_dim, &cfg.algo.hidden, 1, init, &dev.inner);
+    fn new(cfg: &OffPolicyConfig<SacConfig>, obs_dim: usize, act_dim: usize, init: &mut ChaCha8Rng) -> Self {
+        let actor = SquashedActor::new(&cfg.algo, obs_dim, act_dim, init);
+        let critics = DenseCritics::new(2, obs_dim, act_dim, &cfg.algo.hidden, 1, init);
         Self { critics_target: critics.clone(), actor, critics, rows: Vec::new() }
     }
 
@@ -158,7 +151,6 @@ impl OffPolicyAlgorithm for Sac {
         cfg: &OffPolicyConfig<SacConfig>,
         batch: &Batch,
         rng: &mut ChaCha8Rng,
-        _dev: &Devices,
         update: usize,
     ) -> Result<StepLosses, RlError> {
         let b = batch.rew.len();
@@ -211,7 +203,7 @@ pub(crate) fn load_squashed(
 ) -> Result<(), String> {
     let s: SacState = serde_json::from_value(st.state).map_err(|e| e.to_string())?;
     let (na, nc) = (actor.net.tensors(), critics.tensors());
-    let mut g = crate::nn::params::split(st.tensors, &[na, nc, nc])?.into_iter();
+    let mut g = crate::checkpoint::split_tensors(st.tensors, &[na, nc, nc])?.into_iter();
     let mut next = || g.next().unwrap_or_default();
     let net = next();
     critics.load(next())?;

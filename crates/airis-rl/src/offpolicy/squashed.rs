@@ -20,7 +20,6 @@ use super::SacConfig;
 use super::nets::Net;
 use crate::nn::LN_2PI;
 use crate::optim::{ScalarAdam, SliceAdam};
-use burn::tensor::Device;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
@@ -128,12 +127,12 @@ pub struct SquashedActor {
 
 impl SquashedActor {
     /// `obs_dim -> hidden -> 2 act_dim`, drawn from `init`, with `alpha = alpha_init`.
-    pub fn new(cfg: &SacConfig, obs_dim: usize, act_dim: usize, init: &mut ChaCha8Rng, inner: &Device) -> Self {
+    pub fn new(cfg: &SacConfig, obs_dim: usize, act_dim: usize, init: &mut ChaCha8Rng) -> Self {
         let mut sizes = vec![obs_dim];
         sizes.extend(&cfg.hidden);
         sizes.push(2 * act_dim);
         Self {
-            net: Net::new(&sizes, init, inner),
+            net: Net::new(&sizes, init),
             opt: SliceAdam::new(1e-8),
             log_alpha: cfg.alpha_init.ln(),
             alpha_opt: ScalarAdam::default(),

@@ -12,10 +12,9 @@
 
 use super::config::OffPolicyParams;
 use super::deterministic::DeterministicActorCritic;
-use super::{AlgoState, DdpgConfig, Devices, OffPolicyAlgorithm, OffPolicyConfig, td_targets};
+use super::{AlgoState, DdpgConfig, OffPolicyAlgorithm, OffPolicyConfig, td_targets};
 use crate::buffer::replay::Batch;
 use crate::error::RlError;
-use crate::nn::ReluMlp;
 use crate::offpolicy::StepLosses;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
@@ -87,24 +86,11 @@ impl OffPolicyAlgorithm for Td3 {
     type Params = Td3Config;
     const NAME: &'static str = "td3";
 
-    fn new(
-        cfg: &OffPolicyConfig<Td3Config>,
-        obs_dim: usize,
-        act_dim: usize,
-        init: &mut ChaCha8Rng,
-        dev: &Devices,
-    ) -> Self {
-        Self(DeterministicActorCritic::new(&cfg.algo.ddpg.hidden, obs_dim, act_dim, 2, init, dev))
+    fn new(cfg: &OffPolicyConfig<Td3Config>, obs_dim: usize, act_dim: usize, init: &mut ChaCha8Rng) -> Self {
+        Self(DeterministicActorCritic::new(&cfg.algo.ddpg.hidden, obs_dim, act_dim, 2, init))
     }
 
-    fn explore(
-        &mut self,
-        cfg: &OffPolicyConfig<Td3Config>,
-        obs: &[f64],
-        rng: &mut ChaCha8Rng,
-        _dev: &Devices,
-        out: &mut [f64],
-    ) {
+    fn explore(&mut self, cfg: &OffPolicyConfig<Td3Config>, obs: &[f64], rng: &mut ChaCha8Rng, out: &mut [f64]) {
         self.0.explore(&cfg.algo.ddpg, obs, rng, out);
     }
 
@@ -113,7 +99,6 @@ impl OffPolicyAlgorithm for Td3 {
         cfg: &OffPolicyConfig<Td3Config>,
         batch: &Batch,
         rng: &mut ChaCha8Rng,
-        _dev: &Devices,
         update: usize,
     ) -> Result<StepLosses, RlError> {
         let n = &mut self.0;

@@ -29,10 +29,9 @@
 use super::config::OffPolicyParams;
 use super::nets::DenseCritics;
 use super::squashed::SquashedActor;
-use super::{AlgoState, Devices, OFFPOLICY_CAUSES, OffPolicyAlgorithm, OffPolicyConfig, SacConfig, StepLosses};
+use super::{AlgoState, OFFPOLICY_CAUSES, OffPolicyAlgorithm, OffPolicyConfig, SacConfig, StepLosses};
 use crate::buffer::replay::Batch;
 use crate::error::{RlError, cfg_err};
-use crate::nn::ReluMlp;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
@@ -245,16 +244,10 @@ impl OffPolicyAlgorithm for Tqc {
     type Params = TqcConfig;
     const NAME: &'static str = "tqc";
 
-    fn new(
-        cfg: &OffPolicyConfig<TqcConfig>,
-        obs_dim: usize,
-        act_dim: usize,
-        init: &mut ChaCha8Rng,
-        dev: &Devices,
-    ) -> Self {
+    fn new(cfg: &OffPolicyConfig<TqcConfig>, obs_dim: usize, act_dim: usize, init: &mut ChaCha8Rng) -> Self {
         let a = &cfg.algo;
-        let actor = SquashedActor::new(&a.sac, obs_dim, act_dim, init, &dev.inner);
-        let critics = DenseCritics::new(a.n_critics, obs_dim, act_dim, &a.sac.hidden, a.n_quantiles, init, &dev.inner);
+        let actor = SquashedActor::new(&a.sac, obs_dim, act_dim, init);
+        let critics = DenseCritics::new(a.n_critics, obs_dim, act_dim, &a.sac.hidden, a.n_quantiles, init);
         Self { critics_target: critics.clone(), actor, critics, pool: Vec::new(), y: SortedTargets::default() }
     }
 
@@ -263,7 +256,6 @@ impl OffPolicyAlgorithm for Tqc {
         cfg: &OffPolicyConfig<TqcConfig>,
         batch: &Batch,
         rng: &mut ChaCha8Rng,
-        _dev: &Devices,
         update: usize,
     ) -> Result<StepLosses, RlError> {
         let b = batch.rew.len();

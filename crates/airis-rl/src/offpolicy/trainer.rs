@@ -3,11 +3,10 @@
 //! the log and exact checkpoints.
 
 use super::{
-    AlgoState, Devices, LoopConfig, LossSums, OffPolicyAgent, OffPolicyAlgorithm, OffPolicyConfig, OffPolicyMetrics,
-    rescale,
+    AlgoState, LoopConfig, LossSums, OffPolicyAgent, OffPolicyAlgorithm, OffPolicyConfig, OffPolicyMetrics, rescale,
 };
 use crate::buffer::replay::{Batch, ReplayBuffer};
-use crate::checkpoint::{Checkpoint, all_finite, err, get_f32s, get_u64, put_f32s};
+use crate::checkpoint::{Checkpoint, err};
 use crate::error::{RlError, cfg_err};
 use crate::learner::{Learner, Policy};
 use crate::log::{Callback, Control, EpisodeLog, Metrics, TrainLog};
@@ -29,7 +28,6 @@ pub struct OffPolicy<E: Env, A: OffPolicyAlgorithm> {
     buffer: ReplayBuffer,
     batch: Batch,
     rng: ChaCha8Rng,
-    dev: Devices,
     steps: usize,
     updates: usize,
     /// Steps of the running episode whose action reached a bound of `[-1, 1]`.
@@ -81,8 +79,7 @@ impl<E: Env, A: OffPolicyAlgorithm> OffPolicy<E, A> {
             ));
         }
         cfg.memory_estimate(od, ad)?;
-        let dev = Devices { inner: run.backend.device()? };
-        let algo = A::new(&cfg, od, ad, &mut ChaCha8Rng::seed_from_u64(run.seed), &dev);
+        let algo = A::new(&cfg, od, ad, &mut ChaCha8Rng::seed_from_u64(run.seed));
         let obs = venv.reset(run.seed).to_vec();
         let log = TrainLog {
             metric_names: venv.metric_names().to_vec(),
@@ -103,7 +100,6 @@ impl<E: Env, A: OffPolicyAlgorithm> OffPolicy<E, A> {
             log,
             algo,
             venv,
-            dev,
             cfg,
         })
     }
@@ -116,7 +112,7 @@ impl<E: Env, A: OffPolicyAlgorithm> OffPolicy<E, A> {
     /// The current deterministic policy, or an error if the actor's parameters no
     /// longer fit its network.
     pub fn agent(&self) -> Result<OffPolicyAgent, RlError> {
-        Ok(OffPolicyAgent::new(self.algo.actor()?, self.venv.action_space().clone(), self.dev.inner.clone()))
+        Ok(OffPolicyAgent::new(self.algo.actor(), self.venv.action_space().clone()))
     }
 
     /// Env steps done.
@@ -171,7 +167,7 @@ impl<E: Env, A: OffPolicyAlgorithm> OffPolicy<E, A> {
         if self.steps < run.learning_starts {
             self.a_norm.iter_mut().for_each(|a| *a = self.rng.random_range(-1.0..=1.0));
         } else {
-            self.algo.explore(&self.cfg, &self.obs, &mut self.rng, &self.dev, &mut self.a_norm);
+            self.algo.explore(&self.cfg, &self.obs, &mut self.rng, &mut self.a_norm);
             if self.a_norm.iter().any(|a| !a.is_finite()) {
                 let (what, update, causes) = ("action", self.updates, super::OFFPOLICY_CAUSES);
                 return Err(RlError::NonFinite { what, update, causes });
@@ -197,7 +193,7 @@ impl<E: Env, A: OffPolicyAlgorithm> OffPolicy<E, A> {
                 self.buffer.sample(self.cfg.run.batch_size, &mut self.rng, &mut self.batch);
                 let update = self.updates;
                 self.updates += 1;
-                let losses = self.algo.update(&self.cfg, &self.batch, &mut self.rng, &self.dev, update)?;
+                let losses = self.algo.update(&self.cfg, &self.batch, &mut self.rng, update)?;
                 self.losses.add(losses);
             }
         }
@@ -236,11 +232,7 @@ impl<E: Snapshot, A: OffPolicyAlgorithm> OffPolicy<E, A> {
     pub fn save_checkpoint(&self, dir: impl AsRef<Path>, user: serde_json::Value) -> Result<(), RlError> {
         let dir = dir.as_ref();
         let AlgoState { tensors, state } = self.algo.save().map_err(|e| err(dir, format!("state: {e}")))?;
-        let mut nets = Vec::new();
-        nets.extend_from_slice(&(tensors.len() as u64).to_le_bytes());
-        for t in &tensors {
-            put_f32s(&mut nets, t);
-        }
+        let nets = crate::checkpoint::tensors_to_bytes(&tensors);
         let buffer = self.buffer.to_bytes();
         let extra = LoopState {
             steps: self.steps,
@@ -266,25 +258,19 @@ impl<E: Snapshot, A: OffPolicyAlgorithm> OffPolicy<E, A> {
         dir: impl AsRef<Path>,
     ) -> Result<(Self, serde_json::Value), RlError> {
         let mut t = Self::new(env, cfg)?;
-        let ck = Checkpoint::open(dir.as_ref(), A::NAME)?;
+        // The off-policy files are those of format 3.
+        let ck = Checkpoint::open_since(dir.as_ref(), A::NAME, 3)?;
         let bad = |reason: String| err(ck.dir(), reason);
         ck.config(Some(&t.cfg))?;
         ck.check_widths(t.venv.observation_space().dim(), t.venv.action_space().dim())?;
         // The files can be no larger than this run's own networks and buffer make them.
         let own = t.algo.save().map_err(|e| bad(format!("state: {e}")))?;
-        let nets_max = 8 + own.tensors.iter().map(|v| 8 + 4 * v.len() as u64).sum::<u64>();
+        let nets_max = crate::checkpoint::tensors_max_bytes(own.tensors.iter().map(Vec::len));
         let nets = ck.read("nets.bin", nets_max)?;
         let buffer = ck.read("buffer.bin", t.buffer.max_bytes())?;
         let s: LoopState<E::State> = ck.extra()?;
         check_counters(&t.cfg.run, &s).map_err(bad)?;
-        let mut pos = 0;
-        let n = get_u64(&nets, &mut pos).ok_or_else(|| bad("nets.bin ends early".into()))? as usize;
-        let tensors = (0..n.min(1 << 16))
-            .map(|_| get_f32s(&nets, &mut pos).ok_or_else(|| bad("nets.bin ends early".into())))
-            .collect::<Result<Vec<_>, _>>()?;
-        if let Some(i) = tensors.iter().position(|v| !all_finite(v)) {
-            return Err(bad(format!("nets.bin: tensor {i} holds a non-finite value")));
-        }
+        let tensors = crate::checkpoint::tensors_from_bytes(&nets, "nets.bin").map_err(bad)?;
         t.algo.load(AlgoState { tensors, state: s.algo }).map_err(|e| bad(format!("networks: {e}")))?;
         t.buffer.restore_bytes(&buffer).map_err(bad)?;
         if t.buffer.len() != s.steps.min(t.buffer.capacity()) {

@@ -1,58 +1,57 @@
-//! The trained PPO-family policy for inference: a graph-free model plus the frozen
-//! observation normaliser, acting by the mean action.
+//! The trained PPO-family policy for inference: the native actor-critic plus the
+//! frozen observation normaliser, acting by the mean action.
 
-use crate::learner::Policy;
-use crate::nn::RnnState;
+use crate::learner::{Policy, PolicyState};
+use crate::ppo::kernels::DenseActorCritic;
 use crate::ppo::normalize::ObsNormalizer;
-use crate::ppo::policy::{ActorCritic, Squash};
-use crate::tensor::{tensor2, to_vec};
+use crate::ppo::policy::Squash;
 use airis_env::{BoxSpace, Env, EnvError};
-use burn::module::Module;
-use burn::tensor::Device;
 
-/// A trained policy for inference: graph-free model plus frozen normaliser.
+/// A trained policy for inference: the network plus its frozen normaliser.
 #[derive(Debug, Clone)]
 pub struct Agent {
-    /// The model on the inference device.
-    pub model: ActorCritic,
+    /// The network (a copy of the learner's, detached from training).
+    pub net: DenseActorCritic,
     /// Frozen observation normaliser.
     pub obs_norm: ObsNormalizer,
     /// The action space actions are mapped into.
     pub action_space: BoxSpace,
     /// How the mean becomes an action (clip or tanh, as in training).
     pub squash: Squash,
-    device: Device,
+    x: Vec<f32>,
 }
 
 impl Agent {
-    /// Builds an agent from a model, its normaliser and its action squashing, acting
-    /// on `device` (the model is moved there if it lives elsewhere).
-    pub fn new(
-        model: ActorCritic,
-        obs_norm: ObsNormalizer,
-        action_space: BoxSpace,
-        squash: Squash,
-        device: Device,
-    ) -> Self {
-        let model = model.valid().to_device(&device);
-        Self { model, obs_norm, action_space, squash, device }
+    /// Builds an agent from a network, its normaliser and its action squashing.
+    pub fn new(net: DenseActorCritic, obs_norm: ObsNormalizer, action_space: BoxSpace, squash: Squash) -> Self {
+        Self { net, obs_norm, action_space, squash, x: Vec::new() }
     }
 
-    /// The zero recurrent state, to start an episode with.
-    pub fn initial_state(&self) -> RnnState {
-        RnnState::zeros(1, self.model.rnn_hidden().max(1), &self.device)
+    /// The zero recurrent state, to start an episode with (empty for a feed-forward
+    /// actor).
+    pub fn initial_state(&self) -> PolicyState {
+        PolicyState::zeros(self.net.rnn_hidden())
     }
 
     /// The deterministic (mean) action for `obs`, clipped or squashed into the action
-    /// space, and the next recurrent state.
-    pub fn act(&mut self, obs: &[f64], state: RnnState) -> (Vec<f64>, RnnState) {
-        let od = obs.len();
-        let mut x = vec![0.0f32; od];
-        self.obs_norm.apply(obs, false, &mut x);
-        let (mean, _, s) = self.model.actor_step(tensor2(x, 1, od, &self.device), state);
-        let mut act: Vec<f64> = to_vec(mean).into_iter().map(|m| m as f64).collect();
+    /// space, and the next recurrent state. A state of another width than the
+    /// network's (a foreign one) is replaced by the zero state.
+    pub fn act(&mut self, obs: &[f64], mut state: PolicyState) -> (Vec<f64>, PolicyState) {
+        let hd = self.net.rnn_hidden();
+        if state.h.len() != hd || state.c.len() != hd {
+            state = PolicyState::zeros(hd);
+        }
+        self.x.resize(obs.len(), 0.0);
+        self.obs_norm.apply(obs, false, &mut self.x);
+        self.net.step(&self.x, &state.h, &state.c, 1);
+        if let Some(cell) = &self.net.cell {
+            state.h.copy_from_slice(&cell.hs()[..hd]);
+            state.c.copy_from_slice(&cell.cs()[..hd]);
+        }
+        let row = self.net.head_out();
+        let mut act: Vec<f64> = (0..self.net.act_dim()).map(|j| self.net.mean_log_std(row, j).0 as f64).collect();
         self.squash.apply(&mut act, &self.action_space);
-        (act, s)
+        (act, state)
     }
 
     /// Runs `episodes` episodes with the deterministic (mean) policy, resetting with
@@ -64,11 +63,11 @@ impl Agent {
 }
 
 impl Policy for Agent {
-    fn initial_state(&self) -> RnnState {
+    fn initial_state(&self) -> PolicyState {
         Agent::initial_state(self)
     }
 
-    fn act(&mut self, obs: &[f64], state: RnnState) -> (Vec<f64>, RnnState) {
+    fn act(&mut self, obs: &[f64], state: PolicyState) -> (Vec<f64>, PolicyState) {
         Agent::act(self, obs, state)
     }
 }

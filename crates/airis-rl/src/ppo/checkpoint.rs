@@ -1,13 +1,12 @@
 //! PPO's checkpoint: the shared envelope ([`crate::checkpoint`]) with two payloads,
-//! `model.bpk` (the actor-critic, burnpack) and `optim.bpk` (burn's Adam state),
-//! and for a recurrent actor a third, `adam.json` (the Adam state of the kernels,
-//! [`crate::ppo::kernels::RecurrentEngine`]).
+//! `model.bin` (the native actor-critic's parameter tensors, in the order of
+//! [`crate::ppo::kernels::DenseActorCritic::params`]) and `adam.json` (its Adam
+//! state, [`crate::optim::SliceAdam`]). Format 4; a format-3 checkpoint (burn's
+//! `model.bpk` and `optim.bpk`) is refused with an error naming its version.
 
-use crate::checkpoint::{Checkpoint, all_finite, err, write};
+use crate::checkpoint::{Checkpoint, err, tensors_from_bytes, tensors_max_bytes, tensors_to_bytes, write};
 use crate::error::RlError;
-use crate::ppo::policy::ActorCritic;
 use crate::ppo::{PpoConfig, PpoLearner};
-use burn::module::Module;
 use serde::Serialize;
 use std::path::Path;
 
@@ -23,12 +22,9 @@ pub fn save(
     extra: &impl Serialize,
 ) -> Result<(), RlError> {
     let dir = dir.as_ref();
-    let model = learner.model.clone().into_record().into_bytes().map_err(|e| err(dir, format!("model: {e:?}")))?;
-    let optim = learner.optim.into_bytes().map_err(|e| err(dir, format!("optimiser: {e:?}")))?;
-    let adam = learner.engine.as_ref().map(|e| serde_json::to_vec(&e.adam)).transpose();
-    let adam = adam.map_err(|e| err(dir, format!("adam.json: {e}")))?;
-    let mut payloads: Vec<(&str, &[u8])> = vec![("model.bpk", &model), ("optim.bpk", &optim)];
-    payloads.extend(adam.as_deref().map(|a| ("adam.json", a)));
+    let model = tensors_to_bytes(&learner.engine.net.params());
+    let adam = serde_json::to_vec(&learner.engine.adam).map_err(|e| err(dir, format!("adam.json: {e}")))?;
+    let payloads: [(&str, &[u8]); 2] = [("model.bin", &model), ("adam.json", &adam)];
     write(dir, PPO_TAG, (obs_dim, act_dim), &learner.cfg, extra, &payloads)
 }
 
@@ -40,31 +36,17 @@ pub fn load(dir: impl AsRef<Path>, expect: Option<&PpoConfig>) -> Result<(PpoLea
     let dir = ck.dir().to_path_buf();
     let cfg: PpoConfig = ck.config(expect)?;
     let (obs_dim, act_dim) = (ck.envelope().obs_dim, ck.envelope().act_dim);
-    let mut learner = PpoLearner::new(cfg.clone(), obs_dim, act_dim)?;
-    // burnpack stores each float once (4 bytes), Adam two moments per float; the
-    // allowance covers the headers and names.
-    let floats = learner.model.num_params() as u64;
-    let model_bytes = ck.read("model.bpk", (1 << 20) + 8 * floats)?;
-    let optim_bytes = ck.read("optim.bpk", (1 << 20) + 16 * floats)?;
-    let record = burn::store::ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(model_bytes))
-        .map_err(|e| err(&dir, format!("model.bpk: {e:?}")))?;
-    let model: ActorCritic = learner.model.clone();
-    learner.model = model.try_load_record(record).map_err(|e| err(&dir, format!("model.bpk: {e:?}")))?;
-    if let Some(i) = crate::nn::params::flatten(&learner.model).iter().position(|t| !all_finite(t)) {
-        return Err(err(&dir, format!("model.bpk: parameter tensor {i} holds a non-finite value")));
-    }
-    let optim = PpoLearner::make_optim(&cfg);
-    learner.optim = optim
-        .from_bytes(burn::tensor::Bytes::from_bytes_vec(optim_bytes))
-        .map_err(|e| err(&dir, format!("optim.bpk: {e:?}")))?;
-    if let Some(engine) = &mut learner.engine {
-        // JSON of two moments per float: at most about 30 bytes per float each.
-        let bytes = ck.read("adam.json", (1 << 20) + 64 * floats)?;
-        let adam: crate::optim::SliceAdam =
-            serde_json::from_slice(&bytes).map_err(|e| err(&dir, format!("adam.json: {e}")))?;
-        adam.check("adam.json", &engine.param_lens()).map_err(|e| err(&dir, e))?;
-        engine.adam = adam;
-        engine.sync_from(&learner.model)?;
-    }
+    let mut learner = PpoLearner::new(cfg, obs_dim, act_dim)?;
+    let lens = learner.engine.param_lens();
+    let floats = lens.iter().sum::<usize>() as u64;
+    let model = ck.read("model.bin", tensors_max_bytes(lens.iter().copied()))?;
+    let tensors = tensors_from_bytes(&model, "model.bin").map_err(|e| err(&dir, e))?;
+    learner.engine.net.load(tensors).map_err(|e| err(&dir, format!("model.bin: {e}")))?;
+    // JSON of two moments per float: at most about 30 bytes per float each.
+    let bytes = ck.read("adam.json", (1 << 20) + 64 * floats)?;
+    let adam: crate::optim::SliceAdam =
+        serde_json::from_slice(&bytes).map_err(|e| err(&dir, format!("adam.json: {e}")))?;
+    adam.check("adam.json", &lens).map_err(|e| err(&dir, e))?;
+    learner.engine.adam = adam;
     Ok((learner, ck))
 }

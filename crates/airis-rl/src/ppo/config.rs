@@ -25,7 +25,8 @@ pub const MAX_ROLLOUT: usize = 100_000_000;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PpoConfig {
-    /// Compute backend (default flex).
+    /// burn's backend for the conversions to burn modules (default flex; see
+    /// [`crate::device`]): the learner trains on the native engine whatever it says.
     pub backend: BackendKind,
     /// Seed of everything: network init, sampling, env resets (default 1).
     pub seed: u64,
@@ -178,6 +179,7 @@ impl PpoConfig {
         ] {
             at_least_one(f, v)?;
         }
+        self.backend.check()?;
         unit_interval("gamma", self.gamma)?;
         unit_interval("gae_lambda", self.gae_lambda)?;
         for (f, v) in [

@@ -6,7 +6,6 @@ use crate::ppo::rollout::Rollout;
 /// One minibatch gathered from a rollout, time-major for recurrent chunks.
 pub(crate) struct Minibatch {
     pub(crate) rows: usize,
-    pub(crate) obs_dim: usize,
     pub(crate) act_dim: usize,
     pub(crate) obs: Vec<f32>,
     pub(crate) act: Vec<f32>,
@@ -30,7 +29,7 @@ impl Minibatch {
         let t_len = ro.len() / n;
         let mut b = Self {
             rows,
-            obs_dim: od,
+
             act_dim: ad,
             obs: Vec::with_capacity(rows * od),
             act: Vec::with_capacity(rows * ad),

@@ -19,22 +19,24 @@
 //!    clip is per tensor).
 //! 10. Linear learning-rate annealing to 0 (`anneal_lr`).
 //! 11. Optional observation and reward normalisation (running statistics).
-//! 12. Rollouts run on the inner (no-autodiff) device through `model.valid()`, one
-//!     batched forward per vector step; the graph is built only for updates.
+//! 12. Rollouts run one batched forward of the native network per vector step
+//!     ([`kernels::DenseActorCritic::step`]); the truncation bootstrap and GAE's
+//!     last value run its critic alone ([`kernels::DenseActorCritic::value_of`]).
 //! 13. Recurrent actors: rollouts carry `(h, c)` through the episode, store it per
 //!     step, and reset it at episode boundaries; training runs on chunks of
 //!     `seq_len` steps per env, starting from the stored state, with the state
 //!     zeroed inside a chunk where an episode starts. Minibatches hold
 //!     `minibatch_size / seq_len` chunks.
-//! 14. Recurrent actors train and roll out on hand-written kernels ([`kernels`]):
-//!     forward and truncated BPTT on gemm, with gradients equal to burn's autodiff
-//!     (a test); the burn module stays the model of record, the inference path and
-//!     the checkpoint format.
+//! 14. Every actor (MLP and recurrent) trains, rolls out, evaluates and is
+//!     checkpointed on hand-written kernels ([`kernels`]): forward and truncated
+//!     BPTT on gemm, PPO's loss written out once, one Adam; with the `burn`
+//!     feature a test checks every gradient against burn's autodiff to 1e-5.
 //!
 //! The files, in the order of the algorithm: [`config`] (the hyperparameters),
-//! [`policy`] (the actor-critic), [`rollout`] and [`trainer`] (collecting
-//! experience), [`gae`] (advantages), [`minibatch`], [`loss`] and [`update`] (the
-//! gradient steps), [`kernels`] (the recurrent actor-critic's kernels), [`normalize`], [`necsa`] (the state-abstraction bonus),
+//! [`policy`] (the actor-critic's shape), [`rollout`] and [`trainer`] (collecting
+//! experience), [`gae`] (advantages), [`minibatch`] and [`update`] (the gradient
+//! steps), [`kernels`] (the actor-critic, its loss and its step), [`normalize`],
+//! [`necsa`] (the state-abstraction bonus),
 //! [`agent`] (the trained policy), [`checkpoint`] and [`warm_start`] (behaviour
 //! cloning from demonstrations).
 
@@ -43,8 +45,11 @@ pub mod checkpoint;
 pub mod config;
 pub mod gae;
 pub mod kernels;
+#[cfg(feature = "burn")]
 pub mod loss;
 pub mod minibatch;
+#[cfg(feature = "burn")]
+pub mod module;
 pub mod necsa;
 pub mod normalize;
 pub mod policy;
@@ -55,7 +60,9 @@ pub mod warm_start;
 
 pub use agent::Agent;
 pub use config::{MAX_ENVS, MAX_ROLLOUT, PPO_CAUSES, PpoConfig};
+#[cfg(feature = "burn")]
+pub use module::ActorCritic;
 pub use necsa::{Necsa, NecsaConfig};
-pub use policy::{ActorCritic, ActorKind, Squash};
+pub use policy::{ActorKind, Squash};
 pub use trainer::{Trainer, train};
 pub use update::{PpoLearner, UpdateStats};

@@ -3,7 +3,7 @@
 //! [`Trainer`] owns the vectorised env, the learner, the normalisers, NECSA and
 //! the RNG; [`train`] runs it to the step budget. Randomness: one `ChaCha8Rng`
 //! seeded from the config's seed draws every action sample and minibatch order;
-//! burn's device seed fixes the network init; copy `i` of the env is reset with
+//! another, seeded from the same seed, draws the network's init; copy `i` of the env is reset with
 //! [`airis_env::child_seed`]`(seed, TrainEnv, i)`. The same seed therefore gives
 //! the same training curve on the same machine (a test says so).
 //!
@@ -19,13 +19,10 @@ use crate::log::{Callback, Control, EpisodeLog, Metrics, TrainLog};
 use crate::ppo::agent::Agent;
 use crate::ppo::necsa::{Necsa, NecsaState};
 use crate::ppo::normalize::{ObsNormalizer, RewardScaler};
-use crate::ppo::policy::{ActorCritic, Squash};
+use crate::ppo::policy::Squash;
 use crate::ppo::rollout::Rollout;
 use crate::ppo::{PpoConfig, PpoLearner, UpdateStats};
-use crate::tensor::{tensor2, to_vec};
 use airis_env::{Env, Snapshot, VecEnv, VecEnvState};
-use burn::module::Module;
-use burn::tensor::Device;
 use rand::SeedableRng;
 use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
@@ -93,7 +90,6 @@ pub struct Trainer<E: Env> {
     starts: Vec<bool>,
     /// Per env copy: steps of the running episode whose sample was clipped.
     clip_counts: Vec<usize>,
-    infer_device: Device,
     /// Demonstration steps the normalisers have taken in ([`Trainer::warm_start`]).
     pub(crate) warm_absorbed: usize,
 }
@@ -119,10 +115,9 @@ impl<E: Env> Trainer<E> {
         let (od, ad) = (venv.observation_space().dim(), venv.action_space().dim());
         cfg.memory_estimate(od, ad)?;
         let learner = PpoLearner::new(cfg.clone(), od, ad)?;
-        let infer_device = cfg.backend.device()?;
         venv.reset(cfg.seed);
         let n = cfg.n_envs;
-        let hd = learner.model.rnn_hidden();
+        let hd = learner.engine.net.rnn_hidden();
         let necsa = cfg.necsa.clone().map(|c| Necsa::new(c, od, ad)).transpose()?;
         let log = TrainLog {
             metric_names: venv.metric_names().to_vec(),
@@ -143,7 +138,6 @@ impl<E: Env> Trainer<E> {
             c: vec![0.0; n * hd],
             starts: vec![true; n],
             clip_counts: vec![0; n],
-            infer_device,
             venv,
             learner,
             warm_absorbed: 0,
@@ -199,8 +193,7 @@ impl<E: Env> Trainer<E> {
     /// The current policy as an inference agent.
     pub fn agent(&self) -> Agent {
         let space = self.venv.action_space().clone();
-        let (model, squash) = (self.learner.model.valid(), self.learner.cfg.squash);
-        Agent::new(model, self.obs_norm.clone(), space, squash, self.infer_device.clone())
+        Agent::new(self.learner.engine.net.clone(), self.obs_norm.clone(), space, self.learner.cfg.squash)
     }
 
     /// The env copies.
@@ -252,7 +245,6 @@ impl<E: Env> Trainer<E> {
 
     /// Collects one rollout of `n_steps` vector steps, then its GAE advantages.
     fn collect(&mut self, cb: &mut dyn Callback) -> Result<Control, RlError> {
-        let model = self.learner.model.valid();
         self.ro.clear();
         for t in &mut self.traces {
             t.idx.clear();
@@ -270,30 +262,26 @@ impl<E: Env> Trainer<E> {
             log_std: vec![0.0; n * ad],
             values: vec![0.0; n],
         };
-        if let Some(e) = &mut self.learner.engine {
-            e.sync_from(&self.learner.model)?;
-        }
         let mut control = Control::Continue;
         for _ in 0..self.learner.cfg.n_steps {
             let base = self.ro.len();
-            self.act(&model, &mut sc)?;
+            self.act(&mut sc)?;
             self.venv.step(&sc.actions)?;
             self.steps += n;
-            self.bootstrap_truncated(&model, &mut sc);
+            self.bootstrap_truncated(&mut sc);
             self.store_rewards(base, &sc);
             if self.log_episodes(cb) == Control::Stop {
                 control = Control::Stop;
             }
         }
-        self.advantages(&model, &mut sc.x);
+        self.advantages(&mut sc.x);
         Ok(control)
     }
 
     /// Normalises the observations, runs the policy (carrying recurrent states),
     /// samples the actions and stores observation, action, log-prob and value.
-    fn act(&mut self, model: &ActorCritic, sc: &mut Scratch) -> Result<(), RlError> {
-        let (od, ad, hd, n) = (self.ro.obs_dim, self.ro.act_dim, self.ro.hidden, self.ro.n_envs);
-        let dev = &self.infer_device;
+    fn act(&mut self, sc: &mut Scratch) -> Result<(), RlError> {
+        let (ad, hd, n) = (self.ro.act_dim, self.ro.hidden, self.ro.n_envs);
         self.obs_norm.apply(self.venv.obs(), true, &mut sc.x);
         let base = self.ro.len();
         self.ro.obs.extend_from_slice(&sc.x);
@@ -308,30 +296,20 @@ impl<E: Env> Trainer<E> {
             self.ro.h.extend_from_slice(&self.h);
             self.ro.c.extend_from_slice(&self.c);
         }
-        match &mut self.learner.engine {
-            Some(eng) => {
-                let net = &mut eng.net;
-                net.step(&sc.x, &self.h, &self.c, n);
-                self.h.copy_from_slice(&net.cell.hs()[..n * hd]);
-                self.c.copy_from_slice(&net.cell.cs()[..n * hd]);
-                let out = net.head_out();
-                let w = out.len() / n;
-                for e in 0..n {
-                    for j in 0..ad {
-                        (sc.mean[e * ad + j], sc.log_std[e * ad + j]) = net.mean_log_std(&out[e * w..(e + 1) * w], j);
-                    }
-                }
-                sc.values.copy_from_slice(net.values());
-            }
-            // No engine: an MLP actor (every recurrent one has an engine), on burn.
-            None => {
-                let obs_t = tensor2(sc.x.clone(), n, od, dev);
-                let (mean, log_std) = model.actor(obs_t.clone());
-                sc.values.copy_from_slice(&to_vec(model.value(obs_t)));
-                sc.mean.copy_from_slice(&to_vec(mean));
-                sc.log_std.copy_from_slice(&to_vec(log_std));
+        let net = &mut self.learner.engine.net;
+        net.step(&sc.x, &self.h, &self.c, n);
+        if let Some(cell) = &net.cell {
+            self.h.copy_from_slice(&cell.hs()[..n * hd]);
+            self.c.copy_from_slice(&cell.cs()[..n * hd]);
+        }
+        let out = net.head_out();
+        let w = out.len() / n;
+        for e in 0..n {
+            for j in 0..ad {
+                (sc.mean[e * ad + j], sc.log_std[e * ad + j]) = net.mean_log_std(&out[e * w..(e + 1) * w], j);
             }
         }
+        sc.values.copy_from_slice(net.values());
         let (mean, log_std) = (&sc.mean, &sc.log_std);
         for i in 0..n * ad {
             let eps: f64 = StandardNormal.sample(&mut self.rng);
@@ -361,7 +339,7 @@ impl<E: Env> Trainer<E> {
 
     /// `sc.boot[e] = gamma V(s_final)` for the copies the last step truncated (and 0
     /// elsewhere), one batched forward.
-    fn bootstrap_truncated(&mut self, model: &ActorCritic, sc: &mut Scratch) {
+    fn bootstrap_truncated(&mut self, sc: &mut Scratch) {
         let od = self.ro.obs_dim;
         sc.boot.fill(0.0);
         sc.trunc.clear();
@@ -374,8 +352,8 @@ impl<E: Env> Trainer<E> {
             self.obs_norm.apply(&self.venv.final_obs()[e * od..(e + 1) * od], false, &mut sc.xf);
             sc.xs.extend_from_slice(&sc.xf);
         }
-        let v = to_vec(model.value(tensor2(sc.xs.clone(), sc.trunc.len(), od, &self.infer_device)));
         let gamma = self.learner.cfg.gamma as f32;
+        let v = self.learner.engine.net.value_of(&sc.xs);
         for (k, &e) in sc.trunc.iter().enumerate() {
             sc.boot[e] = gamma * v[k];
         }
@@ -448,10 +426,10 @@ impl<E: Env> Trainer<E> {
     }
 
     /// The bootstrap value of the last observation, then GAE over the rollout.
-    fn advantages(&mut self, model: &ActorCritic, x: &mut [f32]) {
-        let (od, n) = (self.ro.obs_dim, self.ro.n_envs);
+    fn advantages(&mut self, x: &mut [f32]) {
+        let n = self.ro.n_envs;
         self.obs_norm.apply(self.venv.obs(), false, x);
-        let last = to_vec(model.value(tensor2(x.to_vec(), n, od, &self.infer_device)));
+        let last = self.learner.engine.net.value_of(x);
         let len = self.ro.len();
         self.ro.advantages.resize(len, 0.0);
         self.ro.returns.resize(len, 0.0);
@@ -460,7 +438,7 @@ impl<E: Env> Trainer<E> {
             &self.ro.rewards,
             &self.ro.values,
             &self.ro.dones,
-            &last,
+            last,
             n,
             cfg.gamma as f32,
             cfg.gae_lambda as f32,

@@ -16,16 +16,18 @@
 //!    returns to each episode's end (Monte Carlo, `gamma` of the config).
 //! 4. A fresh Adam of its own (`learning_rate`, the config's `adam_eps`) trains
 //!    both fits in shuffled minibatches, seeded from the run's seed; PPO's own
-//!    optimiser state is untouched.
+//!    optimiser state is untouched. The gradients are written out on the native
+//!    network: `d/d mean = 2 (mean - u) / (rows A)`, `d/dV = 2 (V - G) / rows`;
+//!    the parameters a fit does not reach get zero gradients, which Adam leaves
+//!    unchanged.
 //! 5. Only before the first update, and only for feed-forward (`mlp`) actors.
 
 use crate::demo::{Demonstrations, WarmStartConfig, WarmStartStats};
 use crate::error::{RlError, cfg_err};
+use crate::optim::SliceAdam;
 use crate::ppo::policy::{ActorKind, Squash};
 use crate::ppo::trainer::Trainer;
-use crate::tensor::tensor2;
 use airis_env::Env;
-use burn::optim::{AdamConfig, GradientsParams};
 use rand::SeedableRng;
 use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
@@ -45,11 +47,6 @@ fn gaussian_targets(actions: &[f64], squash: Squash, space: &airis_env::BoxSpace
             }
         })
         .collect()
-}
-
-/// The rows `mb` of the row-major `[_, w]` matrix `src`.
-fn gather(src: &[f32], w: usize, mb: &[usize]) -> Vec<f32> {
-    mb.iter().flat_map(|&i| src[i * w..(i + 1) * w].iter().copied()).collect()
 }
 
 impl<E: Env> Trainer<E> {
@@ -72,31 +69,49 @@ impl<E: Env> Trainer<E> {
         let u = gaussian_targets(&demos.actions, self.learner.cfg.squash, self.action_space());
         let g = if cfg.value { self.scaled_returns(demos, new) } else { vec![0.0; n] };
         self.warm_absorbed = n;
-        let mut optim = AdamConfig::new().with_epsilon(self.learner.cfg.adam_eps as f32).init();
+        let mut adam = SliceAdam::new(self.learner.cfg.adam_eps as f32);
         let mut rng = ChaCha8Rng::seed_from_u64(self.learner.cfg.seed ^ 0xB0C0);
         let mut order: Vec<usize> = (0..n).collect();
-        let d = self.learner.device.clone();
         let mut stats = WarmStartStats { steps: n, actor_mse: 0.0, value_mse: 0.0 };
+        let net = &mut self.learner.engine.net;
+        let (mut xb, mut dout, mut dv, dls) = (Vec::new(), Vec::new(), Vec::new(), vec![0.0f32; ad]);
         for epoch in 0..cfg.epochs {
             order.shuffle(&mut rng);
             let (mut a_sum, mut v_sum) = (0.0, 0.0);
             for mb in order.chunks(cfg.minibatch_size) {
                 let rows = mb.len();
-                let obs = tensor2(gather(&x, od, mb), rows, od, &d);
-                let (mean, _) = self.learner.model.actor(obs.clone());
-                let actor = (mean - tensor2(gather(&u, ad, mb), rows, ad, &d)).square().mean();
-                let mut loss = actor.clone();
-                let mut value = None;
-                if cfg.value {
-                    let v = (self.learner.model.value(obs) - tensor2(gather(&g, 1, mb), rows, 1, &d)).square().mean();
-                    loss = loss + v.clone();
-                    value = Some(v);
+                xb.clear();
+                xb.extend(mb.iter().flat_map(|&i| x[i * od..(i + 1) * od].iter().copied()));
+                net.forward(&xb, &[], &[], &[], 1, rows);
+                // d/d mean of mean((mean - u)^2) over rows x A; the log-std (a head
+                // output when state-dependent) is not fitted.
+                let out = net.head_out();
+                let w = out.len() / rows.max(1);
+                dout.clear();
+                dout.resize(rows * w, 0.0);
+                let (mut actor, mut value) = (0.0f64, 0.0f64);
+                let scale = 2.0 / (rows * ad) as f32;
+                for (r, &i) in mb.iter().enumerate() {
+                    for j in 0..ad {
+                        let diff = out[r * w + j] - u[i * ad + j];
+                        actor += (diff * diff) as f64;
+                        dout[r * w + j] = scale * diff;
+                    }
                 }
-                let grads = GradientsParams::from_grads(loss.backward(), &self.learner.model);
-                self.learner.model = optim.step(cfg.learning_rate, self.learner.model.clone(), grads);
+                dv.clear();
+                dv.resize(rows, 0.0);
+                if cfg.value {
+                    for (r, (&i, v)) in mb.iter().zip(net.values()).enumerate() {
+                        let diff = v - g[i];
+                        value += (diff * diff) as f64;
+                        dv[r] = 2.0 * diff / rows as f32;
+                    }
+                }
+                net.backward(&dout, &dls, &dv, &[], 1, rows, false);
+                adam.step_groups(cfg.learning_rate, &mut net.groups());
                 if epoch + 1 == cfg.epochs {
-                    a_sum += actor.into_scalar::<f32>() as f64 * rows as f64;
-                    v_sum += value.map_or(0.0, |v| v.into_scalar::<f32>() as f64) * rows as f64;
+                    a_sum += actor / ad as f64;
+                    v_sum += value;
                 }
             }
             (stats.actor_mse, stats.value_mse) = (a_sum / n as f64, v_sum / n as f64);

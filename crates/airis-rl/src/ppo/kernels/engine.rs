@@ -1,28 +1,33 @@
-//! One PPO gradient step of a recurrent actor-critic on the kernels: forward, the
-//! loss gradient, BPTT, the global gradient-norm clip and Adam (CleanRL's details
-//! 6 to 9), with the state that carries between steps.
+//! One PPO gradient step of the actor-critic (feed-forward or recurrent) on the
+//! kernels: forward, the loss gradient, BPTT, the global gradient-norm clip and
+//! Adam (CleanRL's details 6 to 9), with the state that carries between steps.
 //!
 //! Implementation details:
-//! 1. The burn module stays the model of record: [`RecurrentEngine::sync_from`]
-//!    copies its parameters in before a rollout or an update, and
-//!    [`RecurrentEngine::write_to`] writes them back after the update.
+//! 1. The native network is the model of record: it is drawn from the seed
+//!    ([`DenseActorCritic::new`]), trains, rolls out, evaluates and is what a
+//!    checkpoint saves. [`PpoEngine::sync_from`] and [`PpoEngine::write_to`]
+//!    convert to and from the burn module, for the tests that check gradients
+//!    against burn's autodiff.
 //! 2. The clip scales every gradient by `max_norm / (norm + 1e-6)` when the global
-//!    norm exceeds `max_norm` ([`crate::optim::clip_global_grad_norm`]'s rule).
+//!    norm exceeds `max_norm`.
 //! 3. Adam is [`SliceAdam`], the arithmetic of burn's Adam pass for pass; its
 //!    moments are checkpointed as JSON beside the model.
 
 use super::DenseActorCritic;
 use super::loss::{LossGrads, ppo_loss};
 use crate::error::RlError;
+#[cfg(feature = "burn")]
 use crate::nn::params;
 use crate::optim::SliceAdam;
+#[cfg(feature = "burn")]
 use crate::ppo::ActorCritic;
 use crate::ppo::config::{PPO_CAUSES, PpoConfig};
 use crate::ppo::minibatch::Minibatch;
+use crate::ppo::policy::PolicySpec;
 
-/// The recurrent actor-critic on the kernels, its Adam and its loss buffers.
+/// The actor-critic on the kernels, its Adam and its loss buffers.
 #[derive(Debug, Clone)]
-pub struct RecurrentEngine {
+pub struct PpoEngine {
     /// The network.
     pub net: DenseActorCritic,
     /// Adam's state.
@@ -30,23 +35,32 @@ pub struct RecurrentEngine {
     loss: LossGrads,
 }
 
+#[cfg(feature = "burn")]
 fn state_err(e: String) -> RlError {
     RlError::State(format!("recurrent actor-critic: {e}"))
 }
 
-impl RecurrentEngine {
-    /// The engine of `model` (a recurrent actor-critic) with a fresh Adam of `eps`.
-    pub fn new(model: &ActorCritic, eps: f32) -> Result<Self, RlError> {
+impl PpoEngine {
+    /// A fresh network of `spec` drawn from `seed`, with a fresh Adam of `eps`.
+    pub fn new(spec: &PolicySpec, seed: u64, eps: f32) -> Self {
+        Self { net: DenseActorCritic::new(spec, seed), adam: SliceAdam::new(eps), loss: LossGrads::default() }
+    }
+
+    /// The engine of the burn module `model`, with a fresh Adam of `eps`.
+    #[cfg(feature = "burn")]
+    pub fn from_module(model: &ActorCritic, eps: f32) -> Result<Self, RlError> {
         let net = DenseActorCritic::from_module(model).map_err(state_err)?;
         Ok(Self { net, adam: SliceAdam::new(eps), loss: LossGrads::default() })
     }
 
     /// Copies `model`'s parameters in.
+    #[cfg(feature = "burn")]
     pub fn sync_from(&mut self, model: &ActorCritic) -> Result<(), RlError> {
         self.net.load(params::flatten(model)).map_err(state_err)
     }
 
     /// `model` with this engine's parameters.
+    #[cfg(feature = "burn")]
     pub fn write_to(&self, model: ActorCritic) -> Result<ActorCritic, RlError> {
         params::load(model, self.net.params()).map_err(state_err)
     }
@@ -66,12 +80,13 @@ impl RecurrentEngine {
         stats: bool,
         update: usize,
     ) -> Result<Option<[f64; 6]>, RlError> {
-        let Some((h0, c0, hd)) = &b.state else {
-            return Err(RlError::State("recurrent step on a minibatch without states".into()));
-        };
-        let chunks = h0.len() / hd;
-        let len = b.rows / chunks.max(1);
         let net = &mut self.net;
+        let (h0, c0, chunks) = match &b.state {
+            Some((h0, c0, hd)) if net.cell.is_some() => (&h0[..], &c0[..], h0.len() / hd),
+            None if net.cell.is_none() => (&[][..], &[][..], b.rows),
+            _ => return Err(RlError::State("a minibatch with recurrent states for another actor".into())),
+        };
+        let len = b.rows / chunks.max(1);
         net.forward(&b.obs, &b.keep, h0, c0, len, chunks);
         let [pg, vl, ent, sd] = ppo_loss(net.head_out(), &net.log_std, net.values(), b, cfg, &mut self.loss);
         if !(pg.is_finite() && vl.is_finite()) {
@@ -95,7 +110,7 @@ impl RecurrentEngine {
     }
 }
 
-#[cfg(test)]
+#[cfg(all(test, feature = "burn"))]
 mod tests {
     use super::*;
     use crate::nn::{RnnState, gaussian_entropy, gaussian_log_prob};
@@ -130,10 +145,15 @@ mod tests {
         let d = Device::flex().autodiff();
         let (len, chunks, od, ad, hd) = (20, 15, 12, 3, 64);
         let rows = len * chunks;
-        for (k, (clip_vloss, sd, actor)) in
-            [(false, false, ActorKind::Mogrifier), (true, true, ActorKind::Lstm), (true, false, ActorKind::Gru)]
-                .into_iter()
-                .enumerate()
+        for (k, (clip_vloss, sd, actor)) in [
+            (false, false, ActorKind::Mogrifier),
+            (true, true, ActorKind::Lstm),
+            (true, false, ActorKind::Gru),
+            (true, false, ActorKind::Mlp),
+            (false, true, ActorKind::Mlp),
+        ]
+        .into_iter()
+        .enumerate()
         {
             let base = PpoConfig {
                 actor,
@@ -146,10 +166,11 @@ mod tests {
             let cfg = PpoConfig { clip_vloss, ent_coef: 0.01, vf_coef: 0.5, ..PpoConfig::default() };
             let model = ActorCritic::new(&spec, 7 + k as u64, &d);
             // Actions near the means (ratios near 1, some clipped), mixed advantages.
+            let recurrent = actor != ActorKind::Mlp;
             let keep: Vec<f32> = (0..rows).map(|i| if i % 41 == 3 { 0.0 } else { 1.0 }).collect();
             let b = Minibatch {
                 rows,
-                obs_dim: od,
+
                 act_dim: ad,
                 obs: fill(rows * od, k, 1.0),
                 act: fill(rows * ad, k + 1, 0.4),
@@ -158,13 +179,18 @@ mod tests {
                 ret: fill(rows, k + 4, 1.0),
                 val: fill(rows, k + 5, 0.9),
                 keep: keep.clone(),
-                state: Some((fill(chunks * hd, k + 6, 0.5), fill(chunks * hd, k + 7, 0.5), hd)),
+                state: recurrent.then(|| (fill(chunks * hd, k + 6, 0.5), fill(chunks * hd, k + 7, 0.5), hd)),
             };
             // burn: the loss of PpoLearner's step.
-            let (h0, c0, _) = b.state.as_ref().unwrap();
-            let st = RnnState { h: tensor2(h0.clone(), chunks, hd, &d), c: tensor2(c0.clone(), chunks, hd, &d) };
             let obs_t = tensor2(b.obs.clone(), rows, od, &d);
-            let (mean, log_std) = model.actor_seq(obs_t.clone(), tensor2(keep.clone(), rows, 1, &d), st, len);
+            let (mean, log_std) = match &b.state {
+                Some((h0, c0, _)) => {
+                    let st =
+                        RnnState { h: tensor2(h0.clone(), chunks, hd, &d), c: tensor2(c0.clone(), chunks, hd, &d) };
+                    model.actor_seq(obs_t.clone(), tensor2(keep.clone(), rows, 1, &d), st, len)
+                }
+                None => model.actor(obs_t.clone()),
+            };
             let logp = gaussian_log_prob(tensor2(b.act.clone(), rows, ad, &d), mean, log_std.clone());
             let ratio = (logp - tensor2(b.logp.clone(), rows, 1, &d)).exp();
             let pg = clipped_surrogate(ratio, tensor2(b.adv.clone(), rows, 1, &d), cfg.clip_coef);
@@ -177,7 +203,9 @@ mod tests {
                 (pg.clone().into_scalar(), vl.clone().into_scalar(), ent.clone().into_scalar());
             let want = grads_of(&model, &loss.backward());
             // The kernels.
-            let mut e = RecurrentEngine::new(&model, 1e-8).unwrap();
+            let mut e = PpoEngine::from_module(&model, 1e-8).unwrap();
+            let (h0, c0) = b.state.as_ref().map_or((&[][..], &[][..]), |(h, c, _)| (&h[..], &c[..]));
+            let (len, chunks) = if recurrent { (len, chunks) } else { (1, rows) };
             e.net.forward(&b.obs, &b.keep, h0, c0, len, chunks);
             let terms = ppo_loss(e.net.head_out(), &e.net.log_std, e.net.values(), &b, &cfg, &mut e.loss);
             for (got, w, what) in

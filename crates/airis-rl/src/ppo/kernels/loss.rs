@@ -1,6 +1,6 @@
 //! PPO's loss and its gradient with respect to the network outputs, written out
 //! (Schulman et al. 2017, Eq. 7 and 9; CleanRL's details 6 to 8): the same terms as
-//! [`crate::ppo::loss`] and [`crate::nn::gaussian`], in one pass over the rows.
+//! `crate::ppo::loss` and [`crate::nn::gaussian`], in one pass over the rows.
 
 use crate::nn::LN_2PI;
 use crate::ppo::PpoConfig;

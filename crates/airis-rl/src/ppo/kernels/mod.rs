@@ -1,6 +1,7 @@
-//! PPO's recurrent actor-critic on hand-written kernels: forward and backward
-//! (truncated BPTT over `seq_len`) of the LSTM, GRU and Mogrifier LSTM cells, the
-//! tanh bodies, the heads and PPO's loss, on plain `f32` slices and gemm.
+//! PPO's actor-critic on hand-written kernels: forward and backward (truncated BPTT
+//! over `seq_len`) of the LSTM, GRU and Mogrifier LSTM cells, the tanh bodies, the
+//! heads and PPO's loss, on plain `f32` slices and gemm. A feed-forward actor is the
+//! same network without a cell.
 //!
 //! burn's fixed cost per op (a few microseconds) dominates a recurrent step at the
 //! paper's widths (64): the Mogrifier's five gating rounds alone are about 20 ops a
@@ -9,13 +10,13 @@
 //! arithmetic with one gemm call per matrix product and fused elementwise loops.
 //!
 //! Implementation details:
-//! 1. The parameters are the burn [`crate::ppo::ActorCritic`]'s, in its visiting
-//!    order ([`actor_critic::DenseActorCritic::from_module`]), so burn's module stays
-//!    the inference path and the checkpoint format; a test checks that the
-//!    gradients equal burn's autodiff to 1e-5 (weights, biases, inputs, initial
-//!    states) on the paper's shapes.
+//! 1. The network is drawn from the seed in the order of the burn module
+//!    `crate::ppo::ActorCritic` (the same numbers, in its visiting order) and is
+//!    the model of record; with the `burn` feature a test checks that the init
+//!    equals the module's and that the gradients equal burn's autodiff to 1e-5
+//!    (weights, biases, inputs, initial states) on the paper's shapes.
 //! 2. Sequences are time-major, `[len * batch, width]` (row `t * batch + b`), as
-//!    [`crate::ppo::ActorCritic::actor_seq`]; `keep[t * batch + b] = 0` zeroes the
+//!    `crate::ppo::ActorCritic::actor_seq`; `keep[t * batch + b] = 0` zeroes the
 //!    state before step `t` where an episode starts.
 //! 3. Each cell keeps a tape of every step's values, sized once and reused: the
 //!    kernels allocate nothing once warm (gemm itself takes and frees a small
@@ -25,7 +26,7 @@
 //!    `max_pair` sends ties to it) or the ratio lies inside the clip range, else 0;
 //!    `d log pi / d mu = z / sigma`, `d log pi / d log sigma = z^2 - 1`.
 //! 5. `sigmoid(x) = 1 / (1 + exp(-x))` and `tanh` in the exp form of
-//!    [`crate::nn::activation`], inputs clamped to `[-15, 15]`.
+//!    `crate::nn::activation`, inputs clamped to `[-15, 15]`.
 
 pub mod actor_critic;
 pub mod engine;
@@ -35,12 +36,15 @@ pub mod lstm;
 pub mod mogrifier;
 
 pub use actor_critic::DenseActorCritic;
-pub use engine::RecurrentEngine;
+pub use engine::PpoEngine;
 pub use gru::DenseGru;
 pub use lstm::DenseLstm;
 pub use mogrifier::DenseMogrifier;
 
 use crate::nn::dense::Activation;
+use crate::nn::init::uniform;
+use crate::ppo::ActorKind;
+use rand_chacha::ChaCha8Rng;
 
 /// `1 / (1 + exp(-x))`, `x` clamped to `[-15, 15]`.
 #[inline]
@@ -48,7 +52,7 @@ pub(crate) fn sigmoid(x: f32) -> f32 {
     1.0 / (1.0 + (-x.clamp(-15.0, 15.0)).exp())
 }
 
-/// `tanh` in the form of [`crate::nn::activation::tanh`].
+/// `tanh` in the form of `crate::nn::activation::tanh`.
 #[inline]
 pub(crate) fn tanh(x: f32) -> f32 {
     Activation::Tanh.apply(x)
@@ -118,6 +122,64 @@ pub enum DenseCell {
 }
 
 impl DenseCell {
+    /// The cell of `kind` (`None` for [`ActorKind::Mlp`]), `input -> hidden`, with
+    /// `rounds` Mogrifier rounds of `rank` (full when `None`), drawn from `rng` in the
+    /// order of the burn cells (`crate::nn::recurrent`): each `Linear` by
+    /// [`crate::nn::init::uniform`], weights then bias.
+    pub fn new(
+        kind: ActorKind,
+        input: usize,
+        hidden: usize,
+        rounds: usize,
+        rank: Option<usize>,
+        rng: &mut ChaCha8Rng,
+    ) -> Option<Self> {
+        let mut layer = |from: usize, to: usize, bias: bool, out: &mut Vec<Vec<f32>>| {
+            let (w, b) = uniform(rng, from, to, 1.0);
+            out.push(w);
+            if bias {
+                out.push(b);
+            }
+        };
+        let mut p = Vec::new();
+        match kind {
+            ActorKind::Mlp => None,
+            ActorKind::Lstm => {
+                layer(input, 4 * hidden, true, &mut p);
+                layer(hidden, 4 * hidden, false, &mut p);
+                Some(Self::Lstm(DenseLstm { input, hidden, p, tape: Default::default() }))
+            }
+            ActorKind::Gru => {
+                layer(input, 3 * hidden, true, &mut p);
+                layer(hidden, 3 * hidden, true, &mut p);
+                Some(Self::Gru(DenseGru { input, hidden, p, tape: Default::default() }))
+            }
+            ActorKind::Mogrifier => {
+                layer(input, 4 * hidden, true, &mut p);
+                layer(hidden, 4 * hidden, false, &mut p);
+                // `Q^i` (hidden -> input) for the even rounds, then `R^i`.
+                let (n_q, n_r) = (rounds.div_ceil(2), rounds / 2);
+                let mut shapes = Vec::with_capacity(rounds);
+                for (from, to) in
+                    std::iter::repeat_n((hidden, input), n_q).chain(std::iter::repeat_n((input, hidden), n_r))
+                {
+                    let first = p.len();
+                    match rank {
+                        Some(k) => {
+                            layer(from, k, false, &mut p);
+                            layer(k, to, true, &mut p);
+                        }
+                        None => layer(from, to, true, &mut p),
+                    }
+                    shapes.push(mogrifier::MogShape { from, to, rank, first });
+                }
+                let rs = shapes.split_off(n_q);
+                let order = (0..rounds).map(|i| if i % 2 == 0 { shapes[i / 2] } else { rs[i / 2] }).collect();
+                Some(Self::Mogrifier(DenseMogrifier { input, hidden, p, rounds: order, tape: Default::default() }))
+            }
+        }
+    }
+
     /// Input width.
     pub fn input(&self) -> usize {
         match self {

@@ -1,7 +1,7 @@
 //! The Mogrifier LSTM (Melis et al. 2020, Eq. 1-2) on slices over a sequence, with
 //! truncated BPTT.
 //!
-//! Implementation details (as [`crate::nn::MogrifierLstm`]):
+//! Implementation details (as `crate::nn::MogrifierLstm`):
 //! 1. Before each LSTM step, rounds `i = 1..=r`: odd `x <- 2 sigma(Q^i h + b) x`,
 //!    even `h <- 2 sigma(R^i x + b) h`; `Q = Q_a Q_b` (no bias on `Q_a`) at rank k.
 //!    Then the LSTM step of [`super::lstm`] on the mogrified `(x, h)` and the
@@ -29,7 +29,7 @@ pub(crate) struct MogShape {
 
 /// A Mogrifier LSTM cell as plain parameters: the LSTM's `[W_x, b, W_h]`, then each
 /// `Q^i` and each `R^i` (`[W, b]` full rank, `[A, B, b]` low rank), the order of
-/// [`crate::nn::MogrifierLstm`].
+/// `crate::nn::MogrifierLstm`.
 #[derive(Debug, Clone)]
 pub struct DenseMogrifier {
     pub(crate) input: usize,

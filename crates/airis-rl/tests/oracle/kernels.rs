@@ -1,8 +1,8 @@
-//! The recurrent kernels (`airis_rl::ppo::kernels`) against burn's autodiff: the
-//! forward outputs and every gradient (weights, biases, observations, initial
-//! states) of the recurrent actor-critic, on the paper's shapes.
+//! The kernels (`airis_rl::ppo::kernels`) against burn's autodiff: the native init,
+//! the forward outputs and every gradient (weights, biases, observations, initial
+//! states) of the feed-forward and recurrent actor-critics, on the paper's shapes.
 
-mod common;
+use super::common::{rel_diff, values};
 use airis_rl::PpoConfig;
 use airis_rl::nn::RnnState;
 use airis_rl::ppo::kernels::DenseActorCritic;
@@ -12,7 +12,6 @@ use airis_rl::{ActorCritic, ActorKind};
 use burn::module::{Module, ModuleVisitor, Param};
 use burn::tensor::Gradients;
 use burn::tensor::{Device, Tensor};
-use common::{rel_diff, values};
 
 /// Deterministic filler in [-1, 1].
 fn fill(n: usize, k: usize) -> Vec<f32> {
@@ -47,7 +46,7 @@ fn spec(actor: ActorKind, rank: Option<usize>, state_dependent_std: bool, hidden
 }
 
 #[test]
-fn recurrent_kernels_equal_burns_autodiff_on_the_papers_shapes() {
+fn the_kernels_equal_burns_init_and_autodiff_on_the_papers_shapes() {
     let d = Device::flex().autodiff();
     // EPPO's minibatch: 15 chunks of 20 steps.
     let (len, batch) = (20, 15);
@@ -65,11 +64,18 @@ fn recurrent_kernels_equal_burns_autodiff_on_the_papers_shapes() {
         (ActorKind::Gru, None, false, &[40], 24),
         (ActorKind::Lstm, None, false, &[], 24),
         (ActorKind::Mogrifier, None, true, &[], 24),
+        // Feed-forward actors: the same net without a cell.
+        (ActorKind::Mlp, None, false, paper, 0),
+        (ActorKind::Mlp, None, true, &[40, 24], 0),
     ];
     for (k, (actor, rank, sd, hidden, rnn)) in cases.into_iter().enumerate() {
         let s = spec(actor, rank, sd, hidden, rnn);
         let model = ActorCritic::new(&s, 3 + k as u64, &d);
-        let (od, hd) = (s.obs_dim, s.rnn_hidden);
+        let recurrent = actor != ActorKind::Mlp;
+        let (od, hd) = (s.obs_dim, if recurrent { s.rnn_hidden } else { 0 });
+        // The native init draws the burn module's numbers.
+        let native = DenseActorCritic::new(&s, 3 + k as u64);
+        assert_eq!(native.params(), airis_rl::nn::params::flatten(&model), "{actor:?}: the native init differs");
         let w = if sd { 2 * s.act_dim } else { s.act_dim };
         let obs = fill(rows * od, k);
         // Episodes start inside some chunks (and at the first step of one).
@@ -79,13 +85,23 @@ fn recurrent_kernels_equal_burns_autodiff_on_the_papers_shapes() {
         // Positive value weights: a sum of +-1 weights cancels the critic's gradients to
         // about 1e-5 of their terms, below f32's resolution of the sum.
         let wv: Vec<f32> = fill(rows, k + 5).iter().map(|x| 1.0 + 0.5 * x).collect();
-        let (wm, wl) = (fill(rows * s.act_dim, k + 3), fill(rows * s.act_dim, k + 4));
+        let (mut wm, wl) = (fill(rows * s.act_dim, k + 3), fill(rows * s.act_dim, k + 4));
+        if !recurrent {
+            // Without a cell the mean's gradient reaches the first layer through two
+            // tanh layers only, undamped: +-1 weights cancel it there to 1.1e-5 of
+            // its terms in f32 (the same cancellation as the critic's above).
+            wm.iter_mut().for_each(|x| *x = 1.0 + 0.5 * *x);
+        }
         let sc = 1.0 / rows as f32;
         let obs_t = tensor2(obs.clone(), rows, od, &d).require_grad();
-        let h0_t = tensor2(h0.clone(), batch, hd, &d).require_grad();
-        let c0_t = tensor2(c0.clone(), batch, hd, &d).require_grad();
+        let pad = |v: &Vec<f32>| if hd == 0 { vec![0.0; batch] } else { v.clone() };
+        let h0_t = tensor2(pad(&h0), batch, hd.max(1), &d).require_grad();
+        let c0_t = tensor2(pad(&c0), batch, hd.max(1), &d).require_grad();
         let state = RnnState { h: h0_t.clone(), c: c0_t.clone() };
-        let (mean, ls) = model.actor_seq(obs_t.clone(), tensor2(keep.clone(), rows, 1, &d), state, len);
+        let (mean, ls) = match recurrent {
+            true => model.actor_seq(obs_t.clone(), tensor2(keep.clone(), rows, 1, &d), state, len),
+            false => model.actor(obs_t.clone()),
+        };
         let v = model.value(obs_t.clone());
         let (mean_v, ls_v, v_v) = (values(mean.clone().inner()), values(ls.clone().inner()), values(v.clone().inner()));
         let loss = (mean * tensor2(wm.clone(), rows, s.act_dim, &d)).sum()
@@ -132,6 +148,10 @@ fn recurrent_kernels_equal_burns_autodiff_on_the_papers_shapes() {
         }
         let e = rel_diff(&net.obs_grad(), &values(obs_t.grad(&grads).unwrap()));
         assert!(e < 1e-5, "{actor:?}: observation gradient differs by {e:e}");
+        if !recurrent {
+            assert!(dh0.is_empty() && dc0.is_empty(), "a feed-forward actor has no state gradients");
+            continue;
+        }
         let e = rel_diff(&dh0, &values(h0_t.grad(&grads).unwrap()));
         assert!(e < 1e-5, "{actor:?}: initial h gradient differs by {e:e}");
         if actor != ActorKind::Gru {

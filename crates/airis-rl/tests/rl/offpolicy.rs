@@ -1,21 +1,13 @@
 //! Off-policy unit and learning tests.
 
-#![allow(clippy::needless_range_loop)] // index loops read like the formulas here
-
-mod common;
 use airis_env::Pendulum;
 use airis_rl::buffer::replay::{Batch, ReplayBuffer};
-use airis_rl::nn::ReluMlp;
 use airis_rl::offpolicy::tanh_gaussian_log_prob_scalar;
 use airis_rl::offpolicy::td3::td3_target_actions;
 use airis_rl::optim::polyak_slices;
-use airis_rl::tensor::{tensor2, to_vec};
 use airis_rl::{
     AlgoConfig, DdpgConfig, LoopConfig, NoCallback, OffPolicyConfig, SacConfig, Td3Config, TqcConfig, evaluate,
 };
-use burn::module::{Module, ModuleVisitor, Param};
-use burn::tensor::{Device, Tensor};
-use common::{rel_diff, values};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -53,27 +45,12 @@ fn tanh_squashed_log_prob_matches_a_numeric_change_of_variables() {
     }
 }
 
-struct Flat(Vec<f32>);
-impl ModuleVisitor for Flat {
-    fn visit_float<const D: usize>(&mut self, p: &Param<Tensor<D>>) {
-        let v = p.val();
-        let n = v.shape().num_elements();
-        self.0.extend(to_vec(v.reshape([1, n])));
-    }
-}
-
-fn flat<M: Module>(m: &M) -> Vec<f32> {
-    let mut f = Flat(Vec::new());
-    m.visit(&mut f);
-    f.0
-}
-
+/// Polyak averaging blends every parameter by tau.
 #[test]
 fn polyak_update_blends_every_parameter_by_tau() {
-    use airis_rl::nn::params::flatten;
-    let d = Device::flex();
-    let a = flatten(&ReluMlp::new(&[3, 5, 2], 1.0, &mut ChaCha8Rng::seed_from_u64(1), &d));
-    let b = flatten(&ReluMlp::new(&[3, 5, 2], 1.0, &mut ChaCha8Rng::seed_from_u64(2), &d));
+    use airis_rl::offpolicy::nets::Net;
+    let a = Net::new(&[3, 5, 2], &mut ChaCha8Rng::seed_from_u64(1)).flatten();
+    let b = Net::new(&[3, 5, 2], &mut ChaCha8Rng::seed_from_u64(2)).flatten();
     let mut c = b.clone();
     polyak_slices(&mut c, &a, 0.25);
     for ((x, y), z) in a.iter().flatten().zip(b.iter().flatten()).zip(c.iter().flatten()) {
@@ -81,37 +58,6 @@ fn polyak_update_blends_every_parameter_by_tau() {
     }
     polyak_slices(&mut c, &a, 1.0);
     assert_eq!(c, a);
-}
-
-/// A small regression problem's loss for `m` (autodiff device).
-fn regression_loss(m: &ReluMlp, d: &Device, k: usize) -> Tensor<1> {
-    let x: Vec<f32> = (0..24).map(|i| ((i * 7 + k * 3) as f32 * 0.37).sin()).collect();
-    let y: Vec<f32> = (0..16).map(|i| ((i + k) as f32 * 0.21).cos()).collect();
-    (m.forward(tensor2(x, 8, 3, d)) - tensor2(y, 8, 2, d)).square().mean()
-}
-
-#[test]
-fn fused_adam_follows_burns_adam_to_float_rounding() {
-    let d = Device::flex().autodiff();
-    let mut a = ReluMlp::new(&[3, 16, 2], 1.0, &mut ChaCha8Rng::seed_from_u64(4), &d);
-    let mut b = ReluMlp::new(&[3, 16, 2], 1.0, &mut ChaCha8Rng::seed_from_u64(4), &d);
-    let mut burn_adam = burn::optim::AdamConfig::new().with_epsilon(1e-8).init();
-    let mut fused = airis_rl::optim::FusedAdam::new(1e-8);
-    let start = flat(&a);
-    for k in 0..50 {
-        let ga = burn::optim::GradientsParams::from_grads(regression_loss(&a, &d, k).backward(), &a);
-        a = burn_adam.step(3e-3, a, ga);
-        let gb = burn::optim::GradientsParams::from_grads(regression_loss(&b, &d, k).backward(), &b);
-        b = fused.step(3e-3, b, gb);
-    }
-    let (fa, fb) = (flat(&a), flat(&b));
-    let moved: f32 = fa.iter().zip(&start).map(|(x, y)| (x - y).abs()).fold(0.0, f32::max);
-    let diff: f32 = fa.iter().zip(&fb).map(|(x, y)| (x - y).abs()).fold(0.0, f32::max);
-    assert!(moved > 0.05, "the parameters barely moved ({moved})");
-    assert!(diff < 1e-4, "fused Adam drifted {diff} from burn's Adam (parameters moved {moved})");
-    // Still trainable: the updated parameters are leaves that require gradients.
-    let g = burn::optim::GradientsParams::from_grads(regression_loss(&b, &d, 0).backward(), &b);
-    assert!(!g.is_empty());
 }
 
 #[test]
@@ -194,70 +140,6 @@ fn sac_tqc_td3_and_ddpg_learn_pendulum_on_a_short_budget() {
         let name = algo.name();
         println!("{name}: eval {mean:.1}, random {random:.1}");
         assert!(mean > random + 400.0, "{name}: eval {mean} vs random {random}");
-    }
-}
-
-#[test]
-fn dense_mlp_matches_burn_forward_and_gradients() {
-    use airis_rl::nn::{DenseCache, DenseMlp};
-    let d = Device::flex().autodiff();
-    // The paper's critic shape: [obs 5 + action 103] -> 64 -> 64 -> 1, batch 64, and a
-    // wide actor output.
-    for sizes in [vec![108, 64, 64, 1], vec![5, 64, 64, 206], vec![3, 7, 2]] {
-        let m = ReluMlp::new(&sizes, 1.0, &mut ChaCha8Rng::seed_from_u64(11), &d);
-        let dense = DenseMlp::from_relu_mlp(&m);
-        assert_eq!(dense.sizes(), &sizes[..]);
-        let rows = 64;
-        let x: Vec<f32> = (0..rows * sizes[0]).map(|i| ((i * 13) as f32 * 0.173).sin()).collect();
-        let w: Vec<f32> = (0..rows * sizes[sizes.len() - 1]).map(|i| ((i * 5) as f32 * 0.29).cos()).collect();
-        // burn: loss = sum(y * w), so dL/dy = w.
-        let xt = tensor2(x.clone(), rows, sizes[0], &d).require_grad();
-        let y = m.forward(xt.clone());
-        let out = values(y.clone().inner());
-        let grads = (y * tensor2(w.clone(), rows, sizes[sizes.len() - 1], &d)).sum().backward();
-        let mut cache = DenseCache::default();
-        dense.forward(&x, &mut cache);
-        assert!(rel_diff(cache.output(), &out) < 1e-5, "forward differs for {sizes:?}");
-        let mut g = dense.zero_grads();
-        dense.backward(&mut cache, &w, Some(&mut g), true);
-        for (l, layer) in m.layers.iter().enumerate() {
-            let gw = values(layer.weight.val().grad(&grads).unwrap());
-            let gb = values(layer.bias.as_ref().unwrap().val().grad(&grads).unwrap());
-            assert!(rel_diff(&g[2 * l], &gw) < 1e-5, "weight gradient of layer {l} differs for {sizes:?}");
-            assert!(rel_diff(&g[2 * l + 1], &gb) < 1e-5, "bias gradient of layer {l} differs for {sizes:?}");
-        }
-        let gx = values(xt.grad(&grads).unwrap());
-        assert!(rel_diff(cache.input_grad(), &gx) < 1e-5, "input gradient differs for {sizes:?}");
-        // The round trip to burn keeps every parameter.
-        let back = dense.to_relu_mlp(ReluMlp::new(&sizes, 1.0, &mut ChaCha8Rng::seed_from_u64(0), &d)).unwrap();
-        assert_eq!(flat(&back), flat(&m));
-    }
-}
-
-#[test]
-fn slice_adam_equals_the_module_adam_bit_for_bit() {
-    use airis_rl::optim::SliceAdam;
-    let d = Device::flex().autodiff();
-    let mut m = ReluMlp::new(&[3, 16, 2], 1.0, &mut ChaCha8Rng::seed_from_u64(4), &d);
-    let mut p = airis_rl::nn::params::flatten(&m);
-    let mut fused = airis_rl::optim::FusedAdam::new(1e-8);
-    let mut slice = SliceAdam::new(1e-8);
-    for k in 0..30 {
-        let grads = regression_loss(&m, &d, k).backward();
-        let g: Vec<Vec<f32>> = m
-            .layers
-            .iter()
-            .flat_map(|l| {
-                [
-                    values(l.weight.val().grad(&grads).unwrap()),
-                    values(l.bias.as_ref().unwrap().val().grad(&grads).unwrap()),
-                ]
-            })
-            .collect();
-        let gp = burn::optim::GradientsParams::from_grads(grads, &m);
-        m = fused.step(3e-3, m, gp);
-        slice.step(3e-3, &mut p, &g);
-        assert_eq!(airis_rl::nn::params::flatten(&m), p, "step {k}");
     }
 }
 

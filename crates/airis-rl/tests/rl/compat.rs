@@ -73,6 +73,11 @@ fn a_checkpoint_written_before_a_new_defaulted_field_resumes() {
     first.save_checkpoint(&dir, serde_json::Value::Null).unwrap();
     let removed = write_as_an_older_build::<OffPolicyConfig<SacConfig>>(&dir);
     assert!(removed >= 5, "only {removed} off-policy fields are at their defaults");
+    // ... and by a build of format 3, whose off-policy files are those of format 4.
+    let path = dir.join("state.json");
+    let mut envelope: serde_json::Value = serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+    envelope["version"] = serde_json::json!(3);
+    std::fs::write(&path, serde_json::to_vec(&envelope).unwrap()).unwrap();
     let (mut resumed, _) = OffPolicy::<_, Sac>::resume(Pendulum::new(), cfg, &dir).unwrap();
     resumed.run(&mut NoCallback).unwrap();
     assert!(!whole.log.episodes.is_empty());
@@ -92,7 +97,12 @@ fn a_checkpoint_of_the_old_format_or_another_algorithm_is_refused_by_name() {
     assert!(e.contains("written by `ppo`, this run is `sac`"), "{e}");
     // The format before the envelope (PPO's version 1) names its version.
     std::fs::write(dir.join("state.json"), r#"{"version":1,"config":{},"checksum":0}"#).unwrap();
+    let e = Trainer::resume(vec![Pendulum::new()], cfg.clone(), &dir).unwrap_err().to_string();
+    assert!(e.contains("format version 1 (this build reads 4 for `ppo`)"), "{e}");
+    // Format 3 held PPO's burn module (`model.bpk`): refused by its version, while an
+    // off-policy checkpoint of format 3 (the same files as 4) is read.
+    std::fs::write(dir.join("state.json"), r#"{"version":3,"algo":"ppo"}"#).unwrap();
     let e = Trainer::resume(vec![Pendulum::new()], cfg, &dir).unwrap_err().to_string();
-    assert!(e.contains("format version 1 (this build reads 3)"), "{e}");
+    assert!(e.contains("format version 3 (this build reads 4 for `ppo`)"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
 }

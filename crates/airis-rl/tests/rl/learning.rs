@@ -104,7 +104,7 @@ fn save_load_and_continue_yields_the_same_next_update() {
     let e = checkpoint::load(&dir, Some(&other)).unwrap_err().to_string();
     assert!(e.contains("another config"), "{e}");
     // A corrupted payload is detected by the checksum.
-    let p = dir.join("optim.bpk");
+    let p = dir.join("model.bin");
     let mut bytes = std::fs::read(&p).unwrap();
     let k = bytes.len() / 2;
     bytes[k] ^= 0xff;
@@ -158,26 +158,14 @@ fn resumed_trainer_ends_exactly_like_an_uninterrupted_run() {
     assert_resume_is_exact(cfg, 1, "lstm");
 }
 
-/// The ndarray backend (cargo feature `ndarray`): the same algorithm code trains
-/// there, reproducibly and without non-finite values.
-#[cfg(feature = "ndarray")]
-#[test]
-fn ppo_smoke_on_the_ndarray_backend() {
-    let cfg =
-        PpoConfig { total_steps: 8192, n_steps: 512, backend: airis_rl::BackendKind::Ndarray, ..PpoConfig::pendulum() };
-    let mut a = trainer(cfg.clone());
-    let mut b = trainer(cfg);
-    a.run(&mut NoCallback).unwrap();
-    b.run(&mut NoCallback).unwrap();
-    assert_eq!(a.log.episodes, b.log.episodes);
-    assert!(a.log.updates.iter().all(|u| u.values.iter().all(|v| v.is_finite())));
-    let eval = a.agent().evaluate(&mut Pendulum::new(), 3, 10_000).unwrap();
-    assert!(eval.iter().all(|r| r.is_finite()));
-}
-
+/// A config naming the ndarray backend in a build without it is refused by name
+/// (the learners train on the native engine; the backend only serves burn's side).
 #[cfg(not(feature = "ndarray"))]
 #[test]
 fn ndarray_backend_without_its_feature_is_a_clear_error() {
-    let e = airis_rl::BackendKind::Ndarray.device().unwrap_err().to_string();
+    let e = airis_rl::BackendKind::Ndarray.check().unwrap_err().to_string();
+    assert!(e.contains("ndarray") && e.contains("feature"), "{e}");
+    let cfg = PpoConfig { backend: airis_rl::BackendKind::Ndarray, ..PpoConfig::pendulum() };
+    let e = Trainer::new(vec![Pendulum::new()], cfg).unwrap_err().to_string();
     assert!(e.contains("ndarray") && e.contains("feature"), "{e}");
 }
