@@ -107,7 +107,7 @@ fn run_main() -> Result<(), Box<dyn std::error::Error>> {
         t.run(&mut NoCallback)?;
         let eps = &t.log.episodes[..args.episodes.min(t.log.episodes.len())];
         let first = per_rollout / scenario.horizon;
-        let ls: Vec<f32> = t.learner.engine.net.log_std.clone();
+        let ls: Vec<f32> = t.learner().net().log_std.clone();
         let std = ls.iter().map(|l| (*l as f64).exp()).sum::<f64>() / ls.len().max(1) as f64;
         let names = &t.log.metric_names;
         let rows = [

@@ -2,15 +2,15 @@
 //! per rollout, 10 epochs, minibatch 64, 64x64 MLP), printing env steps per second
 //! and the final deterministic evaluation return over 10 episodes.
 //!
-//! Run: `cargo run --release -p airis-rl --example ppo_pendulum -- [--steps N] [--seed S] [--device flex|ndarray]
+//! Run: `cargo run --release -p airis-rl --example ppo_pendulum -- [--steps N] [--seed S]
 //! [--actor mlp|lstm|gru|mogrifier] [--minibatch B] [--seq-len L] [--lr LR]`
 
 use airis_env::Pendulum;
-use airis_rl::{ActorKind, BackendKind, NoCallback, PpoConfig, Trainer};
+use airis_rl::{ActorKind, NoCallback, PpoConfig, Trainer};
 use clap::Parser;
 use std::time::Instant;
 
-// mimalloc keeps freed tensor buffers for reuse (glibc unmaps and re-faults them).
+// mimalloc keeps freed buffers for reuse (glibc unmaps and re-faults them).
 #[global_allocator]
 static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
@@ -23,9 +23,6 @@ struct Args {
     /// Seed.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Backend: flex or ndarray.
-    #[arg(long, default_value = "flex")]
-    device: String,
     /// Minibatch size.
     #[arg(long, default_value_t = 64)]
     minibatch: usize,
@@ -54,7 +51,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let cfg = PpoConfig {
         total_steps: args.steps,
         seed: args.seed,
-        backend: BackendKind::parse(&args.device)?,
         minibatch_size: args.minibatch,
         seq_len: args.seq_len,
         learning_rate: args.lr,
@@ -81,9 +77,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mean = eval.iter().sum::<f64>() / eval.len() as f64;
     let last: Vec<f64> = trainer.log.episodes.iter().rev().take(20).map(|e| e.ret).collect();
     println!(
-        "ppo pendulum: actor {:?} backend {:?} seed {} steps {} wall {:.2} s => {:.0} env steps/s; train return (last 20 eps) {:.1}; eval mean (10 eps, deterministic) {:.1}",
+        "ppo pendulum: actor {:?} seed {} steps {} wall {:.2} s => {:.0} env steps/s; train return (last 20 eps) {:.1}; eval mean (10 eps, deterministic) {:.1}",
         cfg.actor,
-        cfg.backend,
         cfg.seed,
         trainer.steps(),
         wall,

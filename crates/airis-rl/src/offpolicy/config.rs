@@ -39,11 +39,11 @@ pub struct LoopConfig {
     pub backend: BackendKind,
     /// Seed of init, exploration, sampling and env resets (default 1).
     pub seed: u64,
-    /// Env steps, the budget (default 20 000).
+    /// Env steps, the budget (default 20000).
     pub total_steps: usize,
     /// Uniform-random warm-up steps before learning (default 100).
     pub learning_starts: usize,
-    /// Replay capacity, in transitions (default 1 000 000).
+    /// Replay capacity, in transitions (default 1000000).
     pub buffer_size: usize,
     /// Minibatch size, in transitions (default 256).
     pub batch_size: usize,

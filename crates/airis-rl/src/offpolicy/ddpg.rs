@@ -28,7 +28,7 @@ pub struct DdpgConfig {
     pub actor_lr: f64,
     /// Critic learning rate (default 1e-3).
     pub critic_lr: f64,
-    /// Hidden widths of actor and critics (default 400 x 300).
+    /// Hidden widths of actor and critics (default [400, 300]).
     pub hidden: Vec<usize>,
     /// Exploration noise std in `[-1, 1]` action units (default 0.1).
     pub exploration_noise: f64,

@@ -35,7 +35,7 @@ pub struct SacConfig {
     pub actor_lr: f64,
     /// Critic learning rate, also `log_alpha`'s (default 1e-3).
     pub critic_lr: f64,
-    /// Hidden widths of actor and critics (default 256 x 256).
+    /// Hidden widths of actor and critics (default [256, 256]).
     pub hidden: Vec<usize>,
     /// Tune alpha automatically, else keep it at `alpha_init` (default true).
     pub autotune: bool,

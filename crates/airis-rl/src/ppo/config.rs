@@ -76,7 +76,7 @@ pub struct PpoConfig {
     pub seq_len: usize,
     /// Mogrifier rounds (default 5).
     pub mogrifier_rounds: usize,
-    /// Mogrifier rank; None = full rank (default).
+    /// Mogrifier rank (default none: full rank).
     pub mogrifier_rank: Option<usize>,
     /// Initial log-std (default 0).
     pub log_std_init: f64,

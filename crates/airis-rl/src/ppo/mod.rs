@@ -33,30 +33,30 @@
 //!     feature a test checks every gradient against burn's autodiff to 1e-5.
 //!
 //! The files, in the order of the algorithm: [`config`] (the hyperparameters),
-//! [`policy`] (the actor-critic's shape), [`rollout`] and [`trainer`] (collecting
-//! experience), [`gae`] (advantages), [`minibatch`] and [`update`] (the gradient
+//! [`policy`] (the actor-critic's shape), [`rollout`] and `trainer` (collecting
+//! experience), [`gae`] (advantages), `minibatch` and `update` (the gradient
 //! steps), [`kernels`] (the actor-critic, its loss and its step), [`normalize`],
 //! [`necsa`] (the state-abstraction bonus),
-//! [`agent`] (the trained policy), [`checkpoint`] and [`warm_start`] (behaviour
+//! `agent` (the trained policy), [`checkpoint`] and `warm_start` (behaviour
 //! cloning from demonstrations).
 
-pub mod agent;
+pub(crate) mod agent;
 pub mod checkpoint;
 pub mod config;
 pub mod gae;
 pub mod kernels;
 #[cfg(feature = "burn")]
 pub mod loss;
-pub mod minibatch;
+pub(crate) mod minibatch;
 #[cfg(feature = "burn")]
 pub mod module;
 pub mod necsa;
 pub mod normalize;
 pub mod policy;
 pub mod rollout;
-pub mod trainer;
-pub mod update;
-pub mod warm_start;
+pub(crate) mod trainer;
+pub(crate) mod update;
+pub(crate) mod warm_start;
 
 pub use agent::Agent;
 pub use config::{MAX_ENVS, MAX_ROLLOUT, PPO_CAUSES, PpoConfig};

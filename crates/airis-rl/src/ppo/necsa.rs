@@ -75,7 +75,7 @@ pub struct NecsaConfig {
     pub low: f64,
     /// Upper clip bound (default 1).
     pub high: f64,
-    /// Table capacity in patterns (default 1,000,000).
+    /// Table capacity in patterns (default 1000000).
     pub max_patterns: usize,
     /// Seed of the projection matrix (default 0).
     pub seed: u64,

@@ -72,8 +72,8 @@ struct TrainerState<S> {
 
 /// The PPO training loop over a vectorised env.
 pub struct Trainer<E: Env> {
-    /// The learner (model, optimiser, config).
-    pub learner: PpoLearner,
+    /// The learner (network, Adam, config).
+    pub(crate) learner: PpoLearner,
     venv: VecEnv<E>,
     obs_norm: ObsNormalizer,
     rew: RewardScaler,
@@ -172,6 +172,11 @@ impl<E: Env> Trainer<E> {
     /// The reward scaler.
     pub(crate) fn reward_scaler_mut(&mut self) -> &mut RewardScaler {
         &mut self.rew
+    }
+
+    /// The learner: its network, Adam and config.
+    pub fn learner(&self) -> &PpoLearner {
+        &self.learner
     }
 
     /// Env steps done.

@@ -98,7 +98,7 @@ pub struct PpoLearner {
     /// Hyperparameters.
     pub cfg: PpoConfig,
     /// The network, its Adam and its loss buffers ([`crate::ppo::kernels`]).
-    pub engine: PpoEngine,
+    pub(crate) engine: PpoEngine,
 }
 
 impl std::fmt::Debug for PpoLearner {
@@ -113,6 +113,16 @@ impl PpoLearner {
         cfg.validate()?;
         let engine = PpoEngine::new(&cfg.policy_spec(obs_dim, act_dim), cfg.seed, cfg.adam_eps as f32);
         Ok(Self { cfg, engine })
+    }
+
+    /// The actor-critic (the model of record).
+    pub fn net(&self) -> &crate::ppo::kernels::DenseActorCritic {
+        &self.engine.net
+    }
+
+    /// Its Adam.
+    pub fn adam(&self) -> &crate::optim::SliceAdam {
+        &self.engine.adam
     }
 
     /// One PPO update over `ro` (advantages and returns filled); `order` is the

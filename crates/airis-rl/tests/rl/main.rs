@@ -5,6 +5,7 @@
 #![allow(clippy::needless_range_loop)] // index loops read like the formulas here
 
 mod compat;
+mod defaults;
 mod learning;
 mod offpolicy;
 mod unit;

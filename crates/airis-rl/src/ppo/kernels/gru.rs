@@ -16,7 +16,7 @@ use super::{BackIo, add_bias, col_sums, mask_in_place, mask_rows, prev_state, si
 use crate::nn::dense::matmul;
 
 /// A GRU cell as plain parameters `[W_x [in, 3H], b_x [3H], W_h [H, 3H], b_h [3H]]`
-/// ([`crate::nn::GruCell`]'s order and layout), with its tape.
+/// (`crate::nn::GruCell`'s order and layout), with its tape.
 #[derive(Debug, Clone)]
 pub struct DenseGru {
     pub(crate) input: usize,

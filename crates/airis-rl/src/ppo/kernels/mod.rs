@@ -21,19 +21,19 @@
 //! 3. Each cell keeps a tape of every step's values, sized once and reused: the
 //!    kernels allocate nothing once warm (gemm itself takes and frees a small
 //!    packing buffer per product; `tests/kernels_no_alloc.rs` checks both).
-//! 4. The loss gradient ([`loss`]) is PPO's (CleanRL's details 6 to 8) written out:
+//! 4. The loss gradient (`loss`) is PPO's (CleanRL's details 6 to 8) written out:
 //!    `d pg / d log pi = -A r / N` where the unclipped term is the larger (burn's
 //!    `max_pair` sends ties to it) or the ratio lies inside the clip range, else 0;
 //!    `d log pi / d mu = z / sigma`, `d log pi / d log sigma = z^2 - 1`.
 //! 5. `sigmoid(x) = 1 / (1 + exp(-x))` and `tanh` in the exp form of
 //!    `crate::nn::activation`, inputs clamped to `[-15, 15]`.
 
-pub mod actor_critic;
-pub mod engine;
-pub mod gru;
-pub mod loss;
-pub mod lstm;
-pub mod mogrifier;
+pub(crate) mod actor_critic;
+pub(crate) mod engine;
+pub(crate) mod gru;
+pub(crate) mod loss;
+pub(crate) mod lstm;
+pub(crate) mod mogrifier;
 
 pub use actor_critic::DenseActorCritic;
 pub use engine::PpoEngine;
