@@ -157,7 +157,7 @@ impl LstmTape {
 }
 
 /// An LSTM cell as plain parameters `[W_x [in, 4H], b [4H], W_h [H, 4H]]`
-/// ([`crate::nn::LstmCell`]'s order and layout), with its tape.
+/// (`crate::nn::LstmCell`'s order and layout), with its tape.
 #[derive(Debug, Clone)]
 pub struct DenseLstm {
     pub(crate) input: usize,
