@@ -11,7 +11,7 @@
 //! Matrix products dispatch on the CPU's vector units at run time (gemm), and their
 //! inner dimension is summed in blocks that do not depend on the machine
 //! (`airis_rl::nn::dense::K_BLOCK`): so every machine whose kernels run on the same
-//! instruction set (x86-64-v3, AVX2 and FMA, without the `avx512` feature) computes
+//! gemm kernel (`gemm-fma`: AVX2 and FMA, without the `avx512` feature) computes
 //! the same bits. `tests/golden/cpu.txt` names that set for the recording; the logs
 //! must match bit for bit, and on a machine of another set the test fails, saying so.
 

@@ -99,20 +99,22 @@ pub fn matmul(m: usize, k: usize, n: usize, a: &[f32], a_t: bool, b: &[f32], b_t
 /// call is split by the machine.
 pub const K_BLOCK: usize = 512;
 
-/// The instruction set the gemm kernels of [`matmul`] run on here: `"x86-64-v4"`
-/// (AVX-512, only with the `avx512` feature), `"x86-64-v3"` (AVX2 and FMA), or
-/// `"other"`. Two machines of the same level compute the same bits.
+/// The gemm kernel [`matmul`] runs on here, named as gemm's own dispatch chooses it
+/// (`gemm-common`'s `init_gemm_fn`): `"gemm-avx512f"` (only with the `avx512`
+/// feature, on a CPU with AVX-512F), `"gemm-fma"` (a CPU with FMA, and AVX2 with it
+/// on every x86-64 CPU that has FMA), or `"gemm-scalar"`. Two machines on the same
+/// kernel compute the same bits.
 pub fn kernel_isa() -> &'static str {
     #[cfg(target_arch = "x86_64")]
     {
         if cfg!(feature = "avx512") && std::arch::is_x86_feature_detected!("avx512f") {
-            return "x86-64-v4";
+            return "gemm-avx512f";
         }
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
-            return "x86-64-v3";
+        if std::arch::is_x86_feature_detected!("fma") {
+            return "gemm-fma";
         }
     }
-    "other"
+    "gemm-scalar"
 }
 
 /// The activation of a [`DenseMlp`]'s layers.

@@ -43,7 +43,7 @@ impl Agent {
         }
         self.x.resize(obs.len(), 0.0);
         self.obs_norm.apply(obs, false, &mut self.x);
-        self.net.step(&self.x, &state.h, &state.c, 1);
+        self.net.actor_step(&self.x, &state.h, &state.c, 1);
         if let Some(cell) = &self.net.cell {
             state.h.copy_from_slice(&cell.hs()[..hd]);
             state.c.copy_from_slice(&cell.cs()[..hd]);

@@ -236,7 +236,14 @@ impl DenseActorCritic {
     /// of the critic on every row: the head is [`DenseActorCritic::head_out`], the
     /// values [`DenseActorCritic::values`].
     pub fn forward(&mut self, obs: &[f32], keep: &[f32], h0: &[f32], c0: &[f32], len: usize, batch: usize) {
-        let [pc, hc, cc] = &mut self.caches;
+        self.forward_actor(obs, keep, h0, c0, len, batch);
+        self.critic.forward(obs, &mut self.caches[2]);
+    }
+
+    /// [`DenseActorCritic::forward`] of the actor alone (the head is
+    /// [`DenseActorCritic::head_out`]; the critic's part is left as it was).
+    pub fn forward_actor(&mut self, obs: &[f32], keep: &[f32], h0: &[f32], c0: &[f32], len: usize, batch: usize) {
+        let [pc, hc, _] = &mut self.caches;
         self.pre.forward(obs, pc);
         match &mut self.cell {
             Some(cell) => {
@@ -245,16 +252,21 @@ impl DenseActorCritic {
             }
             None => self.head.forward(pc.output(), hc),
         }
-        self.critic.forward(obs, cc);
     }
 
     /// One rollout step of `batch` rows from states `(h, c)` (already zeroed where an
     /// episode starts): the forward with `len = 1`; the new states are
     /// [`DenseCell::hs`] and [`DenseCell::cs`] of [`DenseActorCritic::cell`].
     pub fn step(&mut self, obs: &[f32], h: &[f32], c: &[f32], batch: usize) {
+        self.actor_step(obs, h, c, batch);
+        self.critic.forward(obs, &mut self.caches[2]);
+    }
+
+    /// [`DenseActorCritic::step`] of the actor alone (inference needs no value).
+    pub fn actor_step(&mut self, obs: &[f32], h: &[f32], c: &[f32], batch: usize) {
         let mut ones = std::mem::take(&mut self.ones);
         ones.resize(batch, 1.0);
-        self.forward(obs, &ones, h, c, 1, batch);
+        self.forward_actor(obs, &ones, h, c, 1, batch);
         self.ones = ones;
     }
 
