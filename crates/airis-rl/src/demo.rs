@@ -142,4 +142,10 @@ pub struct WarmStartStats {
     /// The critic's mean squared error to the (scaled) discounted returns over the
     /// last epoch; 0 when the critic is not fitted.
     pub value_mse: f64,
+    /// A categorical head's cross-entropy to the demonstrated actions' nearest bins,
+    /// nats per action entry, over the last epoch (0 for a Gaussian head; under a
+    /// categorical one `actor_mse` is that of each entry's most probable bin against
+    /// the demonstrated action's nearest bin).
+    #[serde(default)]
+    pub actor_nll: f64,
 }

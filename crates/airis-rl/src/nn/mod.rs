@@ -3,6 +3,7 @@
 
 #[cfg(feature = "burn")]
 pub mod activation;
+pub mod categorical;
 pub mod dense;
 pub mod gaussian;
 pub mod init;

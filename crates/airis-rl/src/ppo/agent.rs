@@ -34,7 +34,7 @@ impl Agent {
     }
 
     /// The deterministic (mean) action for `obs`, clipped or squashed into the action
-    /// space, and the next recurrent state. A state of another width than the
+    /// space (for a categorical head: each entry's most probable bin's value), and the next recurrent state. A state of another width than the
     /// network's (a foreign one) is replaced by the zero state.
     pub fn act(&mut self, obs: &[f64], mut state: PolicyState) -> (Vec<f64>, PolicyState) {
         let hd = self.net.rnn_hidden();
@@ -49,6 +49,18 @@ impl Agent {
             state.c.copy_from_slice(&cell.cs()[..hd]);
         }
         let row = self.net.head_out();
+        let bins = self.net.bins();
+        if bins > 0 {
+            // Each entry's most probable bin.
+            let s = &self.action_space;
+            let act = (0..self.net.act_dim())
+                .map(|j| {
+                    let k = crate::nn::categorical::mode(&row[j * bins..(j + 1) * bins]);
+                    crate::nn::categorical::bin_value(k, bins, s.low[j], s.high[j])
+                })
+                .collect();
+            return (act, state);
+        }
         let mut act: Vec<f64> = (0..self.net.act_dim()).map(|j| self.net.mean_log_std(row, j).0 as f64).collect();
         self.squash.apply(&mut act, &self.action_space);
         (act, state)

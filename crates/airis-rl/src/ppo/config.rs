@@ -16,6 +16,13 @@ pub const PPO_CAUSES: &str = "`learning_rate` too large, `max_grad_norm`, `adam_
     `vf_coef`/`ent_coef`, `norm_reward` off with a large reward, or the env's reward scale \
     (`reward` and `energy` sections of the scenario)";
 
+/// The most bins per action entry of a categorical head.
+pub const MAX_BINS: usize = 255;
+
+fn is_zero(v: &usize) -> bool {
+    *v == 0
+}
+
 /// The most env copies.
 pub const MAX_ENVS: usize = 4096;
 /// The most samples in one rollout (`n_envs x n_steps`).
@@ -84,6 +91,11 @@ pub struct PpoConfig {
     pub squash: Squash,
     /// State-dependent log-std head (default false).
     pub state_dependent_std: bool,
+    /// Bins per action entry of a categorical head instead of the Gaussian one
+    /// (default 0: the Gaussian; otherwise 2 to 255, [`crate::nn::categorical`]).
+    /// Serialised only when set.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub action_bins: usize,
     /// NECSA episodic reward revision (default off).
     pub necsa: Option<NecsaConfig>,
 }
@@ -120,6 +132,7 @@ impl Default for PpoConfig {
             log_std_init: 0.0,
             squash: Squash::Clip,
             state_dependent_std: false,
+            action_bins: 0,
             necsa: None,
         }
     }
@@ -140,12 +153,13 @@ impl PpoConfig {
         let (od, ad, h) = (obs_dim as u64, act_dim as u64, cfg.rnn_hidden as u64);
         let recurrent = cfg.actor != ActorKind::Mlp;
         // The MLP body, then (recurrent) a cell over its last width and a head.
-        let body = crate::memory::widths(obs_dim, &cfg.hidden, 2 * act_dim);
+        let outs = act_dim.saturating_mul(cfg.action_bins.max(2));
+        let body = crate::memory::widths(obs_dim, &cfg.hidden, outs);
         let actor = if recurrent {
             let x = cfg.hidden.last().copied().unwrap_or(obs_dim) as u64;
             let gates = 4 * h * (x + h + 1);
             let mogrifier = cfg.mogrifier_rounds as u64 * 2 * x.max(h) * h;
-            let head = crate::memory::mlp_params(&[cfg.rnn_hidden, 2 * act_dim]);
+            let head = crate::memory::mlp_params(&[cfg.rnn_hidden, outs]);
             crate::memory::mlp_params(&body).saturating_add(gates).saturating_add(mogrifier).saturating_add(head)
         } else {
             crate::memory::mlp_params(&body)
@@ -195,6 +209,17 @@ impl PpoConfig {
         finite("log_std_init", self.log_std_init)?;
         check_hidden(&self.hidden)?;
         self.validate_sizes()?;
+        if self.action_bins == 1 || self.action_bins > MAX_BINS {
+            return Err(cfg_err("action_bins", self.action_bins, format!("0 (a Gaussian head) or 2 to {MAX_BINS}")));
+        }
+        if self.action_bins > 0 && (self.state_dependent_std || self.squash != Squash::Clip || self.necsa.is_some()) {
+            return Err(cfg_err(
+                "action_bins",
+                self.action_bins,
+                "0 with `state_dependent_std`, `squash = \"tanh\"` or `necsa` (a categorical head has no log-std, \
+                 its values lie in the box, and NECSA abstracts continuous actions)",
+            ));
+        }
         if self.mogrifier_rank == Some(0) {
             return Err(cfg_err("mogrifier_rank", 0, "at least 1, or absent for full rank"));
         }
@@ -260,6 +285,7 @@ impl PpoConfig {
             mogrifier_rank: self.mogrifier_rank,
             log_std_init: self.log_std_init,
             state_dependent_std: self.state_dependent_std,
+            action_bins: self.action_bins,
         }
     }
 }

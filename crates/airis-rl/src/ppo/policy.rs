@@ -14,6 +14,10 @@
 //!    the stored sample `u`, so it cancels in PPO's ratio and the log-probabilities
 //!    are kept for `u`. The entropy bonus uses the Gaussian's entropy.
 //! 4. Gaussian log-probability and entropy: [`crate::nn::gaussian`].
+//! 5. With `action_bins > 0` the head is a factorised categorical instead
+//!    ([`crate::nn::categorical`]): `A * bins` logits, no log-std, each action entry
+//!    one of `bins` evenly spaced values across its bounds. It keeps several modes
+//!    per entry (issue 39), which a Gaussian averages.
 
 use serde::{Deserialize, Serialize};
 
@@ -101,4 +105,8 @@ pub struct PolicySpec {
     pub log_std_init: f64,
     /// State-dependent log-std head.
     pub state_dependent_std: bool,
+    /// Bins per action entry of a categorical head ([`crate::nn::categorical`]); 0
+    /// for the Gaussian head.
+    #[serde(default)]
+    pub action_bins: usize,
 }

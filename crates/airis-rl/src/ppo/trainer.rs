@@ -307,6 +307,13 @@ impl<E: Env> Trainer<E> {
             self.h.copy_from_slice(&cell.hs()[..n * hd]);
             self.c.copy_from_slice(&cell.cs()[..n * hd]);
         }
+        sc.values.copy_from_slice(net.values());
+        if net.bins() > 0 {
+            self.act_categorical(sc);
+            self.ro.values.extend_from_slice(&sc.values);
+            return Ok(());
+        }
+        let net = &self.learner.engine.net;
         let out = net.head_out();
         let w = out.len() / n;
         for e in 0..n {
@@ -314,7 +321,6 @@ impl<E: Env> Trainer<E> {
                 (sc.mean[e * ad + j], sc.log_std[e * ad + j]) = net.mean_log_std(&out[e * w..(e + 1) * w], j);
             }
         }
-        sc.values.copy_from_slice(net.values());
         let (mean, log_std) = (&sc.mean, &sc.log_std);
         for i in 0..n * ad {
             let eps: f64 = StandardNormal.sample(&mut self.rng);
@@ -340,6 +346,28 @@ impl<E: Env> Trainer<E> {
         }
         self.ro.values.extend_from_slice(&sc.values);
         Ok(())
+    }
+
+    /// Samples a categorical head's bins (one uniform draw per action entry), stores
+    /// the bin indices and their log-probability, and writes the bins' values in the
+    /// action space into `sc.actions` for the env.
+    fn act_categorical(&mut self, sc: &mut Scratch) {
+        use crate::nn::categorical as cat;
+        use rand::RngExt;
+        let (ad, n) = (self.ro.act_dim, self.ro.n_envs);
+        let net = &self.learner.engine.net;
+        let (bins, out, space) = (net.bins(), net.head_out(), self.venv.action_space());
+        let w = ad * bins;
+        for e in 0..n {
+            let row = &out[e * w..(e + 1) * w];
+            let start = self.ro.actions.len();
+            for j in 0..ad {
+                let k = cat::sample(&row[j * bins..(j + 1) * bins], self.rng.random::<f64>());
+                self.ro.actions.push(k as f32);
+                sc.actions[e * ad + j] = cat::bin_value(k, bins, space.low[j], space.high[j]);
+            }
+            self.ro.logp.push(cat::log_prob(row, &self.ro.actions[start..], bins) as f32);
+        }
     }
 
     /// `sc.boot[e] = gamma V(s_final)` for the copies the last step truncated (and 0

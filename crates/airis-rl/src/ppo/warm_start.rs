@@ -24,6 +24,7 @@
 
 use crate::demo::{Demonstrations, WarmStartConfig, WarmStartStats};
 use crate::error::{RlError, cfg_err};
+use crate::nn::categorical;
 use crate::optim::SliceAdam;
 use crate::ppo::policy::{ActorKind, Squash};
 use crate::ppo::trainer::Trainer;
@@ -49,6 +50,43 @@ fn gaussian_targets(actions: &[f64], squash: Squash, space: &airis_env::BoxSpace
         .collect()
 }
 
+/// The demonstrated actions' nearest bins of a categorical head, `[steps x act_dim]`.
+fn bin_targets(actions: &[f64], bins: usize, space: &airis_env::BoxSpace) -> Vec<f32> {
+    let d = space.dim().max(1);
+    let bin = |(i, a): (usize, &f64)| categorical::nearest_bin(*a, bins, space.low[i % d], space.high[i % d]) as f32;
+    actions.iter().enumerate().map(bin).collect()
+}
+
+/// The cross-entropy gradient `(p - onehot) / (rows A)` of a minibatch of a
+/// categorical head's logits `out` into `dout`; adds the squared errors of each
+/// entry's most probable bin to `mse` and returns the summed negative
+/// log-likelihood.
+fn fit_bins(
+    out: &[f32],
+    mb: &[usize],
+    targets: &[f32],
+    (ad, bins): (usize, usize),
+    space: &airis_env::BoxSpace,
+    dout: &mut [f32],
+    mse: &mut f64,
+) -> f64 {
+    let w = ad * bins;
+    let scale = -1.0 / (mb.len() * ad) as f32;
+    let mut nll = 0.0;
+    for (r, &i) in mb.iter().enumerate() {
+        let (row, idx) = (&out[r * w..(r + 1) * w], &targets[i * ad..(i + 1) * ad]);
+        nll -= categorical::log_prob(row, idx, bins);
+        categorical::grad(row, idx, bins, scale, 0.0, &mut dout[r * w..(r + 1) * w]);
+        for j in 0..ad {
+            let (lo, hi) = (space.low[j], space.high[j]);
+            let m = categorical::bin_value(categorical::mode(&row[j * bins..(j + 1) * bins]), bins, lo, hi);
+            let t = categorical::bin_value(idx[j] as usize, bins, lo, hi);
+            *mse += (m - t) * (m - t);
+        }
+    }
+    nll
+}
+
 impl<E: Env> Trainer<E> {
     /// Warm-starts the policy (and the critic) on `demos` before the first update;
     /// returns the fits' final errors. Refused after an update, for recurrent actors,
@@ -66,18 +104,23 @@ impl<E: Env> Trainer<E> {
         let n = demos.len();
         let new = self.warm_absorbed.min(n);
         let x = self.normalise_demonstrations(&demos.obs, new * od);
-        let u = gaussian_targets(&demos.actions, self.learner.cfg.squash, self.action_space());
+        let categorical = (self.learner.engine.net.bins() > 0).then(|| self.action_space().clone());
+        let u = match &categorical {
+            Some(space) => bin_targets(&demos.actions, self.learner.engine.net.bins(), space),
+            None => gaussian_targets(&demos.actions, self.learner.cfg.squash, self.action_space()),
+        };
         let g = if cfg.value { self.scaled_returns(demos, new) } else { vec![0.0; n] };
         self.warm_absorbed = n;
         let mut adam = SliceAdam::new(self.learner.cfg.adam_eps as f32);
         let mut rng = ChaCha8Rng::seed_from_u64(self.learner.cfg.seed ^ 0xB0C0);
         let mut order: Vec<usize> = (0..n).collect();
-        let mut stats = WarmStartStats { steps: n, actor_mse: 0.0, value_mse: 0.0 };
+        let mut stats = WarmStartStats { steps: n, actor_mse: 0.0, value_mse: 0.0, actor_nll: 0.0 };
         let net = &mut self.learner.engine.net;
-        let (mut xb, mut dout, mut dv, dls) = (Vec::new(), Vec::new(), Vec::new(), vec![0.0f32; ad]);
+        let (mut xb, mut dout, mut dv) = (Vec::new(), Vec::new(), Vec::new());
+        let dls = vec![0.0f32; net.log_std.len()];
         for epoch in 0..cfg.epochs {
             order.shuffle(&mut rng);
-            let (mut a_sum, mut v_sum) = (0.0, 0.0);
+            let (mut a_sum, mut v_sum, mut nll) = (0.0, 0.0, 0.0);
             for mb in order.chunks(cfg.minibatch_size) {
                 let rows = mb.len();
                 xb.clear();
@@ -91,11 +134,15 @@ impl<E: Env> Trainer<E> {
                 dout.resize(rows * w, 0.0);
                 let (mut actor, mut value) = (0.0f64, 0.0f64);
                 let scale = 2.0 / (rows * ad) as f32;
-                for (r, &i) in mb.iter().enumerate() {
-                    for j in 0..ad {
-                        let diff = out[r * w + j] - u[i * ad + j];
-                        actor += (diff * diff) as f64;
-                        dout[r * w + j] = scale * diff;
+                if let Some(space) = &categorical {
+                    nll += fit_bins(out, mb, &u, (ad, net.bins()), space, &mut dout, &mut actor);
+                } else {
+                    for (r, &i) in mb.iter().enumerate() {
+                        for j in 0..ad {
+                            let diff = out[r * w + j] - u[i * ad + j];
+                            actor += (diff * diff) as f64;
+                            dout[r * w + j] = scale * diff;
+                        }
                     }
                 }
                 dv.clear();
@@ -115,6 +162,7 @@ impl<E: Env> Trainer<E> {
                 }
             }
             (stats.actor_mse, stats.value_mse) = (a_sum / n as f64, v_sum / n as f64);
+            stats.actor_nll = nll / (n * ad) as f64;
         }
         if !(stats.actor_mse.is_finite() && stats.value_mse.is_finite()) {
             return Err(RlError::NonFinite {

@@ -169,3 +169,19 @@ fn ndarray_backend_without_its_feature_is_a_clear_error() {
     let e = Trainer::new(vec![Pendulum::new()], cfg).unwrap_err().to_string();
     assert!(e.contains("ndarray") && e.contains("feature"), "{e}");
 }
+
+/// The categorical head (21 torques from -2 to 2) learns Pendulum on the budget the
+/// Gaussian head gets; its runs repeat exactly, and resume exactly.
+#[test]
+fn ppo_with_a_categorical_head_learns_pendulum_and_resumes_exactly() {
+    let cfg = PpoConfig { total_steps: 40_960, action_bins: 21, ..PpoConfig::pendulum() };
+    let mut t = trainer(cfg);
+    t.run(&mut NoCallback).unwrap();
+    let eval = t.agent().evaluate(&mut Pendulum::new(), 10, 10_000).unwrap();
+    let mean = eval.iter().sum::<f64>() / 10.0;
+    let random = random_return(10);
+    println!("categorical ppo 40k: eval {mean:.1}, random {random:.1}");
+    assert!(mean > -600.0, "eval mean {mean} (random {random})");
+    let cfg = PpoConfig { total_steps: 3 * 2 * 256, n_steps: 256, action_bins: 9, ..PpoConfig::pendulum() };
+    assert_resume_is_exact(cfg, 1, "categorical");
+}

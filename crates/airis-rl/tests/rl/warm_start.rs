@@ -93,3 +93,39 @@ fn the_warm_start_refuses_what_it_cannot_clone() {
     let zero = WarmStartConfig { epochs: 0, ..ws };
     assert!(zero.validate().unwrap_err().to_string().contains("warm_start.epochs"));
 }
+
+/// Two teachers that disagree at every state (a torque of +2 or -2, alternately):
+/// the Gaussian clone averages them into about 0, the categorical clone keeps one of
+/// the two modes (issue 39's "a clone that keeps its modes").
+#[test]
+fn a_categorical_clone_keeps_a_mode_where_a_gaussian_averages() {
+    let mut env = Pendulum::new();
+    let mut d = Demonstrations::new(3, 1);
+    for k in 0..4 {
+        let mut obs = env.reset(Some(300 + k)).0.to_vec();
+        for t in 0..200 {
+            let a = [if (t + k) % 2 == 0 { 2.0 } else { -2.0 }];
+            let s = env.step(&[0.0]).unwrap();
+            d.push(&obs, &a, s.reward);
+            obs = s.obs.to_vec();
+        }
+        d.end_episode();
+    }
+    let fit = WarmStartConfig { epochs: 40, value: false, ..WarmStartConfig::default() };
+    let mean_abs = |bins: usize| {
+        let cfg = PpoConfig { n_envs: 1, action_bins: bins, ..PpoConfig::pendulum() };
+        let mut t = Trainer::new(vec![Pendulum::new()], cfg).unwrap();
+        let stats = t.warm_start(&d, &fit).unwrap();
+        let mut p = t.policy().unwrap();
+        let n = d.len();
+        let m = (0..n).map(|i| p.act(&d.obs[3 * i..3 * i + 3], p.initial_state()).0[0].abs()).sum::<f64>();
+        (m / n as f64, stats)
+    };
+    let (gauss, _) = mean_abs(0);
+    let (cat, stats) = mean_abs(11);
+    println!("gaussian clone |a| {gauss:.3}, categorical clone |a| {cat:.3}, nll {:.3}", stats.actor_nll);
+    assert!(gauss < 0.5, "the Gaussian clone's |action| {gauss}");
+    assert!(cat > 1.9, "the categorical clone's |action| {cat}");
+    // Two equally likely bins: a cross-entropy near ln 2.
+    assert!((stats.actor_nll - 2f64.ln()).abs() < 0.1, "nll {}", stats.actor_nll);
+}

@@ -25,15 +25,17 @@ pub struct DenseActorCritic {
     pub pre: DenseMlp,
     /// The recurrent cell (`None` for a feed-forward actor).
     pub cell: Option<DenseCell>,
-    /// The mean (and state-dependent log-std) head.
+    /// The mean (and state-dependent log-std) head, or a categorical head's logits
+    /// (`[A * bins]`).
     pub head: DenseMlp,
-    /// The state-independent log-std, `[A]`.
+    /// The state-independent log-std, `[A]` (empty for a categorical head).
     pub log_std: Vec<f32>,
     /// The critic: its tanh body and value head as one MLP.
     pub critic: DenseMlp,
     /// The parameter gradients of the last backward, in the module's order.
     pub grads: Vec<Vec<f32>>,
     act_dim: usize,
+    bins: usize,
     caches: [DenseCache; 3],
     /// Gradient scratch: the cell's input gradient and its initial states'.
     dz: Vec<f32>,
@@ -78,10 +80,15 @@ impl DenseActorCritic {
         let (rounds, rank) = (spec.mogrifier_rounds, spec.mogrifier_rank);
         let cell = DenseCell::new(spec.actor, d, spec.rnn_hidden, rounds, rank, rng);
         let head_in = if cell.is_some() { spec.rnn_hidden } else { d };
-        let outs = if spec.state_dependent_std { 2 * spec.act_dim } else { spec.act_dim };
+        let bins = spec.action_bins;
+        let outs = match (bins, spec.state_dependent_std) {
+            (0, true) => 2 * spec.act_dim,
+            (0, false) => spec.act_dim,
+            (b, _) => b * spec.act_dim,
+        };
         // The mean head is scaled down (CleanRL's 0.01 gain): near-zero initial means.
         let head_p = init::mlp(rng, &[head_in, outs], 0.01);
-        let log_std = vec![spec.log_std_init as f32; spec.act_dim];
+        let log_std = if bins > 0 { Vec::new() } else { vec![spec.log_std_init as f32; spec.act_dim] };
         let mut cw = vec![spec.obs_dim];
         cw.extend(&spec.hidden);
         let mut critic_p = init::mlp(rng, &cw, 1.0);
@@ -92,11 +99,17 @@ impl DenseActorCritic {
             |w: Vec<usize>, p, act_last| DenseMlp::new(w, p, Activation::Tanh, act_last).expect("widths fit draws");
         let (pre, head, critic) =
             (mk(pre_w, pre_p, true), mk(vec![head_in, outs], head_p, false), mk(cw, critic_p, false));
-        Self::assemble(pre, cell, head, log_std, critic)
+        Self::assemble(pre, cell, head, log_std, critic, (spec.act_dim, bins))
     }
 
-    fn assemble(pre: DenseMlp, cell: Option<DenseCell>, head: DenseMlp, log_std: Vec<f32>, critic: DenseMlp) -> Self {
-        let act_dim = log_std.len();
+    fn assemble(
+        pre: DenseMlp,
+        cell: Option<DenseCell>,
+        head: DenseMlp,
+        log_std: Vec<f32>,
+        critic: DenseMlp,
+        (act_dim, bins): (usize, usize),
+    ) -> Self {
         let mut s = Self {
             pre,
             cell,
@@ -105,6 +118,7 @@ impl DenseActorCritic {
             critic,
             grads: Vec::new(),
             act_dim,
+            bins,
             caches: Default::default(),
             dz: Vec::new(),
             dh0: Vec::new(),
@@ -156,7 +170,8 @@ impl DenseActorCritic {
         let mut cw = widths(obs_dim, &m.critic.layers);
         cw.push(1);
         let critic = DenseMlp::new(cw, take(2 * m.critic.layers.len() + 2), Activation::Tanh, false)?;
-        Ok(Self::assemble(pre, cell, head, log_std, critic))
+        let act_dim = log_std.len();
+        Ok(Self::assemble(pre, cell, head, log_std, critic, (act_dim, 0)))
     }
 
     /// Recurrent hidden width (0 for a feed-forward actor).
@@ -169,9 +184,14 @@ impl DenseActorCritic {
         self.act_dim
     }
 
-    /// Whether the head also gives the log-std (`2 A` outputs).
+    /// Bins per action entry of a categorical head (0 for the Gaussian head).
+    pub fn bins(&self) -> usize {
+        self.bins
+    }
+
+    /// Whether the head also gives the log-std (`2 A` outputs of a Gaussian head).
     pub fn state_dependent_std(&self) -> bool {
-        self.head.sizes()[1] == 2 * self.act_dim
+        self.bins == 0 && self.head.sizes()[1] == 2 * self.act_dim
     }
 
     /// Every parameter, in the order `[pre, cell, head, log_std, critic]` (the burn
@@ -270,7 +290,8 @@ impl DenseActorCritic {
         self.ones = ones;
     }
 
-    /// The head's output of the last forward, `[rows, A]` or `[rows, 2 A]`.
+    /// The head's output of the last forward, `[rows, A]` or `[rows, 2 A]` (a
+    /// categorical head's: `[rows, A * bins]`).
     pub fn head_out(&self) -> &[f32] {
         self.caches[1].output()
     }

@@ -88,7 +88,8 @@ impl PpoEngine {
         };
         let len = b.rows / chunks.max(1);
         net.forward(&b.obs, &b.keep, h0, c0, len, chunks);
-        let [pg, vl, ent, sd] = ppo_loss(net.head_out(), &net.log_std, net.values(), b, cfg, &mut self.loss);
+        let [pg, vl, ent, sd] =
+            ppo_loss(net.head_out(), &net.log_std, net.values(), b, cfg, net.bins(), &mut self.loss);
         if !(pg.is_finite() && vl.is_finite()) {
             return Err(RlError::NonFinite { what: "loss", update, causes: PPO_CAUSES });
         }
@@ -207,7 +208,7 @@ mod tests {
             let (h0, c0) = b.state.as_ref().map_or((&[][..], &[][..]), |(h, c, _)| (&h[..], &c[..]));
             let (len, chunks) = if recurrent { (len, chunks) } else { (1, rows) };
             e.net.forward(&b.obs, &b.keep, h0, c0, len, chunks);
-            let terms = ppo_loss(e.net.head_out(), &e.net.log_std, e.net.values(), &b, &cfg, &mut e.loss);
+            let terms = ppo_loss(e.net.head_out(), &e.net.log_std, e.net.values(), &b, &cfg, 0, &mut e.loss);
             for (got, w, what) in
                 [(terms[0], pg_b, "pg_loss"), (terms[1], vl_b, "v_loss"), (terms[2], ent_b, "entropy")]
             {
