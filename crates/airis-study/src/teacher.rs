@@ -17,6 +17,13 @@
 //!    the labels join the demonstrations, and the policy is fitted again
 //!    (`dagger_epochs` passes, actor only), so that it learns what to do where its
 //!    own mistakes lead.
+//!    The planner labels a state in one of two ways ([`Expert`]): `replan` plans
+//!    from the learner's state (Ross et al.'s expert; the lattice then plans again at
+//!    every slot the learner leaves its plan), or `track` flies the episode itself
+//!    first and labels each state with the move towards where its own flight was
+//!    one slot later (clipped to one `D_max`): a tracking expert, one plan per
+//!    episode whatever the learner does. Both are causal with the causal planner: its
+//!    position after slot `t` depends only on what was seen up to `t`.
 //! 5. Demonstrations cost env episodes that the training budget does not count:
 //!    `teacher.json` in the run folder says how many, and the return they reached.
 
@@ -50,6 +57,28 @@ pub struct TeacherConfig {
     pub dagger_episodes: usize,
     /// Passes over the grown demonstrations per DAgger round (default 10).
     pub dagger_epochs: usize,
+    /// How DAgger labels the learner's states (default `replan`). Serialised only
+    /// when not the default.
+    #[serde(default, skip_serializing_if = "Expert::is_replan")]
+    pub expert: Expert,
+}
+
+/// How the planner labels a state another policy flew into (module docs, item 4).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Expert {
+    /// The planner plans from the learner's state.
+    #[default]
+    Replan,
+    /// The move towards the planner's own flight of the episode, one slot on.
+    Track,
+}
+
+impl Expert {
+    /// Whether this is [`Expert::Replan`].
+    pub fn is_replan(&self) -> bool {
+        *self == Self::Replan
+    }
 }
 
 impl Default for TeacherConfig {
@@ -63,6 +92,7 @@ impl Default for TeacherConfig {
             dagger_rounds: 0,
             dagger_episodes: 50,
             dagger_epochs: 10,
+            expert: Expert::Replan,
         }
     }
 }
@@ -163,7 +193,10 @@ pub fn warm_start(
         for k in 0..teacher.dagger_episodes {
             let index = teacher.episodes + round * teacher.dagger_episodes + k;
             let reset = child_seed(seed, SeedPurpose::Demonstration, index as u64);
-            total += labelled_episode(policy.as_mut(), &planner, &mut env, reset, &mut demos)?;
+            total += match teacher.expert {
+                Expert::Replan => labelled_episode(policy.as_mut(), &planner, &mut env, reset, &mut demos)?,
+                Expert::Track => tracked_episode(policy.as_mut(), &planner, &mut env, reset, &mut demos)?,
+            };
         }
         dagger_returns.push(total / teacher.dagger_episodes as f64);
         fit = learner.warm_start(&demos, &refit)?;
@@ -206,4 +239,130 @@ fn labelled_episode(
     }
     demos.end_episode();
     Ok(ret)
+}
+
+/// One episode flown by `policy`, every state labelled with the move towards the
+/// planner's own flight of the same episode one slot on (module docs, item 4), into
+/// `demos`; returns the policy's return.
+fn tracked_episode(
+    policy: &mut dyn airis_rl::Policy,
+    planner: &Planner,
+    env: &mut UavIrsEnv,
+    reset: u64,
+    demos: &mut Demonstrations,
+) -> Result<f64, StudyError> {
+    let mut path = Vec::with_capacity(env.config().horizon);
+    planner.fly(env, reset, |r, info| {
+        if r.is_some() {
+            path.push(info.uav_m);
+        }
+    })?;
+    let d_max = env.config().max_displacement_m;
+    let mut obs = env.reset(Some(reset)).0.to_vec();
+    let mut state = policy.initial_state();
+    let mut ret = 0.0;
+    for target in &path {
+        let here = env.uav();
+        let mut label = [(target[0] - here.x) / d_max, (target[1] - here.y) / d_max, (target[2] - here.z) / d_max];
+        let norm = label.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if norm > 1.0 {
+            label.iter_mut().for_each(|v| *v /= norm);
+        }
+        let (action, next) = policy.act(&obs, state);
+        state = next;
+        let s = env.step(&action)?;
+        demos.push(&obs, &label, s.reward);
+        ret += s.reward;
+        if s.done() {
+            break;
+        }
+        obs.clear();
+        obs.extend_from_slice(s.obs);
+    }
+    demos.end_episode();
+    Ok(ret)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use airis_env::uav_irs::planner::Foresight;
+    use airis_rl::PolicyState;
+
+    /// A policy that replays a fixed list of actions.
+    struct Replay(Vec<[f64; 3]>, usize);
+
+    impl airis_rl::Policy for Replay {
+        fn initial_state(&self) -> PolicyState {
+            PolicyState::zeros(0)
+        }
+        fn act(&mut self, _: &[f64], s: PolicyState) -> (Vec<f64>, PolicyState) {
+            self.1 += 1;
+            (self.0[self.1 - 1].to_vec(), s)
+        }
+    }
+
+    /// On the planner's own flight both experts label each state with the planner's
+    /// own action; off it, the tracking label points back at the planner's path.
+    #[test]
+    fn both_experts_label_the_planners_flight_with_its_actions() {
+        let cfg =
+            UavIrsConfig { horizon: 25, phase_mode: airis_env::PhaseMode::Control, ..UavIrsConfig::single_user() };
+        let mut env = UavIrsEnv::new(cfg).unwrap();
+        let effort = LatticeConfig { cell_m: 20.0, levels: 3, refine: 1, ..LatticeConfig::default() };
+        for (planner, track) in [
+            (Planner::lattice(Foresight::Clairvoyant, effort).unwrap(), true),
+            (Planner::lattice(Foresight::Causal, effort).unwrap(), true),
+            (
+                Planner::new(
+                    Foresight::Causal,
+                    SearchConfig { beam: 4, headings: 8, horizon: 3, ..Default::default() },
+                )
+                .unwrap(),
+                false,
+            ),
+        ] {
+            let flown = planner.fly(&mut env, 5, |_, _| {}).unwrap();
+            let mut demos = Demonstrations::new(env.observation_space().dim(), 3);
+            let mut replay = Replay(flown.actions.clone(), 0);
+            let ret = if track {
+                tracked_episode(&mut replay, &planner, &mut env, 5, &mut demos).unwrap()
+            } else {
+                labelled_episode(&mut replay, &planner, &mut env, 5, &mut demos).unwrap()
+            };
+            assert_eq!(ret, flown.ret);
+            assert_eq!(demos.len(), flown.actions.len());
+            for (t, a) in flown.actions.iter().enumerate() {
+                for j in 0..3 {
+                    let got = demos.actions[3 * t + j];
+                    assert!((got - a[j]).abs() < 1e-9, "{}: slot {t} entry {j}: {got} vs {}", planner.name(), a[j]);
+                }
+            }
+        }
+        // A policy that only climbs is labelled back towards the planner's path: at
+        // the last slot, the unit vector from where it is to where the planner was.
+        let planner = Planner::lattice(Foresight::Clairvoyant, effort).unwrap();
+        let mut path = Vec::new();
+        planner
+            .fly(&mut env, 5, |r, info| {
+                if r.is_some() {
+                    path.push(info.uav_m)
+                }
+            })
+            .unwrap();
+        let mut demos = Demonstrations::new(env.observation_space().dim(), 3);
+        let mut climb = Replay(vec![[0.0, 0.0, 1.0]; 25], 0);
+        tracked_episode(&mut climb, &planner, &mut env, 5, &mut demos).unwrap();
+        let mut here = env.reset(Some(5)).1.uav_m;
+        for _ in 0..24 {
+            here = env.step(&[0.0, 0.0, 1.0]).unwrap().info.uav_m;
+        }
+        let gap: Vec<f64> = (0..3).map(|j| path[24][j] - here[j]).collect();
+        let g = gap.iter().map(|v| v * v).sum::<f64>().sqrt();
+        assert!(g > env.config().max_displacement_m, "the gap {g}");
+        let last = &demos.actions[3 * 24..];
+        for j in 0..3 {
+            assert!((last[j] - gap[j] / g).abs() < 1e-9, "the last label {last:?} against {gap:?}");
+        }
+    }
 }
