@@ -24,6 +24,17 @@
 //!    one slot later (clipped to one `D_max`): a tracking expert, one plan per
 //!    episode whatever the learner does. Both are causal with the causal planner: its
 //!    position after slot `t` depends only on what was seen up to `t`.
+//! 6. Expert iteration (`expert = "improve"`; Anthony et al. 2017, with a rollout
+//!    search as the expert, Bertsekas's rollout algorithm): at each state the learner
+//!    visits, every candidate first move is scored by the return of
+//!    `improve_horizon` slots: the candidate, then the learner's own deterministic
+//!    policy, flown on a copy of the env restored from a snapshot (so it meets the
+//!    same users and fading: a privileged, clairvoyant search). The candidates are the
+//!    policy's own action, hovering, and 8 headings at the speed of least power,
+//!    each level, climbing or descending `D_max / 3`. The best (the first on a tie,
+//!    so the policy's own action when nothing beats it) is the label: each round is
+//!    one step of approximate policy iteration, distilled. The planner flies only the
+//!    first demonstrations.
 //! 5. Demonstrations cost env episodes that the training budget does not count:
 //!    `teacher.json` in the run folder says how many, and the return they reached.
 
@@ -61,9 +72,17 @@ pub struct TeacherConfig {
     /// when not the default.
     #[serde(default, skip_serializing_if = "Expert::is_replan")]
     pub expert: Expert,
+    /// Slots of each rollout of `expert = "improve"` (default 20; 1 to 300).
+    /// Serialised only with that expert.
+    #[serde(default = "default_improve_horizon", skip_serializing_if = "TeacherConfig::skip_horizon")]
+    pub improve_horizon: usize,
 }
 
-/// How the planner labels a state another policy flew into (module docs, item 4).
+fn default_improve_horizon() -> usize {
+    20
+}
+
+/// How a state another policy flew into is labelled (module docs, items 4 and 6).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Expert {
@@ -72,6 +91,9 @@ pub enum Expert {
     Replan,
     /// The move towards the planner's own flight of the episode, one slot on.
     Track,
+    /// Expert iteration: the best first move of a rollout search that continues
+    /// with the learner's own policy, on the env itself (item 6).
+    Improve,
 }
 
 impl Expert {
@@ -93,11 +115,16 @@ impl Default for TeacherConfig {
             dagger_episodes: 50,
             dagger_epochs: 10,
             expert: Expert::Replan,
+            improve_horizon: default_improve_horizon(),
         }
     }
 }
 
 impl TeacherConfig {
+    fn skip_horizon(h: &usize) -> bool {
+        *h == default_improve_horizon()
+    }
+
     /// Checks every field.
     pub fn validate(&self) -> Result<(), StudyError> {
         if self.episodes == 0 || self.episodes > 100_000 {
@@ -110,6 +137,9 @@ impl TeacherConfig {
                 v,
                 "0 to 100 rounds of 1 to 100000",
             ));
+        }
+        if self.improve_horizon == 0 || self.improve_horizon > 300 {
+            return Err(crate::error::invalid("teacher.improve_horizon", self.improve_horizon, "1 to 300"));
         }
         if self.dagger_epochs == 0 || self.dagger_epochs > 10_000 {
             return Err(crate::error::invalid("teacher.dagger_epochs", self.dagger_epochs, "1 to 10000"));
@@ -196,6 +226,9 @@ pub fn warm_start(
             total += match teacher.expert {
                 Expert::Replan => labelled_episode(policy.as_mut(), &planner, &mut env, reset, &mut demos)?,
                 Expert::Track => tracked_episode(policy.as_mut(), &planner, &mut env, reset, &mut demos)?,
+                Expert::Improve => {
+                    improved_episode(policy.as_mut(), &mut env, reset, teacher.improve_horizon, &mut demos)?
+                }
             };
         }
         dagger_returns.push(total / teacher.dagger_episodes as f64);
@@ -272,6 +305,76 @@ fn tracked_episode(
         state = next;
         let s = env.step(&action)?;
         demos.push(&obs, &label, s.reward);
+        ret += s.reward;
+        if s.done() {
+            break;
+        }
+        obs.clear();
+        obs.extend_from_slice(s.obs);
+    }
+    demos.end_episode();
+    Ok(ret)
+}
+
+/// The candidate first moves of expert iteration (module docs, item 6), after the
+/// policy's own action `own`, into `out`.
+fn candidates(own: &[f64], env: &UavIrsEnv, out: &mut Vec<[f64; 3]>) {
+    out.clear();
+    out.push([own[0], own[1], own[2]]);
+    out.push([0.0; 3]);
+    let cfg = env.config();
+    let h = (env.energy().min_power_speed().0 * cfg.slot_s / cfg.max_displacement_m).min(1.0);
+    let v = (1.0 - h * h).max(0.0).sqrt().min(1.0 / 3.0);
+    for k in 0..8 {
+        let a = std::f64::consts::FRAC_PI_4 * k as f64;
+        for z in [0.0, -v, v] {
+            out.push([h * a.cos(), h * a.sin(), z]);
+        }
+    }
+}
+
+/// One episode flown by `policy`, every state labelled with the best first move of
+/// the rollout search (module docs, item 6) into `demos`; returns the policy's
+/// return.
+fn improved_episode(
+    policy: &mut dyn airis_rl::Policy,
+    env: &mut UavIrsEnv,
+    reset: u64,
+    horizon: usize,
+    demos: &mut Demonstrations,
+) -> Result<f64, StudyError> {
+    use airis_env::Snapshot;
+    let mut obs = env.reset(Some(reset)).0.to_vec();
+    let mut state = policy.initial_state();
+    let (mut ret, mut cands, mut o) = (0.0, Vec::new(), Vec::new());
+    loop {
+        let snap = env.snapshot();
+        let (own, next) = policy.act(&obs, state.clone());
+        candidates(&own, env, &mut cands);
+        let mut best = (f64::NEG_INFINITY, 0);
+        for (i, c) in cands.iter().enumerate() {
+            env.restore(&snap)?;
+            let mut s = env.step(c)?;
+            let (mut g, mut st) = (s.reward, next.clone());
+            for _ in 1..horizon {
+                if s.done() {
+                    break;
+                }
+                o.clear();
+                o.extend_from_slice(s.obs);
+                let (a, n) = policy.act(&o, st);
+                st = n;
+                s = env.step(&a)?;
+                g += s.reward;
+            }
+            if g > best.0 {
+                best = (g, i);
+            }
+        }
+        env.restore(&snap)?;
+        state = next;
+        let s = env.step(&own)?;
+        demos.push(&obs, &cands[best.1], s.reward);
         ret += s.reward;
         if s.done() {
             break;
@@ -363,6 +466,35 @@ mod tests {
         let last = &demos.actions[3 * 24..];
         for j in 0..3 {
             assert!((last[j] - gap[j] / g).abs() < 1e-9, "the last label {last:?} against {gap:?}");
+        }
+    }
+
+    /// With a one-slot rollout, expert iteration's label is the candidate of the
+    /// best immediate reward, recomputed here from a fresh reset for every slot.
+    #[test]
+    fn expert_iteration_labels_the_best_candidate() {
+        let cfg =
+            UavIrsConfig { horizon: 12, phase_mode: airis_env::PhaseMode::Control, ..UavIrsConfig::single_user() };
+        let mut env = UavIrsEnv::new(cfg).unwrap();
+        let own = [0.2, -0.1, 0.05];
+        let mut demos = Demonstrations::new(env.observation_space().dim(), 3);
+        let mut policy = Replay(vec![own; 12], 0);
+        improved_episode(&mut policy, &mut env, 9, 1, &mut demos).unwrap();
+        assert_eq!(demos.len(), 12);
+        let mut cands = Vec::new();
+        candidates(&own, &env, &mut cands);
+        assert_eq!(cands.len(), 26);
+        for t in 0..12 {
+            let score = |c: &[f64; 3], env: &mut UavIrsEnv| {
+                env.reset(Some(9));
+                for _ in 0..t {
+                    env.step(&own).unwrap();
+                }
+                env.step(c).unwrap().reward
+            };
+            let scores: Vec<f64> = cands.iter().map(|c| score(c, &mut env)).collect();
+            let best = scores.iter().enumerate().fold(0, |b, (i, s)| if *s > scores[b] { i } else { b });
+            assert_eq!(&demos.actions[3 * t..3 * t + 3], &cands[best][..], "slot {t}: scores {scores:?}");
         }
     }
 }
