@@ -56,6 +56,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut policy = Learner::policy(&t)?;
     let mut env = airis_env::UavIrsEnv::new(env_cfg.clone())?;
     let (mut alt, mut served, mut slots, mut decisions, mut decide_s) = (0.0, 0.0, 0usize, 0usize, 0.0);
+    // Violations by the bound they pushed through: floor, ceiling, side.
+    let (lo, hi) = env.city().flight_box();
+    let mut walls = [0usize; 3];
     let rows = airis_study::eval::evaluate_policy(policy.as_mut(), &env_cfg, 20, 0)?;
     for k in 0..20 {
         let seed =
@@ -70,6 +73,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             state = next;
             let s = env.step(&a)?;
             alt += s.info.uav_m[2];
+            if s.info.violation {
+                let (z, q) = (s.info.uav_m[2], s.info.uav_m);
+                let side = q[0] <= lo.x || q[0] >= hi.x || q[1] <= lo.y || q[1] >= hi.y;
+                walls[if side {
+                    2
+                } else if z <= lo.z {
+                    0
+                } else {
+                    1
+                }] += 1;
+            }
             served += s.info.user_los.iter().filter(|l| s.info.source_los && **l).count() as f64;
             slots += 1;
             if s.done() {
@@ -88,7 +102,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .sum();
     let ret = mean(&|r| r.m.ret);
     println!(
-        "seed {seed} epochs {} demos {} dagger {:?} (teacher {teacher_ret:.2}, {:.0} s, {} steps) fit actor mse {:.4} nll {:.3} value {:.3} | held-out {ret:.2}, fraction {:.3}, speed {:.2}, energy {:.1}, altitude {:.1}, blocked {:.3}, served {:.2}, violations {:.1}, decision {:.1} us",
+        "seed {seed} epochs {} demos {} dagger {:?} (teacher {teacher_ret:.2}, {:.0} s, {} steps) fit actor mse {:.4} nll {:.3} value {:.3} | held-out {ret:.2}, fraction {:.3}, speed {:.2}, energy {:.1}, altitude {:.1}, blocked {:.3}, served {:.2}, violations {:.1} (floor {:.1}, ceiling {:.1}, side {:.1}), decision {:.1} us",
         teacher.warm_start.epochs,
         teacher.episodes,
         report.dagger_returns.iter().map(|r| (r * 100.0).round() / 100.0).collect::<Vec<_>>(),
@@ -104,6 +118,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         mean(&|r| r.m.blocked),
         served / slots as f64,
         mean(&|r| r.m.violations),
+        walls[0] as f64 / 20.0,
+        walls[1] as f64 / 20.0,
+        walls[2] as f64 / 20.0,
         1e6 * decide_s / decisions as f64,
     );
     Ok(())

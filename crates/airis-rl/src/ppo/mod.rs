@@ -6,6 +6,9 @@
 //! 2. Gaussian policy; actions are sampled unbounded and **clipped** (default) or
 //!    tanh-squashed (`squash = "tanh"`) into the action space when sent to the env;
 //!    the unbounded sample is stored for the log-prob (see [`crate::ppo::policy::Squash`]).
+//!    Or, with `action_bins`, a factorised categorical over evenly spaced values of
+//!    each action entry ([`crate::nn::categorical`]; Tang and Agrawal 2020): the bin
+//!    indices are stored, and evaluation takes each entry's most probable bin.
 //! 3. GAE (`gamma`, `gae_lambda`), see [`crate::ppo::gae`]. A truncated step adds
 //!    `gamma V(s_final)` to its reward (SB3), so truncation bootstraps and
 //!    termination does not.
