@@ -3,7 +3,7 @@
 //!
 //! | study | paper | variants x scenarios |
 //! |---|---|---|
-//! | `single_user` | Fig. 4 | EPPO, PPO, PPO+PC, PPO+NECSA, DDPG, TD3, SAC on one user, and AIRIS-PPO (ours) |
+//! | `single_user` | Fig. 4 | EPPO, PPO, PPO+PC, PPO+NECSA, DDPG, TD3, SAC on one user, and AIRIS-PPO and AIRIS-DAgger (ours) |
 //! | `ablation` | Fig. 5 | the eight PPO-family variants on one user |
 //! | `multi_user` | Figs. 7-8 | all five algorithms and AIRIS-PPO (ours) with 5 users; EPPO alone with 2 to 4 |
 //! | `irs_elements` | Fig. 9 | EPPO with M = 16, 36, 64, 100, 144 |
@@ -16,10 +16,21 @@ use airis_study::StudyDef;
 /// A study definition, or the error of a shipped config.
 pub type Study = Result<StudyDef, Box<dyn std::error::Error>>;
 
-/// Fig. 4: EPPO against the baselines, one user, and airis's own variant
-/// (`configs/airis_ppo.toml`, issue 28) as an extra row.
+/// Fig. 4: EPPO against the baselines, one user, and airis's own variants
+/// (`configs/airis_ppo.toml`, issue 28; `configs/airis_dagger.toml`, issue 39) as
+/// extra rows.
 pub fn single_user() -> Study {
-    let variants = crate::variants::many(&["eppo", "ppo", "ppo_pc", "ppo_necsa", "ddpg", "td3", "sac", "airis_ppo"])?;
+    let variants = crate::variants::many(&[
+        "eppo",
+        "ppo",
+        "ppo_pc",
+        "ppo_necsa",
+        "ddpg",
+        "td3",
+        "sac",
+        "airis_ppo",
+        "airis_dagger",
+    ])?;
     Ok(StudyDef::single_user("single_user", variants, 100))
 }
 
