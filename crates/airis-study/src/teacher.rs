@@ -34,7 +34,8 @@
 //!    each level, climbing or descending `D_max / 3`. The best (the first on a tie,
 //!    so the policy's own action when nothing beats it) is the label: each round is
 //!    one step of approximate policy iteration, distilled. The planner flies only the
-//!    first demonstrations.
+//!    first demonstrations. With `improve_rounds`, rounds of expert iteration follow
+//!    the DAgger rounds of any expert.
 //! 5. Demonstrations cost env episodes that the training budget does not count:
 //!    `teacher.json` in the run folder says how many, and the return they reached.
 
@@ -72,10 +73,18 @@ pub struct TeacherConfig {
     /// when not the default.
     #[serde(default, skip_serializing_if = "Expert::is_replan")]
     pub expert: Expert,
-    /// Slots of each rollout of `expert = "improve"` (default 20; 1 to 300).
-    /// Serialised only with that expert.
+    /// Rounds of expert iteration (`improve`) after the DAgger rounds (default 0),
+    /// whatever `expert` is. Serialised only when set.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub improve_rounds: usize,
+    /// Slots of each rollout of expert iteration (default 20; 1 to 300).
+    /// Serialised only when not the default.
     #[serde(default = "default_improve_horizon", skip_serializing_if = "TeacherConfig::skip_horizon")]
     pub improve_horizon: usize,
+}
+
+fn is_zero(v: &usize) -> bool {
+    *v == 0
 }
 
 fn default_improve_horizon() -> usize {
@@ -115,6 +124,7 @@ impl Default for TeacherConfig {
             dagger_episodes: 50,
             dagger_epochs: 10,
             expert: Expert::Replan,
+            improve_rounds: 0,
             improve_horizon: default_improve_horizon(),
         }
     }
@@ -137,6 +147,9 @@ impl TeacherConfig {
                 v,
                 "0 to 100 rounds of 1 to 100000",
             ));
+        }
+        if self.improve_rounds > 100 {
+            return Err(crate::error::invalid("teacher.improve_rounds", self.improve_rounds, "0 to 100"));
         }
         if self.improve_horizon == 0 || self.improve_horizon > 300 {
             return Err(crate::error::invalid("teacher.improve_horizon", self.improve_horizon, "1 to 300"));
@@ -217,13 +230,14 @@ pub fn warm_start(
     let mut env = UavIrsEnv::new(scenario.clone())?;
     let refit = WarmStartConfig { epochs: teacher.dagger_epochs, value: false, ..teacher.warm_start.clone() };
     let mut dagger_returns = Vec::new();
-    for round in 0..teacher.dagger_rounds {
+    for round in 0..teacher.dagger_rounds + teacher.improve_rounds {
         let mut policy = learner.policy()?;
         let mut total = 0.0;
+        let expert = if round < teacher.dagger_rounds { teacher.expert } else { Expert::Improve };
         for k in 0..teacher.dagger_episodes {
             let index = teacher.episodes + round * teacher.dagger_episodes + k;
             let reset = child_seed(seed, SeedPurpose::Demonstration, index as u64);
-            total += match teacher.expert {
+            total += match expert {
                 Expert::Replan => labelled_episode(policy.as_mut(), &planner, &mut env, reset, &mut demos)?,
                 Expert::Track => tracked_episode(policy.as_mut(), &planner, &mut env, reset, &mut demos)?,
                 Expert::Improve => {
