@@ -5,8 +5,8 @@ fraction of the causal and of the clairvoyant planner's return on the same episo
 (mean and Student-t 95% interval over seeds), speed, energy, altitude (from each
 run's evaluation trajectory, trajectory.csv), blocked fraction, users served per slot
 (users x (1 - blocked)), wall violations per episode, and the cost to train: CPU
-hours (teacher plus training wall time, one core each) and env steps (the teacher's
-labelled steps plus the training steps).
+hours (done.json's wall time, the teacher's included, one core each) and env steps
+(the teacher's labelled steps plus the training steps).
 
     python3 scripts/diag/issue39.py --planners results/planner_gap/planners/single_user.csv --users 1 \\
         results/single_user/airis_dagger__single_user_ results/diag_issue39/airis_dagger_9000_
@@ -63,7 +63,8 @@ for prefix in a.settings:
         cols["alt"].append(altitude(os.path.join(d, "trajectory.csv")))
         done = json.load(open(os.path.join(d, "done.json")))
         t = json.load(open(os.path.join(d, "teacher.json"))) if os.path.exists(os.path.join(d, "teacher.json")) else {}
-        cols["cpu"].append((done["wall_s"] + t.get("wall_s", 0.0)) / 3600)
+        # done.json's wall time includes the teacher's (teacher.json's wall_s).
+        cols["cpu"].append(done["wall_s"] / 3600)
         cols["steps"].append(done["steps"] + t.get("steps", 0))
     m = {k: statistics.mean(v) for k, v in cols.items()}
     f, lo, hi = interval(cols["causal"])

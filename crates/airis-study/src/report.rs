@@ -211,8 +211,9 @@ pub fn report(def: &StudyDef, dir: &Path) -> Result<(), StudyError> {
 }
 
 /// Copies every finished run under `from` to `to` as committed results: per run
-/// `run.json`, `variant.toml`, `scenario.toml`, `done.json`, `trajectory.csv` and
-/// the log compressed as `episodes.csv.gz`; then draws the figures and the summary
+/// `run.json`, `variant.toml`, `scenario.toml`, `done.json`, `trajectory.csv`,
+/// `eval.csv` and `teacher.json` (where the run has them) and the log compressed as
+/// `episodes.csv.gz`; then draws the figures and the summary
 /// there. Unfinished runs are left out. Returns the number of runs exported.
 pub fn export(def: &StudyDef, from: &Path, to: &Path) -> Result<usize, StudyError> {
     let runs = load_runs(from)?;
@@ -232,9 +233,11 @@ pub fn export(def: &StudyDef, from: &Path, to: &Path) -> Result<usize, StudyErro
         let dst = to.join(&name);
         folder::refuse_symlink(&dst)?;
         std::fs::create_dir_all(&dst).map_err(|e| error::file_err(&dst, e))?;
-        for f in ["run.json", "variant.toml", "scenario.toml", "done.json", "trajectory.csv", "eval.csv"] {
+        for f in
+            ["run.json", "variant.toml", "scenario.toml", "done.json", "trajectory.csv", "eval.csv", "teacher.json"]
+        {
             let (a, b) = (r.dir.join(f), dst.join(f));
-            if f == "eval.csv" && !a.exists() {
+            if matches!(f, "eval.csv" | "teacher.json") && !a.exists() {
                 continue;
             }
             copy_file(&a, &b)?;

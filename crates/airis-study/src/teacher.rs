@@ -450,9 +450,8 @@ mod tests {
             assert_eq!(ret, flown.ret);
             assert_eq!(demos.len(), flown.actions.len());
             for (t, a) in flown.actions.iter().enumerate() {
-                for j in 0..3 {
-                    let got = demos.actions[3 * t + j];
-                    assert!((got - a[j]).abs() < 1e-9, "{}: slot {t} entry {j}: {got} vs {}", planner.name(), a[j]);
+                for (j, (got, want)) in demos.actions[3 * t..3 * t + 3].iter().zip(a).enumerate() {
+                    assert!((got - want).abs() < 1e-9, "{}: slot {t} entry {j}: {got} vs {want}", planner.name());
                 }
             }
         }

@@ -147,12 +147,16 @@ impl ActorCritic {
     }
 
     /// The module of `spec` on `device` holding the parameters of the native `net`
-    /// (of the same spec), or why they do not fit.
+    /// (of the same spec), or why they do not fit (a categorical head, issue 39, is
+    /// native only: never written twice).
     pub fn from_native(
         net: &crate::ppo::kernels::DenseActorCritic,
         spec: &PolicySpec,
         device: &Device,
     ) -> Result<Self, String> {
+        if net.bins() > 0 || spec.action_bins > 0 {
+            return Err("a categorical head has no burn module (the Gaussian head only)".into());
+        }
         crate::nn::params::load(Self::new(spec, 0, device), net.params())
     }
 }
