@@ -1,6 +1,8 @@
 //! The hot path allocates nothing: a counting global allocator watches 3000
 //! UavIrsEnv steps (1 and 5 users, Rician fading, control and learned phases) and
-//! 3000 Pendulum steps, after a warm-up episode.
+//! 3000 Pendulum steps, after a warm-up episode. It counts only the allocations of
+//! the thread it watches: the test harness's own threads allocate at times of their
+//! choosing (once seen under load: 4 in the window).
 
 // A global allocator is the one place unsafe code is needed: it only counts.
 #![allow(unsafe_code)]
@@ -9,21 +11,33 @@ use airis_env::{Env, Pendulum, PhaseMode, UavIrsConfig, UavIrsEnv};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 struct Counting;
 static ALLOCS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    /// Whether this thread's allocations are counted.
+    static WATCHED: Cell<bool> = const { Cell::new(false) };
+}
+
+fn count() {
+    if WATCHED.try_with(Cell::get).unwrap_or(false) {
+        ALLOCS.fetch_add(1, Ordering::Relaxed);
+    }
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.alloc(l) }
     }
     unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
         unsafe { System.dealloc(p, l) }
     }
     unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.realloc(p, l, n) }
     }
 }
@@ -43,6 +57,7 @@ fn steps_allocate<E: Env>(env: &mut E, n: usize) -> usize {
         }
     }
     let before = ALLOCS.load(Ordering::Relaxed);
+    WATCHED.with(|w| w.set(true));
     for _ in 0..n {
         space.sample_into(&mut rng, &mut a);
         let done = env.step(&a).unwrap().done();
@@ -50,6 +65,7 @@ fn steps_allocate<E: Env>(env: &mut E, n: usize) -> usize {
             env.reset(None);
         }
     }
+    WATCHED.with(|w| w.set(false));
     ALLOCS.load(Ordering::Relaxed) - before
 }
 

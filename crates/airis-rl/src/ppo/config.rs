@@ -19,10 +19,6 @@ pub const PPO_CAUSES: &str = "`learning_rate` too large, `max_grad_norm`, `adam_
 /// The most bins per action entry of a categorical head.
 pub const MAX_BINS: usize = 255;
 
-fn is_zero(v: &usize) -> bool {
-    *v == 0
-}
-
 /// The most env copies.
 pub const MAX_ENVS: usize = 4096;
 /// The most samples in one rollout (`n_envs x n_steps`).
@@ -93,8 +89,6 @@ pub struct PpoConfig {
     pub state_dependent_std: bool,
     /// Bins per action entry of a categorical head instead of the Gaussian one
     /// (default 0: the Gaussian; otherwise 2 to 255, [`crate::nn::categorical`]).
-    /// Serialised only when set.
-    #[serde(skip_serializing_if = "is_zero")]
     pub action_bins: usize,
     /// NECSA episodic reward revision (default off).
     pub necsa: Option<NecsaConfig>,
