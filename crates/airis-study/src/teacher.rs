@@ -258,25 +258,30 @@ pub fn warm_start(
     })
 }
 
-/// One episode flown by `policy`, every state labelled with the planner's action
-/// into `demos`; returns the policy's return.
-fn labelled_episode(
+/// One episode flown by `policy` (reset with `reset`), every state labelled by
+/// `label` into `demos`; returns the policy's return. `label` sees the env before the
+/// step, the policy, and the policy's action and next state there.
+fn flown_episode(
     policy: &mut dyn airis_rl::Policy,
-    planner: &Planner,
     env: &mut UavIrsEnv,
     reset: u64,
     demos: &mut Demonstrations,
+    mut label: impl FnMut(
+        &mut UavIrsEnv,
+        &mut dyn airis_rl::Policy,
+        &[f64],
+        &airis_rl::PolicyState,
+    ) -> Result<[f64; 3], StudyError>,
 ) -> Result<f64, StudyError> {
     let mut obs = env.reset(Some(reset)).0.to_vec();
-    let mut pilot = planner.pilot(env)?;
     let mut state = policy.initial_state();
     let mut ret = 0.0;
     loop {
-        let (label, _, _) = pilot.plan(env);
-        let (action, next) = policy.act(&obs, state);
+        let (action, next) = policy.act(&obs, state.clone());
+        let l = label(env, policy, &action, &next)?;
         state = next;
         let s = env.step(&action)?;
-        demos.push(&obs, &label, s.reward);
+        demos.push(&obs, &l, s.reward);
         ret += s.reward;
         if s.done() {
             break;
@@ -286,6 +291,26 @@ fn labelled_episode(
     }
     demos.end_episode();
     Ok(ret)
+}
+
+/// One episode flown by `policy`, every state labelled with the planner's action
+/// into `demos`; returns the policy's return.
+fn labelled_episode(
+    policy: &mut dyn airis_rl::Policy,
+    planner: &Planner,
+    env: &mut UavIrsEnv,
+    reset: u64,
+    demos: &mut Demonstrations,
+) -> Result<f64, StudyError> {
+    // The pilot is made at the episode's first slot, just after the reset.
+    let mut pilot = None;
+    flown_episode(policy, env, reset, demos, |env, _, _, _| {
+        let p = match &mut pilot {
+            Some(p) => p,
+            None => pilot.insert(planner.pilot(env)?),
+        };
+        Ok(p.plan(env).0)
+    })
 }
 
 /// One episode flown by `policy`, every state labelled with the move towards the
@@ -305,29 +330,15 @@ fn tracked_episode(
         }
     })?;
     let d_max = env.config().max_displacement_m;
-    let mut obs = env.reset(Some(reset)).0.to_vec();
-    let mut state = policy.initial_state();
-    let mut ret = 0.0;
-    for target in &path {
-        let here = env.uav();
+    flown_episode(policy, env, reset, demos, |env, _, _, _| {
+        let (here, target) = (env.uav(), path[env.info().t.min(path.len() - 1)]);
         let mut label = [(target[0] - here.x) / d_max, (target[1] - here.y) / d_max, (target[2] - here.z) / d_max];
         let norm = label.iter().map(|v| v * v).sum::<f64>().sqrt();
         if norm > 1.0 {
             label.iter_mut().for_each(|v| *v /= norm);
         }
-        let (action, next) = policy.act(&obs, state);
-        state = next;
-        let s = env.step(&action)?;
-        demos.push(&obs, &label, s.reward);
-        ret += s.reward;
-        if s.done() {
-            break;
-        }
-        obs.clear();
-        obs.extend_from_slice(s.obs);
-    }
-    demos.end_episode();
-    Ok(ret)
+        Ok(label)
+    })
 }
 
 /// The candidate first moves of expert iteration (module docs, item 6), after the
@@ -358,13 +369,10 @@ fn improved_episode(
     demos: &mut Demonstrations,
 ) -> Result<f64, StudyError> {
     use airis_env::Snapshot;
-    let mut obs = env.reset(Some(reset)).0.to_vec();
-    let mut state = policy.initial_state();
-    let (mut ret, mut cands, mut o) = (0.0, Vec::new(), Vec::new());
-    loop {
+    let (mut cands, mut o) = (Vec::new(), Vec::new());
+    flown_episode(policy, env, reset, demos, |env, policy, own, next| {
         let snap = env.snapshot();
-        let (own, next) = policy.act(&obs, state.clone());
-        candidates(&own, env, &mut cands);
+        candidates(own, env, &mut cands);
         let mut best = (f64::NEG_INFINITY, 0);
         for (i, c) in cands.iter().enumerate() {
             env.restore(&snap)?;
@@ -386,18 +394,8 @@ fn improved_episode(
             }
         }
         env.restore(&snap)?;
-        state = next;
-        let s = env.step(&own)?;
-        demos.push(&obs, &cands[best.1], s.reward);
-        ret += s.reward;
-        if s.done() {
-            break;
-        }
-        obs.clear();
-        obs.extend_from_slice(s.obs);
-    }
-    demos.end_episode();
-    Ok(ret)
+        Ok(cands[best.1])
+    })
 }
 
 #[cfg(test)]
