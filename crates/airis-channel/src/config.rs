@@ -3,6 +3,7 @@
 
 use crate::error::ChannelError;
 use crate::fading::Fading;
+use crate::hardware::IrsHardware;
 use crate::pathloss::PathLoss;
 use crate::units::{SPEED_OF_LIGHT_M_S, dbm_to_w};
 use serde::{Deserialize, Serialize};
@@ -39,6 +40,10 @@ pub struct ChannelConfig {
     pub bandwidth_hz: f64,
     /// The small-scale fading model (default Rician, k = 10).
     pub fading: Fading,
+    /// The IRS hardware (`[channel.irs]`): phase bits, reflection amplitude and
+    /// channel-estimate error (default the ideal surface, which is not serialised).
+    #[serde(skip_serializing_if = "IrsHardware::is_ideal")]
+    pub irs: IrsHardware,
 }
 
 impl Default for ChannelConfig {
@@ -53,6 +58,7 @@ impl Default for ChannelConfig {
             noise_psd_dbm_hz: -174.0,
             bandwidth_hz: 2e6,
             fading: Fading::default(),
+            irs: IrsHardware::default(),
         }
     }
 }
@@ -100,6 +106,7 @@ impl ChannelConfig {
             });
         }
         pos("bandwidth_hz", self.bandwidth_hz)?;
+        self.irs.validate()?;
         Ok(())
     }
 }

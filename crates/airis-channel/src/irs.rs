@@ -13,8 +13,15 @@
 //!    every other choice from above.
 //! 4. Random: `omega_i ~ U[-pi, pi)` from the caller's RNG. Zero: `omega_i = 0`.
 //! 5. External: phases given from outside (the baselines learn them), wrapped.
+//! 6. On built hardware ([`crate::IrsHardware`], [`PhaseShifts::apply_on`]): the
+//!    geometric and CSI-optimal controls align an estimate of the per-element cascade
+//!    (`[g_los]_i [h_los]_i` or `g_i h_i`) drawn with the configured error, every phase
+//!    is rounded to the surface's levels, and each diagonal entry is
+//!    `beta(omega_i) exp(j omega_i)` (see [`crate::hardware`]). On the ideal surface
+//!    `apply_on` is [`PhaseShifts::apply`] exactly.
 
 use crate::error::ChannelError;
+use crate::hardware::{IrsHardware, perturb_estimate, refine_for_amplitude};
 use crate::link::Link;
 use num_complex::Complex64;
 use rand::{Rng, RngExt};
@@ -59,12 +66,21 @@ pub enum PhaseControl {
     External,
 }
 
-/// The IRS reflection `Theta = diag(exp(j omega))`: angles in `[-pi, pi)` and their
-/// unit-modulus exponentials. It serialises as the list of angles in radians.
-#[derive(Debug, Clone, PartialEq)]
+/// The IRS reflection `Theta = diag(beta(omega) exp(j omega))`: angles in `[-pi, pi)`
+/// and the diagonal's entries (unit modulus on the ideal surface). It serialises as
+/// the list of angles in radians; two are equal when their angles and entries are.
+#[derive(Debug, Clone)]
 pub struct PhaseShifts {
     angles: Vec<f64>,
     unit: Vec<Complex64>,
+    /// The channel estimate that built hardware aligns (sized on first use).
+    estimate: Vec<Complex64>,
+}
+
+impl PartialEq for PhaseShifts {
+    fn eq(&self, other: &Self) -> bool {
+        self.angles == other.angles && self.unit == other.unit
+    }
 }
 
 impl Serialize for PhaseShifts {
@@ -76,7 +92,7 @@ impl Serialize for PhaseShifts {
 impl PhaseShifts {
     /// `m` phases, all zero.
     pub fn zeros(m: usize) -> Self {
-        Self { angles: vec![0.0; m], unit: vec![Complex64::new(1.0, 0.0); m] }
+        Self { angles: vec![0.0; m], unit: vec![Complex64::new(1.0, 0.0); m], estimate: Vec::new() }
     }
 
     /// Number of elements M.
@@ -94,7 +110,7 @@ impl PhaseShifts {
         &self.angles
     }
 
-    /// The diagonal `exp(j omega_i)` (unit modulus).
+    /// The diagonal `beta(omega_i) exp(j omega_i)` (unit modulus on the ideal surface).
     pub fn unit(&self) -> &[Complex64] {
         &self.unit
     }
@@ -182,5 +198,100 @@ impl PhaseShifts {
             PhaseControl::Zero => self.set_zero(),
             PhaseControl::External => {}
         }
+    }
+
+    /// Realises the angles on `hw`: rounds each to the surface's levels and sets each
+    /// entry to `beta(omega_i) exp(j omega_i)`; nothing on a continuous lossless
+    /// surface.
+    pub fn realise(&mut self, hw: &IrsHardware) {
+        if hw.bits == 0 && hw.reflection.is_ideal() {
+            return;
+        }
+        for (w, u) in self.angles.iter_mut().zip(self.unit.iter_mut()) {
+            *w = hw.quantise(*w);
+            *u = hw.reflection.coefficient(*w);
+        }
+    }
+
+    /// Applies `control` on the hardware `hw` (module docs, item 6), drawing the
+    /// channel-estimate errors from `csi_rng` (only when `hw.csi_error_variance > 0`)
+    /// and random phases from `rng`. Allocates only on its first aligned call.
+    ///
+    /// ```
+    /// use airis_channel::{ChannelConfig, ChannelModel, Fading, IrsHardware, PhaseControl, quantisation_power_factor};
+    /// use airis_geom::Point3;
+    /// use rand::SeedableRng;
+    /// let model = ChannelModel::new(ChannelConfig { fading: Fading::LosOnly, ..Default::default() })?;
+    /// let (irs, su, user) = (Point3::new(305.0, 205.0, 100.0), Point3::new(-200.0, 0.0, 25.0), Point3::new(300.0, 190.0, 0.0));
+    /// let (mut g, mut h) = (model.link(), model.link());
+    /// g.update_los(model.config(), model.upa(), &irs, &su);
+    /// h.update_los(model.config(), model.upa(), &irs, &user);
+    /// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0);
+    /// let (mut ideal, mut one_bit) = (model.phases(), model.phases());
+    /// ideal.apply(PhaseControl::Geometric, &g, &h, 10, &mut rng);
+    /// let hw = IrsHardware { bits: 1, ..Default::default() };
+    /// let mut csi = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+/// one_bit.apply_on(PhaseControl::Geometric, &g, &h, 10, &hw, &mut rng, &mut csi);
+    /// assert!(one_bit.angles().iter().all(|&w| w == 0.0 || w == -std::f64::consts::PI));
+    /// let loss = model.snr(&g, &one_bit, &h) / model.snr(&g, &ideal, &h);
+    /// // Near the asymptotic (sinc(pi / 2))^2 = 0.405, never below cos^2(pi / 2) = 0.
+    /// assert!((loss - quantisation_power_factor(1)).abs() < 0.1, "{loss}");
+    /// # Ok::<(), airis_channel::ChannelError>(())
+    /// ```
+    #[allow(clippy::too_many_arguments)]
+    pub fn apply_on<R: Rng + ?Sized, C: Rng + ?Sized>(
+        &mut self,
+        control: PhaseControl,
+        g: &Link,
+        h: &Link,
+        cols: usize,
+        hw: &IrsHardware,
+        rng: &mut R,
+        csi_rng: &mut C,
+    ) {
+        if !self.align_on(control, g, h, cols, hw, csi_rng) {
+            self.apply(control, g, h, cols, rng);
+            self.realise(hw);
+        }
+    }
+
+    /// The aligning controls (geometric and CSI-optimal) on the hardware `hw` (module
+    /// docs, item 6), estimate errors from `csi_rng`; returns false, changing nothing,
+    /// for the other controls. On the ideal surface it is [`PhaseShifts::apply`].
+    pub fn align_on<C: Rng + ?Sized>(
+        &mut self,
+        control: PhaseControl,
+        g: &Link,
+        h: &Link,
+        cols: usize,
+        hw: &IrsHardware,
+        csi_rng: &mut C,
+    ) -> bool {
+        let (a, b) = match control {
+            PhaseControl::Geometric if hw.is_ideal() => {
+                self.set_geometric(g, h, cols);
+                return true;
+            }
+            PhaseControl::CsiOptimal if hw.is_ideal() => {
+                self.set_csi_optimal(g, h);
+                return true;
+            }
+            PhaseControl::Geometric => (g.los(), h.los()),
+            PhaseControl::CsiOptimal => (g.channel(), h.channel()),
+            PhaseControl::Random | PhaseControl::Zero | PhaseControl::External => return false,
+        };
+        self.estimate.clear();
+        self.estimate.extend(a.iter().zip(b).map(|(x, y)| x * y));
+        perturb_estimate(&mut self.estimate, hw.csi_error_variance, csi_rng);
+        for (w, c) in self.angles.iter_mut().zip(&self.estimate) {
+            *w = hw.quantise(-c.arg());
+        }
+        if hw.amplitude_aware {
+            refine_for_amplitude(hw, &self.estimate, &mut self.angles);
+        }
+        for (w, u) in self.angles.iter().zip(self.unit.iter_mut()) {
+            *u = hw.reflection.coefficient(*w);
+        }
+        true
     }
 }

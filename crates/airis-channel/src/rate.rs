@@ -15,7 +15,11 @@
 //!    `a (w_l g_los + w_n g_nlos)`, `E|c|^2 = a_g^2 a_h^2 (M^2 w_lg^2 w_lh^2 +
 //!    M (w_lg^2 w_nh^2 + w_ng^2 w_lh^2 + w_ng^2 w_nh^2))`, and the rate is
 //!    `B log2(1 + P E|c|^2 / (B sigma^2))` (Jensen: at least the mean rate). It draws
-//!    nothing and costs two path losses.
+//!    nothing and costs two path losses. On built hardware ([`crate::IrsHardware`])
+//!    the LoS term's `M^2` becomes `M^2 mu^2 + M (beta_2 - mu^2)` and the scattered
+//!    terms are scaled by `beta_2` ([`crate::IrsHardware::expected_factors`]: the
+//!    expected coherent amplitude under quantisation, estimate error and the
+//!    practical amplitude, and the amplitude's second moment).
 
 use crate::array::Upa;
 use crate::config::ChannelConfig;
@@ -50,6 +54,8 @@ pub struct ChannelModel {
     cfg: ChannelConfig,
     upa: Upa,
     noise_w: f64,
+    /// The hardware's `(mu^2, beta_2)` for the mean gain (module docs, item 5).
+    hw_factors: (f64, f64),
 }
 
 impl ChannelModel {
@@ -72,7 +78,7 @@ impl ChannelModel {
     pub fn new(cfg: ChannelConfig) -> Result<Self, ChannelError> {
         cfg.validate()?;
         let upa = Upa { rows: cfg.rows, cols: cfg.cols, spacing_wavelengths: cfg.spacing_wavelengths };
-        Ok(Self { cfg, upa, noise_w: cfg.noise_w() })
+        Ok(Self { cfg, upa, noise_w: cfg.noise_w(), hw_factors: cfg.irs.expected_factors() })
     }
 
     /// The config.
@@ -116,6 +122,21 @@ impl ChannelModel {
         rng: &mut R,
     ) {
         link.update(&self.cfg, &self.upa, irs, node, los, rng);
+    }
+
+    /// Sets `theta` by `control` on this model's IRS hardware
+    /// ([`PhaseShifts::apply_on`]): channel-estimate errors from `csi_rng`, random
+    /// phases from `rng`.
+    pub fn set_phases<R: Rng + ?Sized, C: Rng + ?Sized>(
+        &self,
+        theta: &mut PhaseShifts,
+        control: PhaseControl,
+        g: &Link,
+        h: &Link,
+        rng: &mut R,
+        csi_rng: &mut C,
+    ) {
+        theta.apply_on(control, g, h, self.upa.cols, &self.cfg.irs, rng, csi_rng);
     }
 
     /// Whether a hop with line of sight `los` exists under this model's path loss.
@@ -177,7 +198,12 @@ impl ChannelModel {
         let (lh, nh) = self.cfg.fading.weights(los_h).unwrap_or((1.0, 0.0));
         let m = self.elements() as f64;
         let (lg2, ng2, lh2, nh2) = (lg * lg, ng * ng, lh * lh, nh * nh);
-        Some(a_g * a_g * a_h * a_h * (m * m * lg2 * lh2 + m * (lg2 * nh2 + ng2 * lh2 + ng2 * nh2)))
+        if self.cfg.irs.is_ideal() {
+            return Some(a_g * a_g * a_h * a_h * (m * m * lg2 * lh2 + m * (lg2 * nh2 + ng2 * lh2 + ng2 * nh2)));
+        }
+        let (mu2, b2) = self.hw_factors;
+        let coherent = m * m * mu2 + m * (b2 - mu2);
+        Some(a_g * a_g * a_h * a_h * (coherent * lg2 * lh2 + m * b2 * (lg2 * nh2 + ng2 * lh2 + ng2 * nh2)))
     }
 
     /// The rate in bit/s of [`ChannelModel::mean_aligned_gain`]'s mean SNR, 0 when
@@ -206,8 +232,9 @@ impl ChannelModel {
     }
 
     /// TDMA rates: serves the users in order; for each, sets `phases[u]` by
-    /// `control` (External keeps them) and writes its rate (bit/s) to `rates_bps[u]`,
-    /// 0 when `g` or `users[u]` is absent.
+    /// `control` on this model's hardware (External keeps them, realised on the
+    /// hardware; random phases and channel-estimate errors both from `rng`) and writes
+    /// its rate (bit/s) to `rates_bps[u]`, 0 when `g` or `users[u]` is absent.
     pub fn tdma_rates<R: Rng + ?Sized>(
         &self,
         g: &Link,
@@ -225,7 +252,11 @@ impl ChannelModel {
         }
         for u in 0..n {
             if g.exists() && users[u].exists() {
-                phases[u].apply(control, g, &users[u], self.upa.cols, rng);
+                let hw = &self.cfg.irs;
+                if !phases[u].align_on(control, g, &users[u], self.upa.cols, hw, rng) {
+                    phases[u].apply(control, g, &users[u], self.upa.cols, rng);
+                    phases[u].realise(hw);
+                }
             }
             rates_bps[u] = self.rate_bps(g, &phases[u], &users[u]);
         }
