@@ -250,7 +250,7 @@ impl IrsHardware {
     /// use airis_channel::IrsHardware;
     /// let two = IrsHardware { bits: 2, ..Default::default() };
     /// assert_eq!(two.quantise(0.9), std::f64::consts::FRAC_PI_2);
-/// assert_eq!(two.quantise(0.7), 0.0);
+    /// assert_eq!(two.quantise(0.7), 0.0);
     /// assert_eq!(two.quantise(3.0), -std::f64::consts::PI);
     /// assert_eq!(IrsHardware::default().quantise(0.7), 0.7);
     /// ```

@@ -231,7 +231,7 @@ impl PhaseShifts {
     /// ideal.apply(PhaseControl::Geometric, &g, &h, 10, &mut rng);
     /// let hw = IrsHardware { bits: 1, ..Default::default() };
     /// let mut csi = rand_chacha::ChaCha8Rng::seed_from_u64(1);
-/// one_bit.apply_on(PhaseControl::Geometric, &g, &h, 10, &hw, &mut rng, &mut csi);
+    /// one_bit.apply_on(PhaseControl::Geometric, &g, &h, 10, &hw, &mut rng, &mut csi);
     /// assert!(one_bit.angles().iter().all(|&w| w == 0.0 || w == -std::f64::consts::PI));
     /// let loss = model.snr(&g, &one_bit, &h) / model.snr(&g, &ideal, &h);
     /// // Near the asymptotic (sinc(pi / 2))^2 = 0.405, never below cos^2(pi / 2) = 0.

@@ -67,8 +67,11 @@ fn the_mean_quantisation_loss_approaches_sinc_squared_as_m_grows() {
             let rs: Vec<f64> = (0..200)
                 .map(|_| {
                     let su = Point3::new(rng.random_range(-400.0..-50.0), rng.random_range(-100.0..100.0), 25.0);
-                    let irs =
-                        Point3::new(rng.random_range(0.0..620.0), rng.random_range(0.0..620.0), rng.random_range(80.0..120.0));
+                    let irs = Point3::new(
+                        rng.random_range(0.0..620.0),
+                        rng.random_range(0.0..620.0),
+                        rng.random_range(80.0..120.0),
+                    );
                     let user = Point3::new(rng.random_range(0.0..620.0), rng.random_range(0.0..620.0), 0.0);
                     quantised_ratio(side, bits, (su, irs, user))
                 })
@@ -166,7 +169,10 @@ fn the_csi_error_loss_follows_its_closed_form() {
 #[test]
 fn imperfect_csi_through_the_model_matches_the_closed_form() {
     let s = 0.3;
-    let (ideal, built) = (los_model(10, IrsHardware::default()), los_model(10, IrsHardware { csi_error_variance: s, ..Default::default() }));
+    let (ideal, built) = (
+        los_model(10, IrsHardware::default()),
+        los_model(10, IrsHardware { csi_error_variance: s, ..Default::default() }),
+    );
     let geo = (Point3::new(-200.0, 0.0, 25.0), Point3::new(305.0, 205.0, 100.0), Point3::new(300.0, 190.0, 0.0));
     let (g, h) = los_links(&ideal, geo);
     let mut rng = ChaCha8Rng::seed_from_u64(4);
@@ -210,7 +216,10 @@ fn the_ideal_surface_is_todays_model_bit_for_bit() {
         assert_eq!(csi, before, "the CSI stream must not move");
         assert_eq!(plain.rate_bps(&g, &a, &h).to_bits(), zero.rate_bps(&g, &b, &h).to_bits());
     }
-    assert_eq!(serde_json::to_string(&zero.config()).unwrap(), serde_json::to_string(&ChannelConfig::default()).unwrap());
+    assert_eq!(
+        serde_json::to_string(&zero.config()).unwrap(),
+        serde_json::to_string(&ChannelConfig::default()).unwrap()
+    );
 }
 
 /// The planners' mean gain under built hardware: LoS-only, quantised and erroneous
@@ -220,7 +229,8 @@ fn the_mean_gain_carries_the_hardware_factors() {
     let hw = IrsHardware { bits: 2, csi_error_variance: 0.1, ..Default::default() };
     let (ideal, built) = (los_model(10, IrsHardware::default()), los_model(10, hw));
     let (hg, hh) = (Hop::level(500.0), Hop::level(100.0));
-    let ratio = built.mean_aligned_gain(&hg, true, &hh, true).unwrap() / ideal.mean_aligned_gain(&hg, true, &hh, true).unwrap();
+    let ratio =
+        built.mean_aligned_gain(&hg, true, &hh, true).unwrap() / ideal.mean_aligned_gain(&hg, true, &hh, true).unwrap();
     let mu2 = quantisation_power_factor(2) * airis_channel::csi_coherence(0.1).powi(2);
     assert!((ratio - (mu2 + (1.0 - mu2) / 100.0)).abs() < 1e-12, "{ratio}");
 }

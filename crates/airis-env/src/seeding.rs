@@ -33,6 +33,9 @@ pub enum SeedPurpose {
     HeldOut,
     /// Episode `index` a teacher flies to demonstrate a warm start.
     Demonstration,
+    /// An episode's channel-estimate errors (`[channel.irs] csi_error_variance`),
+    /// derived from the episode's reset seed (index 0).
+    CsiError,
 }
 
 /// The root of the held-out evaluation episodes: episode `k` of the evaluation
@@ -51,6 +54,7 @@ impl SeedPurpose {
             Self::Fading => 0x6661_6469_6e00_0006,
             Self::HeldOut => 0x6865_6c64_0000_0007,
             Self::Demonstration => 0x6465_6d6f_0000_0008,
+            Self::CsiError => 0x6373_6965_7272_0009,
         }
     }
 }

@@ -369,6 +369,8 @@ fn seed_sequence_gives_every_run_copy_and_evaluation_its_own_stream() {
             SeedPurpose::UserMobility,
             SeedPurpose::Fading,
             SeedPurpose::HeldOut,
+            SeedPurpose::Demonstration,
+            SeedPurpose::CsiError,
         ] {
             for index in 0..32u64 {
                 assert!(seen.insert(child_seed(run, purpose, index)), "run {run}, {purpose:?} {index} collides");

@@ -11,9 +11,15 @@
 //!    `ChaCha8Rng::seed_from_u64(seed)`, link after link; a hop the path-loss model
 //!    rules out is all zeros.
 //! 3. `phase_control`: the phases that the env would set (geometric, paper Eq. 15
-//!    as corrected; or CSI-optimal), per (source, IRS, user) triple, in radians.
-//! 4. `cascaded_gain`: `c = g^T diag(exp(j omega)) h` (Eq. 3); `rates_bps`:
-//!    `B log2(1 + P |c|^2 / (B sigma^2))` (Eqs. 4-5), 0 when a hop is absent.
+//!    as corrected; or CSI-optimal), per (source, IRS, user) triple, in radians, on
+//!    the config's IRS hardware (`irs`: rounded to its levels; aligned to estimates
+//!    whose errors are drawn from `ChaCha8Rng::seed_from_u64(child_seed(seed,
+//!    CsiError, 0))`; refined for the practical amplitude when asked).
+//! 4. `cascaded_gain`: `c = g^T diag(beta(omega) exp(j omega)) h` (Eq. 3, with the
+//!    hardware's amplitude `beta`, 1 on the ideal surface); `rates_bps`:
+//!    `B log2(1 + P |c|^2 / (B sigma^2))` (Eqs. 4-5), 0 when a hop is absent; given
+//!    phases are realised on the hardware (rounded, then the amplitude);
+//!    `reflection` returns that diagonal.
 //! 5. `propulsion_power`: the rotary-wing power `P(v_h, v_v)` of Zeng et al. 2019
 //!    (paper Eq. 9, with the vertical term of model.md), in watts.
 
@@ -34,6 +40,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(links, m)?)?;
     m.add_function(wrap_pyfunction!(phase_control, m)?)?;
     m.add_function(wrap_pyfunction!(cascaded_gains, m)?)?;
+    m.add_function(wrap_pyfunction!(reflection, m)?)?;
     m.add_function(wrap_pyfunction!(rates_bps, m)?)?;
     m.add_function(wrap_pyfunction!(propulsion_power, m)?)?;
     Ok(())
@@ -205,18 +212,39 @@ fn phase_control<'py>(
     let model = channel(channel_json)?;
     let c = control(mode)?;
     let (g, h) = cascades(&model, &source, &irs, &users, seed)?;
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let (mut rng, mut csi) = rngs(seed);
     let mut theta = model.phases();
     let mut flat = Vec::with_capacity(g.len() * model.elements());
     for (gk, hk) in g.iter().zip(&h) {
-        theta.apply(c, gk, hk, model.upa().cols, &mut rng);
+        model.set_phases(&mut theta, c, gk, hk, &mut rng, &mut csi);
         flat.extend_from_slice(theta.angles());
     }
     PyArray1::from_vec(py, flat).reshape([g.len(), model.elements()])
 }
 
-/// Unit exponentials of the phase angles `[K, M]`.
-fn phase_rows(phases: &PyReadonlyArray2<'_, f64>, m: usize) -> PyResult<Vec<PhaseShifts>> {
+/// The random-phase stream and the CSI-error stream of `seed` (module docs, item 3).
+fn rngs(seed: u64) -> (ChaCha8Rng, ChaCha8Rng) {
+    let csi = airis_env::child_seed(seed, airis_env::SeedPurpose::CsiError, 0);
+    (ChaCha8Rng::seed_from_u64(seed), ChaCha8Rng::seed_from_u64(csi))
+}
+
+/// The diagonal entries `beta(omega) exp(j omega)` `[K, M]` of the phases `[K, M]`
+/// (radians) on the IRS hardware of `channel_json` (rounded to its levels first).
+#[pyfunction]
+#[pyo3(signature = (phases, channel_json=None))]
+fn reflection<'py>(
+    py: Python<'py>,
+    phases: PyReadonlyArray2<'py, f64>,
+    channel_json: Option<&str>,
+) -> PyResult<Bound<'py, PyArray2<Complex64>>> {
+    let model = channel(channel_json)?;
+    let m = phases.as_array().ncols();
+    let rows: Vec<Vec<Complex64>> = phase_rows(&phases, m, &model)?.iter().map(|p| p.unit().to_vec()).collect();
+    complex_rows(py, &rows, m)
+}
+
+/// The phase angles `[K, M]` realised on `model`'s IRS hardware.
+fn phase_rows(phases: &PyReadonlyArray2<'_, f64>, m: usize, model: &ChannelModel) -> PyResult<Vec<PhaseShifts>> {
     let v = phases.as_array();
     if v.ncols() != m {
         return Err(arg_error("phases", format!("has {} columns, expected M = {m}", v.ncols())));
@@ -227,26 +255,31 @@ fn phase_rows(phases: &PyReadonlyArray2<'_, f64>, m: usize) -> PyResult<Vec<Phas
         .map(|(k, r)| {
             let mut p = PhaseShifts::zeros(m);
             p.set_angles(&r.to_vec()).map_err(|e| arg_error(&format!("phases[{k}]"), e))?;
+            p.realise(&model.config().irs);
             Ok(p)
         })
         .collect()
 }
 
-/// Cascaded gains `c_k = g_k^T diag(exp(j omega_k)) h_k` (`[K]`) of channel rows
-/// `g`, `h` (`[K, M]`, complex) and phases `[K, M]` (radians).
+/// Cascaded gains `c_k = g_k^T diag(beta(omega_k) exp(j omega_k)) h_k` (`[K]`) of
+/// channel rows `g`, `h` (`[K, M]`, complex) and phases `[K, M]` (radians), on the
+/// IRS hardware of `channel_json` (ideal by default).
 #[pyfunction]
+#[pyo3(signature = (g, phases, h, channel_json=None))]
 fn cascaded_gains<'py>(
     py: Python<'py>,
     g: PyReadonlyArray2<'py, Complex64>,
     phases: PyReadonlyArray2<'py, f64>,
     h: PyReadonlyArray2<'py, Complex64>,
+    channel_json: Option<&str>,
 ) -> PyResult<Bound<'py, PyArray1<Complex64>>> {
+    let model = channel(channel_json)?;
     let (gv, hv) = (g.as_array(), h.as_array());
     if gv.shape() != hv.shape() {
         return Err(arg_error("h", format!("has shape {:?}, expected that of g, {:?}", hv.shape(), gv.shape())));
     }
     same_rows(gv.nrows(), &[("phases", phases.as_array().nrows())])?;
-    let th = phase_rows(&phases, gv.ncols())?;
+    let th = phase_rows(&phases, gv.ncols(), &model)?;
     let out: Vec<Complex64> = gv
         .rows()
         .into_iter()
@@ -278,19 +311,19 @@ fn rates_bps<'py>(
     let given = match &phases {
         Some(p) => {
             same_rows(g.len(), &[("phases", p.as_array().nrows())])?;
-            Some(phase_rows(p, model.elements())?)
+            Some(phase_rows(p, model.elements(), &model)?)
         }
         None => None,
     };
     let c = control(mode)?;
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let (mut rng, mut csi) = rngs(seed);
     let mut theta = model.phases();
     let mut out = Vec::with_capacity(g.len());
     for k in 0..g.len() {
         let t = match &given {
             Some(ps) => &ps[k],
             None => {
-                theta.apply(c, &g[k], &h[k], model.upa().cols, &mut rng);
+                model.set_phases(&mut theta, c, &g[k], &h[k], &mut rng, &mut csi);
                 &theta
             }
         };

@@ -37,7 +37,15 @@
 //!    and the fading and random phases ([`SeedPurpose::Fading`]). The users'
 //!    paths are therefore exogenous: fixed by the seed, whatever the UAV does
 //!    ([`UavIrsEnv::future_user_paths`] reads them ahead). `reset(None)` continues
-//!    all three streams. The city has its own seed and stays fixed.
+//!    all three streams. The city has its own seed and stays fixed. With
+//!    `[channel.irs] csi_error_variance > 0` a fourth stream
+//!    ([`SeedPurpose::CsiError`]) draws the channel-estimate errors the phase control
+//!    sees (airis-channel's `hardware` module); at 0 it draws nothing.
+//! 10. On built IRS hardware (`[channel.irs]`: phase bits, practical amplitude,
+//!     estimate error) the phases are set by `ChannelModel::set_phases`; learned
+//!     phases are rounded to the surface's levels and take its amplitude. The action
+//!     space stays the Box `[-1, 1]^(3 + M)`: entry `a_i` means the level nearest to
+//!     `pi a_i`.
 
 use super::config::{ActionMode, PhaseMode, UavIrsConfig};
 use super::fairness::jain_index;
@@ -136,12 +144,13 @@ impl StepInfo for UavIrsInfo {
     }
 }
 
-/// The three random streams of an episode (module docs, item 9).
+/// The random streams of an episode (module docs, item 9).
 #[derive(Debug, Clone)]
 struct Streams {
     start: ChaCha8Rng,
     mobility: ChaCha8Rng,
     fading: ChaCha8Rng,
+    csi: ChaCha8Rng,
 }
 
 impl Streams {
@@ -151,6 +160,7 @@ impl Streams {
             start: rng(SeedPurpose::EpisodeStart),
             mobility: rng(SeedPurpose::UserMobility),
             fading: rng(SeedPurpose::Fading),
+            csi: rng(SeedPurpose::CsiError),
         }
     }
 }
@@ -570,6 +580,7 @@ impl UavIrsEnv {
                 // Entries are finite (checked above) and clipped to [-1, 1].
                 let (first, rest) = self.info.phases.split_at_mut(1);
                 first[0].set_angles_iter(action[3..].iter().map(|v| pi * v.clamp(-1.0, 1.0)));
+                first[0].realise(&cfg.channel.irs);
                 for p in rest {
                     p.copy_from(&first[0]);
                 }
@@ -580,9 +591,9 @@ impl UavIrsEnv {
             let los = !self.user_blocked[k];
             if any_link && self.channel.link_exists(los) {
                 let user = Point3::new(w.position.x, w.position.y, 0.0);
-                let rng = &mut self.streams.fading;
+                let (rng, csi) = (&mut self.streams.fading, &mut self.streams.csi);
                 self.channel.update_link(&mut self.h[k], &self.uav, &user, los, rng);
-                self.info.phases[k].apply(control, &self.g, &self.h[k], self.channel.upa().cols, rng);
+                self.channel.set_phases(&mut self.info.phases[k], control, &self.g, &self.h[k], rng, csi);
             } else {
                 self.h[k].mark_absent();
             }
@@ -601,6 +612,10 @@ pub struct UavIrsState {
     pub mobility_rng: ChaCha8Rng,
     /// The fading stream.
     pub fading_rng: ChaCha8Rng,
+    /// The channel-estimate error stream, present when the scenario's IRS has a CSI
+    /// error (`[channel.irs] csi_error_variance > 0`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub csi_rng: Option<ChaCha8Rng>,
     /// Slots done in this episode.
     pub t: usize,
     /// Whether `step` needs a `reset` first.
@@ -647,6 +662,7 @@ impl Snapshot for UavIrsEnv {
             start_rng: self.streams.start.clone(),
             mobility_rng: self.streams.mobility.clone(),
             fading_rng: self.streams.fading.clone(),
+            csi_rng: (self.cfg.channel.irs.csi_error_variance > 0.0).then(|| self.streams.csi.clone()),
             t: self.t,
             needs_reset: self.needs_reset,
             walkers: self.walkers.clone(),
@@ -696,8 +712,20 @@ impl Snapshot for UavIrsEnv {
             ));
         }
         self.check_fading_state(&s.fading)?;
+        let csi = match (&s.csi_rng, self.cfg.channel.irs.csi_error_variance > 0.0) {
+            (Some(r), true) => r.clone(),
+            (None, false) => self.streams.csi.clone(),
+            (got, _) => {
+                let why = format!(
+                    "{}; this env's IRS {} a channel-estimate error stream",
+                    if got.is_some() { "present" } else { "absent" },
+                    if got.is_some() { "has no CSI error and keeps no" } else { "has a CSI error and needs" }
+                );
+                return Err(state_err("csi_rng", why));
+            }
+        };
         self.streams =
-            Streams { start: s.start_rng.clone(), mobility: s.mobility_rng.clone(), fading: s.fading_rng.clone() };
+            Streams { start: s.start_rng.clone(), mobility: s.mobility_rng.clone(), fading: s.fading_rng.clone(), csi };
         self.uav = Point3::new(u[0], u[1], u[2]);
         for (k, (link, st)) in std::iter::once(&mut self.g).chain(self.h.iter_mut()).zip(&s.fading).enumerate() {
             link.set_fading_state(st.as_deref()).map_err(|e| state_err(&format!("fading[{k}]"), e))?;

@@ -11,6 +11,13 @@ Equations (paper numbering; ``docs/model.md`` has the corrected forms):
 ``steering_vectors`` Eqs. (1)-(2); ``links`` Eqs. (1)-(2) with path loss and
 fading; ``phase_control`` Eq. (15); ``cascaded_gain`` Eq. (3); ``rate`` Eqs.
 (4)-(5); ``propulsion_power`` Eq. (9).
+
+The IRS as built (``channel={"irs": {...}}``, docs/model.md "The IRS as built"):
+``bits`` rounds every phase to ``2**bits`` levels; ``reflection={"model":
+"practical", ...}`` makes each element's amplitude depend on its phase
+(Abeywickrama et al. 2020); ``csi_error_variance`` aligns the phases to channel
+estimates with that normalised error, drawn from a stream of ``seed``. ``reflection``
+gives the diagonal that a set of phases becomes on that hardware.
 """
 
 from __future__ import annotations
@@ -28,6 +35,7 @@ __all__ = [
     "links",
     "phase_control",
     "cascaded_gain",
+    "reflection",
     "rate",
     "propulsion_power",
     "default_scenario",
@@ -79,13 +87,24 @@ def phase_control(source, irs, users, mode: str = "geometric", channel=None, see
     return _airis.phase_control(s, i, u, mode, _json(channel, "channel"), int(seed))
 
 
-def cascaded_gain(g, phases, h) -> np.ndarray:
-    """``c = g^T diag(exp(j phases)) h`` per row (``(K,)`` complex) of the channel rows
-    ``g`` and ``h`` (``(K, M)`` complex) and ``phases`` (``(K, M)`` radians)."""
+def cascaded_gain(g, phases, h, channel: Optional[Mapping[str, Any]] = None) -> np.ndarray:
+    """``c = g^T diag(beta(phases) exp(j phases)) h`` per row (``(K,)`` complex) of the
+    channel rows ``g`` and ``h`` (``(K, M)`` complex) and ``phases`` (``(K, M)``
+    radians), on the IRS hardware of ``channel`` (ideal by default: ``beta = 1``)."""
     g = np.atleast_2d(np.asarray(g, dtype=np.complex128))
     h = np.atleast_2d(np.asarray(h, dtype=np.complex128))
     p = np.atleast_2d(np.asarray(phases, dtype=np.float64))
-    return _airis.cascaded_gains(np.ascontiguousarray(g), np.ascontiguousarray(p), np.ascontiguousarray(h))
+    return _airis.cascaded_gains(
+        np.ascontiguousarray(g), np.ascontiguousarray(p), np.ascontiguousarray(h), _json(channel, "channel")
+    )
+
+
+def reflection(phases, channel: Optional[Mapping[str, Any]] = None) -> np.ndarray:
+    """The diagonal ``beta(w) exp(j w)`` (``(K, M)`` complex) that ``phases``
+    (``(K, M)`` radians) become on the IRS hardware of ``channel``: each phase rounded
+    to the ``2**bits`` levels, then given the reflection model's amplitude."""
+    p = np.atleast_2d(np.asarray(phases, dtype=np.float64))
+    return _airis.reflection(np.ascontiguousarray(p), _json(channel, "channel"))
 
 
 def rate(source, irs, users, phases=None, mode: str = "geometric", channel=None, seed: int = 0) -> np.ndarray:
