@@ -9,7 +9,9 @@
 //! | `irs_elements` | Fig. 9 | EPPO with M = 16, 36, 64, 100, 144 |
 //! | `user_count` | Fig. 10 | EPPO with 2 to 5 users |
 //! | `planner_gap` | (ours) | EPPO and PPO+PC on one user, beside the reference planners on the held-out episodes |
+//! | `irs_hardware` | (ours) | EPPO, PPO+PC, PPO and AIRIS-DAgger on one user, on the IRS as built: 1 to 3 phase bits, the practical amplitude, CSI error at 3 variances |
 
+use airis_channel::{IrsHardware, Reflection};
 use airis_env::UavIrsConfig;
 use airis_study::StudyDef;
 
@@ -92,6 +94,49 @@ pub fn user_count() -> Study {
 pub fn planner_gap() -> Study {
     let variants = crate::variants::many(&["eppo", "ppo_pc"])?;
     Ok(StudyDef::single_user("planner_gap", variants, 100))
+}
+
+/// The CSI-error variances of `irs_hardware` (normalised; docs/model.md, "The IRS as
+/// built"): an estimate 10 dB, 3 dB and -3 dB above its error per element.
+pub const IRS_HARDWARE_CSI_VARIANCES: [f64; 3] = [0.1, 0.5, 2.0];
+
+/// The IRS as built (issue 44): the single-user scenario on the ideal surface (the
+/// `single_user` scenario itself, so its runs are those of the `single_user` study),
+/// with 1, 2 and 3 phase bits, with the practical amplitude of Abeywickrama et al.
+/// (closed-form phases), and with CSI error at [`IRS_HARDWARE_CSI_VARIANCES`]. EPPO
+/// and PPO+PC run everywhere; PPO (learned phases, which use no channel knowledge)
+/// on the ideal, quantised, practical and largest-error surfaces; AIRIS-DAgger, the
+/// best shipped learner, on the ideal surface, at 1 bit and at the largest error.
+pub fn irs_hardware() -> Study {
+    let with = |irs: IrsHardware| {
+        let mut c = UavIrsConfig::single_user();
+        c.channel.irs = irs;
+        c
+    };
+    let mut scenarios = vec![("single_user".to_string(), UavIrsConfig::single_user())];
+    for bits in 1..=3u32 {
+        let name = if bits == 1 { "1_bit".to_string() } else { format!("{bits}_bits") };
+        scenarios.push((name, with(IrsHardware { bits, ..Default::default() })));
+    }
+    scenarios
+        .push(("practical".into(), with(IrsHardware { reflection: Reflection::practical(), ..Default::default() })));
+    for s in IRS_HARDWARE_CSI_VARIANCES {
+        scenarios.push((format!("csi_{s}"), with(IrsHardware { csi_error_variance: s, ..Default::default() })));
+    }
+    let variants = crate::variants::many(&["eppo", "ppo_pc", "ppo", "airis_dagger"])?;
+    let names = |k: usize| variants[..k].iter().map(|v| v.name.clone()).collect::<Vec<_>>();
+    let largest = format!("csi_{}", IRS_HARDWARE_CSI_VARIANCES[2]);
+    let mut only = vec![];
+    for (label, _) in &scenarios {
+        let k = match label.as_str() {
+            "single_user" | "1_bit" => 4,
+            l if l == largest => 4,
+            "2_bits" | "3_bits" | "practical" => 3,
+            _ => 2,
+        };
+        only.push((label.clone(), names(k)));
+    }
+    Ok(StudyDef { name: "irs_hardware".into(), variants, scenarios, quick_episodes: 100, first_seed: 1, only })
 }
 
 /// Every study, in the paper's order, then ours.

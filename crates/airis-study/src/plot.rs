@@ -1,5 +1,6 @@
-//! SVG figures with plotters: smoothed training curves with a band over seeds, and
-//! 3-D trajectories with the buildings, the users and the SU.
+//! SVG figures with plotters: smoothed training curves with a band over seeds, means
+//! with their intervals over a categorical axis, and 3-D trajectories with the
+//! buildings, the users and the SU.
 
 use crate::log::TrajectoryRow;
 use airis_geom::Building;
@@ -127,6 +128,88 @@ pub fn curves(path: &Path, title: &str, y_label: &str, series: &[Series], window
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .position(SeriesLabelPosition::LowerRight)
+        .draw()
+        .map_err(draw_err)?;
+    root.present().map_err(draw_err)
+}
+
+/// A series for [`intervals`]: a name and, per x position, its mean with a 95%
+/// interval `(mean, lo, hi)`, or `None` where the series has no value there.
+#[derive(Debug, Clone)]
+pub struct IntervalSeries {
+    /// Legend name.
+    pub name: String,
+    /// One point per x tick.
+    pub points: Vec<Option<(f64, f64, f64)>>,
+}
+
+/// Plots each series as its means joined by a line over the categorical x ticks
+/// `ticks`, with a vertical bar for each interval, one colour per series.
+pub fn intervals(
+    path: &Path,
+    title: &str,
+    (x_label, y_label): (&str, &str),
+    ticks: &[String],
+    series: &[IntervalSeries],
+) -> Result<(), String> {
+    let root = SVGBackend::new(path, (900, 540)).into_drawing_area();
+    root.fill(&WHITE).map_err(draw_err)?;
+    let vals = series.iter().flat_map(|s| s.points.iter().flatten()).flat_map(|&(m, a, b)| [m, a, b]);
+    let (mut lo, mut hi) =
+        vals.filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
+    if !lo.is_finite() || !hi.is_finite() {
+        (lo, hi) = (0.0, 1.0);
+    }
+    lo = lo.min(0.0);
+    let pad = 0.06 * (hi - lo).max(1e-9);
+    let n = ticks.len().max(1);
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 22))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .build_cartesian_2d(-0.5f64..(n as f64 - 0.5), lo..(hi + pad))
+        .map_err(draw_err)?;
+    let tick_names = ticks.to_vec();
+    chart
+        .configure_mesh()
+        .x_labels(n)
+        .x_label_formatter(&|x| {
+            let i = x.round();
+            if (x - i).abs() < 1e-6 && i >= 0.0 {
+                tick_names.get(i as usize).cloned().unwrap_or_default()
+            } else {
+                String::new()
+            }
+        })
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .draw()
+        .map_err(draw_err)?;
+    let k_all = series.len().max(1) as f64;
+    for (k, s) in series.iter().enumerate() {
+        let c = COLORS[k % COLORS.len()];
+        // Spread the series a little along x so their bars do not overlap.
+        let dx = 0.25 * ((k as f64 + 0.5) / k_all - 0.5);
+        let pts: Vec<(f64, f64, f64, f64)> =
+            s.points.iter().enumerate().filter_map(|(i, p)| p.map(|(m, a, b)| (i as f64 + dx, m, a, b))).collect();
+        chart
+            .draw_series(LineSeries::new(pts.iter().map(|&(x, m, _, _)| (x, m)), c.stroke_width(2)))
+            .map_err(draw_err)?
+            .label(s.name.clone())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+        chart.draw_series(pts.iter().map(|&(x, m, _, _)| Circle::new((x, m), 4, c.filled()))).map_err(draw_err)?;
+        for &(x, _, a, b) in &pts {
+            chart
+                .draw_series(std::iter::once(PathElement::new(vec![(x, a), (x, b)], c.stroke_width(2))))
+                .map_err(draw_err)?;
+        }
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperRight)
         .draw()
         .map_err(draw_err)?;
     root.present().map_err(draw_err)
