@@ -19,3 +19,23 @@ fn the_embedded_variants_are_the_files_of_configs() {
         assert!(!v.name.is_empty(), "{stem}");
     }
 }
+
+/// `irs_hardware`'s ideal scenario is `single_user`'s own (so its runs are shared),
+/// every other scenario differs from it only in `[channel.irs]`, each builds an env,
+/// and the variants run where the study says.
+#[test]
+fn the_irs_hardware_study_varies_only_the_surface() {
+    let def = airis::studies::irs_hardware().unwrap();
+    let single = airis::studies::single_user().unwrap();
+    assert_eq!(def.scenarios[0], single.scenarios[0]);
+    for (name, sc) in &def.scenarios[1..] {
+        assert!(!sc.channel.irs.is_ideal(), "{name}");
+        let mut back = sc.clone();
+        back.channel.irs = Default::default();
+        assert_eq!(back, single.scenarios[0].1, "{name} differs beyond [channel.irs]");
+        airis::env::UavIrsEnv::new(sc.clone()).unwrap();
+    }
+    let runs_on = |s: &str| def.only.iter().find(|(n, _)| n == s).map(|(_, v)| v.len()).unwrap();
+    assert_eq!([runs_on("single_user"), runs_on("1_bit"), runs_on("2_bits"), runs_on("practical")], [4, 4, 3, 3]);
+    assert_eq!([runs_on("csi_0.1"), runs_on("csi_0.5"), runs_on("csi_2")], [2, 2, 4]);
+}

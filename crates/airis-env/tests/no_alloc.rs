@@ -78,5 +78,15 @@ fn env_steps_and_resets_allocate_nothing() {
     let learned = UavIrsConfig { phase_mode: PhaseMode::Learned, ..UavIrsConfig::multi_user(3).unwrap() };
     let mut l = UavIrsEnv::new(learned).unwrap();
     assert_eq!(steps_allocate(&mut l, 3000), 0, "learned phases");
+    // The IRS as built: quantised, practical amplitude with its optimiser, CSI error.
+    let mut built = UavIrsConfig::multi_user(2).unwrap();
+    built.channel.irs = airis_channel::IrsHardware {
+        bits: 2,
+        reflection: airis_channel::Reflection::practical(),
+        csi_error_variance: 0.3,
+        amplitude_aware: true,
+    };
+    let mut b = UavIrsEnv::new(built).unwrap();
+    assert_eq!(steps_allocate(&mut b, 1000), 0, "built IRS hardware");
     assert_eq!(steps_allocate(&mut Pendulum::new(), 3000), 0, "pendulum");
 }
