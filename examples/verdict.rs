@@ -10,6 +10,10 @@
 //! **undecided** (with the smallest difference the data exclude).
 //!
 //! `cargo run --release --example verdict -- results/planner_gap eppo ppo_pc --margin 0.1`
+//!
+//! With `--b-scenario`, B's runs come from another scenario of the study than A's
+//! (`--scenario`): the cost of a scenario for one variant, e.g.
+//! `verdict results/irs_hardware eppo eppo --scenario 1_bit --b-scenario single_user`.
 
 use airis::study::eval::final_mean;
 use airis::study::stats::{iqm, probability_of_improvement, stratified_bootstrap_ci, tost, welch};
@@ -29,6 +33,9 @@ struct Args {
     /// Only the runs of this scenario (its slug).
     #[arg(long)]
     scenario: Option<String>,
+    /// B's runs from this scenario instead (its slug; default: `--scenario`).
+    #[arg(long)]
+    b_scenario: Option<String>,
     /// The equivalence margin, as a fraction of |mean B|.
     #[arg(long, default_value_t = 0.1)]
     margin: f64,
@@ -44,29 +51,39 @@ fn run_main() -> Result<(), Box<dyn std::error::Error>> {
         return Err(format!("--margin {}: must be positive and finite", args.margin).into());
     }
     let runs = load_runs(&args.study)?;
-    let per_seed = |variant: &str, f: fn(&airis::env::uav_irs::metrics::EvalEpisode) -> f64| {
-        let v: Vec<f64> = runs
-            .iter()
+    let b_scenario = args.b_scenario.as_ref().or(args.scenario.as_ref());
+    let chosen = |variant: &str, scenario: Option<&String>| -> Vec<&airis::study::LoadedRun> {
+        runs.iter()
             .filter(|r| r.spec.variant.slug() == variant)
-            .filter(|r| args.scenario.as_ref().is_none_or(|s| slug(&r.spec.scenario_name) == *s))
-            .map(|r| final_mean(&r.eval, f))
-            .collect();
-        v
+            .filter(|r| scenario.is_none_or(|s| slug(&r.spec.scenario_name) == *s))
+            .collect()
     };
-    for (variant, n) in [(&args.a, per_seed(&args.a, |m| m.ret)), (&args.b, per_seed(&args.b, |m| m.ret))] {
-        let with_eval = runs.iter().filter(|r| r.spec.variant.slug() == *variant && !r.eval.is_empty()).count();
-        if n.len() < 2 || with_eval < n.len() {
+    let (runs_a, runs_b) = (chosen(&args.a, args.scenario.as_ref()), chosen(&args.b, b_scenario));
+    let per_seed = |rs: &[&airis::study::LoadedRun], f: fn(&airis::env::uav_irs::metrics::EvalEpisode) -> f64| {
+        rs.iter().map(|r| final_mean(&r.eval, f)).collect::<Vec<f64>>()
+    };
+    for (variant, rs) in [(&args.a, &runs_a), (&args.b, &runs_b)] {
+        let with_eval = rs.iter().filter(|r| !r.eval.is_empty()).count();
+        if rs.len() < 2 || with_eval < rs.len() {
             return Err(format!(
                 "variant `{variant}`: {} run(s), {with_eval} with eval.csv in {}; the rule needs 2 or more evaluated seeds",
-                n.len(),
+                rs.len(),
                 args.study.display()
             )
             .into());
         }
     }
-    println!("{} - {} on the held-out evaluations (margin {} of |mean B|):", args.a, args.b, args.margin);
+    let on = |s: Option<&String>| s.map_or(String::new(), |s| format!(" ({s})"));
+    println!(
+        "{}{} - {}{} on the held-out evaluations (margin {} of |mean B|):",
+        args.a,
+        on(args.scenario.as_ref()),
+        args.b,
+        on(b_scenario),
+        args.margin
+    );
     for (label, f) in EVAL_METRICS {
-        let (a, b) = (per_seed(&args.a, f), per_seed(&args.b, f));
+        let (a, b) = (per_seed(&runs_a, f), per_seed(&runs_b, f));
         let col = |v: &[f64]| v.iter().map(|x| vec![*x]).collect::<Vec<_>>();
         let (ca, cb) = (col(&a), col(&b));
         let w = welch(&a, &b, 0.95);
