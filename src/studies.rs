@@ -141,5 +141,8 @@ pub fn irs_hardware() -> Study {
 
 /// Every study, in the paper's order, then ours.
 pub fn all() -> Result<Vec<StudyDef>, Box<dyn std::error::Error>> {
-    [single_user, ablation, multi_user, irs_elements, user_count, planner_gap].iter().map(|f| f()).collect()
+    [single_user, ablation, multi_user, irs_elements, user_count, planner_gap, irs_hardware]
+        .iter()
+        .map(|f| f())
+        .collect()
 }
