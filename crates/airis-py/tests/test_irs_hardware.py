@@ -97,3 +97,31 @@ def test_the_trace_replays_in_numpy_on_built_hardware(tmp_path):
         c = np.sum(g[0] * beta_numpy(w) * np.exp(1j * w) * h[0])
         rate = 2e6 * np.log2(1 + 15 * abs(c) ** 2 / (10 ** (-174 / 10) * 1e-3 * 2e6)) / 1e6
         assert abs(rate - info["rates_mbps"][0]) < 1e-9 * max(rate, 1.0), (rate, info["rates_mbps"][0])
+
+
+def test_discrete_phases_give_a_multidiscrete_action_that_lands_on_its_levels(tmp_path):
+    import airis
+    from gymnasium.utils.env_checker import check_env
+
+    scenario = {"phase_mode": "learned", "channel": {"rows": 3, "cols": 4, "irs": {"bits": 2}}}
+    env = airis.DiscretePhases(airis.UavIrsEnv(scenario))
+    assert env.action_space["phases"].nvec.tolist() == [4] * 12
+    check_env(env, skip_render_check=True)
+    # The Box actions the wrapper sends, through the Rust trace: every phase the env
+    # sets is exactly the chosen level.
+    rng = np.random.default_rng(1)
+    picks = [rng.integers(0, 4, 12) for _ in range(5)]
+    rows = [env.action({"move": np.zeros(3), "phases": k}) for k in picks]
+    (tmp_path / "a.csv").write_text("\n".join(",".join(repr(float(v)) for v in r) for r in rows) + "\n")
+    (tmp_path / "s.json").write_text(json.dumps(scenario))
+    text = run_trace(["--env", "uav-irs", "--config", str(tmp_path / "s.json"), "--actions", str(tmp_path / "a.csv"), "--steps", "5"])
+    steps = [json.loads(x) for x in text.splitlines() if '"reward"' in x]
+    for k, line in zip(picks, steps):
+        want = (2 * np.pi * k / 4 + np.pi) % (2 * np.pi) - np.pi
+        assert np.allclose(line["info"]["phases"][0], want, atol=1e-12), (k, line["info"]["phases"][0])
+    with pytest.raises(ValueError, match="phases"):
+        env.step({"move": np.zeros(3), "phases": np.full(12, 4)})
+    with pytest.raises(ValueError, match="channel.irs.bits"):
+        airis.DiscretePhases(airis.UavIrsEnv({"phase_mode": "learned"}))
+    with pytest.raises(ValueError, match="phase_mode"):
+        airis.DiscretePhases(airis.UavIrsEnv({"channel": {"irs": {"bits": 1}}}))

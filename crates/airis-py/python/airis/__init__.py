@@ -4,6 +4,8 @@
 - :class:`UavIrsVectorEnv`, :class:`PendulumVectorEnv`: native
   ``gymnasium.vector.VectorEnv`` classes that step N copies in Rust.
 - :mod:`airis.physics`: the channel and energy models on numpy arrays.
+- :class:`DiscretePhases`: learned phases on a b-bit surface as a ``MultiDiscrete``
+  action (:mod:`airis.discrete`).
 
 Registered on import (``gymnasium.make`` and ``gymnasium.make_vec``):
 
@@ -22,10 +24,20 @@ import gymnasium as _gym
 
 from . import physics
 from ._airis import __version__
+from .discrete import DiscretePhases
 from .envs import PendulumEnv, UavIrsEnv
 from .vector import PendulumVectorEnv, UavIrsVectorEnv
 
-__all__ = ["UavIrsEnv", "PendulumEnv", "UavIrsVectorEnv", "PendulumVectorEnv", "physics", "__version__", "ENV_IDS"]
+__all__ = [
+    "UavIrsEnv",
+    "PendulumEnv",
+    "UavIrsVectorEnv",
+    "PendulumVectorEnv",
+    "DiscretePhases",
+    "physics",
+    "__version__",
+    "ENV_IDS",
+]
 
 #: The ids registered on import, with the env keyword arguments they stand for.
 ENV_IDS = {
