@@ -27,26 +27,8 @@ if [ -z "$BIN" ]; then
   cargo build --release --examples
   BIN=target/release/examples
 fi
-# Copies the finished runs of a committed results folder `src` (compressed logs, as
-# `--export` writes them) into the run folder `dst`, decompressed, with the planners'
-# files: a run already in `dst` is kept.
-unpack() {
-  local src=$1 dst=$2 d
-  [ -d "$src" ] || return 0
-  mkdir -p "$dst"
-  for d in "$src"/*/; do
-    d=${d%/}
-    [ -f "$d/done.json" ] && [ -f "$d/episodes.csv.gz" ] && [ ! -e "$dst/$(basename "$d")" ] || continue
-    cp -r "$d" "$dst/"
-    gunzip -c "$d/episodes.csv.gz" > "$dst/$(basename "$d")/episodes.csv"
-    rm "$dst/$(basename "$d")/episodes.csv.gz"
-  done
-  if [ -d "$src/planners" ]; then
-    mkdir -p "$dst/planners"
-    cp -n "$src/planners"/* "$dst/planners/"
-  fi
-  return 0
-}
+# unpack SRC DST: the committed runs of SRC, decompressed, into DST (scripts/unpack.sh).
+. "$(dirname "$0")/unpack.sh"
 # Copies the finished runs `from/<variant>__<scenario>__s*` into study `to`: the same
 # config, scenario and seeds, so trained once. On a machine where study `from` has
 # not run, its committed results (results/<from>) stand in for its run folder.

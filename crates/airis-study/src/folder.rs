@@ -30,14 +30,17 @@ use serde::{Deserialize, Serialize};
 use std::fs::File;
 use std::path::{Path, PathBuf};
 
-/// Every file or folder a run writes in its folder.
-pub const OUTPUTS: [&str; 12] = [
+/// Every file or folder a run writes in its folder: its identity files
+/// ([`IDENTITY_FILES`]), then its logs and checkpoints, then the lock.
+pub const OUTPUTS: [&str; 14] = [
     "run.json",
     "variant.toml",
     "scenario.toml",
     "episodes.csv",
     "eval.csv",
     "trajectory.csv",
+    "updates.csv",
+    "teacher.json",
     "done.json",
     "checkpoint",
     "checkpoint.tmp",
@@ -45,6 +48,17 @@ pub const OUTPUTS: [&str; 12] = [
     CHECKPOINTED,
     ".lock",
 ];
+
+/// The files written when a folder is created: `run.json` and the two configs.
+pub const IDENTITY_FILES: usize = 3;
+
+/// The checkpoint folders among [`OUTPUTS`].
+const CHECKPOINT_DIRS: [&str; 3] = ["checkpoint", "checkpoint.tmp", "checkpoint.old"];
+
+/// The files a checkpoint copy that a write left unfinished (no envelope yet) may
+/// hold ([`airis_rl::checkpoint::write`]'s names).
+const CHECKPOINT_FILES: [&str; 7] =
+    ["state.json", "config.json", "extra.json", "model.bin", "adam.json", "nets.bin", "buffer.bin"];
 
 /// The marker written after a run's first checkpoint: from then on, a missing
 /// checkpoint is an error, not a restart.
@@ -67,7 +81,13 @@ struct Identity {
 /// The digest of `spec`'s buildings file (FNV-1a 64 of its bytes, as 16 hex digits),
 /// `None` when its scenario draws its buildings.
 fn buildings_digest(spec: &RunSpec) -> Result<Option<String>, StudyError> {
-    let Some(path) = &spec.scenario.buildings_file else { return Ok(None) };
+    buildings_digest_of(&spec.scenario)
+}
+
+/// The digest of `cfg`'s buildings file (FNV-1a 64 of its bytes, as 16 hex digits),
+/// `None` when it draws its buildings.
+pub(crate) fn buildings_digest_of(cfg: &airis_env::UavIrsConfig) -> Result<Option<String>, StudyError> {
+    let Some(path) = &cfg.buildings_file else { return Ok(None) };
     let bytes = airis_validate::read_input_file(path).map_err(|e| file_err(path, e))?;
     Ok(Some(airis_validate::fnv1a_hex(bytes.as_bytes())))
 }
@@ -259,13 +279,16 @@ impl RunFolder {
     /// [`StudyError::Incomplete`], with or without `fresh`, and is left as it was.
     pub fn open(&self, spec: &RunSpec, fresh: bool) -> Result<FolderState, StudyError> {
         let dir = &self.dir;
-        // `fresh` removes only what airis wrote: a folder with its `run.json`.
+        // `fresh` removes only what airis wrote: a folder whose `run.json` is an
+        // identity airis wrote, whose checkpoints hold only their envelopes' files.
         if fresh && dir.join("run.json").exists() {
+            self.check_ours()?;
             self.clear()?;
         } else if !fresh && check_identity(dir, spec)? {
             return self.state();
         }
-        if let Some(name) = OUTPUTS[3..11].iter().find(|n| dir.join(n).exists()) {
+        let logs = &OUTPUTS[IDENTITY_FILES..OUTPUTS.len() - 1];
+        if let Some(name) = logs.iter().find(|n| dir.join(n).exists()) {
             return Err(StudyError::Incomplete {
                 dir: dir.display().to_string(),
                 reason: format!(
@@ -281,8 +304,26 @@ impl RunFolder {
         let (variant, run) = (dir.join("variant.toml"), dir.join("run.json"));
         let variant_text = toml::to_string_pretty(&spec.variant).map_err(|e| file_err(&variant, e))?;
         let run_text = to_json_text(&run, &id)?;
+        let (scenario, scenario_text) = (dir.join("scenario.toml"), spec.env_config().to_toml()?);
+        // A config already there is replaced only if it is the one airis would write
+        // (a creation cut before `run.json`): a user's own file is never overwritten.
+        for (path, text) in [(&variant, &variant_text), (&scenario, &scenario_text)] {
+            match std::fs::read_to_string(path) {
+                Ok(t) if t != *text => {
+                    return Err(StudyError::Incomplete {
+                        dir: dir.display().to_string(),
+                        reason: format!(
+                            "`{}` is there without `run.json` and is not the config airis writes: airis never overwrites a file it did not write (use another --out, or move it)",
+                            path.file_name().map(|n| n.to_string_lossy()).unwrap_or_default()
+                        ),
+                    });
+                }
+                Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(file_err(path, e)),
+                _ => {}
+            }
+        }
         write_atomic(&variant, &variant_text)?;
-        write_atomic(&dir.join("scenario.toml"), &spec.env_config().to_toml()?)?;
+        write_atomic(&scenario, &scenario_text)?;
         write_atomic(&run, &run_text)?;
         Ok(FolderState::New)
     }
@@ -315,9 +356,60 @@ impl RunFolder {
         }
     }
 
+    /// Checks, before `fresh` removes anything, that airis wrote what it would remove:
+    /// `run.json` is an identity of airis's format (with its version), and each
+    /// checkpoint folder holds only the files its envelope lists (or, for a copy whose
+    /// write was cut before its envelope, only checkpoint files). Anything else is
+    /// [`StudyError::Incomplete`], naming it, and nothing is removed.
+    fn check_ours(&self) -> Result<(), StudyError> {
+        let dir = &self.dir;
+        let refuse = |reason: String| StudyError::Incomplete { dir: dir.display().to_string(), reason };
+        let run = dir.join("run.json");
+        let text = std::fs::read_to_string(&run).map_err(|e| file_err(&run, e))?;
+        match serde_json::from_str::<Identity>(&text) {
+            Ok(id) if id.airis_version.is_some() => {}
+            _ => {
+                return Err(refuse(
+                    "`run.json` is not a run identity airis wrote: `--fresh` removes only what airis wrote".into(),
+                ));
+            }
+        }
+        for name in CHECKPOINT_DIRS {
+            let ck = dir.join(name);
+            if !ck.exists() {
+                continue;
+            }
+            let envelope = std::fs::read_to_string(ck.join(airis_rl::checkpoint::ENVELOPE_FILE))
+                .ok()
+                .and_then(|t| serde_json::from_str::<airis_rl::checkpoint::Envelope>(&t).ok());
+            let listed: Vec<String> = match &envelope {
+                Some(env) => std::iter::once(airis_rl::checkpoint::ENVELOPE_FILE.to_string())
+                    .chain(env.files.iter().map(|f| f.name.clone()))
+                    .collect(),
+                None if name == "checkpoint.tmp" => CHECKPOINT_FILES.iter().map(|s| s.to_string()).collect(),
+                None => {
+                    return Err(refuse(format!(
+                        "`{name}/` has no checkpoint envelope airis wrote: `--fresh` removes only what airis wrote"
+                    )));
+                }
+            };
+            for e in std::fs::read_dir(&ck).map_err(|e| file_err(&ck, e))? {
+                let e = e.map_err(|e| file_err(&ck, e))?;
+                let fname = e.file_name().to_string_lossy().into_owned();
+                let is_file = e.file_type().map_err(|err| file_err(&e.path(), err))?.is_file();
+                if !is_file || !listed.contains(&fname) {
+                    return Err(refuse(format!(
+                        "`{name}/{fname}` is not a file of the checkpoint airis wrote: `--fresh` removes only what airis wrote (move it first)"
+                    )));
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// Removes every output except the lock.
     fn clear(&self) -> Result<(), StudyError> {
-        for name in &OUTPUTS[..11] {
+        for name in &OUTPUTS[..OUTPUTS.len() - 1] {
             let p = self.dir.join(name);
             let r = if p.is_dir() { std::fs::remove_dir_all(&p) } else { std::fs::remove_file(&p) };
             match r {

@@ -252,12 +252,13 @@ pub fn read_text(path: &Path) -> Result<String, String> {
     }
 }
 
-/// Writes `text` gzip-compressed (best compression) to `path`.
+/// Writes `text` gzip-compressed (best compression) to `path`, atomically
+/// ([`airis_validate::write_file_atomic`]: a hard link at `path` is replaced, never
+/// truncated).
 pub fn write_gz(path: &Path, text: &str) -> std::io::Result<()> {
-    let file = std::fs::File::create(path)?;
-    let mut gz = flate2::write::GzEncoder::new(file, flate2::Compression::best());
+    let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::best());
     gz.write_all(text.as_bytes())?;
-    gz.finish()?.sync_all()
+    airis_validate::write_file_atomic(path, &gz.finish()?)
 }
 
 /// The text of `updates.csv`: one row per update of `log`, `update,steps` and then

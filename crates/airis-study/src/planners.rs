@@ -5,8 +5,12 @@
 //! search is the fast planner, not run here) on the protocol's held-out episodes
 //! ([`crate::eval`]) and writes `planners/<scenario>.csv` (the columns of `eval.csv`,
 //! with the planner's name first) and `planners/<scenario>.json` (what they were run
-//! on: the scenario, the efforts and the episodes). A file whose identity matches is
-//! kept; otherwise it is recomputed (they are derived data) and replaced atomically.
+//! on: the scenario, the content of its buildings file, the efforts, the episodes, and
+//! the FNV-1a 64 of the csv's bytes). A file whose identity matches, and whose csv
+//! has that hash, is kept; otherwise it is recomputed (they are derived data) and
+//! replaced atomically. Reading them back ([`load_planners`], [`load_planners_for`])
+//! checks the csv's hash and its rows against the identity, so an edited or stale csv
+//! never reaches a summary.
 //! The planners fly with `phase_mode = "control"` whatever the variants learn.
 
 use crate::error::{StudyError, file_err};
@@ -22,10 +26,13 @@ use std::sync::Mutex;
 /// The planners every study runs: the lattice planner of both foresights at the
 /// default effort (the causal one planning the rest of the episode), which the effort
 /// curves of `docs/reproduction.md` show where the return stops growing.
-pub fn reference_planners() -> Vec<Planner> {
+///
+/// A planner that fails to build is an error, never left out: it is the denominator
+/// of every fraction-of-planner column.
+pub fn reference_planners() -> Result<Vec<Planner>, StudyError> {
     [Foresight::Clairvoyant, Foresight::Causal]
         .into_iter()
-        .filter_map(|f| Planner::lattice(f, LatticeConfig::default()).ok())
+        .map(|f| Planner::lattice(f, LatticeConfig::default()).map_err(StudyError::from))
         .collect()
 }
 
@@ -37,6 +44,28 @@ struct PlannerIdentity {
     scenario: UavIrsConfig,
     efforts: Vec<(String, Method)>,
     episodes: usize,
+    /// FNV-1a 64 (16 hex digits) of the scenario's buildings file, when it has one:
+    /// the city is identified by its content, not by its path.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    buildings_fnv: Option<String>,
+    /// FNV-1a 64 (16 hex digits) of the csv's text, as written.
+    #[serde(default)]
+    csv_fnv: Option<String>,
+}
+
+impl PlannerIdentity {
+    /// The identity of the planners on `cfg` (control phases) for `episodes` held-out
+    /// episodes, without the csv's hash.
+    fn of(cfg: &UavIrsConfig, planners: &[Planner], episodes: usize) -> Result<Self, StudyError> {
+        Ok(Self {
+            airis_version: env!("CARGO_PKG_VERSION").into(),
+            scenario: cfg.clone(),
+            efforts: planners.iter().map(|p| (p.name(), p.method())).collect(),
+            episodes,
+            buildings_fnv: crate::folder::buildings_digest_of(cfg)?,
+            csv_fnv: None,
+        })
+    }
 }
 
 /// One planner's rows on a scenario.
@@ -113,16 +142,10 @@ pub fn run_planners(
 ) -> Result<f64, StudyError> {
     protocol.validate()?;
     let cfg = UavIrsConfig { phase_mode: PhaseMode::Control, ..scenario.clone() };
-    let planners = reference_planners();
-    let identity = PlannerIdentity {
-        airis_version: env!("CARGO_PKG_VERSION").into(),
-        scenario: cfg.clone(),
-        efforts: planners.iter().map(|p| (p.name(), p.method())).collect(),
-        episodes: protocol.episodes,
-    };
+    let planners = reference_planners()?;
+    let mut identity = PlannerIdentity::of(&cfg, &planners, protocol.episodes)?;
     let (csv, json) = paths(study_dir, name);
-    let stored = std::fs::read_to_string(&json).ok().and_then(|t| serde_json::from_str::<PlannerIdentity>(&t).ok());
-    if stored.as_ref() == Some(&identity) && csv.exists() {
+    if read_checked(&csv, &json).is_ok_and(|(stored, _)| PlannerIdentity { csv_fnv: None, ..stored } == identity) {
         return Ok(0.0);
     }
     let t0 = std::time::Instant::now();
@@ -136,18 +159,115 @@ pub fn run_planners(
     let dir = study_dir.join("planners");
     refuse_symlink(&dir)?;
     std::fs::create_dir_all(&dir).map_err(|e| file_err(&dir, e))?;
+    identity.csv_fnv = Some(airis_validate::fnv1a_hex(text.as_bytes()));
     write_atomic(&csv, &text)?;
     write_atomic(&json, &crate::folder::to_json_text(&json, &identity)?)?;
     Ok(t0.elapsed().as_secs_f64())
 }
 
-/// The planners' rows of scenario `name` under `study_dir` (`planners/<name>.csv`
-/// or `.csv.gz`); empty when the study has none.
-pub fn load_planners(study_dir: &Path, name: &str) -> Result<Vec<PlannerRows>, StudyError> {
-    let (csv, _) = paths(study_dir, name);
+/// Reads a planner file pair: the identity in `json` and the text of `csv` (or its
+/// `.csv.gz`), checked against each other: the csv's FNV-1a 64 is the identity's.
+/// Each file is read only if it is a regular file of bounded size
+/// ([`airis_validate::read_input_file`]), so a FIFO or a device never hangs a study.
+fn read_checked(csv: &Path, json: &Path) -> Result<(PlannerIdentity, String), StudyError> {
+    let id_text = airis_validate::read_input_file(json).map_err(|e| file_err(json, e))?;
+    let identity: PlannerIdentity = serde_json::from_str(&id_text).map_err(|e| file_err(json, e))?;
     let gz = csv.with_extension("csv.gz");
-    let Some(p) = [csv, gz].into_iter().find(|p| p.exists()) else { return Ok(Vec::new()) };
+    let p = [csv.to_path_buf(), gz].into_iter().find(|p| p.exists()).unwrap_or_else(|| csv.to_path_buf());
+    if !std::fs::symlink_metadata(&p).is_ok_and(|m| m.is_file()) {
+        return Err(file_err(&p, "missing, or not a regular file"));
+    }
     let text = crate::log::read_text(&p).map_err(|e| file_err(&p, e))?;
+    let fnv = airis_validate::fnv1a_hex(text.as_bytes());
+    match &identity.csv_fnv {
+        Some(h) if *h == fnv => Ok((identity, text)),
+        Some(h) => Err(file_err(
+            &p,
+            format!(
+                "its FNV-1a 64 is {fnv}, `{}` records {h}: the file was edited or replaced (delete both to recompute)",
+                json.display()
+            ),
+        )),
+        None => Err(file_err(
+            json,
+            "records no hash of the planners' csv (written by an older airis): delete both to recompute",
+        )),
+    }
+}
+
+/// The planners' rows of scenario `name` under `study_dir` (`planners/<name>.csv`
+/// or `.csv.gz`, checked against `planners/<name>.json`: its hash, and each planner
+/// of the identity with one row per held-out episode); empty when the study has
+/// none.
+pub fn load_planners(study_dir: &Path, name: &str) -> Result<Vec<PlannerRows>, StudyError> {
+    Ok(load_identified(study_dir, name)?.map(|(_, rows)| rows).unwrap_or_default())
+}
+
+/// [`load_planners`], and the planners must have been run on `scenario` (with the
+/// control phases) for `protocol`'s episodes, with today's efforts: a planner file
+/// of another scenario, city, effort or protocol is an error naming the file and
+/// what differs, never a silent yardstick.
+pub fn load_planners_for(
+    study_dir: &Path,
+    name: &str,
+    scenario: &UavIrsConfig,
+    protocol: EvalProtocol,
+) -> Result<Vec<PlannerRows>, StudyError> {
+    let Some((stored, rows)) = load_identified(study_dir, name)? else { return Ok(Vec::new()) };
+    let cfg = UavIrsConfig { phase_mode: PhaseMode::Control, ..scenario.clone() };
+    let want = PlannerIdentity::of(&cfg, &reference_planners()?, protocol.episodes)?;
+    let got = PlannerIdentity { csv_fnv: None, ..stored };
+    if got != want {
+        let (_, json) = paths(study_dir, name);
+        let what = if got.episodes != want.episodes {
+            format!("{} held-out episodes, the runs {}", got.episodes, want.episodes)
+        } else if got.buildings_fnv != want.buildings_fnv {
+            "another buildings file's content".into()
+        } else if got.efforts != want.efforts {
+            "other planner efforts".into()
+        } else {
+            "another scenario".into()
+        };
+        return Err(file_err(
+            &json,
+            format!("the planners were run for {what}: rerun the study without --plot-only to recompute them"),
+        ));
+    }
+    Ok(rows)
+}
+
+/// The identity and rows of the planner files of `name`, `None` when there are none.
+fn load_identified(study_dir: &Path, name: &str) -> Result<Option<(PlannerIdentity, Vec<PlannerRows>)>, StudyError> {
+    let (csv, json) = paths(study_dir, name);
+    let gz = csv.with_extension("csv.gz");
+    if !csv.exists() && !gz.exists() && !json.exists() {
+        return Ok(None);
+    }
+    let (identity, text) = read_checked(&csv, &json)?;
+    let p = csv;
+    let out = parse_rows(&p, &text)?;
+    for (planner, _) in &identity.efforts {
+        let n = out.iter().find(|r| r.name == *planner).map_or(0, |r| r.rows.len());
+        let in_order = out
+            .iter()
+            .find(|r| r.name == *planner)
+            .is_some_and(|r| r.rows.iter().enumerate().all(|(k, row)| row.episode == k));
+        if n != identity.episodes || !in_order {
+            return Err(file_err(
+                &p,
+                format!("`{planner}` has {n} rows, its identity says episodes 0..{}", identity.episodes),
+            ));
+        }
+    }
+    if let Some(extra) = out.iter().find(|r| !identity.efforts.iter().any(|(n, _)| *n == r.name)) {
+        return Err(file_err(&p, format!("rows of `{}`, a planner its identity does not list", extra.name)));
+    }
+    Ok(Some((identity, out)))
+}
+
+/// The rows of a planners' csv text read from `p`.
+fn parse_rows(p: &Path, text: &str) -> Result<Vec<PlannerRows>, StudyError> {
+    let p = p.to_path_buf();
     let mut lines = text.lines();
     let header = lines.next().unwrap_or_default();
     if header != format!("planner,{}", crate::eval::EVAL_HEADER) {

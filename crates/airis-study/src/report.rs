@@ -56,9 +56,18 @@ fn series(groups: &[Group<'_>], metric: fn(&EpisodeRow) -> f64) -> Vec<plot::Ser
 }
 
 /// Refuses to draw into a path that is a symlink (it could point out of `--out`).
+/// A figure already there that has other hard links is unlinked first, so that the
+/// new drawing never writes through a link into another folder's copy.
 fn figure_path(fig: &Path, name: String) -> Result<PathBuf, StudyError> {
     let p = fig.join(name);
     folder::refuse_symlink(&p)?;
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        if std::fs::metadata(&p).is_ok_and(|m| m.is_file() && m.nlink() > 1) {
+            std::fs::remove_file(&p).map_err(|e| error::file_err(&p, e))?;
+        }
+    }
     Ok(p)
 }
 
@@ -157,10 +166,11 @@ fn in_scenario<'a>(groups: &BTreeMap<(usize, usize), Vec<&'a LoadedRun>>, si: us
 pub fn summary_markdown(def: &StudyDef, dir: &Path, runs: &[LoadedRun]) -> Result<String, StudyError> {
     let groups = group_runs(def, runs);
     let mut md = format!("# {}\n\nFinal-{}-episode mean ± std over seeds (std across seeds).\n\n", def.name, 100);
-    for (si, (sname, _)) in def.scenarios.iter().enumerate() {
+    for (si, (sname, scfg)) in def.scenarios.iter().enumerate() {
         let in_sc = in_scenario(&groups, si);
-        if !in_sc.is_empty() {
-            let planners = planners::load_planners(dir, sname)?;
+        if let Some((_, first)) = in_sc.first() {
+            let protocol = first[0].spec.eval;
+            let planners = planners::load_planners_for(dir, sname, scfg, protocol)?;
             md.push_str(&scenario_summary(sname, &in_sc, &planners));
         }
     }
@@ -173,6 +183,7 @@ pub fn report(def: &StudyDef, dir: &Path) -> Result<(), StudyError> {
     if runs.is_empty() {
         return Err(StudyError::NoRuns { dir: dir.display().to_string() });
     }
+    check_one_budget(&runs)?;
     let fig = dir.join("figures");
     folder::refuse_symlink(&fig)?;
     std::fs::create_dir_all(&fig).map_err(|e| error::file_err(&fig, e))?;
@@ -204,7 +215,7 @@ pub fn report(def: &StudyDef, dir: &Path) -> Result<(), StudyError> {
     let md = summary_markdown(def, dir, &runs)?;
     let p = dir.join("summary.md");
     folder::refuse_symlink(&p)?;
-    std::fs::write(&p, &md).map_err(|e| error::file_err(&p, e))?;
+    folder::write_atomic(&p, &md)?;
     println!("{md}");
     println!("figures in {}", fig.display());
     Ok(())
@@ -220,14 +231,16 @@ pub fn export(def: &StudyDef, from: &Path, to: &Path) -> Result<usize, StudyErro
     folder::refuse_symlink(to)?;
     std::fs::create_dir_all(to).map_err(|e| error::file_err(to, e))?;
     // Copying a folder onto itself (directly or through a link) would truncate every
-    // file it copies: refuse before touching anything.
-    if same_file(from, to) {
+    // file it copies: refuse before touching anything. Folders are compared by
+    // device and inode, not by path.
+    if airis_validate::same_file(from, to) {
         return Err(crate::error::invalid(
             "--export",
             format!("`{}`", to.display()),
             format!("a folder other than the study folder `{}` itself", from.display()),
         ));
     }
+    check_export_target(&runs, to)?;
     for r in &runs {
         let name = r.dir.file_name().map(PathBuf::from).unwrap_or_default();
         let dst = to.join(&name);
@@ -242,7 +255,8 @@ pub fn export(def: &StudyDef, from: &Path, to: &Path) -> Result<usize, StudyErro
             }
             copy_file(&a, &b)?;
         }
-        let csv = log::read_text(&r.dir.join("episodes.csv")).map_err(|e| error::file_err(&r.dir, e))?;
+        let log_path = crate::results::episodes_path(&r.dir);
+        let csv = log::read_text(&log_path).map_err(|e| error::file_err(&log_path, e))?;
         let gz = dst.join("episodes.csv.gz");
         folder::refuse_symlink(&gz)?;
         log::write_gz(&gz, &csv).map_err(|e| error::file_err(&gz, e))?;
@@ -263,17 +277,60 @@ pub fn export(def: &StudyDef, from: &Path, to: &Path) -> Result<usize, StudyErro
     Ok(runs.len())
 }
 
-/// Whether `a` and `b` name the same existing file or folder.
-fn same_file(a: &Path, b: &Path) -> bool {
-    matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y)
+/// Checks, before an export writes anything, that the runs already in `to` can sit
+/// beside `runs`: a run folder there of the same name must hold the same run (its
+/// identity, [`folder::check_identity`]), and every finished run there must share
+/// the exported runs' budget and protocol ([`check_one_budget`]), so that an export
+/// never mixes into an earlier export of another budget.
+fn check_export_target(runs: &[LoadedRun], to: &Path) -> Result<(), StudyError> {
+    let mut bad = Vec::new();
+    for r in runs {
+        let dst = to.join(r.dir.file_name().unwrap_or_default());
+        match folder::check_identity(&dst, &r.spec) {
+            Err(e @ StudyError::Identity { .. }) => bad.push(format!("the export would replace another run: {e}")),
+            Err(e) => return Err(e),
+            Ok(_) => {}
+        }
+    }
+    if !bad.is_empty() {
+        return Err(StudyError::Mismatch { runs: bad });
+    }
+    let mut all = load_runs(to)?;
+    all.retain(|t| !runs.iter().any(|r| r.dir.file_name() == t.dir.file_name()));
+    all.extend(runs.iter().cloned());
+    check_one_budget(&all)
 }
 
-/// Copies `a` to `b`, refusing a link at `b` and a copy of a file onto itself.
+/// Checks that every run of a study folder has one budget (episodes) and one
+/// evaluation protocol, so that a summary never averages runs of different budgets;
+/// otherwise [`StudyError::Mismatch`] names each run that differs from the most
+/// common budget.
+pub fn check_one_budget(runs: &[LoadedRun]) -> Result<(), StudyError> {
+    let key = |r: &LoadedRun| (r.spec.episodes, r.spec.eval.every, r.spec.eval.episodes);
+    let mut counts: BTreeMap<(usize, usize, usize), usize> = BTreeMap::new();
+    for r in runs {
+        *counts.entry(key(r)).or_default() += 1;
+    }
+    let Some((&common, _)) = counts.iter().max_by_key(|(k, n)| (**n, std::cmp::Reverse(**k))) else { return Ok(()) };
+    let describe = |(e, every, n): (usize, usize, usize)| format!("{e} episodes, evaluated every {every} on {n}");
+    let bad: Vec<String> = runs
+        .iter()
+        .filter(|r| key(r) != common)
+        .map(|r| {
+            format!("{}: {}, where the study's other runs have {}", r.dir.display(), describe(key(r)), describe(common))
+        })
+        .collect();
+    if bad.is_empty() { Ok(()) } else { Err(StudyError::Mismatch { runs: bad }) }
+}
+
+/// Copies `a` to `b` atomically (a new file renamed into place, so a hard link at `b`
+/// is replaced, never truncated), refusing a link at `b`. When `b` is `a` itself
+/// (the same inode: a hard link, or the same path), there is nothing to copy.
 fn copy_file(a: &Path, b: &Path) -> Result<(), StudyError> {
     folder::refuse_symlink(b)?;
-    if same_file(a, b) {
-        return Err(error::file_err(b, format!("is `{}` itself: a copy onto itself would empty it", a.display())));
+    if airis_validate::same_file(a, b) {
+        return Ok(());
     }
-    std::fs::copy(a, b).map_err(|e| error::file_err(a, e))?;
-    Ok(())
+    let bytes = std::fs::read(a).map_err(|e| error::file_err(a, e))?;
+    airis_validate::write_file_atomic(b, &bytes).map_err(|e| error::file_err(b, e))
 }

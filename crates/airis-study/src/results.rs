@@ -22,6 +22,13 @@ pub struct LoadedRun {
     pub dir: PathBuf,
 }
 
+/// The episode log of the run folder `dir`: `episodes.csv`, or in committed results
+/// `episodes.csv.gz`.
+pub fn episodes_path(dir: &Path) -> PathBuf {
+    let csv = [dir.join("episodes.csv"), dir.join("episodes.csv.gz")].into_iter().find(|c| c.exists());
+    csv.unwrap_or_else(|| dir.join("episodes.csv"))
+}
+
 /// Reads every finished run under `dir` (folders with `run.json` and `done.json`;
 /// the log is `episodes.csv` or, in committed results, `episodes.csv.gz`).
 pub fn load_runs(dir: &Path) -> Result<Vec<LoadedRun>, StudyError> {
@@ -37,8 +44,7 @@ pub fn load_runs(dir: &Path) -> Result<Vec<LoadedRun>, StudyError> {
         };
         let spec: RunSpec = serde_json::from_str(&spec).map_err(|e| error::file_err(&p.join("run.json"), e))?;
         let done: RunDone = serde_json::from_str(&done).map_err(|e| error::file_err(&p.join("done.json"), e))?;
-        let csv = [p.join("episodes.csv"), p.join("episodes.csv.gz")].into_iter().find(|c| c.exists());
-        let csv = csv.unwrap_or_else(|| p.join("episodes.csv"));
+        let csv = episodes_path(&p);
         let rows = EpisodeRow::read_all(&csv).map_err(|e| error::file_err(&csv, e))?;
         let eval = eval::EvalRow::read_dir(&p)?;
         out.push(LoadedRun { spec, done, rows, eval, dir: p });

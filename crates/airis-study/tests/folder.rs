@@ -423,3 +423,164 @@ fn done_json_records_the_commit_the_binary_was_built_from_wherever_it_runs() {
     assert_eq!(done["commit"], want, "run from /, the build's own commit");
     let _ = std::fs::remove_dir_all(&root);
 }
+
+/// A study definition of the small variant on one short scenario.
+fn small_def() -> airis_study::StudyDef {
+    airis_study::StudyDef {
+        name: "s".into(),
+        variants: vec![airis_study::Variant::from_toml_str(VARIANT).unwrap()],
+        scenarios: vec![(
+            "one".into(),
+            airis_env::UavIrsConfig { horizon: 30, ..airis_env::UavIrsConfig::single_user() },
+        )],
+        quick_episodes: 2,
+        first_seed: 1,
+        only: vec![],
+    }
+}
+
+fn small_opts(out: PathBuf) -> airis_study::RunOptions {
+    airis_study::RunOptions { out, jobs: 1, shard: (0, 1), progress: false, checkpoint_every: 0, fresh: false }
+}
+
+/// `cp -al from to`: the same tree, every file a hard link.
+fn hard_link_copy(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let p = e.unwrap().path();
+        let q = to.join(p.file_name().unwrap());
+        if p.is_dir() { hard_link_copy(&p, &q) } else { std::fs::hard_link(&p, &q).unwrap() }
+    }
+}
+
+#[test]
+fn exporting_into_a_hard_linked_copy_empties_nothing() {
+    let root = scratch("export-hardlink");
+    let def = small_def();
+    let committed = root.join("st");
+    airis_study::run_study(&def.runs(1, 2), &small_opts(committed.clone())).unwrap();
+    airis_study::report(&def, &committed).unwrap();
+    let snap = root.join("snap");
+    hard_link_copy(&committed, &snap);
+    let (before_c, before_s) = (snapshot(&committed), snapshot(&snap));
+    assert!(before_c.values().all(|b| !b.is_empty()));
+    // Export the hard-linked copy back onto the folder it was linked from.
+    airis_study::export(&def, &snap, &committed).unwrap();
+    // Every file of both folders keeps its bytes (the export may add files, such as
+    // the compressed logs).
+    for (dir, before) in [(&snap, before_s), (&committed, before_c)] {
+        let after = snapshot(dir);
+        let changed: Vec<_> = before.iter().filter(|(p, b)| after.get(*p) != Some(b)).map(|(p, _)| p).collect();
+        assert!(changed.is_empty(), "changed or emptied: {changed:?}");
+    }
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
+fn fresh_removes_nothing_airis_did_not_write() {
+    let root = scratch("fresh-not-ours");
+    // A user's folder with a `run.json` of its own and notes in `checkpoint/`.
+    let out = root.join("webapp");
+    std::fs::create_dir_all(out.join("checkpoint")).unwrap();
+    std::fs::write(out.join("run.json"), r#"{"name": "my web app"}"#).unwrap();
+    std::fs::write(out.join("checkpoint/notes.txt"), "notes").unwrap();
+    let before = snapshot(&out);
+    let o = run(&root, &out, &["--episodes", "2", "--fresh"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("not a run identity airis wrote"), "{}", stderr(&o));
+    assert_eq!(snapshot(&out), before, "nothing removed");
+    // A run folder airis wrote, with a user's file added to its checkpoint.
+    let ours = root.join("ours");
+    interrupted(&root, &ours);
+    std::fs::write(ours.join("checkpoint/notes.txt"), "notes").unwrap();
+    let before = snapshot(&ours);
+    let o = run(&root, &ours, &["--episodes", "2", "--fresh"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("`checkpoint/notes.txt` is not a file of the checkpoint"), "{}", stderr(&o));
+    assert_eq!(snapshot(&ours), before, "nothing removed");
+    std::fs::remove_file(ours.join("checkpoint/notes.txt")).unwrap();
+    let o = run(&root, &ours, &["--episodes", "2", "--fresh"]);
+    assert!(o.status.success(), "without it, --fresh retrains: {}", stderr(&o));
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
+fn a_users_own_configs_in_the_run_folder_are_never_overwritten() {
+    // The scratch folder holds the user's own `scenario.toml` and `variant.toml`
+    // (with a comment): `--out` there must not replace them with airis's dump.
+    let root = scratch("own-configs");
+    let text = std::fs::read_to_string(root.join("scenario.toml")).unwrap();
+    std::fs::write(root.join("scenario.toml"), format!("# my scenario\n{text}")).unwrap();
+    let before = snapshot(&root);
+    let o = run(&root, &root, &["--episodes", "2"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("never overwrites a file it did not write"), "{}", stderr(&o));
+    assert_eq!(snapshot(&root), before, "the configs kept their comments");
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
+fn fresh_removes_the_teacher_report_of_the_run_it_replaces() {
+    let root = scratch("fresh-teacher");
+    let out = root.join("run");
+    assert!(run(&root, &out, &["--episodes", "2"]).status.success());
+    // A report an earlier, teacher-started run of this folder left.
+    std::fs::write(out.join("teacher.json"), "{}").unwrap();
+    assert!(run(&root, &out, &["--episodes", "2", "--fresh"]).status.success());
+    assert!(!out.join("teacher.json").exists(), "a plain PPO run has no teacher report");
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
+fn an_edited_eval_csv_is_refused_on_resume() {
+    let root = scratch("eval-edit");
+    let out = root.join("run");
+    let mut child =
+        command(&root, &out, &["--episodes", "3000", "--eval-every", "2", "--eval-episodes", "1"]).spawn().unwrap();
+    let t0 = Instant::now();
+    let eval_rows = |o: &Path| std::fs::read_to_string(o.join("eval.csv")).map(|t| t.lines().count()).unwrap_or(0);
+    while !(eval_rows(&out) >= 3 && out.join("checkpointed").exists()) && t0.elapsed() < Duration::from_secs(120) {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let eval = out.join("eval.csv");
+    let text = std::fs::read_to_string(&eval).unwrap();
+    // One digit of the first row changed, the length kept.
+    let row = text.lines().nth(1).unwrap();
+    let at = row.rfind(|c: char| c.is_ascii_digit()).unwrap();
+    let d = row.as_bytes()[at];
+    let mut edited_row = row.to_string();
+    edited_row.replace_range(at..=at, if d == b'1' { "2" } else { "1" });
+    std::fs::write(&eval, text.replacen(row, &edited_row, 1)).unwrap();
+    let before = snapshot(&out);
+    let o = run(&root, &out, &["--episodes", "3000", "--eval-every", "2", "--eval-episodes", "1"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("eval.csv") && stderr(&o).contains("edited or replaced"), "{}", stderr(&o));
+    assert_eq!(snapshot(&out), before, "nothing changed");
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
+fn a_summary_refuses_runs_of_mixed_budgets_and_names_them() {
+    let root = scratch("mixed");
+    let def = small_def();
+    let (a, b) = (root.join("a"), root.join("b"));
+    let runs = |seeds: u64, episodes| def.runs(seeds, episodes);
+    // Seed 1 at 1 episode in `a`, seeds 1 and 2 at 2 episodes in `b`.
+    airis_study::run_study(&runs(1, 1), &small_opts(a.clone())).unwrap();
+    airis_study::run_study(&runs(2, 2), &small_opts(b.clone())).unwrap();
+    // Export of `a`, then of `b` into the same folder: refused before writing.
+    let e = root.join("exported");
+    airis_study::export(&def, &a, &e).unwrap();
+    let before = snapshot(&e);
+    let err = airis_study::export(&def, &b, &e).unwrap_err().to_string();
+    assert!(err.contains("`episodes` is 1 there, 2 here"), "{err}");
+    assert_eq!(snapshot(&e), before, "nothing changed");
+    // A folder that holds both (as two shards started at once, or a copy, leave it).
+    let name = runs(2, 2)[1].dir_name();
+    copy_dir(&b.join(&name), &a.join(&name));
+    let err = airis_study::report(&def, &a).unwrap_err().to_string();
+    assert!(err.contains(&name) && err.contains("2 episodes") && err.contains("other runs have 1 episodes"), "{err}");
+    let _ = std::fs::remove_dir_all(&root);
+}

@@ -55,6 +55,34 @@ pub fn write_file_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     sync_parent(path)
 }
 
+/// Whether `a` and `b` are the same file or folder: the same device and inode (on
+/// Unix; elsewhere, the same canonical path). A hard link, a symlink or another
+/// spelling of one path are the same file; `false` when either does not exist.
+///
+/// ```
+/// let d = std::env::temp_dir().join(format!("airis-same-doc-{}", std::process::id()));
+/// std::fs::create_dir_all(&d).unwrap();
+/// std::fs::write(d.join("a"), "x").unwrap();
+/// std::fs::hard_link(d.join("a"), d.join("b")).unwrap();
+/// std::fs::write(d.join("c"), "x").unwrap();
+/// assert!(airis_validate::same_file(&d.join("a"), &d.join("b")));
+/// assert!(!airis_validate::same_file(&d.join("a"), &d.join("c")));
+/// assert!(!airis_validate::same_file(&d.join("a"), &d.join("missing")));
+/// std::fs::remove_dir_all(&d).unwrap();
+/// ```
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        matches!((std::fs::metadata(a), std::fs::metadata(b)),
+            (Ok(x), Ok(y)) if x.dev() == y.dev() && x.ino() == y.ino())
+    }
+    #[cfg(not(unix))]
+    {
+        matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y)
+    }
+}
+
 /// `dir` with `suffix` appended to its last component (`ckpt` -> `ckpt.old`).
 fn sibling(dir: &Path, suffix: &str) -> PathBuf {
     PathBuf::from(format!("{}{suffix}", dir.display()))

@@ -12,7 +12,7 @@
 mod atomic;
 mod hash;
 
-pub use atomic::{latest_dir, sync_dir, write_dir_atomic, write_file_atomic};
+pub use atomic::{latest_dir, same_file, sync_dir, write_dir_atomic, write_file_atomic};
 pub use hash::{FNV_OFFSET, fnv1a, fnv1a_from, fnv1a_hex};
 
 /// A value that failed a check.

@@ -23,13 +23,60 @@ pub(crate) struct CsvMark {
     /// Length of `eval.csv` at the checkpoint, in bytes.
     #[serde(default)]
     pub(crate) eval_bytes: Option<u64>,
+    /// FNV-1a 64 of those `eval_bytes` bytes (absent in checkpoints written before
+    /// it was recorded).
+    #[serde(default)]
+    pub(crate) eval_fnv: Option<u64>,
+    /// FNV-1a 64 of `teacher.json`, for a run warm-started by a teacher (absent
+    /// otherwise, and in checkpoints written before it was recorded).
+    #[serde(default)]
+    pub(crate) teacher_fnv: Option<u64>,
 }
 
-/// The mark of `episodes.csv` as it is now, holding `rows` rows, and of `eval.csv`.
-pub(crate) fn csv_mark(path: &Path, eval: &Path, rows: usize, wall_s: f64) -> Result<CsvMark, StudyError> {
+/// The mark of `episodes.csv` as it is now, holding `rows` rows, of `eval.csv`, and
+/// of `teacher.json` when `teacher` is `Some` (its path).
+pub(crate) fn csv_mark(
+    path: &Path,
+    eval: &Path,
+    teacher: Option<&Path>,
+    rows: usize,
+    wall_s: f64,
+) -> Result<CsvMark, StudyError> {
     let bytes = std::fs::read(path).map_err(|e| file_err(path, e))?;
-    let eval_bytes = std::fs::metadata(eval).map_err(|e| file_err(eval, e))?.len();
-    Ok(CsvMark { rows, bytes: bytes.len() as u64, wall_s, fnv: Some(fnv1a(&bytes)), eval_bytes: Some(eval_bytes) })
+    let eval_text = std::fs::read(eval).map_err(|e| file_err(eval, e))?;
+    let teacher_fnv = match teacher {
+        Some(t) => Some(fnv1a(&std::fs::read(t).map_err(|e| file_err(t, e))?)),
+        None => None,
+    };
+    Ok(CsvMark {
+        rows,
+        bytes: bytes.len() as u64,
+        wall_s,
+        fnv: Some(fnv1a(&bytes)),
+        eval_bytes: Some(eval_text.len() as u64),
+        eval_fnv: Some(fnv1a(&eval_text)),
+        teacher_fnv,
+    })
+}
+
+/// Checks, for a resumed run warm-started by a teacher, that `teacher.json` at `path`
+/// is the one its checkpoint saw (by its hash; present, for checkpoints written
+/// before the hash was recorded).
+pub(crate) fn check_teacher(path: &Path, mark: CsvMark) -> Result<(), StudyError> {
+    let bytes = match std::fs::read(path) {
+        Ok(b) => b,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            return Err(file_err(
+                path,
+                "missing: this run was warm-started by a teacher, and its checkpoint needs the report of it (delete the run folder, or `--fresh`, to retrain)",
+            ));
+        }
+        Err(e) => return Err(file_err(path, e)),
+    };
+    if mark.teacher_fnv.is_some_and(|h| h != fnv1a(&bytes)) {
+        return Err(file_err(path, "is not the teacher report its checkpoint saw (the file was edited or replaced)"));
+    }
+    Ok(())
 }
 
 /// Opens `eval.csv` for appending: new, with its header, for a fresh run; cut back to
@@ -42,7 +89,7 @@ pub(crate) fn open_eval(path: &Path, mark: Option<CsvMark>) -> Result<std::fs::F
         writeln!(f, "{}", crate::eval::EVAL_HEADER).map_err(|e| file_err(path, e))?;
         return Ok(f);
     };
-    let file = std::fs::OpenOptions::new().write(true).open(path).map_err(|e| file_err(path, e))?;
+    let file = std::fs::OpenOptions::new().read(true).write(true).open(path).map_err(|e| file_err(path, e))?;
     let len = file.metadata().map_err(|e| file_err(path, e))?.len();
     let want = mark.eval_bytes.unwrap_or(0);
     if mark.eval_bytes.is_none() || len < want {
@@ -50,6 +97,18 @@ pub(crate) fn open_eval(path: &Path, mark: Option<CsvMark>) -> Result<std::fs::F
             path,
             format!("{len} bytes, its checkpoint covers {want}: delete the run folder to restart"),
         ));
+    }
+    if let Some(h) = mark.eval_fnv {
+        let mut prefix = vec![0u8; want as usize];
+        std::io::Read::read_exact(&mut &file, &mut prefix).map_err(|e| file_err(path, e))?;
+        if fnv1a(&prefix) != h {
+            return Err(file_err(
+                path,
+                format!(
+                    "its first {want} bytes are not the evaluations its checkpoint covers (the file was edited or replaced)"
+                ),
+            ));
+        }
     }
     file.set_len(want).map_err(|e| file_err(path, e))?;
     drop(file);

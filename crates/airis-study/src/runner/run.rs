@@ -1,7 +1,7 @@
 //! One run: its learner opened (fresh, resumed or warm-started), trained with its
 //! CSV logs and checkpoints, evaluated by the protocol, and its folder finished.
 
-use super::marks::{CsvMark, csv_mark, open_eval, reopen_csv};
+use super::marks::{CsvMark, check_teacher, csv_mark, open_eval, reopen_csv};
 use super::source_commit;
 use crate::error::{StudyError, file_err};
 use crate::folder::RunDone;
@@ -85,6 +85,9 @@ fn open_learner(
             );
             return Err(file_err(ckpt, why));
         }
+        if spec.variant.teacher.is_some() {
+            check_teacher(&ckpt.with_file_name("teacher.json"), mark)?;
+        }
         let eval = open_eval(eval_path, Some(mark))?;
         let csv = reopen_csv(csv_path, mark)?;
         return Ok(Opened { learner, csv, eval, written: mark.rows, wall_before: mark.wall_s });
@@ -123,6 +126,8 @@ struct TrainTarget<'a> {
     /// Training wall time before this attempt, in seconds.
     wall_before: f64,
     t0: std::time::Instant,
+    /// Whether the run was warm-started by a teacher (its `teacher.json` is marked).
+    teacher: bool,
 }
 
 /// The protocol's evaluation of `learner`'s current policy, appended to `eval.csv`.
@@ -170,7 +175,8 @@ fn train(
         }
         if t.checkpoint_every > 0 && learner.iterations().is_multiple_of(t.checkpoint_every) {
             let wall_s = t.wall_before + t.t0.elapsed().as_secs_f64();
-            let mark = csv_mark(t.csv_path, t.eval_path, logger.written, wall_s)?;
+            let teacher = t.teacher.then(|| t.ckpt.with_file_name("teacher.json"));
+            let mark = csv_mark(t.csv_path, t.eval_path, teacher.as_deref(), logger.written, wall_s)?;
             learner.save_checkpoint(t.ckpt, serde_json::to_value(mark).map_err(|e| file_err(t.ckpt, e))?)?;
             let marker = t.ckpt.with_file_name(crate::folder::CHECKPOINTED);
             if !marker.exists() {
@@ -275,8 +281,16 @@ pub fn run_one(
         done: done_evals,
     };
     let checkpoint_every = mode.checkpoint_every;
-    let target =
-        TrainTarget { csv_path: &csv_path, eval_path: &eval_path, ckpt: &ckpt, checkpoint_every, wall_before, t0 };
+    let teacher = spec.variant.teacher.is_some();
+    let target = TrainTarget {
+        csv_path: &csv_path,
+        eval_path: &eval_path,
+        ckpt: &ckpt,
+        checkpoint_every,
+        wall_before,
+        t0,
+        teacher,
+    };
     train(learner.as_mut(), &mut logger, &mut ev, &target)?;
     let wall_s = wall_before + t0.elapsed().as_secs_f64();
     let held_out_return = Some(evaluate_into(learner.as_ref(), &mut ev, logger.written)?);
