@@ -54,7 +54,7 @@ fn run_main() -> Result<(), Box<dyn std::error::Error>> {
         println!("{stem}: one evaluation pass ({episodes} episodes x 300 slots): {:.3} s", median(times));
     }
     let mut env = UavIrsEnv::new(scenario)?;
-    for p in reference_planners() {
+    for p in reference_planners()? {
         let times: Vec<f64> = (0..repeats)
             .map(|k| {
                 let t0 = std::time::Instant::now();

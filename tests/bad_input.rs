@@ -151,6 +151,47 @@ fn rerun_with_seed(seed: u64) -> Option<String> {
     r
 }
 
+/// Saves a tiny recurrent (GRU) Pendulum PPO checkpoint after one update, edits its
+/// `adam.json` with `edit` and reseals it, and resumes it.
+fn edited_adam_resume(tag: &str, edit: fn(&mut serde_json::Value)) -> Option<String> {
+    let cfg = PpoConfig { actor: airis::rl::ActorKind::Gru, rnn_hidden: 8, seq_len: 8, ..tiny_pendulum_ppo() };
+    let mut t = Trainer::new(vec![Pendulum::new()], cfg.clone()).unwrap();
+    t.rollout_and_update(&mut airis::rl::NoCallback).unwrap();
+    let dir = std::env::temp_dir().join(format!("airis-adam-{tag}-{}", std::process::id()));
+    t.save_checkpoint(&dir, serde_json::Value::Null).unwrap();
+    edit_json(&dir, "adam.json", edit);
+    let r = err(Trainer::resume(vec![Pendulum::new()], cfg, &dir));
+    std::fs::remove_dir_all(&dir).ok();
+    r
+}
+
+/// A run spec of the small PPO variant `variant_toml` on the single-user scenario
+/// edited by `scenario`, checked as a run checks it before writing anything.
+fn spec_check(variant_toml: &str, scenario: fn(&mut UavIrsConfig)) -> Option<String> {
+    let variant = match Variant::from_toml_str(variant_toml) {
+        Ok(v) => v,
+        Err(e) => return Some(e.to_string()),
+    };
+    let mut sc = UavIrsConfig { horizon: 10, ..UavIrsConfig::single_user() };
+    scenario(&mut sc);
+    let spec = airis::study::RunSpec {
+        variant,
+        scenario_name: "s".into(),
+        scenario: sc,
+        seed: 1,
+        episodes: 1,
+        eval: Default::default(),
+    };
+    err(spec.validate())
+}
+
+/// A variant of PPO (with `learner` extra lines) and a teacher (`teacher` lines).
+fn teacher_variant(learner: &str, teacher: &str) -> String {
+    format!(
+        "name = \"t\"\nphase_mode = \"control\"\n[teacher]\nepisodes = 2\n{teacher}\n[learner]\nalgo = \"ppo\"\nn_envs = 1\nn_steps = 10\nminibatch_size = 10\n{learner}\n"
+    )
+}
+
 fn cases() -> Vec<Case> {
     let city = |f: fn(&mut CityConfig)| {
         let mut c = CityConfig::default();
@@ -551,6 +592,202 @@ fn cases() -> Vec<Case> {
         ),
         #[cfg(unix)]
         ("buffer.bin linked to /dev/zero", "not a regular file", Box::new(|| linked_buffer_resume("/dev/zero"))),
+        // Data safety III, class D: bounds that cover the teacher and the CLI.
+        (
+            "teacher.search.headings = 1e9",
+            "planner.headings",
+            Box::new(|| {
+                spec_check(
+                    &teacher_variant(
+                        "",
+                        "[teacher.search]\nbeam = 8\nheadings = 1000000000\nclimb_m_s = 5.0\ncell_m = 4.0\nhorizon = 5",
+                    ),
+                    |_| {},
+                )
+            }),
+        ),
+        (
+            "teacher.search.cell_m = 5e-324",
+            "planner.cell_m",
+            Box::new(|| {
+                spec_check(
+                    &teacher_variant(
+                        "",
+                        "[teacher.search]\nbeam = 8\nheadings = 8\nclimb_m_s = 5.0\ncell_m = 5e-324\nhorizon = 5",
+                    ),
+                    |_| {},
+                )
+            }),
+        ),
+        (
+            "teacher.search.cell_m = 1e308",
+            "planner.cell_m",
+            Box::new(|| {
+                spec_check(
+                    &teacher_variant(
+                        "",
+                        "[teacher.search]\nbeam = 8\nheadings = 8\nclimb_m_s = 5.0\ncell_m = 1e308\nhorizon = 5",
+                    ),
+                    |_| {},
+                )
+            }),
+        ),
+        (
+            "a teacher whose search needs 318 GiB",
+            "estimated",
+            Box::new(|| {
+                spec_check(
+                    &teacher_variant(
+                        "",
+                        "[teacher.search]\nbeam = 4096\nheadings = 360\nclimb_m_s = 5.0\ncell_m = 4.0\nhorizon = 300",
+                    ),
+                    |_| {},
+                )
+            }),
+        ),
+        (
+            "--jobs 18446744073709551615",
+            "--jobs",
+            Box::new(|| {
+                use clap::Parser;
+                let def = airis::study::StudyDef::single_user("t", vec![airis::variants::get("ppo_pc").unwrap()], 1);
+                let args = airis::study::StudyArgs::parse_from(["s", "--jobs", "18446744073709551615"]);
+                err(airis::study::planned_runs(&def, &args))
+            }),
+        ),
+        // Data safety III, class E: forged optimiser states.
+        (
+            "recurrent adam.json with no moments",
+            "moment pairs",
+            Box::new(|| edited_adam_resume("empty", |x| x["moments"] = serde_json::json!([]))),
+        ),
+        (
+            "recurrent adam.json with t = 0 and no moments, after an update",
+            "0 optimiser steps after 1 updates",
+            Box::new(|| {
+                edited_adam_resume("t0m", |x| {
+                    x["t"] = serde_json::json!(0);
+                    x["moments"] = serde_json::json!([]);
+                })
+            }),
+        ),
+        (
+            "recurrent adam.json with t = 0",
+            "step count 0 with 15 moment pairs",
+            Box::new(|| edited_adam_resume("t0", |x| x["t"] = serde_json::json!(0))),
+        ),
+        (
+            "recurrent adam.json with t = 1e12",
+            "optimiser steps after 1 updates",
+            Box::new(|| edited_adam_resume("t12", |x| x["t"] = serde_json::json!(1_000_000_000_000u64))),
+        ),
+        (
+            "recurrent adam.json with t = 2^64 - 1",
+            "step count",
+            Box::new(|| edited_adam_resume("tmax", |x| x["t"] = serde_json::json!(u64::MAX))),
+        ),
+        (
+            "recurrent adam.json with epsilon = 1",
+            "epsilon",
+            Box::new(|| edited_adam_resume("eps", |x| x["epsilon"] = serde_json::json!(1.0))),
+        ),
+        (
+            "recurrent adam.json with beta_1 = 0",
+            "betas",
+            Box::new(|| edited_adam_resume("b1", |x| x["beta_1"] = serde_json::json!(0.0))),
+        ),
+        (
+            "recurrent adam.json with beta_2 = 0.999999",
+            "betas",
+            Box::new(|| edited_adam_resume("b2", |x| x["beta_2"] = serde_json::json!(0.999999))),
+        ),
+        (
+            "recurrent adam.json with v = 1e30",
+            "plausible",
+            Box::new(|| edited_adam_resume("v", |x| x["moments"][0]["v"][0] = serde_json::json!(1e30))),
+        ),
+        (
+            "off-policy checkpoint with empty critic moments",
+            "moment pairs",
+            Box::new(|| {
+                edited_offpolicy_resume("cm", |x, _| x["algo"]["critic_opt"]["moments"] = serde_json::json!([]))
+            }),
+        ),
+        (
+            "off-policy checkpoint with log_alpha = -700",
+            "log_alpha",
+            Box::new(|| edited_offpolicy_resume("la", |x, _| x["algo"]["log_alpha"] = serde_json::json!(-700.0))),
+        ),
+        (
+            "off-policy checkpoint with an alpha Adam moment of 1e300",
+            "alpha optimiser",
+            Box::new(|| edited_offpolicy_resume("am", |x, _| x["algo"]["alpha_opt"]["m"] = serde_json::json!(1e300))),
+        ),
+        // Data safety III, class F: errors that name the field, before anything is written.
+        (
+            "an off-policy gamma of nan",
+            "invalid `gamma`",
+            Box::new(|| {
+                err(Variant::from_toml_str(
+                    "name = \"t\"\nphase_mode = \"control\"\n[learner]\nalgo = \"sac\"\ngamma = nan\n",
+                ))
+            }),
+        ),
+        (
+            "an off-policy tau of inf",
+            "invalid `tau`",
+            Box::new(|| {
+                err(Variant::from_toml_str(
+                    "name = \"t\"\nphase_mode = \"control\"\n[learner]\nalgo = \"td3\"\ntau = inf\n",
+                ))
+            }),
+        ),
+        (
+            "a warm-start learning rate of 1e300, echoed short",
+            "= 1e300",
+            Box::new(|| spec_check(&teacher_variant("", "[teacher.warm_start]\nlearning_rate = 1e300"), |_| {})),
+        ),
+        (
+            "a teacher with learned phases",
+            "phase_mode",
+            Box::new(|| {
+                spec_check(
+                    &teacher_variant("", "").replace("phase_mode = \"control\"", "phase_mode = \"learned\""),
+                    |_| {},
+                )
+            }),
+        ),
+        (
+            "a teacher with the velocity action",
+            "action_mode",
+            Box::new(|| spec_check(&teacher_variant("", ""), |s| s.action_mode = airis::env::ActionMode::Velocity)),
+        ),
+        (
+            "a teacher with SAC",
+            "a learner with a warm start",
+            Box::new(|| {
+                spec_check(
+                    "name = \"t\"\nphase_mode = \"control\"\n[teacher]\nepisodes = 2\n[learner]\nalgo = \"sac\"\n",
+                    |_| {},
+                )
+            }),
+        ),
+        (
+            "a teacher with a Mogrifier actor",
+            "a learner with a warm start",
+            Box::new(|| spec_check(&teacher_variant("actor = \"mogrifier\"\nseq_len = 10", ""), |_| {})),
+        ),
+        (
+            "a buildings file that is not JSON, named",
+            "airis-not-json",
+            Box::new(|| {
+                let p = std::env::temp_dir().join(format!("airis-not-json-{}.json", std::process::id()));
+                std::fs::write(&p, "not json").unwrap();
+                let r = err(City::from_json_file(&CityConfig::default(), &p));
+                std::fs::remove_file(&p).ok();
+                r
+            }),
+        ),
         // Data safety II, class 4: bounds that bound.
         (
             "PPO hidden [65536, 65536] (17 GB)",

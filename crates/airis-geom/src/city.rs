@@ -366,9 +366,13 @@ impl City {
     /// Reads a buildings JSON file (see [`BuildingsFile`]) and builds the city.
     pub fn from_json_file(config: &CityConfig, path: impl AsRef<Path>) -> Result<Self, GeomError> {
         let path = path.as_ref();
-        let text = airis_validate::read_input_file(path)
-            .map_err(|e| GeomError::File(format!("{}: {e}", airis_validate::clip(&path.display().to_string()))))?;
-        Self::from_json_str(config, &text)
+        let shown = airis_validate::clip(&path.display().to_string());
+        let text = airis_validate::read_input_file(path).map_err(|e| GeomError::File(format!("{shown}: {e}")))?;
+        // A parse error names the file as well as the fault.
+        Self::from_json_str(config, &text).map_err(|e| match e {
+            GeomError::File(reason) => GeomError::File(format!("{shown}: {reason}")),
+            other => other,
+        })
     }
 
     /// The buildings as a JSON document that [`City::from_json_str`] reads back.

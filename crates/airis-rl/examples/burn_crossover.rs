@@ -84,7 +84,7 @@ fn burn_side(sizes: &[usize], x: &[f32], y: &[f32], reps: usize) -> f64 {
         let g = GradientsParams::from_grads(loss.backward(), &m);
         m = adam.step(1e-4, m, g);
         // Wait for the result, as a training loop that reads it would.
-        let _ = params::flatten(&m.layers[0]).len();
+        let _ = params::flatten(&m.layers[0]).map(|p| p.len());
         if k >= 3 {
             times.push(t.elapsed().as_secs_f64());
         }

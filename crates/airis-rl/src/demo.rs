@@ -127,6 +127,9 @@ impl WarmStartConfig {
         limit("warm_start.epochs", self.epochs, 10_000)?;
         limit("warm_start.minibatch_size", self.minibatch_size, 1 << 20)?;
         airis_validate::positive("warm_start.learning_rate", self.learning_rate)?;
+        if self.learning_rate > 1.0 {
+            return Err(cfg_err("warm_start.learning_rate", airis_validate::show(self.learning_rate), "in (0, 1]"));
+        }
         Ok(())
     }
 }

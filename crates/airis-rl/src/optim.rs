@@ -35,6 +35,16 @@ struct Moments {
     v: Vec<f32>,
 }
 
+/// The largest first moment a checkpoint may hold: a running mean of gradients
+/// this large would already have made the loss non-finite.
+pub const MAX_FIRST_MOMENT: f32 = 1e10;
+/// The largest second moment a checkpoint may hold (the square of
+/// [`MAX_FIRST_MOMENT`]).
+pub const MAX_SECOND_MOMENT: f32 = 1e20;
+/// The most optimiser steps any run can take (a bound on forged step counts, far
+/// past `MAX_RUN_STEPS` times any update-to-data ratio).
+pub const MAX_OPTIMISER_STEPS: u64 = 1 << 40;
+
 /// Adam's settings, step count and moments (see the module docs), as
 /// [`SliceAdam`] checkpoints them.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -83,18 +93,34 @@ pub struct SliceAdam {
 
 impl SliceAdam {
     /// Checks a state read from a file for parameters of lengths `lens` (in the order
-    /// the steps run through them): betas in `[0, 1)`, a finite positive epsilon, and
-    /// moments that are either absent (no step yet) or one pair per parameter of its
-    /// length, finite, with non-negative second moments. A forged moment of another
+    /// the steps run through them) against `like`, the fresh optimiser of the run's
+    /// own config: the same betas and epsilon (a forged epsilon of 1.0, or a beta of 0,
+    /// would change every later step), a step count of at most `max_t` that is 0
+    /// exactly when there are no moments, and moments of one pair per parameter of
+    /// its length, finite, of plausible size (|m| at most [`MAX_FIRST_MOMENT`], the
+    /// second moment from 0 to [`MAX_SECOND_MOMENT`]). A forged moment of another
     /// length would otherwise be reset silently, a negative one give NaN steps.
-    pub fn check(&self, what: &str, lens: &[usize]) -> Result<(), String> {
-        let a = &self.cfg;
+    pub fn check(&self, what: &str, lens: &[usize], like: &SliceAdam, max_t: u64) -> Result<(), String> {
+        let (a, want) = (&self.cfg, &like.cfg);
         let bad = |why: String| Err(format!("{what}: {why}"));
-        if !((0.0..1.0).contains(&a.beta_1) && (0.0..1.0).contains(&a.beta_2)) {
-            return bad(format!("betas ({}, {}) must lie in [0, 1)", a.beta_1, a.beta_2));
+        if (a.beta_1, a.beta_2) != (want.beta_1, want.beta_2) {
+            return bad(format!(
+                "betas ({}, {}), the run's optimiser has ({}, {})",
+                a.beta_1, a.beta_2, want.beta_1, want.beta_2
+            ));
         }
-        if !(a.epsilon.is_finite() && a.epsilon > 0.0) {
-            return bad(format!("epsilon {} must be finite and > 0", a.epsilon));
+        if a.epsilon != want.epsilon {
+            return bad(format!("epsilon {}, the run's config gives {}", a.epsilon, want.epsilon));
+        }
+        if a.t > max_t {
+            return bad(format!("step count {} past the {max_t} steps the run has taken at most", a.t));
+        }
+        if (a.t == 0) != a.moments.is_empty() {
+            return bad(format!(
+                "step count {} with {} moment pairs (moments exist exactly after a step)",
+                a.t,
+                a.moments.len()
+            ));
         }
         if a.moments.is_empty() {
             return Ok(());
@@ -106,11 +132,20 @@ impl SliceAdam {
             if mo.m.len() != *n || mo.v.len() != *n {
                 return bad(format!("moments of parameter {k} have {}/{} values, need {n}", mo.m.len(), mo.v.len()));
             }
-            if mo.m.iter().any(|x| !x.is_finite()) || mo.v.iter().any(|x| !(x.is_finite() && *x >= 0.0)) {
-                return bad(format!("moments of parameter {k}: non-finite, or a negative second moment"));
+            let m_ok = mo.m.iter().all(|x| x.is_finite() && x.abs() <= MAX_FIRST_MOMENT);
+            let v_ok = mo.v.iter().all(|x| (0.0..=MAX_SECOND_MOMENT).contains(x));
+            if !(m_ok && v_ok) {
+                return bad(format!(
+                    "moments of parameter {k}: non-finite, a negative second moment, or past the plausible sizes (|m| <= {MAX_FIRST_MOMENT:e}, v <= {MAX_SECOND_MOMENT:e})"
+                ));
             }
         }
         Ok(())
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.cfg.t
     }
 
     /// Adam with betas (0.9, 0.999) and the given epsilon.
@@ -170,13 +205,20 @@ pub struct ScalarAdam {
 }
 
 impl ScalarAdam {
-    /// Checks a state read from a file: finite moments, a non-negative second moment
-    /// and step count.
-    pub fn check(&self, what: &str) -> Result<(), String> {
-        if self.m.is_finite() && self.v.is_finite() && self.v >= 0.0 && self.t >= 0 {
+    /// Checks a state read from a file: moments of plausible size (|m| at most
+    /// [`MAX_FIRST_MOMENT`], the second from 0 to [`MAX_SECOND_MOMENT`]), both 0
+    /// before the first step, and a step count from 0 to `max_t`.
+    pub fn check(&self, what: &str, max_t: u64) -> Result<(), String> {
+        let m_ok = self.m.is_finite() && self.m.abs() <= MAX_FIRST_MOMENT as f64;
+        let v_ok = (0.0..=MAX_SECOND_MOMENT as f64).contains(&self.v);
+        let t_ok = self.t >= 0 && self.t as u64 <= max_t && (self.t > 0 || (self.m == 0.0 && self.v == 0.0));
+        if m_ok && v_ok && t_ok {
             Ok(())
         } else {
-            Err(format!("{what}: moments ({}, {}) at step {} must be finite, the second >= 0", self.m, self.v, self.t))
+            Err(format!(
+                "{what}: moments ({}, {}) at step {} must be of plausible size (|m| <= {MAX_FIRST_MOMENT:e}, 0 <= v <= {MAX_SECOND_MOMENT:e}), 0 before the first step, with at most {max_t} steps",
+                self.m, self.v, self.t
+            ))
         }
     }
 

@@ -7,7 +7,8 @@ pub fn tensor2(data: Vec<f32>, rows: usize, cols: usize, device: &Device) -> Ten
     Tensor::from_data(TensorData::new(data, [rows, cols]), device)
 }
 
-/// Reads a tensor into a `Vec<f32>`.
-pub fn to_vec(t: Tensor<2>) -> Vec<f32> {
-    t.into_data().try_to_vec::<f32>().unwrap_or_default()
+/// Reads a tensor into a `Vec<f32>`, or says why its data are not `f32` (never an
+/// empty vector in their place).
+pub fn to_vec(t: Tensor<2>) -> Result<Vec<f32>, String> {
+    t.into_data().try_to_vec::<f32>().map_err(|e| format!("tensor data are not f32: {e:?}"))
 }

@@ -67,6 +67,9 @@ pub struct StudyArgs {
     pub eval_episodes: usize,
 }
 
+/// The most worker threads `--jobs` may ask for.
+pub const MAX_JOBS: usize = 1024;
+
 /// Parses `i/k`.
 pub fn parse_shard(s: &str) -> Result<(usize, usize), StudyError> {
     let bad = || crate::error::invalid("--shard", format!("`{s}`"), "i/k with 0 <= i < k");
@@ -109,8 +112,8 @@ fn check_args(def: &StudyDef, args: &StudyArgs) -> Result<usize, StudyError> {
     {
         return Err(crate::error::invalid("--offpolicy-seeds", n, format!("in 1..={} (at most --seeds)", args.seeds)));
     }
-    if args.jobs == 0 {
-        return Err(crate::error::invalid("--jobs", 0, "at least 1"));
+    if args.jobs == 0 || args.jobs > MAX_JOBS {
+        return Err(crate::error::invalid("--jobs", args.jobs, format!("1 to {MAX_JOBS}")));
     }
     Ok(episodes)
 }

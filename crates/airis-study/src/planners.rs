@@ -102,7 +102,7 @@ fn fly_all(
         }
     };
     std::thread::scope(|scope| {
-        for _ in 0..jobs.max(1) {
+        for _ in 0..jobs.clamp(1, tasks.len().max(1)) {
             scope.spawn(|| {
                 let mut env = match UavIrsEnv::new(cfg.clone()) {
                     Ok(e) => e,

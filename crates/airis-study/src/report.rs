@@ -106,18 +106,36 @@ fn scenario_report(
                 .map_err(plot_err(fig))?;
         }
     }
-    // 3-D trajectories of the first seed of each variant.
+    // 3-D trajectories of the first seed of each variant; an unreadable one is named
+    // here and in `summary.md`, never dropped in silence.
     let env = UavIrsEnv::new(scfg.clone())?;
-    let trajs: Vec<(String, Vec<log::TrajectoryRow>)> = groups
-        .iter()
-        .filter_map(|(name, rs)| read_trajectory(&rs[0].dir.join("trajectory.csv")).ok().map(|t| (name.clone(), t)))
-        .collect();
+    let (trajs, unreadable) = figure_trajectories(groups);
+    for u in &unreadable {
+        eprintln!("{}: {sname}'s trajectory figure leaves out {u}", def.name);
+    }
     let cc = env.city().config();
     let path = figure_path(fig, format!("{tag}_trajectory.svg"))?;
     let (area, source) = ((cc.size_x_m, cc.size_y_m), scfg.source_m);
     plot::trajectory_3d(&path, &title("evaluation trajectories"), env.city().buildings(), area, source, &trajs)
         .map_err(plot_err(fig))?;
     Ok(())
+}
+
+/// A drawn trajectory: the variant's name and its rows.
+type Drawn = (String, Vec<log::TrajectoryRow>);
+
+/// The trajectories the figure draws (the first seed of each variant), and one line
+/// per `trajectory.csv` that could not be read (its path and why).
+fn figure_trajectories(groups: &[Group<'_>]) -> (Vec<Drawn>, Vec<String>) {
+    let (mut drawn, mut unreadable) = (Vec::new(), Vec::new());
+    for (name, rs) in groups {
+        let p = rs[0].dir.join("trajectory.csv");
+        match read_trajectory(&p) {
+            Ok(t) => drawn.push((name.clone(), t)),
+            Err(e) => unreadable.push(format!("`{}` ({e})", p.display())),
+        }
+    }
+    (drawn, unreadable)
 }
 
 /// One scenario's summary section; `planners` are the planners' rows on it.
@@ -149,6 +167,14 @@ fn scenario_summary(sname: &str, groups: &[Group<'_>], planners: &[planners::Pla
              means and 95% intervals over seeds, planners over episodes):\n\n{}\n",
             summary::eval_table(&evals, planners)
         ));
+    }
+    let (_, unreadable) = figure_trajectories(groups);
+    if !unreadable.is_empty() {
+        md.push_str("Left out of the trajectory figure, unreadable:\n\n");
+        for u in unreadable {
+            md.push_str(&format!("- {u}\n"));
+        }
+        md.push('\n');
     }
     md
 }

@@ -129,6 +129,21 @@ impl RunSpec {
         Ok(cfg)
     }
 
+    /// Checks everything a run of this spec needs before it writes anything: the
+    /// evaluation protocol, the learner's config for the budget, the env (built
+    /// once), and the teacher's fit with the env and the learner. A run refused here
+    /// leaves no folder behind, so the corrected command starts clean.
+    pub fn validate(&self) -> Result<(), StudyError> {
+        self.eval.validate()?;
+        let algo = self.learner_config()?;
+        let env_cfg = self.env_config();
+        airis_env::UavIrsEnv::new(env_cfg.clone())?;
+        if let Some(t) = &self.variant.teacher {
+            t.check_run(&env_cfg, &algo)?;
+        }
+        Ok(())
+    }
+
     /// The scenario with the variant's phase mode and observation options.
     pub fn env_config(&self) -> UavIrsConfig {
         let obs = self.variant.observation;

@@ -162,6 +162,37 @@ impl TeacherConfig {
         Ok(())
     }
 
+    /// Checks, before a run writes anything, that this teacher can warm-start a
+    /// learner of `algo` on the env `env_cfg`: its fields ([`Self::validate`]), a
+    /// scenario the planners fly (control phases, displacement actions), a learner
+    /// with a warm start (PPO with an mlp actor), and the memory its demonstrations
+    /// and its planner hold (at most [`airis_rl::memory::MAX_MEMORY_BYTES`]).
+    pub fn check_run(&self, env_cfg: &UavIrsConfig, algo: &airis_rl::AlgoConfig) -> Result<(), StudyError> {
+        self.validate()?;
+        Planner::check_config(env_cfg)?;
+        let warm = "a learner with a warm start (ppo with an mlp actor)";
+        match algo.ppo() {
+            None => return Err(crate::error::invalid("teacher", format!("with {}", algo.name()), warm)),
+            Some(p) if p.actor != airis_rl::ActorKind::Mlp => {
+                return Err(crate::error::invalid("teacher", format!("with a {:?} actor", p.actor), warm));
+            }
+            Some(_) => {}
+        }
+        let env = UavIrsEnv::new(env_cfg.clone())?;
+        let width = (env.observation_space().dim() + env.action_space().dim() + 1) as u64;
+        let episodes = (self.episodes + (self.dagger_rounds + self.improve_rounds) * self.dagger_episodes) as u64;
+        let demos = episodes.saturating_mul(env_cfg.horizon as u64).saturating_mul(width).saturating_mul(8);
+        let bytes = demos.saturating_add(self.planner()?.memory_estimate());
+        if bytes > airis_rl::memory::MAX_MEMORY_BYTES {
+            return Err(crate::error::invalid(
+                "teacher (episodes, dagger_rounds x dagger_episodes, search.beam x headings x horizon)",
+                format!("an estimated {:.1} GiB", bytes as f64 / (1u64 << 30) as f64),
+                format!("at most {} GiB", airis_rl::memory::MAX_MEMORY_BYTES >> 30),
+            ));
+        }
+        Ok(())
+    }
+
     /// The planner it flies: the lattice with `lattice` set, the beam otherwise.
     pub fn planner(&self) -> Result<Planner, StudyError> {
         let method = self.lattice.map_or(Method::Beam(self.search), Method::Lattice);

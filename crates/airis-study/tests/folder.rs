@@ -584,3 +584,67 @@ fn a_summary_refuses_runs_of_mixed_budgets_and_names_them() {
     assert!(err.contains(&name) && err.contains("2 episodes") && err.contains("other runs have 1 episodes"), "{err}");
     let _ = std::fs::remove_dir_all(&root);
 }
+
+#[test]
+fn a_config_refused_at_start_leaves_no_folder_behind() {
+    let root = scratch("refused");
+    let out = root.join("run");
+    let o = run(&root, &out, &["--episodes", "2", "--eval-episodes", "0"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("eval.episodes"), "{}", stderr(&o));
+    assert!(!out.exists(), "nothing was written");
+    // A teacher on a scenario the planners cannot fly (the velocity action).
+    std::fs::write(root.join("variant.toml"), format!("{VARIANT}\n[teacher]\nepisodes = 2\n")).unwrap();
+    let s = airis_env::UavIrsConfig {
+        horizon: 60,
+        action_mode: airis_env::ActionMode::Velocity,
+        ..airis_env::UavIrsConfig::single_user()
+    };
+    std::fs::write(root.join("velocity.toml"), s.to_toml().unwrap()).unwrap();
+    let mut c = command(&root, &out, &["--scenario", root.join("velocity.toml").to_str().unwrap(), "--episodes", "2"]);
+    let o = c.output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("action_mode"), "{}", stderr(&o));
+    assert!(!out.exists(), "nothing was written");
+    std::fs::write(root.join("variant.toml"), VARIANT).unwrap();
+    // The corrected command starts clean.
+    let o = run(&root, &out, &["--episodes", "2", "--eval-episodes", "2"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
+fn a_finished_run_is_read_back_without_its_lock() {
+    // Where `.lock` cannot be opened for writing (a read-only file system; here, a
+    // folder planted in its place), a finished run is still its `done.json`.
+    let root = scratch("no-lock");
+    let out = root.join("run");
+    assert!(run(&root, &out, &["--episodes", "2"]).status.success());
+    std::fs::remove_file(out.join(".lock")).unwrap();
+    std::fs::create_dir(out.join(".lock")).unwrap();
+    let before = snapshot(&out);
+    let o = run(&root, &out, &["--episodes", "2"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(snapshot(&out), before, "nothing changed");
+    let o = run(&root, &out, &["--episodes", "3"]);
+    assert_eq!(o.status.code(), Some(2), "another budget still needs the folder");
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
+fn an_unreadable_trajectory_is_named_not_dropped_and_results_re_export() {
+    let root = scratch("trajectory");
+    let def = small_def();
+    let st = root.join("st");
+    airis_study::run_study(&def.runs(1, 2), &small_opts(st.clone())).unwrap();
+    // Committed results (compressed logs) export again, as they are.
+    let committed = root.join("committed");
+    airis_study::export(&def, &st, &committed).unwrap();
+    assert_eq!(airis_study::export(&def, &committed, &root.join("again")).unwrap(), 1);
+    let run = def.runs(1, 2)[0].dir_name();
+    std::fs::write(st.join(&run).join("trajectory.csv"), "not,a\ntrajectory").unwrap();
+    airis_study::report(&def, &st).unwrap();
+    let md = std::fs::read_to_string(st.join("summary.md")).unwrap();
+    assert!(md.contains("Left out of the trajectory figure") && md.contains(&run), "{md}");
+    let _ = std::fs::remove_dir_all(&root);
+}

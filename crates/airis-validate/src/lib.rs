@@ -28,11 +28,27 @@ pub struct Invalid<'a> {
 
 impl std::fmt::Display for Invalid<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "invalid `{}` = {}: must be {}", self.field, self.value, self.allowed)
+        write!(f, "invalid `{}` = {}: must be {}", self.field, show(self.value), self.allowed)
     }
 }
 
 impl std::error::Error for Invalid<'_> {}
+
+/// `v` as a short decimal: Rust's shortest round-trip form where it is short
+/// (magnitudes from 1e-5 to below 1e16, and 0), scientific notation otherwise, so that
+/// an error never echoes 1e300 as 301 digits.
+///
+/// ```
+/// use airis_validate::show;
+/// assert_eq!(show(0.25), "0.25");
+/// assert_eq!(show(1e300), "1e300");
+/// assert_eq!(show(-5e-324), "-5e-324");
+/// assert_eq!(show(f64::NAN), "NaN");
+/// ```
+pub fn show(v: f64) -> String {
+    let a = v.abs();
+    if !v.is_finite() || a == 0.0 || (1e-5..1e16).contains(&a) { format!("{v}") } else { format!("{v:e}") }
+}
 
 fn check<'a>(field: &'a str, value: f64, ok: bool, allowed: &'static str) -> Result<f64, Invalid<'a>> {
     if ok { Ok(value) } else { Err(Invalid { field, value, allowed }) }

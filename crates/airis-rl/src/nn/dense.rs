@@ -205,10 +205,10 @@ impl DenseCache {
 }
 
 impl DenseMlp {
-    /// The parameters of `m`, copied.
+    /// The parameters of `m`, copied; or why they could not be read.
     #[cfg(feature = "burn")]
-    pub fn from_relu_mlp(m: &ReluMlp) -> Self {
-        let params = params::flatten(m);
+    pub fn from_relu_mlp(m: &ReluMlp) -> Result<Self, String> {
+        let params = params::flatten(m)?;
         let mut sizes = Vec::with_capacity(m.layers.len() + 1);
         for (i, l) in m.layers.iter().enumerate() {
             let [d_in, d_out] = l.weight.val().shape().dims();
@@ -217,7 +217,7 @@ impl DenseMlp {
             }
             sizes.push(d_out);
         }
-        Self { sizes, params, act: Activation::Relu, act_last: false }
+        Ok(Self { sizes, params, act: Activation::Relu, act_last: false })
     }
 
     /// An MLP of layer widths `sizes` (input first) with the parameters `params`

@@ -12,27 +12,38 @@
 use burn::module::{Module, ModuleMapper, ModuleVisitor, Param};
 use burn::tensor::{Tensor, TensorData};
 
-fn data_f32(t: TensorData) -> Vec<f32> {
-    t.convert::<f32>().try_into_vec::<f32>().unwrap_or_default()
+fn data_f32(t: TensorData) -> Result<Vec<f32>, String> {
+    t.convert::<f32>().try_into_vec::<f32>().map_err(|e| format!("parameter data are not f32: {e:?}"))
 }
 
-/// Every float parameter of `m`, flattened, in visiting order.
-pub fn flatten<M: Module>(m: &M) -> Vec<Vec<f32>> {
-    struct Collect(Vec<Vec<f32>>);
+/// Every float parameter of `m`, flattened, in visiting order; or the first
+/// parameter whose data could not be read as `f32` (never an empty vector in its
+/// place).
+pub fn flatten<M: Module>(m: &M) -> Result<Vec<Vec<f32>>, String> {
+    struct Collect(Vec<Vec<f32>>, Option<String>);
     impl ModuleVisitor for Collect {
         fn visit_float<const D: usize>(&mut self, p: &Param<Tensor<D>>) {
-            self.0.push(data_f32(p.val().inner().into_data()));
+            match data_f32(p.val().inner().into_data()) {
+                Ok(v) => self.0.push(v),
+                Err(e) => {
+                    let at = self.0.len();
+                    self.1.get_or_insert(format!("parameter {at}: {e}"));
+                }
+            }
         }
     }
-    let mut c = Collect(Vec::new());
+    let mut c = Collect(Vec::new(), None);
     m.visit(&mut c);
-    c.0
+    match c.1 {
+        Some(e) => Err(e),
+        None => Ok(c.0),
+    }
 }
 
 /// Replaces every float parameter of `m` by `data` (as [`flatten`] wrote it), or
 /// says which parameter does not fit.
 pub fn load<M: Module>(m: M, data: Vec<Vec<f32>>) -> Result<M, String> {
-    let lens: Vec<usize> = flatten(&m).iter().map(Vec::len).collect();
+    let lens: Vec<usize> = flatten(&m)?.iter().map(Vec::len).collect();
     if lens.len() != data.len() {
         return Err(format!("{} parameter tensors, the network has {}", data.len(), lens.len()));
     }

@@ -234,12 +234,27 @@ fn keys_of<T: Default + Serialize>() -> Vec<String> {
     }
 }
 
+/// Whether `v` holds a null anywhere.
+fn has_null(v: &Value) -> bool {
+    match v {
+        Value::Null => true,
+        Value::Array(a) => a.iter().any(has_null),
+        Value::Object(m) => m.values().any(has_null),
+        _ => false,
+    }
+}
+
 /// Splits a flat table into the loop's part and the algorithm's.
 fn split<P: OffPolicyParams>(map: Map<String, Value>) -> Result<OffPolicyConfig<P>, String> {
     let name = <P::Algo as super::OffPolicyAlgorithm>::NAME;
     let (loop_keys, own_keys) = (keys_of::<LoopConfig>(), keys_of::<P>());
     let (mut run, mut own) = (Map::new(), Map::new());
     for (k, v) in map {
+        // TOML has no null: a null here is a NaN or an infinity that the JSON form
+        // could not hold. Name the field, never a bare type error.
+        if has_null(&v) {
+            return Err(format!("invalid `{k}`: must be a finite number (NaN and inf are not allowed)"));
+        }
         if loop_keys.contains(&k) {
             run.insert(k, v);
         } else if own_keys.contains(&k) {

@@ -168,8 +168,18 @@ impl DeterministicActorCritic {
         self.actor_target.load(next())?;
         self.critics.load(next())?;
         self.critics_target.load(next())?;
-        s.actor_opt.check("actor optimiser", &self.actor.param_lens())?;
-        s.critic_opt.check("critic optimiser", &self.critics.param_lens())?;
+        s.actor_opt.check(
+            "actor optimiser",
+            &self.actor.param_lens(),
+            &self.actor_opt,
+            crate::optim::MAX_OPTIMISER_STEPS,
+        )?;
+        s.critic_opt.check(
+            "critic optimiser",
+            &self.critics.param_lens(),
+            &self.critics.adam,
+            crate::optim::MAX_OPTIMISER_STEPS,
+        )?;
         // The actor's last tensor is its output bias: one value per action.
         s.noise.check(self.actor.param_lens().last().copied().unwrap_or(0))?;
         (self.actor_opt, self.critics.adam, self.noise) = (s.actor_opt, s.critic_opt, s.noise);

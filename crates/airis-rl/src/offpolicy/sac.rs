@@ -208,7 +208,7 @@ pub(crate) fn load_squashed(
     let net = next();
     critics.load(next())?;
     target.load(next())?;
-    s.critic_opt.check("critic optimiser", &critics.param_lens())?;
+    s.critic_opt.check("critic optimiser", &critics.param_lens(), &critics.adam, crate::optim::MAX_OPTIMISER_STEPS)?;
     actor.restore(net, s.actor_opt, s.log_alpha, s.alpha_opt)?;
     critics.adam = s.critic_opt;
     Ok(())

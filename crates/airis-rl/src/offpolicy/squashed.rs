@@ -23,6 +23,11 @@ use crate::optim::{ScalarAdam, SliceAdam};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
+/// The largest magnitude of a restored `log_alpha`: the entropy temperature of SAC
+/// and TQC stays within e^-50 to e^50 in any run (a forged -700 would silence the
+/// entropy term for good).
+pub const MAX_LOG_ALPHA: f64 = 50.0;
+
 /// A reparameterised tanh-Gaussian sample of a batch and what its gradient needs.
 #[derive(Debug, Clone, Default)]
 pub struct SquashedGaussian {
@@ -189,10 +194,13 @@ impl SquashedActor {
         alpha_opt: ScalarAdam,
     ) -> Result<(), String> {
         self.net.load(net)?;
-        opt.check("actor optimiser", &self.net.param_lens())?;
-        alpha_opt.check("alpha optimiser")?;
-        if !log_alpha.is_finite() {
-            return Err(format!("log_alpha = {log_alpha} is not finite"));
+        opt.check("actor optimiser", &self.net.param_lens(), &self.opt, crate::optim::MAX_OPTIMISER_STEPS)?;
+        alpha_opt.check("alpha optimiser", crate::optim::MAX_OPTIMISER_STEPS)?;
+        if !(log_alpha.is_finite() && log_alpha.abs() <= MAX_LOG_ALPHA) {
+            return Err(format!(
+                "log_alpha = {} must be finite and within [-{MAX_LOG_ALPHA}, {MAX_LOG_ALPHA}] (a temperature from e^-{MAX_LOG_ALPHA} to e^{MAX_LOG_ALPHA})",
+                airis_validate::show(log_alpha)
+            ));
         }
         (self.opt, self.log_alpha, self.alpha_opt) = (opt, log_alpha, alpha_opt);
         Ok(())

@@ -46,7 +46,9 @@ pub fn load(dir: impl AsRef<Path>, expect: Option<&PpoConfig>) -> Result<(PpoLea
     let bytes = ck.read("adam.json", (1 << 20) + 64 * floats)?;
     let adam: crate::optim::SliceAdam =
         serde_json::from_slice(&bytes).map_err(|e| err(&dir, format!("adam.json: {e}")))?;
-    adam.check("adam.json", &lens).map_err(|e| err(&dir, e))?;
+    // The step count is bounded here and matched to the updates taken on resume.
+    adam.check("adam.json", &lens, &learner.engine.adam, crate::optim::MAX_OPTIMISER_STEPS)
+        .map_err(|e| err(&dir, e))?;
     learner.engine.adam = adam;
     Ok((learner, ck))
 }

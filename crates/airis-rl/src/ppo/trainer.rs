@@ -538,6 +538,17 @@ impl<E: Snapshot> Trainer<E> {
         let bad = |reason: String| RlError::Checkpoint { path: ck.dir().display().to_string(), reason };
         let s: TrainerState<E::State> = ck.extra()?;
         t.check_state(&s).map_err(bad)?;
+        // Adam's steps are what the updates taken imply: at least one per update, at
+        // most `epochs` passes of single-sample minibatches.
+        let per_update = (t.learner.cfg.epochs * t.ro.n_envs * t.learner.cfg.n_steps) as u64;
+        let (lo, hi) = (s.update as u64, (s.update as u64).saturating_mul(per_update));
+        let steps = learner.engine.adam.steps();
+        if !(lo..=hi).contains(&steps) {
+            return Err(bad(format!(
+                "adam.json: {steps} optimiser steps after {} updates (the run takes {lo} to {hi})",
+                s.update
+            )));
+        }
         t.venv.restore(&s.venv)?;
         if let (Some(necsa), Some(ns)) = (&mut t.necsa, &s.necsa) {
             necsa.restore(ns)?;

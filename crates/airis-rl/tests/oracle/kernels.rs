@@ -75,7 +75,11 @@ fn the_kernels_equal_burns_init_and_autodiff_on_the_papers_shapes() {
         let (od, hd) = (s.obs_dim, if recurrent { s.rnn_hidden } else { 0 });
         // The native init draws the burn module's numbers.
         let native = DenseActorCritic::new(&s, 3 + k as u64);
-        assert_eq!(native.params(), airis_rl::nn::params::flatten(&model), "{actor:?}: the native init differs");
+        assert_eq!(
+            native.params(),
+            airis_rl::nn::params::flatten(&model).unwrap(),
+            "{actor:?}: the native init differs"
+        );
         let w = if sd { 2 * s.act_dim } else { s.act_dim };
         let obs = fill(rows * od, k);
         // Episodes start inside some chunks (and at the first step of one).
@@ -110,7 +114,7 @@ fn the_kernels_equal_burns_init_and_autodiff_on_the_papers_shapes() {
         let grads = loss.mul_scalar(sc).backward();
 
         let mut net = DenseActorCritic::from_module(&model).unwrap();
-        assert_eq!(net.params(), airis_rl::nn::params::flatten(&model), "{actor:?}: the parameters differ");
+        assert_eq!(net.params(), airis_rl::nn::params::flatten(&model).unwrap(), "{actor:?}: the parameters differ");
         net.forward(&obs, &keep, &h0, &c0, len, batch);
         let out = net.head_out().to_vec();
         let a = s.act_dim;

@@ -2,10 +2,11 @@
 //! log-probability and entropy against the scalar formula, the Mogrifier gates at
 //! init, and the exp-based activations.
 
+use super::common::values as to_vec;
 use airis_rl::nn::{LstmCell, MogrifierLstm, RnnState};
 use airis_rl::nn::{gaussian_entropy, gaussian_log_prob, gaussian_log_prob_scalar};
 use airis_rl::ppo::loss::clipped_surrogate;
-use airis_rl::tensor::{tensor2, to_vec};
+use airis_rl::tensor::tensor2;
 use burn::tensor::Device;
 
 fn dev() -> Device {

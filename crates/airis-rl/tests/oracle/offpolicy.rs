@@ -2,9 +2,10 @@
 //! ReLU MLPs, their forward and gradients equal burn's autodiff, and the one Adam
 //! follows burn's Adam.
 
+use super::common::values as to_vec;
 use super::common::{rel_diff, values};
 use airis_rl::nn::ReluMlp;
-use airis_rl::tensor::{tensor2, to_vec};
+use airis_rl::tensor::tensor2;
 use burn::module::{Module, ModuleVisitor, Param};
 use burn::tensor::{Device, Tensor};
 use rand::SeedableRng;
@@ -32,7 +33,7 @@ fn the_native_off_policy_nets_draw_the_burn_relu_mlps_numbers() {
     for sizes in [vec![3, 5, 2], vec![17, 256, 256, 6], vec![4, 1]] {
         let burn_net = ReluMlp::new(&sizes, 1.0, &mut ChaCha8Rng::seed_from_u64(9), &Device::flex());
         let native = airis_rl::offpolicy::nets::Net::new(&sizes, &mut ChaCha8Rng::seed_from_u64(9));
-        assert_eq!(native.flatten(), flatten(&burn_net), "{sizes:?}");
+        assert_eq!(native.flatten(), flatten(&burn_net).unwrap(), "{sizes:?}");
     }
 }
 
@@ -51,7 +52,7 @@ fn dense_mlp_matches_burn_forward_and_gradients() {
     // wide actor output.
     for sizes in [vec![108, 64, 64, 1], vec![5, 64, 64, 206], vec![3, 7, 2]] {
         let m = ReluMlp::new(&sizes, 1.0, &mut ChaCha8Rng::seed_from_u64(11), &d);
-        let dense = DenseMlp::from_relu_mlp(&m);
+        let dense = DenseMlp::from_relu_mlp(&m).unwrap();
         assert_eq!(dense.sizes(), &sizes[..]);
         let rows = 64;
         let x: Vec<f32> = (0..rows * sizes[0]).map(|i| ((i * 13) as f32 * 0.173).sin()).collect();
@@ -85,7 +86,7 @@ fn slice_adam_follows_burns_adam_to_float_rounding() {
     use airis_rl::optim::SliceAdam;
     let d = Device::flex().autodiff();
     let mut m = ReluMlp::new(&[3, 16, 2], 1.0, &mut ChaCha8Rng::seed_from_u64(4), &d);
-    let mut p = airis_rl::nn::params::flatten(&m);
+    let mut p = airis_rl::nn::params::flatten(&m).unwrap();
     let start = p.clone();
     let mut burn_adam = burn::optim::AdamConfig::new().with_epsilon(1e-8).init();
     let mut slice = SliceAdam::new(1e-8);

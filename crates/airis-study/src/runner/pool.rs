@@ -20,6 +20,10 @@ pub fn run_study(runs: &[RunSpec], opts: &RunOptions) -> Result<Vec<(RunSpec, Ru
     if k == 0 || i >= k {
         return Err(crate::error::invalid("shard", format!("{i}/{k}"), "i/k with k >= 1 and i < k"));
     }
+    // Every run's config is checked before the study folder is touched.
+    for r in runs {
+        r.validate()?;
+    }
     std::fs::create_dir_all(&opts.out).map_err(|e| file_err(&opts.out, e))?;
     check_other_runs(runs, opts)?;
     let mine = runs.iter().enumerate().filter(|(n, _)| n % k == i).map(|(_, r)| r);
@@ -44,8 +48,9 @@ pub fn run_study(runs: &[RunSpec], opts: &RunOptions) -> Result<Vec<(RunSpec, Ru
         overall: &overall,
         opts,
     };
+    let workers = opts.jobs.min(pool.queue.lock().map_or(0, |q| q.len()));
     std::thread::scope(|scope| {
-        for _ in 0..opts.jobs {
+        for _ in 0..workers {
             scope.spawn(|| pool.work());
         }
     });

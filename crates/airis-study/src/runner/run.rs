@@ -221,6 +221,20 @@ fn evaluation_trajectory(
     Ok(out.ret)
 }
 
+/// The `done.json` of a finished run in `dir` whose identity matches `spec`, read
+/// without writing anything; `None` when it is not finished or `fresh` asks for a
+/// new run.
+fn finished_without_lock(dir: &Path, spec: &RunSpec, fresh: bool) -> Result<Option<RunDone>, StudyError> {
+    if fresh || !crate::folder::check_identity(dir, spec)? {
+        return Ok(None);
+    }
+    let path = dir.join("done.json");
+    match airis_validate::read_input_file(&path) {
+        Ok(text) => Ok(Some(serde_json::from_str(&text).map_err(|e| file_err(&path, e))?)),
+        Err(_) => Ok(None),
+    }
+}
+
 /// How [`run_one`] treats its folder.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct RunMode {
@@ -252,13 +266,25 @@ pub fn run_one(
     overall: Option<&ProgressBar>,
     mode: RunMode,
 ) -> Result<RunDone, StudyError> {
-    let folder = RunFolder::lock(dir)?;
+    // Nothing is written before the config is accepted.
+    spec.validate()?;
+    let folder = match RunFolder::lock(dir) {
+        Ok(f) => f,
+        // A finished run needs no lock to be read (on a read-only file system, say):
+        // its `done.json` is returned as it is, and nothing is written.
+        Err(e) => match finished_without_lock(dir, spec, mode.fresh)? {
+            Some(done) => {
+                bar.inc(done.episodes as u64);
+                return Ok(done);
+            }
+            None => return Err(e),
+        },
+    };
     let state = folder.open(spec, mode.fresh)?;
     if let FolderState::Finished(done) = state {
         bar.inc(done.episodes as u64);
         return Ok(done);
     }
-    spec.eval.validate()?;
     let env_cfg = spec.env_config();
     let t0 = std::time::Instant::now();
     let (csv_path, eval_path, ckpt) = (dir.join("episodes.csv"), dir.join("eval.csv"), dir.join("checkpoint"));

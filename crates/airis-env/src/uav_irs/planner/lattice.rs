@@ -81,12 +81,11 @@ fn bad(field: &str, reason: impl Into<String>) -> EnvError {
 }
 
 impl LatticeConfig {
-    /// Checks the effort: `cell_m` positive and finite, `levels` at least 2, at most
+    /// Checks the effort: `cell_m` from [`super::MIN_CELL_M`] to [`super::MAX_CELL_M`],
+    /// `levels` at least 2, at most
     /// 6 refinement stages and a window of 1 to 16 cells.
     pub fn validate(&self) -> Result<(), EnvError> {
-        if !(self.cell_m.is_finite() && self.cell_m > 0.0) {
-            return Err(bad("planner.cell_m", format!("{}: must be positive and finite", self.cell_m)));
-        }
+        super::check_cell(self.cell_m)?;
         if self.levels < 2 || self.levels > 1000 {
             return Err(bad("planner.levels", format!("{}: must be 2 to 1000", self.levels)));
         }

@@ -139,24 +139,45 @@ fn bad(field: &str, reason: impl Into<String>) -> EnvError {
     EnvError::Config { field: field.into(), reason: reason.into() }
 }
 
+/// The widest beam, in cells kept per depth.
+pub const MAX_BEAM: usize = 4096;
+/// The most headings of the beam search.
+pub const MAX_HEADINGS: usize = 360;
+/// The longest beam-search horizon, in slots.
+pub const MAX_SEARCH_HORIZON: usize = 300;
+/// The smallest merging or lattice cell, in metres: finer cells merge nothing a
+/// metre-scale channel could tell apart.
+pub const MIN_CELL_M: f64 = 1e-3;
+/// The largest merging or lattice cell, in metres: a coarser cell merges a whole
+/// district into one state.
+pub const MAX_CELL_M: f64 = 1e4;
+
+/// Checks a cell side: finite, from [`MIN_CELL_M`] to [`MAX_CELL_M`].
+pub(crate) fn check_cell(cell_m: f64) -> Result<(), EnvError> {
+    if !(MIN_CELL_M..=MAX_CELL_M).contains(&cell_m) {
+        return Err(bad(
+            "planner.cell_m",
+            format!("{}: must be {MIN_CELL_M} to {MAX_CELL_M} m", airis_validate::show(cell_m)),
+        ));
+    }
+    Ok(())
+}
+
 impl Planner {
-    /// A beam-search planner. Checks the effort: `beam`, `headings` and `horizon` at
-    /// least 1, `cell_m` positive and finite, `climb_m_s` finite and non-negative.
+    /// A beam-search planner. Checks the effort: `beam` 1 to [`MAX_BEAM`],
+    /// `headings` 1 to [`MAX_HEADINGS`], `horizon` 1 to [`MAX_SEARCH_HORIZON`],
+    /// `cell_m` from [`MIN_CELL_M`] to [`MAX_CELL_M`], `climb_m_s` finite and
+    /// non-negative.
     pub fn new(foresight: Foresight, search: SearchConfig) -> Result<Self, EnvError> {
-        if search.beam == 0 {
-            return Err(bad("planner.beam", "0: must be at least 1"));
-        }
-        if search.headings == 0 {
-            return Err(bad("planner.headings", "0: must be at least 1"));
-        }
-        if !(search.cell_m.is_finite() && search.cell_m > 0.0) {
-            return Err(bad("planner.cell_m", format!("{}: must be positive and finite", search.cell_m)));
-        }
+        let count = |field: &str, v: usize, max: usize| {
+            if v == 0 || v > max { Err(bad(field, format!("{v}: must be 1 to {max}"))) } else { Ok(()) }
+        };
+        count("planner.beam", search.beam, MAX_BEAM)?;
+        count("planner.headings", search.headings, MAX_HEADINGS)?;
+        count("planner.horizon", search.horizon, MAX_SEARCH_HORIZON)?;
+        check_cell(search.cell_m)?;
         if !(search.climb_m_s.is_finite() && search.climb_m_s >= 0.0) {
             return Err(bad("planner.climb_m_s", format!("{}: must be finite and non-negative", search.climb_m_s)));
-        }
-        if search.horizon == 0 {
-            return Err(bad("planner.horizon", "0: must be at least 1"));
         }
         Ok(Self { foresight, method: Method::Beam(search) })
     }
@@ -226,13 +247,32 @@ impl Planner {
 
     /// Refuses an env the planners cannot fly: learned phases, or velocity actions.
     fn check(&self, env: &UavIrsEnv) -> Result<(), EnvError> {
-        if env.config().phase_mode != PhaseMode::Control {
+        Self::check_config(env.config())
+    }
+
+    /// Refuses a scenario the planners cannot fly, before any env is built: learned
+    /// phases (`phase_mode` other than `"control"`), or velocity actions.
+    pub fn check_config(cfg: &crate::UavIrsConfig) -> Result<(), EnvError> {
+        if cfg.phase_mode != PhaseMode::Control {
             return Err(bad("phase_mode", "the planners need phase_mode = \"control\" (the env sets the phases)"));
         }
-        if !env.config().action_mode.is_displacement() {
+        if !cfg.action_mode.is_displacement() {
             return Err(bad("action_mode", "the planners fly displacements: they need action_mode = \"displacement\""));
         }
         Ok(())
+    }
+
+    /// An upper estimate of the memory one flight holds, in bytes: the beam search's
+    /// move set and candidates for every depth (48 bytes each); the lattice's own
+    /// bound is checked when its search is built.
+    pub fn memory_estimate(&self) -> u64 {
+        match self.method {
+            Method::Beam(s) => {
+                let moves = (1 + 5 * s.headings as u64) * 3;
+                (s.beam as u64).saturating_mul(moves).saturating_mul(s.horizon as u64).saturating_mul(48)
+            }
+            Method::Lattice(_) => 0,
+        }
     }
 
     /// A pilot for the episode `env` has just been reset to: it plans one slot at a

@@ -132,7 +132,7 @@ impl DenseActorCritic {
     /// The parameters of the burn module `m`, copied; or why they do not fit.
     #[cfg(feature = "burn")]
     pub fn from_module(m: &ActorCritic) -> Result<Self, String> {
-        let mut flat = params::flatten(m).into_iter();
+        let mut flat = params::flatten(m)?.into_iter();
         let mut take = |n: usize| -> Vec<Vec<f32>> { flat.by_ref().take(n).collect() };
         let obs_dim = m.critic.layers.first().map_or_else(|| dims(&m.value_head)[0], |l| dims(l)[0]);
         let pre_w = widths(obs_dim, &m.pre.layers);

@@ -56,7 +56,7 @@ impl PpoEngine {
     /// Copies `model`'s parameters in.
     #[cfg(feature = "burn")]
     pub fn sync_from(&mut self, model: &ActorCritic) -> Result<(), RlError> {
-        self.net.load(params::flatten(model)).map_err(state_err)
+        self.net.load(params::flatten(model).map_err(state_err)?).map_err(state_err)
     }
 
     /// `model` with this engine's parameters.
