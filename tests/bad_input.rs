@@ -414,7 +414,7 @@ fn cases() -> Vec<Case> {
         ("mass 1e308", "hover power", Box::new(move || scen(|c| c.energy.mass_kg = 1e308))),
         ("blade power 1e308", "episode energy", Box::new(move || scen(|c| c.energy.blade_profile_power_w = 1e308))),
         ("tip speed 1e-200", "hover power", Box::new(move || scen(|c| c.energy.tip_speed_m_s = 1e-200))),
-        ("slot 1e-320", "slot energy", Box::new(move || scen(|c| c.slot_s = 1e-320))),
+        ("slot 1e-320", "the fastest flight", Box::new(move || scen(|c| c.slot_s = 1e-320))),
         ("transmit power 1e308", "largest SNR", Box::new(move || scen(|c| c.channel.tx_power_w = 1e308))),
         ("noise PSD -1e308 dBm/Hz", "noise power", Box::new(move || scen(|c| c.channel.noise_psd_dbm_hz = -1e308))),
         ("city of 1e300 m", "size_x_m", Box::new(move || city(|c| c.size_x_m = 1e300))),

@@ -8,6 +8,10 @@ use crate::pathloss::PathLoss;
 use crate::units::{SPEED_OF_LIGHT_M_S, dbm_to_w};
 use serde::{Deserialize, Serialize};
 
+/// The carriers, in Hz, for which TR 38.901's UMi and UMa path losses hold
+/// (Table 7.4.1-1: 0.5 to 100 GHz).
+pub const TR38901_CARRIER_HZ: (f64, f64) = (0.5e9, 100e9);
+
 /// The largest element spacing, in wavelengths: beyond it the steering phases of
 /// a large array lose their meaning (and at 1e308 overflow into NaN).
 pub const MAX_SPACING_WAVELENGTHS: f64 = 1e3;
@@ -79,7 +83,8 @@ impl ChannelConfig {
         dbm_to_w(self.noise_psd_dbm_hz) * self.bandwidth_hz
     }
 
-    /// Checks every field; returns the first problem found.
+    /// Checks every field; returns the first problem found. Under the TR 38.901 path
+    /// losses the carrier must lie in [`TR38901_CARRIER_HZ`].
     pub fn validate(&self) -> Result<(), ChannelError> {
         let pos = airis_validate::positive;
         pos("carrier_hz", self.carrier_hz)?;
@@ -96,6 +101,13 @@ impl ChannelConfig {
         airis_validate::count_in("cols", self.cols, 1, 4096, "in 1..=4096")?;
         airis_validate::count_in("rows", self.rows * self.cols, 1, MAX_ELEMENTS, "with cols, at most 65536 elements")?;
         self.pathloss.validate()?;
+        if self.pathloss.reads_carrier() && !(TR38901_CARRIER_HZ.0..=TR38901_CARRIER_HZ.1).contains(&self.carrier_hz) {
+            return Err(ChannelError::InvalidValue {
+                field: "carrier_hz",
+                value: self.carrier_hz,
+                allowed: "0.5e9 to 100e9 Hz under the TR 38.901 path losses (umi_street_canyon, uma)",
+            });
+        }
         self.fading.validate()?;
         pos("tx_power_w", self.tx_power_w)?;
         if !(self.noise_psd_dbm_hz.is_finite() && self.noise_psd_dbm_hz < 30.0) {

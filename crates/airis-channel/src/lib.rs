@@ -44,7 +44,7 @@ pub mod strategies;
 pub mod units;
 
 pub use array::{PhaseSlope, Upa};
-pub use config::ChannelConfig;
+pub use config::{ChannelConfig, TR38901_CARRIER_HZ};
 pub use error::ChannelError;
 pub use fading::Fading;
 pub use hardware::{IrsHardware, Reflection, csi_coherence, csi_power_factor, quantisation_power_factor};

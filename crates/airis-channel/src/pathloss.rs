@@ -23,7 +23,8 @@
 //!    geometry ([`Hop`]): `d_3D`, `d_2D` and both heights, the higher endpoint as the
 //!    base station (`h_BS`, the UAV) and the lower as the user terminal (`h_UT`, at
 //!    least `min_ut_height_m`, 1.5 m, the table's lower bound), `f_c` in GHz:
-//!    - breakpoint `d'_BP = 4 h'_BS h'_UT f_c / c`, `h' = h - h_E`, `h_E = 1 m`;
+//!    - breakpoint `d'_BP = 4 h'_BS h'_UT f_c / c`, `h' = h - h_E`, `h_E = 1 m`, with
+//!      `c = 3.0 x 10^8 m/s` as the table's note 1 states (not 299,792,458 m/s);
 //!    - LoS: `PL_1 = 28.0 + 22 log10(d_3D) + 20 log10(f_c)` for `d_2D <= d'_BP`, else
 //!      `PL_2 = 28.0 + 40 log10(d_3D) + 20 log10(f_c) - 9 log10(d'_BP^2 + (h_BS - h_UT)^2)`;
 //!    - NLoS: `max(PL_LoS, 13.54 + 39.08 log10(d_3D) + 20 log10(f_c) - 0.6 (h_UT - 1.5))`.
@@ -33,6 +34,10 @@
 //!    UAV's height used as `h_BS` beyond the table's 25 m. A blocked hop exists at the
 //!    NLoS loss, as for UMi.
 //! 4. The link is scaled by the amplitude `10^(-PL / 20)`.
+//! 5. UMi and UMa hold for carriers from 0.5 to 100 GHz (TR 38.901 Table 7.4.1-1):
+//!    a carrier outside that range is a config error
+//!    ([`crate::ChannelConfig::validate`]), never a path gain. The log-distance model
+//!    does not read the carrier.
 
 use crate::error::ChannelError;
 use airis_geom::Point3;
@@ -185,6 +190,12 @@ impl PathLoss {
         })
     }
 
+    /// Whether the model reads the carrier (UMi and UMa do; the log-distance model's
+    /// loss at its reference distance is given).
+    pub fn reads_carrier(&self) -> bool {
+        !matches!(self, Self::LogDistance { .. })
+    }
+
     /// Checks the model's parameters.
     pub fn validate(&self) -> Result<(), ChannelError> {
         use airis_validate::{finite, non_negative, positive};
@@ -216,7 +227,8 @@ impl PathLoss {
 /// TR 38.901 UMa's loss in dB (module docs, item 3).
 fn uma_db(hop: &Hop, los: bool, carrier_hz: f64, min_ut_m: f64, min_d_m: f64) -> f64 {
     const H_E: f64 = 1.0;
-    const C: f64 = 299_792_458.0;
+    // TR 38.901 Table 7.4.1-1, note 1: the breakpoint takes c = 3.0 x 10^8 m/s.
+    const C: f64 = 3.0e8;
     let (fc_ghz, d3) = (carrier_hz / 1e9, hop.d3_m.max(min_d_m));
     let (h_bs, h_ut) = (hop.high_m.max(min_ut_m), hop.low_m.max(min_ut_m));
     let d_bp = 4.0 * (h_bs - H_E) * (h_ut - H_E) * carrier_hz / C;

@@ -356,7 +356,7 @@ fn uma_follows_tr_38_901_with_its_breakpoint_and_height_terms() {
     assert!((uma.loss_db(&high_ut, false, fc).unwrap() - (nlos - 6.0)).abs() < 1e-9);
     // The breakpoint d'_BP = 4 h'_BS h'_UT f_c / c, where PL_1 meets PL_2.
     let (h_bs, h_ut) = (25.0, 1.5);
-    let d_bp = 4.0 * (h_bs - 1.0) * (h_ut - 1.0) * fc / 299_792_458.0;
+    let d_bp = 4.0 * (h_bs - 1.0) * (h_ut - 1.0) * fc / 3.0e8;
     let at = |d2: f64| {
         let hop = Hop { d3_m: d2.hypot(h_bs - h_ut), d2_m: d2, high_m: h_bs, low_m: h_ut };
         uma.loss_db(&hop, true, fc).unwrap()
@@ -401,4 +401,30 @@ fn gauss_markov_fading_is_correlated_in_time_and_stationary() {
     assert!(link.fading_state().is_none());
     let bad = Fading::GaussMarkov { k: 1.0, rho: 1.0 };
     assert!(bad.validate().unwrap_err().to_string().contains("fading.rho"));
+}
+
+#[test]
+fn uma_takes_the_breakpoint_with_c_of_3e8_as_tr_38_901_states() {
+    // Issue 45's case: TR 38.901 Table 7.4.1-1 (note 1: c = 3.0e8 m/s) gives
+    // 104.522681 dB at 0.5 GHz for a 2 m high end 200 m from the ground; c =
+    // 299,792,458 m/s gave 104.517390 dB.
+    let hop = Hop::between(&Point3::new(0.0, 0.0, 2.0), &Point3::new(200.0, 0.0, 0.0));
+    let loss = PathLoss::Uma { min_ut_height_m: 1.5, min_distance_m: 10.0 }.loss_db(&hop, true, 0.5e9).unwrap();
+    assert!((loss - 104.522681).abs() < 5e-7, "{loss}");
+}
+
+#[test]
+fn the_tr_38_901_path_losses_refuse_a_carrier_outside_half_to_100_ghz() {
+    for pathloss in [PathLoss::Uma { min_ut_height_m: 1.5, min_distance_m: 10.0 }, PathLoss::umi_street_canyon()] {
+        for carrier_hz in [1e-300, 1e-20, 0.49e9, 100.1e9] {
+            let c = ChannelConfig { pathloss, carrier_hz, ..Default::default() };
+            let e = c.validate().unwrap_err().to_string();
+            assert!(e.contains("carrier_hz"), "{e}");
+        }
+        for carrier_hz in [0.5e9, 28e9, 100e9] {
+            ChannelConfig { pathloss, carrier_hz, ..Default::default() }.validate().unwrap();
+        }
+    }
+    // The log-distance model does not read the carrier.
+    ChannelConfig { carrier_hz: 2.4e9, ..Default::default() }.validate().unwrap();
 }

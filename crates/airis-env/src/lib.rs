@@ -51,7 +51,9 @@ pub use pendulum::{Pendulum, PendulumState};
 pub use seeding::{SeedPurpose, child_seed};
 pub use snapshot::Snapshot;
 pub use space::BoxSpace;
-pub use uav_irs::config::{ActionMode, DEFAULT_USER_STARTS_M, MAX_USERS, PhaseMode, UavIrsConfig};
+pub use uav_irs::config::{
+    ActionMode, DEFAULT_USER_STARTS_M, FadingStream, MAX_SPEED_M_S, MAX_USERS, PhaseMode, UavIrsConfig,
+};
 pub use uav_irs::env::{UavIrsEnv, UavIrsInfo, UavIrsState};
 pub use uav_irs::fairness::jain_index;
 pub use vector::{EpisodeAccumulator, EpisodeRecord, VecEnv, VecEnvState};

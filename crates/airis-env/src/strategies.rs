@@ -27,8 +27,41 @@
 //!     .unwrap();
 //! ```
 
-use crate::{DEFAULT_USER_STARTS_M, MAX_USERS, PhaseMode, UavIrsConfig};
+use crate::{ActionMode, DEFAULT_USER_STARTS_M, MAX_USERS, PhaseMode, UavIrsConfig};
 use proptest::prelude::*;
+
+/// A scenario that may or may not validate: [`scenario_config`]'s ranges widened to
+/// every observation option (`obs_relative`, `obs_los`, `obs_velocity`), the
+/// velocity action, a user speed of 0 to 60 m/s, a slot of 0.1 to 4 s and a `D_max`
+/// of 0.5 to 60 m, on horizons of 1 to 40 slots. It is the generator of the
+/// property "any config that validates keeps its observations in the observation
+/// space and its rewards finite, at every step" (`tests/ranges.rs`).
+pub fn scenario_candidate() -> impl Strategy<Value = UavIrsConfig> {
+    let channel = airis_channel::strategies::channel_config();
+    let phase_mode = prop_oneof![Just(PhaseMode::Control), Just(PhaseMode::Learned)];
+    let action_mode = prop_oneof![Just(ActionMode::Displacement), Just(ActionMode::Velocity)];
+    let motion = (0.0f64..60.0, 0.1f64..4.0, 0.5f64..60.0);
+    let options = (any::<bool>(), any::<bool>(), any::<bool>(), any::<bool>());
+    (1usize..=MAX_USERS, phase_mode, action_mode, 1usize..=40, channel, motion, options).prop_map(
+        |(users, phase_mode, action_mode, horizon, channel, (speed, slot, d_max), (rel, los, vel, time))| {
+            UavIrsConfig {
+                users_m: DEFAULT_USER_STARTS_M[..users].to_vec(),
+                phase_mode,
+                action_mode,
+                horizon,
+                channel,
+                user_speed_m_s: speed,
+                slot_s: slot,
+                max_displacement_m: d_max,
+                obs_relative: rel,
+                obs_los: los,
+                obs_velocity: vel,
+                time_in_obs: time,
+                ..UavIrsConfig::default()
+            }
+        },
+    )
+}
 
 /// A valid UAV-IRS scenario (module docs).
 pub fn scenario_config() -> impl Strategy<Value = UavIrsConfig> {

@@ -629,3 +629,78 @@ fn the_velocity_action_flies_heading_speed_and_climb_with_zero_at_the_speed_of_l
     let p = Planner::new(Foresight::Causal, SearchConfig::default()).unwrap();
     assert!(p.fly(&mut env, 1, |_, _| {}).unwrap_err().to_string().contains("action_mode"));
 }
+
+#[test]
+fn the_velocity_action_caps_the_horizontal_move_then_the_whole_move() {
+    // docs/model.md 4.2: first the horizontal distance min(v* (1 + a_1) t_d, D_max),
+    // then the 3-D move scaled to D_max. Issue 45's case: (0, 1, 1) at t_d = 2 s and
+    // D_max = 30 m flies (28.4605, 0, 9.4868) m (a one-stage cap would give
+    // (29.0689, 0, 7.4161)).
+    let cfg = UavIrsConfig { action_mode: airis_env::ActionMode::Velocity, slot_s: 2.0, ..UavIrsConfig::single_user() };
+    let mut env = UavIrsEnv::new(cfg).unwrap();
+    env.reset(Some(3));
+    let mut s0 = airis_env::Snapshot::snapshot(&env);
+    s0.info.uav_m = [310.0, 310.0, 100.0];
+    airis_env::Snapshot::restore(&mut env, &s0).unwrap();
+    let u = env.step(&[0.0, 1.0, 1.0]).unwrap().info.uav_m;
+    let flown = [u[0] - 310.0, u[1] - 310.0, u[2] - 100.0];
+    let want = [30.0 * 3.0 / 10f64.sqrt(), 0.0, 30.0 / 10f64.sqrt()];
+    for k in 0..3 {
+        assert!((flown[k] - want[k]).abs() < 1e-9, "{flown:?}");
+    }
+    assert!((flown[0] - 28.4605).abs() < 1e-4 && (flown[2] - 9.4868).abs() < 1e-4);
+}
+
+#[test]
+fn each_slots_fading_is_keyed_by_episode_slot_and_link_whatever_the_uav_did_before() {
+    use airis_env::Snapshot;
+    let cfg = UavIrsConfig::single_user();
+    let source = airis_geom::Point3::from(cfg.source_m);
+    let (mut a, mut b) = (UavIrsEnv::new(cfg.clone()).unwrap(), UavIrsEnv::new(cfg).unwrap());
+    // A position whose source hop is blocked (no link: no draw) and one in the clear.
+    let (lo, hi) = a.city().flight_box();
+    let grid = (0..=30).flat_map(|i| (0..=30).map(move |j| (i, j)));
+    let at = |(i, j): (i32, i32)| {
+        airis_geom::Point3::new(lo.x + (hi.x - lo.x) * i as f64 / 30.0, lo.y + (hi.y - lo.y) * j as f64 / 30.0, lo.z)
+    };
+    a.reset(Some(7));
+    let u = b.reset(Some(7)).1.users_m[0];
+    let user = airis_geom::Point3::new(u[0], u[1], 0.0);
+    let los = a.city().los();
+    let blocked = grid.clone().map(at).find(|p| los.is_blocked(&source, p)).unwrap();
+    let clear = grid
+        .map(at)
+        .map(|p| airis_geom::Point3::new(p.x, p.y, hi.z))
+        .find(|p| !los.is_blocked(&source, p) && !los.is_blocked(&user, p))
+        .unwrap();
+    let place = |env: &mut UavIrsEnv, p: airis_geom::Point3| {
+        let mut s = env.snapshot();
+        s.info.uav_m = [p.x, p.y, p.z];
+        env.restore(&s).unwrap();
+    };
+    place(&mut a, blocked);
+    place(&mut b, clear);
+    let sa = a.step(&[0.0, 0.0, 0.0]).unwrap().info.rates_mbps.clone();
+    let sb = b.step(&[0.0, 0.0, 0.0]).unwrap().info.rates_mbps.clone();
+    assert_eq!(sa, [0.0], "no link at the blocked position");
+    assert!(sb[0] > 0.0, "a link in the clear");
+    // Different histories (one slot drew, one did not), the same fading key.
+    let (ka, kb) = (a.snapshot(), b.snapshot());
+    assert_eq!(ka.fading_rng, kb.fading_rng);
+    // So from the same state, the next slot's draws and rates are the same.
+    a.restore(&kb).unwrap();
+    let (ra, rb) = (
+        a.step(&[0.3, -0.2, 0.1]).unwrap().info.rates_mbps.clone(),
+        b.step(&[0.3, -0.2, 0.1]).unwrap().info.rates_mbps.clone(),
+    );
+    assert!(rb[0] > 0.0);
+    assert_eq!(ra[0].to_bits(), rb[0].to_bits());
+    // A continued episode (reset without a seed) gets a new key.
+    let before = b.snapshot().fading_rng;
+    b.reset(None);
+    assert_ne!(b.snapshot().fading_rng, before);
+    // A snapshot whose key advanced (written before the keyed draws) is refused.
+    let mut old = kb.clone();
+    rand::RngExt::random::<u64>(&mut old.fading_rng);
+    assert!(a.restore(&old).unwrap_err().to_string().contains("fading_rng"));
+}

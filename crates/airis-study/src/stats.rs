@@ -136,6 +136,12 @@ pub fn tost(a: &[f64], b: &[f64], margin: f64) -> (Interval, bool) {
 /// assert!(s.estimate > 0.0 && s.excludes_zero());
 /// ```
 pub fn slope_test(x: &[f64], y: &[f64]) -> Interval {
+    slope_interval(x, y, 0.95)
+}
+
+/// The least-squares slope of `y` on `x` and its two-sided interval at `level`
+/// (`t_{n-2}`); NaN ends for fewer than 3 points or no spread in `x`.
+pub fn slope_interval(x: &[f64], y: &[f64], level: f64) -> Interval {
     let n = x.len().min(y.len());
     let (x, y) = (&x[..n], &y[..n]);
     let (mx, my) = (mean(x), mean(y));
@@ -147,8 +153,78 @@ pub fn slope_test(x: &[f64], y: &[f64]) -> Interval {
     let b = sxy / sxx;
     let sse: f64 = x.iter().zip(y).map(|(a, c)| (c - my - b * (a - mx)).powi(2)).sum();
     let se = (sse / (n as f64 - 2.0) / sxx).sqrt();
-    let h = t_quantile(0.95, n as f64 - 2.0) * se;
+    let h = t_quantile(level, n as f64 - 2.0) * se;
     Interval { estimate: b, lo: b - h, hi: b + h }
+}
+
+/// The margin of the equivalence clauses (rules 2, 3b and 3c of
+/// docs/reproduction.md): 10% of the reference value.
+pub const EQUIVALENCE_MARGIN: f64 = 0.10;
+
+/// What a claim's clause decides.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Decision {
+    /// The data confirm the claim.
+    Confirmed,
+    /// The data contradict it.
+    Contradicted,
+    /// Neither.
+    NotConfirmed,
+}
+
+/// Rule 3b, a "flat" claim (no trend in `y` as `x` grows): two one-sided tests on
+/// the slope. Its 90% interval times the range of `x` must lie inside `±margin`
+/// of `base` (rule 2's margin, [`EQUIVALENCE_MARGIN`], of the mean at the smallest
+/// `x`, which the caller passes). Contradicted when rule 3 decides a rise or a fall
+/// (the 95% interval excludes 0). Returns the 90% slope interval and the decision.
+///
+/// ```
+/// use airis_study::stats::{Decision, flat};
+/// let x = [2.0, 2.0, 3.0, 3.0, 4.0, 4.0];
+/// assert_eq!(flat(&x, &[287.0, 288.0, 288.0, 287.0, 287.5, 288.5], 287.5).1, Decision::Confirmed);
+/// assert_eq!(flat(&x, &[200.0, 201.0, 250.0, 251.0, 300.0, 301.0], 200.5).1, Decision::Contradicted);
+/// ```
+pub fn flat(x: &[f64], y: &[f64], base: f64) -> (Interval, Decision) {
+    let s90 = slope_interval(x, y, 0.90);
+    let s95 = slope_interval(x, y, 0.95);
+    let (lo, hi) = x.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+    let margin = EQUIVALENCE_MARGIN * base.abs();
+    let d = if s95.lo > 0.0 || s95.hi < 0.0 {
+        Decision::Contradicted
+    } else if s90.lo * (hi - lo) > -margin && s90.hi * (hi - lo) < margin {
+        Decision::Confirmed
+    } else {
+        Decision::NotConfirmed
+    };
+    (s90, d)
+}
+
+/// Rule 3c, a "near `target`" claim: the 90% interval of the mean of `v` (Student's
+/// t over runs) must lie inside `target ± margin` ([`EQUIVALENCE_MARGIN`] of
+/// `target`); contradicted when it lies wholly outside. Returns the interval and the
+/// decision.
+///
+/// ```
+/// use airis_study::stats::{Decision, near};
+/// assert_eq!(near(&[250.0, 251.0, 249.0], 248.05).1, Decision::Confirmed);
+/// assert_eq!(near(&[287.0, 288.0, 289.0], 248.05).1, Decision::Contradicted);
+/// ```
+pub fn near(v: &[f64], target: f64) -> (Interval, Decision) {
+    let n = v.len() as f64;
+    let m = mean(v);
+    let sd = (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+    let h = t_quantile(0.90, n - 1.0) * sd / n.sqrt();
+    let iv = Interval { estimate: m, lo: m - h, hi: m + h };
+    let margin = EQUIVALENCE_MARGIN * target.abs();
+    let (a, b) = (target - margin, target + margin);
+    let d = if iv.lo > a && iv.hi < b {
+        Decision::Confirmed
+    } else if iv.lo > b || iv.hi < a {
+        Decision::Contradicted
+    } else {
+        Decision::NotConfirmed
+    };
+    (iv, d)
 }
 
 /// The interquartile mean of every score (`scores[run][task]`, flattened): the mean

@@ -648,3 +648,29 @@ fn an_unreadable_trajectory_is_named_not_dropped_and_results_re_export() {
     assert!(md.contains("Left out of the trajectory figure") && md.contains(&run), "{md}");
     let _ = std::fs::remove_dir_all(&root);
 }
+
+#[test]
+fn a_resumed_teacher_run_needs_the_teacher_report_its_checkpoint_saw() {
+    let root = scratch("teacher-resume");
+    let teacher = "\n[teacher]\nepisodes = 1\n[teacher.search]\nbeam = 2\nheadings = 4\nclimb_m_s = 0.0\ncell_m = 8.0\nhorizon = 2\n";
+    std::fs::write(root.join("variant.toml"), format!("{VARIANT}{teacher}")).unwrap();
+    let out = root.join("run");
+    interrupted(&root, &out);
+    assert!(out.join("teacher.json").exists());
+    // Edited: refused, naming it.
+    let report = std::fs::read_to_string(out.join("teacher.json")).unwrap();
+    std::fs::write(out.join("teacher.json"), report.replacen('1', "2", 1)).unwrap();
+    let before = snapshot(&out);
+    let o = run(&root, &out, &["--episodes", "3000"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("teacher.json") && stderr(&o).contains("edited or replaced"), "{}", stderr(&o));
+    assert_eq!(snapshot(&out), before, "nothing changed");
+    // Deleted: refused, never finished without it.
+    std::fs::remove_file(out.join("teacher.json")).unwrap();
+    let before = snapshot(&out);
+    let o = run(&root, &out, &["--episodes", "3000"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("teacher.json") && stderr(&o).contains("missing"), "{}", stderr(&o));
+    assert_eq!(snapshot(&out), before, "nothing changed");
+    let _ = std::fs::remove_dir_all(&root);
+}

@@ -135,3 +135,24 @@ fn every_shipped_config_reproduces_its_golden_log() {
     let _ = std::fs::remove_dir_all(&tmp);
     assert!(failures.is_empty(), "logs differ from tests/golden: {failures:?}");
 }
+
+#[test]
+fn the_sequential_fading_stream_reproduces_the_logs_of_before_issue_45() {
+    // `fading_stream = "sequential"` is the stream of every result committed before
+    // issue 45: PPO+PC and SAC at the golden budget write exactly the logs recorded
+    // then (`tests/golden/sequential/`, the golden logs of that commit).
+    let recorded = read(&golden_dir().join("cpu.txt")).trim().to_string();
+    assert_eq!(recorded, cpu_features(), "recorded on `{recorded}`: not comparable bit for bit here");
+    let tmp = std::env::temp_dir().join(format!("airis-golden-seq-{}", std::process::id()));
+    for (stem, mut spec) in cases().into_iter().filter(|(s, _)| s == "ppo_pc" || s == "sac") {
+        spec.scenario.fading_stream = airis_env::FadingStream::Sequential;
+        let dir = tmp.join(&stem);
+        let _ = std::fs::remove_dir_all(&dir);
+        airis_study::run_one(&spec, &dir, &ProgressBar::hidden(), None, Default::default()).unwrap();
+        for file in ["episodes.csv", "trajectory.csv"] {
+            let want = read(&golden_dir().join("sequential").join(format!("{stem}.{file}")));
+            assert!(read(&dir.join(file)) == want, "{stem}.{file} differs from the log of before issue 45");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&tmp);
+}

@@ -20,6 +20,12 @@ pub enum PhaseMode {
     Learned,
 }
 
+/// The fastest a rotary-wing UAV may fly in a scenario, in m/s: the speed of sound.
+/// The propulsion model (model.md E1: blade profile, induced and parasite power)
+/// assumes subsonic rotor tips and a forward speed far below them; a config whose
+/// `D_max / slot_s`, or whose speed of least power, passes it is refused.
+pub const MAX_SPEED_M_S: f64 = 343.0;
+
 /// How the first three action entries move the UAV.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -31,7 +37,8 @@ pub enum ActionMode {
     /// `a_0` is the horizontal heading `pi a_0` (radians from +x); `a_1` the horizontal
     /// speed `v* (1 + a_1)`, with `v*` the speed of least power, so the zero action
     /// flies at `v*`; `a_2` the climb `D_max a_2 / 3` per slot. The move is capped at
-    /// `D_max` (C1). The space stays `[-1, 1]^3`.
+    /// `D_max` (C1) in two stages: the horizontal distance at `D_max` first, then the
+    /// 3-D move (docs/model.md 4.2). The space stays `[-1, 1]^3`.
     Velocity,
 }
 
@@ -116,6 +123,32 @@ pub struct UavIrsConfig {
     /// [`ActionMode`]). Serialised only when not the default.
     #[serde(default, skip_serializing_if = "ActionMode::is_displacement")]
     pub action_mode: ActionMode,
+    /// How each slot's fading is drawn (default keyed by episode, slot and link; see
+    /// [`FadingStream`]). Serialised only when not the default.
+    #[serde(default, skip_serializing_if = "FadingStream::is_keyed")]
+    pub fading_stream: FadingStream,
+}
+
+/// Where each slot's fading, random phases and estimate errors come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FadingStream {
+    /// A counter-based stream per (episode, slot, link) (since issue 45): the same
+    /// slot of the same episode sees the same draws whatever the UAV did before, so
+    /// policies on one episode share their fading (common random numbers).
+    #[default]
+    Keyed,
+    /// One stream per episode, drawn in order, and only in slots with a link: the
+    /// draws of a slot depend on how many earlier slots had a link. The stream of the
+    /// results committed before issue 45; kept to reproduce them.
+    Sequential,
+}
+
+impl FadingStream {
+    /// Whether this is the default keyed stream (not serialised).
+    pub fn is_keyed(&self) -> bool {
+        *self == Self::Keyed
+    }
 }
 
 impl Default for UavIrsConfig {
@@ -131,6 +164,7 @@ impl Default for UavIrsConfig {
             max_displacement_m: 30.0,
             slot_s: 1.0,
             horizon: 300,
+            fading_stream: FadingStream::Keyed,
             penalty: 0.04,
             phase_mode: PhaseMode::Control,
             phase_control: PhaseControl::Geometric,
@@ -273,6 +307,7 @@ impl UavIrsConfig {
     pub fn check_derived(&self) -> Result<(), EnvError> {
         let bad = |fields: &str, what: &str, v: f64| cfg_err(fields, format!("{what} = {v}: must be finite and > 0"));
         let model = self.check_energy()?;
+        self.check_observation_ranges()?;
         let noise = self.channel.noise_w();
         if !(noise.is_finite() && noise > 0.0) {
             return Err(bad("channel.noise_psd_dbm_hz, channel.bandwidth_hz", "the noise power B sigma^2 (W)", noise));
@@ -323,11 +358,51 @@ impl UavIrsConfig {
         self.check_link_possible(&a, noise)
     }
 
+    /// The observation options' ranges: with `obs_velocity` each user's step
+    /// (`user_speed_m_s x slot_s`) is observed over `D_max`, so it must be at most
+    /// `D_max` for the observation to stay in `[-1, 1]`.
+    fn check_observation_ranges(&self) -> Result<(), EnvError> {
+        let walk = self.user_speed_m_s * self.slot_s;
+        if self.obs_velocity && (walk.is_nan() || walk > self.max_displacement_m) {
+            return Err(cfg_err(
+                "user_speed_m_s, slot_s, max_displacement_m",
+                format!(
+                    "with obs_velocity a user's step of {} m per slot is observed over D_max = {} m: it must be at most D_max",
+                    airis_validate::show(walk),
+                    airis_validate::show(self.max_displacement_m)
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// The propulsion model, once its hover power and its slot and episode energies
-    /// at `D_max` are finite and positive.
+    /// at `D_max` are finite and positive, and once the fastest flight (`D_max` per
+    /// slot) and the speed of least power are below [`MAX_SPEED_M_S`], where the
+    /// rotary-wing model of model.md (E1) stops holding.
     fn check_energy(&self) -> Result<airis_energy::PropulsionModel, EnvError> {
         let bad = |fields: &str, what: &str, v: f64| cfg_err(fields, format!("{what} = {v}: must be finite and > 0"));
         let model = airis_energy::PropulsionModel::new(self.energy)?;
+        let fastest = self.max_displacement_m / self.slot_s;
+        if fastest.is_nan() || fastest > MAX_SPEED_M_S {
+            return Err(cfg_err(
+                "max_displacement_m, slot_s",
+                format!(
+                    "D_max / slot_s = {} m/s: the fastest flight must be at most {MAX_SPEED_M_S} m/s",
+                    airis_validate::show(fastest)
+                ),
+            ));
+        }
+        let (v_star, _) = model.min_power_speed();
+        if v_star.is_nan() || v_star > MAX_SPEED_M_S {
+            return Err(cfg_err(
+                "energy",
+                format!(
+                    "the speed of least power is {} m/s: the rotary-wing model holds below {MAX_SPEED_M_S} m/s (check the rotor powers)",
+                    airis_validate::show(v_star)
+                ),
+            ));
+        }
         let hover = model.power_unchecked(0.0, 0.0);
         if !(hover.is_finite() && hover > 0.0) {
             return Err(bad("energy", "the hover power (W)", hover));

@@ -20,10 +20,16 @@
 //! 5. Line of sight on both hops (SU-UAV and UAV-user) from airis-geom, handed to
 //!    the channel's path-loss model, which decides whether the hop exists (the
 //!    default log-distance model: a blocked hop gives rate 0, and its fading is not
-//!    drawn, so the RNG stream depends on blockage, deterministically; the 3GPP UMi
-//!    model: a blocked hop is NLoS, with its own loss and Rayleigh fading).
-//!    The fading has its own stream, so how many draws it takes changes nothing
-//!    else.
+//!    drawn; the 3GPP UMi model: a blocked hop is NLoS, with its own loss and
+//!    Rayleigh fading). Each slot's fading (and random phases, and estimate errors)
+//!    for each link comes from a counter-based stream keyed by (episode, slot, link):
+//!    the episode's fading key with the ChaCha8 stream number `((t + 1) << 8) | l`
+//!    (`l` = 0 for the source hop, `1 + k` for user `k`). So the same slot of the
+//!    same episode sees the same draws whatever the UAV did before, and two policies
+//!    (or a learner and a planner) on one episode share their fading: common random
+//!    numbers. Under `gauss_markov` the innovations are keyed the same way; a slot
+//!    without a link still restarts the process, so two flights share the fading
+//!    exactly over the slots where both keep a link since the same slot.
 //! 6. TDMA rates with the phases set per served user (control) or the learned
 //!    phases for everyone.
 //! 7. Reward `r_t = xi_t sum_u R_{u,t} / E_t - p_o 1[violation]` in Mbit/s per joule
@@ -34,10 +40,11 @@
 //!    random headings. Three seeded streams (`ChaCha8Rng`) drive an episode, each
 //!    from `child_seed(reset seed, purpose, 0)`: the start state
 //!    ([`SeedPurpose::EpisodeStart`]), the users' turns ([`SeedPurpose::UserMobility`])
-//!    and the fading and random phases ([`SeedPurpose::Fading`]). The users'
-//!    paths are therefore exogenous: fixed by the seed, whatever the UAV does
-//!    ([`UavIrsEnv::future_user_paths`] reads them ahead). `reset(None)` continues
-//!    all three streams. The city has its own seed and stays fixed. With
+//!    and the fading and random phases ([`SeedPurpose::Fading`], a key that no draw
+//!    advances, see 5). The users' paths are therefore exogenous: fixed by the seed,
+//!    whatever the UAV does ([`UavIrsEnv::future_user_paths`] reads them ahead).
+//!    `reset(None)` continues the start and mobility streams, and draws the next
+//!    episode's fading and CSI keys from the old keys' reserved stream `u64::MAX`. The city has its own seed and stays fixed. With
 //!    `[channel.irs] csi_error_variance > 0` a fourth stream
 //!    ([`SeedPurpose::CsiError`]) draws the channel-estimate errors the phase control
 //!    sees (airis-channel's `hardware` module); at 0 it draws nothing.
@@ -47,7 +54,7 @@
 //!     space stays the Box `[-1, 1]^(3 + M)`: entry `a_i` means the level nearest to
 //!     `pi a_i`.
 
-use super::config::{ActionMode, PhaseMode, UavIrsConfig};
+use super::config::{ActionMode, FadingStream, PhaseMode, UavIrsConfig};
 use super::fairness::jain_index;
 use crate::env::{Env, Step, StepInfo};
 use crate::error::{EnvError, check_action};
@@ -151,6 +158,33 @@ struct Streams {
     mobility: ChaCha8Rng,
     fading: ChaCha8Rng,
     csi: ChaCha8Rng,
+}
+
+/// The stream of slot `slot`'s draws for link `link` (0 the source hop, `1 + k` user
+/// `k`'s) under the episode key `base`: the key's ChaCha8 stream number
+/// `((slot + 1) << 8) | link`, from its first word. Counter-based: the draw depends
+/// on (episode, slot, link) only, never on how many draws earlier slots took.
+/// Sets `r` to it (a copy of `base`, without allocating) and returns it.
+fn set_keyed<'a>(r: &'a mut ChaCha8Rng, base: &ChaCha8Rng, slot: usize, link: usize) -> &'a mut ChaCha8Rng {
+    r.clone_from(base);
+    r.set_stream(((slot as u64 + 1) << 8) | link as u64);
+    r.set_word_pos(0);
+    r
+}
+
+/// The key of the episode after the one keyed by `base`, from `base`'s stream
+/// `u64::MAX` (reserved: slot streams stop at `(MAX_HORIZON + 1) << 8`).
+fn next_key(base: &ChaCha8Rng) -> ChaCha8Rng {
+    let mut r = base.clone();
+    r.set_stream(u64::MAX);
+    r.set_word_pos(0);
+    ChaCha8Rng::seed_from_u64(r.random::<u64>())
+}
+
+/// Whether `r` is an episode key (stream 0, at its first word): the fading and CSI
+/// streams are keys that no draw advances.
+fn is_key(r: &ChaCha8Rng) -> bool {
+    r.get_stream() == 0 && r.get_word_pos() == 0
 }
 
 impl Streams {
@@ -416,8 +450,15 @@ impl Env for UavIrsEnv {
     }
 
     fn reset(&mut self, seed: Option<u64>) -> (&[f64], &UavIrsInfo) {
-        if let Some(s) = seed {
-            self.streams = Streams::from_seed(s);
+        match seed {
+            Some(s) => self.streams = Streams::from_seed(s),
+            // The next episode's keys, drawn from the old keys' reserved stream (no slot
+            // reaches it): no two episodes of a continued stream share their draws.
+            None if self.cfg.fading_stream == FadingStream::Keyed => {
+                self.streams.fading = next_key(&self.streams.fading);
+                self.streams.csi = next_key(&self.streams.csi);
+            }
+            None => {}
         }
         let (lo, hi) = (self.box_lo, self.box_hi);
         let rng = &mut self.streams.start;
@@ -568,8 +609,16 @@ impl UavIrsEnv {
         // (log-distance: only those in line of sight); an absent hop has rate 0.
         let ch = &self.channel;
         let any_link = ch.link_exists(!source_blocked) && self.user_blocked.iter().any(|b| ch.link_exists(!b));
+        // Each slot's fading and estimate errors come from streams keyed by (episode,
+        // slot, link): the same slot of the same episode sees the same draws whatever
+        // the UAV did before (common random numbers across policies).
+        // (`fading_stream = "sequential"` keeps the one in-order stream of before.)
+        let (slot, seq) = (self.t, cfg.fading_stream == FadingStream::Sequential);
+        let mut local = (self.streams.fading.clone(), self.streams.csi.clone());
         if any_link {
-            self.channel.update_link(&mut self.g, &self.uav, &self.source, !source_blocked, &mut self.streams.fading);
+            let rng =
+                if seq { &mut self.streams.fading } else { set_keyed(&mut local.0, &self.streams.fading, slot, 0) };
+            self.channel.update_link(&mut self.g, &self.uav, &self.source, !source_blocked, rng);
         } else {
             self.g.mark_absent();
         }
@@ -591,7 +640,12 @@ impl UavIrsEnv {
             let los = !self.user_blocked[k];
             if any_link && self.channel.link_exists(los) {
                 let user = Point3::new(w.position.x, w.position.y, 0.0);
-                let (rng, csi) = (&mut self.streams.fading, &mut self.streams.csi);
+                let (rng, csi) = if seq {
+                    (&mut self.streams.fading, &mut self.streams.csi)
+                } else {
+                    let (f, c) = (&mut local.0, &mut local.1);
+                    (set_keyed(f, &self.streams.fading, slot, 1 + k), set_keyed(c, &self.streams.csi, slot, 1 + k))
+                };
                 self.channel.update_link(&mut self.h[k], &self.uav, &user, los, rng);
                 self.channel.set_phases(&mut self.info.phases[k], control, &self.g, &self.h[k], rng, csi);
             } else {
@@ -610,7 +664,9 @@ pub struct UavIrsState {
     pub start_rng: ChaCha8Rng,
     /// The users' mobility stream.
     pub mobility_rng: ChaCha8Rng,
-    /// The fading stream.
+    /// The episode's fading key: each slot's draws for each link come from its
+    /// stream `((slot + 1) << 8) | link`; the key itself never advances (a snapshot
+    /// whose key has advanced was written before the keyed draws, and is refused).
     pub fading_rng: ChaCha8Rng,
     /// The channel-estimate error stream, present when the scenario's IRS has a CSI
     /// error (`[channel.irs] csi_error_variance > 0`).
@@ -712,6 +768,13 @@ impl Snapshot for UavIrsEnv {
             ));
         }
         self.check_fading_state(&s.fading)?;
+        let keyed = self.cfg.fading_stream == FadingStream::Keyed;
+        if keyed && (!is_key(&s.fading_rng) || s.csi_rng.as_ref().is_some_and(|r| !is_key(r))) {
+            return Err(state_err(
+                "fading_rng",
+                "an advanced stream: the snapshot was written before the fading draws were keyed by (episode, slot, link) (issue 45), and cannot continue exactly; retrain",
+            ));
+        }
         let csi = match (&s.csi_rng, self.cfg.channel.irs.csi_error_variance > 0.0) {
             (Some(r), true) => r.clone(),
             (None, false) => self.streams.csi.clone(),
