@@ -158,6 +158,10 @@ struct Streams {
     mobility: ChaCha8Rng,
     fading: ChaCha8Rng,
     csi: ChaCha8Rng,
+    /// Scratch for the keyed streams of one slot and link (set from the keys with
+    /// [`set_keyed`]; never part of the state).
+    slot_fading: ChaCha8Rng,
+    slot_csi: ChaCha8Rng,
 }
 
 /// The stream of slot `slot`'s draws for link `link` (0 the source hop, `1 + k` user
@@ -190,11 +194,14 @@ fn is_key(r: &ChaCha8Rng) -> bool {
 impl Streams {
     fn from_seed(seed: u64) -> Self {
         let rng = |p| ChaCha8Rng::seed_from_u64(child_seed(seed, p, 0));
+        let (fading, csi) = (rng(SeedPurpose::Fading), rng(SeedPurpose::CsiError));
         Self {
             start: rng(SeedPurpose::EpisodeStart),
             mobility: rng(SeedPurpose::UserMobility),
-            fading: rng(SeedPurpose::Fading),
-            csi: rng(SeedPurpose::CsiError),
+            slot_fading: fading.clone(),
+            slot_csi: csi.clone(),
+            fading,
+            csi,
         }
     }
 }
@@ -614,10 +621,12 @@ impl UavIrsEnv {
         // the UAV did before (common random numbers across policies).
         // (`fading_stream = "sequential"` keeps the one in-order stream of before.)
         let (slot, seq) = (self.t, cfg.fading_stream == FadingStream::Sequential);
-        let mut local = (self.streams.fading.clone(), self.streams.csi.clone());
+        // The CSI stream is keyed only where the IRS has an estimate error (it draws
+        // nothing otherwise).
+        let csi_used = cfg.channel.irs.csi_error_variance > 0.0;
         if any_link {
-            let rng =
-                if seq { &mut self.streams.fading } else { set_keyed(&mut local.0, &self.streams.fading, slot, 0) };
+            let st = &mut self.streams;
+            let rng = if seq { &mut st.fading } else { set_keyed(&mut st.slot_fading, &st.fading, slot, 0) };
             self.channel.update_link(&mut self.g, &self.uav, &self.source, !source_blocked, rng);
         } else {
             self.g.mark_absent();
@@ -640,11 +649,14 @@ impl UavIrsEnv {
             let los = !self.user_blocked[k];
             if any_link && self.channel.link_exists(los) {
                 let user = Point3::new(w.position.x, w.position.y, 0.0);
+                let st = &mut self.streams;
                 let (rng, csi) = if seq {
-                    (&mut self.streams.fading, &mut self.streams.csi)
+                    (&mut st.fading, &mut st.csi)
                 } else {
-                    let (f, c) = (&mut local.0, &mut local.1);
-                    (set_keyed(f, &self.streams.fading, slot, 1 + k), set_keyed(c, &self.streams.csi, slot, 1 + k))
+                    let rng = set_keyed(&mut st.slot_fading, &st.fading, slot, 1 + k);
+                    let csi =
+                        if csi_used { set_keyed(&mut st.slot_csi, &st.csi, slot, 1 + k) } else { &mut st.slot_csi };
+                    (rng, csi)
                 };
                 self.channel.update_link(&mut self.h[k], &self.uav, &user, los, rng);
                 self.channel.set_phases(&mut self.info.phases[k], control, &self.g, &self.h[k], rng, csi);
@@ -787,8 +799,14 @@ impl Snapshot for UavIrsEnv {
                 return Err(state_err("csi_rng", why));
             }
         };
-        self.streams =
-            Streams { start: s.start_rng.clone(), mobility: s.mobility_rng.clone(), fading: s.fading_rng.clone(), csi };
+        self.streams = Streams {
+            start: s.start_rng.clone(),
+            mobility: s.mobility_rng.clone(),
+            slot_fading: s.fading_rng.clone(),
+            slot_csi: csi.clone(),
+            fading: s.fading_rng.clone(),
+            csi,
+        };
         self.uav = Point3::new(u[0], u[1], u[2]);
         for (k, (link, st)) in std::iter::once(&mut self.g).chain(self.h.iter_mut()).zip(&s.fading).enumerate() {
             link.set_fading_state(st.as_deref()).map_err(|e| state_err(&format!("fading[{k}]"), e))?;
