@@ -14,7 +14,8 @@
 //!    run can be resumed at once.
 //! 3. **State.** A folder with `done.json` is finished: rerunning it is a no-op,
 //!    unless `fresh` asks for a new run (every output is then removed first, in a
-//!    folder with `run.json` only: `fresh` never removes what airis did not write). A
+//!    folder whose `run.json` is an airis identity and whose checkpoints hold only
+//!    their envelopes' files: `fresh` never removes what airis did not write). A
 //!    folder without it is interrupted: it resumes from `checkpoint/`. A piece that
 //!    an interrupted run needs and lacks (the checkpoint once one was written, its
 //!    `state.json`, or `episodes.csv` beside a checkpoint), or a finished run's lost
@@ -23,6 +24,9 @@
 //!    first checkpoint restarts from its first episode (no checkpoint was promised).
 //! 4. **No symlinks.** Outputs are never written through a symlink: an output path in
 //!    the folder that is a symlink is an error.
+//! 5. **Only its own files.** A new folder's `variant.toml` or `scenario.toml` that is
+//!    already there is replaced only if it is the text airis would write; anything
+//!    else is [`StudyError::Incomplete`], and the user's file stays.
 
 use crate::error::{StudyError, file_err};
 use crate::spec::RunSpec;
