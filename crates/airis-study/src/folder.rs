@@ -59,8 +59,9 @@ pub const IDENTITY_FILES: usize = 3;
 /// The checkpoint folders among [`OUTPUTS`].
 const CHECKPOINT_DIRS: [&str; 3] = ["checkpoint", "checkpoint.tmp", "checkpoint.old"];
 
-/// The files a checkpoint copy that a write left unfinished (no envelope yet) may
-/// hold ([`airis_rl::checkpoint::write`]'s names).
+/// The files a transient checkpoint copy may hold without its envelope
+/// (`checkpoint.tmp` cut before its envelope was written, `checkpoint.old` cut while
+/// it was being removed): [`airis_rl::checkpoint::write`]'s names.
 const CHECKPOINT_FILES: [&str; 7] =
     ["state.json", "config.json", "extra.json", "model.bin", "adam.json", "nets.bin", "buffer.bin"];
 
@@ -121,6 +122,55 @@ pub struct RunDone {
     /// had uncommitted changes to tracked files), or `None` outside a git checkout.
     #[serde(default)]
     pub commit: Option<String>,
+    /// FNV-1a 64 (16 hex digits) of the text of each file a summary reads, taken when
+    /// the run finished: `episodes.csv`, `eval.csv`, `trajectory.csv` and, for a run
+    /// with a teacher, `teacher.json` ([`FINISHED_FILES`]). [`crate::load_runs`]
+    /// refuses a run whose file no longer has its hash. Empty for runs finished
+    /// before it was recorded.
+    #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub files: std::collections::BTreeMap<String, String>,
+}
+
+/// The files of a finished run whose text `done.json` identifies (where present).
+pub const FINISHED_FILES: [&str; 4] = ["episodes.csv", "eval.csv", "trajectory.csv", "teacher.json"];
+
+/// The hashes of the finished run's files in `dir` ([`RunDone::files`]): the FNV-1a
+/// 64 of each one's text (a compressed log's decompressed text), for the files of
+/// [`FINISHED_FILES`] that exist.
+pub fn finished_hashes(dir: &Path) -> Result<std::collections::BTreeMap<String, String>, StudyError> {
+    let mut out = std::collections::BTreeMap::new();
+    for name in FINISHED_FILES {
+        let p = dir.join(name);
+        let gz = p.with_extension(format!("{}.gz", p.extension().and_then(|e| e.to_str()).unwrap_or("")));
+        let Some(found) = [p, gz].into_iter().find(|p| p.exists()) else { continue };
+        let text = crate::log::read_text(&found).map_err(|e| file_err(&found, e))?;
+        out.insert(name.to_string(), airis_validate::fnv1a_hex(text.as_bytes()));
+    }
+    Ok(out)
+}
+
+/// Checks a finished run's files in `dir` against the hashes its `done.json`
+/// recorded; an error names the first file that differs or is gone.
+pub fn check_finished(dir: &Path, done: &RunDone) -> Result<(), StudyError> {
+    if done.files.is_empty() {
+        return Ok(());
+    }
+    let now = finished_hashes(dir)?;
+    for (name, fnv) in &done.files {
+        match now.get(name) {
+            Some(h) if h == fnv => {}
+            Some(h) => {
+                return Err(file_err(
+                    &dir.join(name),
+                    format!(
+                        "its FNV-1a 64 is {h}, `done.json` records {fnv}: the file was edited or replaced after the run finished"
+                    ),
+                ));
+            }
+            None => return Err(file_err(&dir.join(name), "missing: `done.json` records it")),
+        }
+    }
+    Ok(())
 }
 
 /// What a locked folder holds.
@@ -362,8 +412,9 @@ impl RunFolder {
 
     /// Checks, before `fresh` removes anything, that airis wrote what it would remove:
     /// `run.json` is an identity of airis's format (with its version), and each
-    /// checkpoint folder holds only the files its envelope lists (or, for a copy whose
-    /// write was cut before its envelope, only checkpoint files). Anything else is
+    /// checkpoint folder holds only the files its envelope lists (or, for a transient
+    /// copy, `checkpoint.tmp` or `checkpoint.old`, without its envelope, only
+    /// checkpoint files). Anything else is
     /// [`StudyError::Incomplete`], naming it, and nothing is removed.
     fn check_ours(&self) -> Result<(), StudyError> {
         let dir = &self.dir;
@@ -390,7 +441,7 @@ impl RunFolder {
                 Some(env) => std::iter::once(airis_rl::checkpoint::ENVELOPE_FILE.to_string())
                     .chain(env.files.iter().map(|f| f.name.clone()))
                     .collect(),
-                None if name == "checkpoint.tmp" => CHECKPOINT_FILES.iter().map(|s| s.to_string()).collect(),
+                None if name != "checkpoint" => CHECKPOINT_FILES.iter().map(|s| s.to_string()).collect(),
                 None => {
                     return Err(refuse(format!(
                         "`{name}/` has no checkpoint envelope airis wrote: `--fresh` removes only what airis wrote"

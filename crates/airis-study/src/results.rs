@@ -30,7 +30,10 @@ pub fn episodes_path(dir: &Path) -> PathBuf {
 }
 
 /// Reads every finished run under `dir` (folders with `run.json` and `done.json`;
-/// the log is `episodes.csv` or, in committed results, `episodes.csv.gz`).
+/// the log is `episodes.csv` or, in committed results, `episodes.csv.gz`). A run
+/// whose `done.json` records its files' hashes ([`RunDone::files`]) is checked
+/// against them: an edited or replaced log, evaluation, trajectory or teacher report
+/// is an error naming the file, never a silent summary.
 pub fn load_runs(dir: &Path) -> Result<Vec<LoadedRun>, StudyError> {
     let mut out = Vec::new();
     let Ok(entries) = std::fs::read_dir(dir) else { return Ok(out) };
@@ -44,6 +47,8 @@ pub fn load_runs(dir: &Path) -> Result<Vec<LoadedRun>, StudyError> {
         };
         let spec: RunSpec = serde_json::from_str(&spec).map_err(|e| error::file_err(&p.join("run.json"), e))?;
         let done: RunDone = serde_json::from_str(&done).map_err(|e| error::file_err(&p.join("done.json"), e))?;
+        // Every file the summary reads has the text the run finished with.
+        crate::folder::check_finished(&p, &done)?;
         let csv = episodes_path(&p);
         let rows = EpisodeRow::read_all(&csv).map_err(|e| error::file_err(&csv, e))?;
         let eval = eval::EvalRow::read_dir(&p)?;

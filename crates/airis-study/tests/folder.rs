@@ -643,6 +643,12 @@ fn an_unreadable_trajectory_is_named_not_dropped_and_results_re_export() {
     assert_eq!(airis_study::export(&def, &committed, &root.join("again")).unwrap(), 1);
     let run = def.runs(1, 2)[0].dir_name();
     std::fs::write(st.join(&run).join("trajectory.csv"), "not,a\ntrajectory").unwrap();
+    // A run finished before `done.json` recorded its files' hashes (those catch the
+    // edit first): its unreadable trajectory is named.
+    let done_path = st.join(&run).join("done.json");
+    let mut done: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&done_path).unwrap()).unwrap();
+    done.as_object_mut().unwrap().remove("files");
+    std::fs::write(&done_path, serde_json::to_string_pretty(&done).unwrap()).unwrap();
     airis_study::report(&def, &st).unwrap();
     let md = std::fs::read_to_string(st.join("summary.md")).unwrap();
     assert!(md.contains("Left out of the trajectory figure") && md.contains(&run), "{md}");
@@ -672,5 +678,34 @@ fn a_resumed_teacher_run_needs_the_teacher_report_its_checkpoint_saw() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("teacher.json") && stderr(&o).contains("missing"), "{}", stderr(&o));
     assert_eq!(snapshot(&out), before, "nothing changed");
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
+fn a_finished_runs_files_are_checked_against_the_hashes_done_json_recorded() {
+    let root = scratch("finished-hashes");
+    let def = small_def();
+    let st = root.join("st");
+    airis_study::run_study(&def.runs(1, 2), &small_opts(st.clone())).unwrap();
+    let run = st.join(def.runs(1, 2)[0].dir_name());
+    let done = std::fs::read_to_string(run.join("done.json")).unwrap();
+    for f in ["episodes.csv", "eval.csv", "trajectory.csv"] {
+        assert!(done.contains(&format!("\"{f}\"")), "{done}");
+    }
+    // The export keeps them (the compressed log's text hashes the same).
+    airis_study::export(&def, &st, &root.join("exported")).unwrap();
+    for f in ["eval.csv", "trajectory.csv", "episodes.csv"] {
+        let p = run.join(f);
+        let text = std::fs::read_to_string(&p).unwrap();
+        // One digit changed, the length kept.
+        let at = text.rfind(|c: char| c.is_ascii_digit()).unwrap();
+        let mut edited = text.clone();
+        edited.replace_range(at..=at, if &text[at..=at] == "1" { "2" } else { "1" });
+        std::fs::write(&p, &edited).unwrap();
+        let e = airis_study::report(&def, &st).unwrap_err().to_string();
+        assert!(e.contains(f) && e.contains("edited or replaced after the run finished"), "{e}");
+        std::fs::write(&p, &text).unwrap();
+    }
+    airis_study::report(&def, &st).unwrap();
     let _ = std::fs::remove_dir_all(&root);
 }

@@ -323,8 +323,13 @@ pub fn run_one(
     let eval_return = evaluation_trajectory(learner.policy()?.as_mut(), &env_cfg, spec.seed, dir)?;
     let steps = learner.steps();
     let commit = source_commit();
-    let done = RunDone { wall_s, episodes: logger.written, steps, eval_return, held_out_return, commit };
+    let logger_written = logger.written;
     write_atomic(&dir.join("updates.csv"), &crate::log::updates_csv(learner.log()))?;
+    // The log and the evaluations are flushed and complete here.
+    drop(logger);
+    drop(ev);
+    let files = crate::folder::finished_hashes(dir)?;
+    let done = RunDone { wall_s, episodes: logger_written, steps, eval_return, held_out_return, commit, files };
     let done_path = dir.join("done.json");
     write_atomic(&done_path, &crate::folder::to_json_text(&done_path, &done)?)?;
     let _ = std::fs::remove_dir_all(&ckpt);
