@@ -65,6 +65,66 @@ pub struct StudyArgs {
     /// Held-out episodes per evaluation, and the planners' episodes.
     #[arg(long, default_value_t = 20)]
     pub eval_episodes: usize,
+    /// Print the study's manifest and exit: one line per run (`run`, its index for
+    /// `--run`, its folder, variant, scenario, seed and episodes) and one per
+    /// scenario's planners (`planners`, its index for `--planners`, the scenario),
+    /// tab-separated. A scheduler submits one task per line (scripts/slurm/submit.sh).
+    #[arg(long)]
+    pub manifest: bool,
+    /// Train only the run of this manifest index (one array task), and neither fly
+    /// the planners nor report.
+    #[arg(long, value_name = "INDEX", conflicts_with_all = ["shard", "planners", "manifest"])]
+    pub run: Option<usize>,
+    /// Fly only the planners of the scenario of this manifest index, and neither train
+    /// nor report.
+    #[arg(long, value_name = "INDEX", conflicts_with_all = ["shard", "manifest"])]
+    pub planners: Option<usize>,
+    /// With `--plot-only`: report only a complete study, every planned run finished
+    /// and every scenario's planners flown; otherwise an error names what is missing
+    /// (the merge job of a scheduled study).
+    #[arg(long, requires = "plot_only")]
+    pub complete: bool,
+}
+
+/// The study's manifest for `args` ([`StudyArgs::manifest`]): one tab-separated line
+/// per run and per scenario's planners.
+pub fn manifest(def: &StudyDef, args: &StudyArgs) -> Result<String, StudyError> {
+    let runs = planned_runs(def, args)?;
+    let mut out = String::new();
+    for (i, r) in runs.iter().enumerate() {
+        out.push_str(&format!(
+            "run\t{i}\t{}\t{}\t{}\t{}\t{}\n",
+            r.dir_name(),
+            r.variant.name,
+            r.scenario_name,
+            r.seed,
+            r.episodes
+        ));
+    }
+    for (k, (name, _)) in def.scenarios.iter().enumerate() {
+        out.push_str(&format!("planners\t{k}\t{name}\n"));
+    }
+    Ok(out)
+}
+
+/// Checks that every run of `runs` has finished in `dir` (its identity matching) and
+/// that every scenario of `def` has its planners' files; otherwise
+/// [`StudyError::Mismatch`] names each missing piece.
+fn check_complete(def: &StudyDef, runs: &[RunSpec], dir: &std::path::Path) -> Result<(), StudyError> {
+    let mut missing = Vec::new();
+    for r in runs {
+        let d = dir.join(r.dir_name());
+        let ok = crate::folder::check_identity(&d, r)? && d.join("done.json").is_file();
+        if !ok {
+            missing.push(format!("{}: not finished", d.display()));
+        }
+    }
+    for (name, _) in &def.scenarios {
+        if planners::load_planners(dir, name)?.is_empty() {
+            missing.push(format!("{}: the planners of `{name}` have not flown", dir.display()));
+        }
+    }
+    if missing.is_empty() { Ok(()) } else { Err(StudyError::Mismatch { runs: missing }) }
 }
 
 /// The most worker threads `--jobs` may ask for.
@@ -148,9 +208,30 @@ fn protocol(args: &StudyArgs) -> eval::EvalProtocol {
 pub fn run_cli(def: &StudyDef, args: &StudyArgs) -> Result<PathBuf, StudyError> {
     let runs = planned_runs(def, args)?;
     let episodes = runs.first().map_or(0, |r| r.episodes);
-    let shard = parse_shard(&args.shard)?;
     let dir = args.out.join(&def.name);
     let protocol = protocol(args);
+    if args.manifest {
+        print!("{}", manifest(def, args)?);
+        return Ok(dir);
+    }
+    if let Some(k) = args.planners {
+        let (name, sc) = def.scenarios.get(k).ok_or_else(|| {
+            crate::error::invalid("--planners", k, format!("a scenario index in 0..{}", def.scenarios.len()))
+        })?;
+        let s = planners::run_planners(&dir, name, sc, protocol, args.jobs)?;
+        println!("{}: planners on {name}'s held-out episodes in {s:.1} s", def.name);
+        return Ok(dir);
+    }
+    // One run of the manifest is shard `index / runs`: the same checks of the other
+    // folders, and only that run trained.
+    let shard = match args.run {
+        Some(i) if i < runs.len() => (i, runs.len()),
+        Some(i) => return Err(crate::error::invalid("--run", i, format!("a run index in 0..{}", runs.len()))),
+        None => parse_shard(&args.shard)?,
+    };
+    if args.complete {
+        check_complete(def, &runs, &dir)?;
+    }
     if !args.plot_only {
         let opts = RunOptions {
             out: dir.clone(),
@@ -170,6 +251,9 @@ pub fn run_cli(def: &StudyDef, args: &StudyArgs) -> Result<PathBuf, StudyError> 
             shard.0,
             shard.1
         );
+        if args.run.is_some() {
+            return Ok(dir);
+        }
         // The reference planners on the held-out episodes, once per scenario (shard 0).
         if shard.0 == 0 {
             for (name, sc) in &def.scenarios {

@@ -29,7 +29,7 @@ pub mod study;
 pub mod summary;
 pub mod teacher;
 
-pub use cli::{MAX_SEEDS, StudyArgs, parse_shard, planned_runs, run_cli};
+pub use cli::{MAX_SEEDS, StudyArgs, manifest, parse_shard, planned_runs, run_cli};
 pub use error::StudyError;
 pub use report::{export, report, summary_markdown};
 pub use results::{LoadedRun, load_runs};

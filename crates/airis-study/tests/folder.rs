@@ -709,3 +709,39 @@ fn a_finished_runs_files_are_checked_against_the_hashes_done_json_recorded() {
     airis_study::report(&def, &st).unwrap();
     let _ = std::fs::remove_dir_all(&root);
 }
+
+#[test]
+fn a_scheduled_study_runs_one_manifest_line_per_task_and_reports_only_when_complete() {
+    use clap::Parser;
+    let root = scratch("manifest");
+    let def = small_def();
+    let out = root.join("out");
+    let args = |extra: &[&str]| {
+        let mut v = vec!["study", "--episodes", "2", "--seeds", "2", "--quiet", "--eval-episodes", "2"];
+        v.extend(["--out", out.to_str().unwrap()]);
+        v.extend(extra);
+        airis_study::StudyArgs::parse_from(v)
+    };
+    let m = airis_study::manifest(&def, &args(&[])).unwrap();
+    let lines: Vec<&str> = m.lines().collect();
+    assert_eq!(lines.len(), 3, "{m}");
+    assert!(lines[0].starts_with("run\t0\tppo_small__one__s1\tPPO-small\tone\t1\t2"), "{m}");
+    assert!(lines[2].starts_with("planners\t0\tone"), "{m}");
+    // One task: run 1 only.
+    airis_study::run_cli(&def, &args(&["--run", "1"])).unwrap();
+    let study = out.join("s");
+    assert!(study.join("ppo_small__one__s2/done.json").exists());
+    assert!(!study.join("ppo_small__one__s1").exists(), "only the task's run");
+    // The merge job refuses a partial study, naming what is missing.
+    let e = airis_study::run_cli(&def, &args(&["--plot-only", "--complete"])).unwrap_err().to_string();
+    assert!(e.contains("ppo_small__one__s1: not finished") && e.contains("planners of `one`"), "{e}");
+    assert!(!study.join("summary.md").exists(), "nothing summarised");
+    airis_study::run_cli(&def, &args(&["--run", "0"])).unwrap();
+    airis_study::run_cli(&def, &args(&["--planners", "0"])).unwrap();
+    airis_study::run_cli(&def, &args(&["--plot-only", "--complete"])).unwrap();
+    assert!(study.join("summary.md").exists());
+    // Indexes outside the manifest are errors naming the flag.
+    assert!(airis_study::run_cli(&def, &args(&["--run", "2"])).unwrap_err().to_string().contains("--run"));
+    assert!(airis_study::run_cli(&def, &args(&["--planners", "1"])).unwrap_err().to_string().contains("--planners"));
+    let _ = std::fs::remove_dir_all(&root);
+}
