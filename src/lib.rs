@@ -62,13 +62,17 @@ pub mod cli {
     //! and what is allowed) rather than as a debug dump, with exit status 2.
 
     /// Runs `body`; on error prints `error: <message>` to stderr and returns exit
-    /// status 2, else 0.
+    /// status 2 (75, [`airis_study::STOPPED_EXIT_CODE`], for a run stopped by a
+    /// signal after its checkpoint), else 0.
     pub fn main(body: impl FnOnce() -> Result<(), Box<dyn std::error::Error>>) -> std::process::ExitCode {
         match body() {
             Ok(()) => std::process::ExitCode::SUCCESS,
             Err(e) => {
                 eprintln!("error: {e}");
-                std::process::ExitCode::from(2)
+                let stopped = e
+                    .downcast_ref::<airis_study::StudyError>()
+                    .is_some_and(|s| matches!(s, airis_study::StudyError::Stopped { .. }));
+                std::process::ExitCode::from(if stopped { airis_study::STOPPED_EXIT_CODE } else { 2 })
             }
         }
     }

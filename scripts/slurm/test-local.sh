@@ -2,7 +2,8 @@
 # The Slurm test on the local one-node cluster (scripts/slurm/local-cluster.sh):
 # submits a small study (the ablation: 8 variants x 2 seeds, 40 episodes, the
 # planners on 2 held-out episodes) with submit.sh, requeues one run task mid-run
-# (after its first checkpoint), waits for the merge job, then runs the same study
+# (after its first checkpoint) and sends another SIGUSR1 (the run checkpoints, exits
+# 75 and requeues itself), waits for the merge job, then runs the same study
 # with the study example alone and compares every run's episodes.csv, eval.csv and
 # trajectory.csv, the planners' files, and summary.md (less its wall-time column)
 # byte for byte (updates.csv holds wall times). Exits non-zero, saying why, on any difference,
@@ -23,19 +24,31 @@ out=$(AIRIS_BIN="$bin" AIRIS_OUT="$work/slurm" "$here/submit.sh" ablation "${fla
 echo "$out"
 run_job=$(echo "$out" | sed -n 's/^runs: job \([0-9]*\).*/\1/p')
 merge_job=$(echo "$out" | sed -n 's/.*merge: job \([0-9]*\).*/\1/p')
-# Requeue task 0 once its run has checkpointed (or report that it finished first).
-run0=$("$bin" --manifest --out "$work/slurm" "${flags[@]}" | awk -F'\t' '$1 == "run" && $2 == 0 {print $3}')
+# Requeue task 0, and signal task 1 (as Slurm's --signal does before a time limit),
+# once each run has checkpointed.
+run_dir() { "$bin" --manifest --out "$work/slurm" "${flags[@]}" | awk -F'\t' -v i="$1" '$1 == "run" && $2 == i {print $3}'; }
+run0="$work/slurm/ablation/$(run_dir 0)"
+run1="$work/slurm/ablation/$(run_dir 1)"
 requeued=no
-for _ in $(seq 600); do
-    if [ -e "$work/slurm/ablation/$run0/checkpointed" ] && [ ! -e "$work/slurm/ablation/$run0/done.json" ]; then
-        rows=$(($(wc -l < "$work/slurm/ablation/$run0/episodes.csv") - 1))
-        scontrol requeue "${run_job}_0" && requeued="yes, at $rows of 40 episodes"
-        break
+signalled=no
+rows() { echo $(($(wc -l < "$1/episodes.csv") - 1)); }
+for _ in $(seq 1200); do
+    if [ "$requeued" = no ] && [ -e "$run0/checkpointed" ] && [ ! -e "$run0/done.json" ]; then
+        scontrol requeue "${run_job}_0" && requeued="yes, at $(rows "$run0") of 40 episodes"
     fi
-    [ -e "$work/slurm/ablation/$run0/done.json" ] && { requeued="no: the run finished first"; break; }
-    sleep 0.1
+    if [ "$signalled" = no ] && [ -e "$run1/checkpointed" ] && [ ! -e "$run1/done.json" ]; then
+        # One attempt (scancel may say "can not be altered now" and still deliver it).
+        at=$(rows "$run1")
+        scancel --signal=USR1 --batch "${run_job}_1" 2>/dev/null || true
+        signalled="sent at $at of 40 episodes"
+    fi
+    [ "$requeued" != no ] && [ "$signalled" != no ] && break
+    [ -e "$run0/done.json" ] && [ "$requeued" = no ] && requeued="no: the run finished first"
+    [ -e "$run1/done.json" ] && [ "$signalled" = no ] && signalled="no: the run finished first"
+    sleep 0.05
 done
 echo "requeue of ${run_job}_0: $requeued"
+echo "USR1 to ${run_job}_1: $signalled"
 for _ in $(seq 3000); do
     squeue -h -j "$merge_job" 2>/dev/null | grep -q . || break
     sleep 0.2
@@ -46,6 +59,9 @@ field() { grep -o "$1=[^ ]*" <<< "$2" | head -n 1 | cut -d= -f2; }
 scontrol show job -o "$run_job" | while read -r line; do
     echo "  task $(field ArrayTaskId "$line"): $(field JobState "$line"), run time $(field RunTime "$line"), restarts $(field Restarts "$line"), exit $(field ExitCode "$line")"
 done
+stops=$(grep -c "stopped by a signal" "$work/slurm-airis-run-${run_job}_1.out" || true)
+echo "task ${run_job}_1: stopped by the signal $stops time(s), then requeued itself"
+[ "$signalled" = no ] || [ "${signalled#no}" != "$signalled" ] || [ "$stops" -ge 1 ] || { echo "test-local: the signalled run never stopped" >&2; exit 1; }
 [ "${state:-}" = COMPLETED ] || { cat "$work"/slurm-airis-merge-*.out >&2; echo "test-local: the merge job did not complete" >&2; exit 1; }
 slurm_s=$((SECONDS - t0))
 # The same study by the study example alone.

@@ -70,6 +70,17 @@ pub enum StudyError {
         /// The run folder.
         dir: String,
     },
+    /// A signal (`SIGTERM`, `SIGUSR1`) stopped the run after it wrote its checkpoint:
+    /// rerun or requeue it to resume ([`crate::runner::stop`]).
+    #[error(
+        "{dir}: stopped by a signal after {episodes} episodes; its checkpoint is written: rerun (or requeue) to resume"
+    )]
+    Stopped {
+        /// The run folder.
+        dir: String,
+        /// Episodes logged so far.
+        episodes: usize,
+    },
     /// An interrupted run lacks a piece it needs to resume.
     #[error("{dir}: {reason}; the run is not restarted silently: restore the piece, or rerun with --fresh")]
     Incomplete {

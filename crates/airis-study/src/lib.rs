@@ -33,6 +33,7 @@ pub use cli::{MAX_SEEDS, StudyArgs, manifest, parse_shard, planned_runs, run_cli
 pub use error::StudyError;
 pub use report::{export, report, summary_markdown};
 pub use results::{LoadedRun, load_runs};
+pub use runner::stop::STOPPED_EXIT_CODE;
 pub use runner::{RunDone, RunMode, RunOptions, run_one, run_study};
 pub use spec::{RunSpec, Variant, grid, slug};
 pub use study::{FULL_EPISODES, StudyDef};

@@ -22,6 +22,7 @@
 mod marks;
 mod pool;
 mod run;
+pub mod stop;
 
 pub use crate::folder::RunDone;
 pub use pool::run_study;

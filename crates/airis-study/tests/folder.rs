@@ -745,3 +745,31 @@ fn a_scheduled_study_runs_one_manifest_line_per_task_and_reports_only_when_compl
     assert!(airis_study::run_cli(&def, &args(&["--planners", "1"])).unwrap_err().to_string().contains("--planners"));
     let _ = std::fs::remove_dir_all(&root);
 }
+
+#[cfg(unix)]
+#[test]
+fn a_stop_signal_checkpoints_and_the_resumed_run_equals_an_uninterrupted_one() {
+    let root = scratch("signal");
+    let (out, whole) = (root.join("stopped"), root.join("whole"));
+    let budget = ["--episodes", "300", "--eval-every", "50", "--eval-episodes", "1"];
+    assert!(run(&root, &whole, &budget).status.success());
+    let child = command(&root, &out, &budget).spawn().unwrap();
+    let t0 = Instant::now();
+    while rows(&out) < 60 && t0.elapsed() < Duration::from_secs(120) {
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    let kill = Command::new("kill").args(["-USR1", &child.id().to_string()]).status().unwrap();
+    assert!(kill.success());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(75), "{}", stderr(&o));
+    assert!(stderr(&o).contains("stopped by a signal"), "{}", stderr(&o));
+    assert!(out.join("checkpoint/state.json").exists() && !out.join("done.json").exists());
+    let at = rows(&out);
+    assert!(at < 300, "stopped mid-run, at {at} episodes");
+    let o = run(&root, &out, &budget);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for f in ["episodes.csv", "eval.csv", "trajectory.csv"] {
+        assert_eq!(std::fs::read(out.join(f)).unwrap(), std::fs::read(whole.join(f)).unwrap(), "{f} differs");
+    }
+    let _ = std::fs::remove_dir_all(&root);
+}

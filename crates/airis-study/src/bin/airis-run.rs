@@ -62,7 +62,8 @@ fn main() {
         Ok(()) => {}
         Err(e) => {
             eprintln!("airis-run: {e}");
-            std::process::exit(2);
+            let code = if matches!(e, StudyError::Stopped { .. }) { airis_study::STOPPED_EXIT_CODE } else { 2 };
+            std::process::exit(code.into());
         }
     }
 }

@@ -151,6 +151,10 @@ impl Pool<'_> {
     /// Takes runs off the queue until it is empty; keeps each result, or the first error.
     fn work(&self) {
         loop {
+            // After a stop signal no new run starts (the running ones checkpoint).
+            if super::stop::requested() {
+                break;
+            }
             let next = self.queue.lock().ok().and_then(|mut q| if q.is_empty() { None } else { Some(q.remove(0)) });
             let Some(r) = next else { break };
             let bar = self.multi.add(ProgressBar::new(r.episodes as u64));

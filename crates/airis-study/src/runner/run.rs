@@ -169,11 +169,15 @@ fn train(
         if control == Control::Stop {
             break;
         }
+
         let every = ev.protocol.every;
         if every > 0 && logger.written < logger.target && logger.written / every > ev.done {
             evaluate_into(learner, ev, logger.written)?;
         }
-        if t.checkpoint_every > 0 && learner.iterations().is_multiple_of(t.checkpoint_every) {
+        // A stop signal (after this iteration's evaluations, so the checkpoint covers
+        // them): checkpoint now, whatever `checkpoint_every` says, and stop.
+        let stop = super::stop::requested() && logger.written < logger.target;
+        if stop || (t.checkpoint_every > 0 && learner.iterations().is_multiple_of(t.checkpoint_every)) {
             let wall_s = t.wall_before + t.t0.elapsed().as_secs_f64();
             let teacher = t.teacher.then(|| t.ckpt.with_file_name("teacher.json"));
             let mark = csv_mark(t.csv_path, t.eval_path, teacher.as_deref(), logger.written, wall_s)?;
@@ -182,6 +186,10 @@ fn train(
             if !marker.exists() {
                 std::fs::write(&marker, "").map_err(|e| file_err(&marker, e))?;
             }
+        }
+        if stop {
+            let dir = t.ckpt.parent().map(|p| p.display().to_string()).unwrap_or_default();
+            return Err(StudyError::Stopped { dir, episodes: logger.written });
         }
     }
     match logger.err.take() {
@@ -268,6 +276,7 @@ pub fn run_one(
 ) -> Result<RunDone, StudyError> {
     // Nothing is written before the config is accepted.
     spec.validate()?;
+    super::stop::flag()?;
     let folder = match RunFolder::lock(dir) {
         Ok(f) => f,
         // A finished run needs no lock to be read (on a read-only file system, say):
