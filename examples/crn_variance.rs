@@ -13,7 +13,8 @@
 //!
 //! Prints, per stream, the mean and the variance over episodes of the per-episode
 //! difference `R_learner - R_planner`, the 95% interval's half-width of its mean
-//! (Student's t), and the ratio of the variances. The policy's weights are the same
+//! (Student's t), the mean returns and the learner's fraction of the planner's
+//! return, and the ratio of the variances. The policy's weights are the same
 //! in both streams (it observes positions, not fading).
 //!
 //! `cargo run --release --example crn_variance -- --episodes 1000 --held-out 200`
@@ -81,18 +82,26 @@ fn run_main() -> Result<(), Box<dyn std::error::Error>> {
         let cfg = UavIrsConfig { fading_stream: stream, ..scenario.clone() };
         let mut env = UavIrsEnv::new(cfg)?;
         let mut policy = learner.policy()?;
-        let mut diffs = Vec::with_capacity(args.held_out);
+        let (mut diffs, mut sums) = (Vec::with_capacity(args.held_out), (0.0, 0.0));
         for k in 0..args.held_out {
             let seed = held_out_seed(k);
             let l = policy_episode(policy.as_mut(), &mut env, Some(seed), |_, _| Ok::<(), airis::env::EnvError>(()))?;
             let p = planner.fly(&mut env, seed, |_, _| {})?;
             diffs.push(l.ret - p.ret);
+            (sums.0, sums.1) = (sums.0 + l.ret, sums.1 + p.ret);
         }
         let (m, var) = mean_var(&diffs);
         let half = airis::study::summary::mean_ci95(&diffs).1;
         println!(
             "{stream:?}: learner - planner over {} episodes: mean {m:+.4}, variance {var:.6}, 95% half-width {half:.4}",
             args.held_out
+        );
+        let n = args.held_out as f64;
+        println!(
+            "  learner return {:.4}, planner return {:.4}: fraction of the planner's {:.4}",
+            sums.0 / n,
+            sums.1 / n,
+            sums.0 / sums.1
         );
         ratio.push(var);
     }

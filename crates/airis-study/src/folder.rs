@@ -140,9 +140,9 @@ pub const FINISHED_FILES: [&str; 4] = ["episodes.csv", "eval.csv", "trajectory.c
 pub fn finished_hashes(dir: &Path) -> Result<std::collections::BTreeMap<String, String>, StudyError> {
     let mut out = std::collections::BTreeMap::new();
     for name in FINISHED_FILES {
-        let p = dir.join(name);
-        let gz = p.with_extension(format!("{}.gz", p.extension().and_then(|e| e.to_str()).unwrap_or("")));
-        let Some(found) = [p, gz].into_iter().find(|p| p.exists()) else { continue };
+        let Some(found) = [dir.join(name), dir.join(format!("{name}.gz"))].into_iter().find(|p| p.exists()) else {
+            continue;
+        };
         let text = crate::log::read_text(&found).map_err(|e| file_err(&found, e))?;
         out.insert(name.to_string(), airis_validate::fnv1a_hex(text.as_bytes()));
     }

@@ -136,10 +136,9 @@ impl RunSpec {
     pub fn validate(&self) -> Result<(), StudyError> {
         self.eval.validate()?;
         let algo = self.learner_config()?;
-        let env_cfg = self.env_config();
-        airis_env::UavIrsEnv::new(env_cfg.clone())?;
+        let env = airis_env::UavIrsEnv::new(self.env_config())?;
         if let Some(t) = &self.variant.teacher {
-            t.check_run(&env_cfg, &algo)?;
+            t.check_run(&env, &algo)?;
         }
         Ok(())
     }

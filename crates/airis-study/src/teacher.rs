@@ -163,12 +163,14 @@ impl TeacherConfig {
     }
 
     /// Checks, before a run writes anything, that this teacher can warm-start a
-    /// learner of `algo` on the env `env_cfg`: its fields ([`Self::validate`]), a
-    /// scenario the planners fly (control phases, displacement actions), a learner
-    /// with a warm start (PPO with an mlp actor), and the memory its demonstrations
-    /// and its planner hold (at most [`airis_rl::memory::MAX_MEMORY_BYTES`]).
-    pub fn check_run(&self, env_cfg: &UavIrsConfig, algo: &airis_rl::AlgoConfig) -> Result<(), StudyError> {
+    /// learner of `algo` on `env` (the run's env, built once by the caller): its
+    /// fields ([`Self::validate`]), a scenario the planners fly (control phases,
+    /// displacement actions), a learner with a warm start (PPO with an mlp actor), and
+    /// the memory its demonstrations and its planner hold (at most
+    /// [`airis_rl::memory::MAX_MEMORY_BYTES`]).
+    pub fn check_run(&self, env: &UavIrsEnv, algo: &airis_rl::AlgoConfig) -> Result<(), StudyError> {
         self.validate()?;
+        let env_cfg = env.config();
         Planner::check_config(env_cfg)?;
         let warm = "a learner with a warm start (ppo with an mlp actor)";
         match algo.ppo() {
@@ -178,7 +180,6 @@ impl TeacherConfig {
             }
             Some(_) => {}
         }
-        let env = UavIrsEnv::new(env_cfg.clone())?;
         let width = (env.observation_space().dim() + env.action_space().dim() + 1) as u64;
         let episodes = (self.episodes + (self.dagger_rounds + self.improve_rounds) * self.dagger_episodes) as u64;
         let demos = episodes.saturating_mul(env_cfg.horizon as u64).saturating_mul(width).saturating_mul(8);

@@ -383,25 +383,21 @@ impl UavIrsConfig {
     fn check_energy(&self) -> Result<airis_energy::PropulsionModel, EnvError> {
         let bad = |fields: &str, what: &str, v: f64| cfg_err(fields, format!("{what} = {v}: must be finite and > 0"));
         let model = airis_energy::PropulsionModel::new(self.energy)?;
-        let fastest = self.max_displacement_m / self.slot_s;
-        if fastest.is_nan() || fastest > MAX_SPEED_M_S {
-            return Err(cfg_err(
-                "max_displacement_m, slot_s",
-                format!(
-                    "D_max / slot_s = {} m/s: the fastest flight must be at most {MAX_SPEED_M_S} m/s",
-                    airis_validate::show(fastest)
-                ),
-            ));
-        }
         let (v_star, _) = model.min_power_speed();
-        if v_star.is_nan() || v_star > MAX_SPEED_M_S {
-            return Err(cfg_err(
-                "energy",
-                format!(
-                    "the speed of least power is {} m/s: the rotary-wing model holds below {MAX_SPEED_M_S} m/s (check the rotor powers)",
-                    airis_validate::show(v_star)
-                ),
-            ));
+        let speeds = [
+            ("max_displacement_m, slot_s", "D_max / slot_s", self.max_displacement_m / self.slot_s),
+            ("energy", "the speed of least power (check the rotor powers)", v_star),
+        ];
+        for (fields, what, v) in speeds {
+            if v.is_nan() || v > MAX_SPEED_M_S {
+                return Err(cfg_err(
+                    fields,
+                    format!(
+                        "{what} = {} m/s: the fastest flight must be at most {MAX_SPEED_M_S} m/s",
+                        airis_validate::show(v)
+                    ),
+                ));
+            }
         }
         let hover = model.power_unchecked(0.0, 0.0);
         if !(hover.is_finite() && hover > 0.0) {

@@ -20,13 +20,15 @@ pub fn run_study(runs: &[RunSpec], opts: &RunOptions) -> Result<Vec<(RunSpec, Ru
     if k == 0 || i >= k {
         return Err(crate::error::invalid("shard", format!("{i}/{k}"), "i/k with k >= 1 and i < k"));
     }
-    // Every run's config is checked before the study folder is touched.
-    for r in runs {
+    // The configs of this shard's runs (those it writes) are checked before the
+    // study folder is touched.
+    let mine: Vec<&RunSpec> = runs.iter().enumerate().filter(|(n, _)| n % k == i).map(|(_, r)| r).collect();
+    for r in &mine {
         r.validate()?;
     }
     std::fs::create_dir_all(&opts.out).map_err(|e| file_err(&opts.out, e))?;
     check_other_runs(runs, opts)?;
-    let mine = runs.iter().enumerate().filter(|(n, _)| n % k == i).map(|(_, r)| r);
+    let mine = mine.into_iter();
     let (finished, todo) = split_finished(mine, &opts.out, opts.fresh)?;
     let multi = MultiProgress::new();
     if !opts.progress {
