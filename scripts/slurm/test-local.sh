@@ -6,7 +6,8 @@
 # 75 and requeues itself), waits for the merge job, then runs the same study
 # with the study example alone and compares every run's episodes.csv, eval.csv and
 # trajectory.csv, the planners' files, and summary.md (less its wall-time column)
-# byte for byte (updates.csv holds wall times). Exits non-zero, saying why, on any difference,
+# byte for byte (updates.csv holds wall times), and prints what sacct recorded for
+# every task (state, elapsed time, MaxRSS). Exits non-zero, saying why, on any difference,
 # a failed job, or a cluster that does not start.
 #   scripts/slurm/test-local.sh            # builds the ablation example first
 set -euo pipefail
@@ -23,6 +24,7 @@ rm -rf "$work" && mkdir -p "$work" && cd "$work"
 out=$(AIRIS_BIN="$bin" AIRIS_OUT="$work/slurm" "$here/submit.sh" ablation "${flags[@]}")
 echo "$out"
 run_job=$(echo "$out" | sed -n 's/^runs: job \([0-9]*\).*/\1/p')
+planners_job=$(echo "$out" | sed -n 's/.*planners: job \([0-9]*\).*/\1/p')
 merge_job=$(echo "$out" | sed -n 's/.*merge: job \([0-9]*\).*/\1/p')
 # Requeue task 0, and signal task 1 (as Slurm's --signal does before a time limit),
 # once each run has checkpointed.
@@ -55,10 +57,13 @@ for _ in $(seq 3000); do
 done
 state=$(scontrol show job -o "$merge_job" 2>/dev/null | grep -o 'JobState=[A-Z]*' | cut -d= -f2 || true)
 echo "merge job $merge_job: ${state:-gone}"
-field() { grep -o "$1=[^ ]*" <<< "$2" | head -n 1 | cut -d= -f2; }
-scontrol show job -o "$run_job" | while read -r line; do
-    echo "  task $(field ArrayTaskId "$line"): $(field JobState "$line"), run time $(field RunTime "$line"), restarts $(field Restarts "$line"), exit $(field ExitCode "$line")"
+# What accounting recorded for every task (slurmdbd; -D lists each requeued attempt).
+# The job's record reaches slurmdbd a moment after it ends: wait for the merge's.
+for _ in $(seq 100); do
+    sacct -n -P -j "$merge_job" --format=State 2>/dev/null | grep -q . && break
+    sleep 0.2
 done
+sacct -D -j "$run_job,$planners_job,$merge_job" --format=JobID%14,JobName%16,State%11,Elapsed,MaxRSS,ExitCode
 stops=$(grep -c "stopped by a signal" "$work/slurm-airis-run-${run_job}_1.out" || true)
 echo "task ${run_job}_1: stopped by the signal $stops time(s), then requeued itself"
 [ "$signalled" = no ] || [ "${signalled#no}" != "$signalled" ] || [ "$stops" -ge 1 ] || { echo "test-local: the signalled run never stopped" >&2; exit 1; }
