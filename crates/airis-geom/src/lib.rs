@@ -23,6 +23,7 @@
 //! ## Modules
 //! - [`math`] — type aliases.
 //! - [`building`] — the box and its slab test.
+//! - [`prism`] — footprint buildings: prisms over polygons with holes, and their exact test.
 //! - [`city`] — config, generation, loading and validation.
 //! - [`los`] — the grid-accelerated query.
 //! - [`roads`] — the street graph and user mobility.
@@ -34,6 +35,7 @@ pub mod city;
 pub mod error;
 pub mod los;
 pub mod math;
+pub mod prism;
 pub mod roads;
 #[cfg(feature = "proptest")]
 pub mod strategies;
@@ -43,4 +45,5 @@ pub use city::{BuildingsFile, City, CityConfig};
 pub use error::GeomError;
 pub use los::{Hit, LineOfSight};
 pub use math::{Point2, Point3, Real, Vector2, Vector3};
+pub use prism::Prism;
 pub use roads::{Heading, RoadNetwork, Walker};

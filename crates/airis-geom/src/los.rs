@@ -1,14 +1,16 @@
-//! Exact segment-versus-box line of sight, accelerated by a uniform 2-D grid.
+//! Exact segment-versus-building line of sight, accelerated by a uniform 2-D grid.
 //!
 //! Implementation details:
 //! 1. A link is blocked when the **open** segment between its end points meets a
-//!    **closed** building box (model.md): walls, roofs and edges all block, and an
-//!    end point that merely touches a wall is not enough on its own only if the
-//!    segment leaves at once — the slab test decides.
+//!    **closed** building (model.md 1.2): a box, or a prism over a polygon footprint
+//!    ([`crate::prism`], model.md 1.4). Walls, roofs and edges all block, and an end
+//!    point that merely touches a wall is not enough on its own only if the segment
+//!    leaves at once — the slab test (or the prism test) decides.
 //! 2. Buildings are binned into a uniform grid over their ground footprint, with a
 //!    cell side of `sqrt(area / n)` (about one building per cell). A building is
-//!    inserted into every cell its footprint, grown by 1 micrometre, overlaps, so
-//!    that rounding in the traversal cannot skip it.
+//!    inserted into every cell its bounding box, grown by 1 micrometre, overlaps, so
+//!    that rounding in the traversal cannot skip it. Boxes come first in the index,
+//!    then prisms: building `k` is box `k` for `k < boxes`, prism `k - boxes` after.
 //! 3. A query clips the segment to the grid, then walks the cells it crosses in
 //!    order (Amanatides and Woo 1987). A cell whose tallest roof lies below the
 //!    segment's lowest point over that cell is skipped without testing its boxes.
@@ -19,11 +21,14 @@
 
 use crate::building::Building;
 use crate::math::{Point3, Real};
+use crate::prism::Prism;
 
 /// Where a segment first meets a building.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Hit {
-    /// Index of the building in [`LineOfSight::buildings`].
+    /// Index of the building: `k < buildings().len()` is box `k` of
+    /// [`LineOfSight::buildings`], a larger `k` is prism `k - buildings().len()` of
+    /// [`LineOfSight::prisms`].
     pub building: usize,
     /// Segment parameter of the first contact, in [0, 1) (0 = the start point).
     pub t: Real,
@@ -47,6 +52,7 @@ pub struct Hit {
 #[derive(Debug, Clone)]
 pub struct LineOfSight {
     buildings: Vec<Building>,
+    prisms: Vec<Prism>,
     origin: [Real; 2],
     cell: Real,
     inv_cell: Real,
@@ -160,10 +166,18 @@ fn footprint(buildings: &[Building]) -> ([Real; 4], Real) {
 impl LineOfSight {
     /// Indexes `buildings` (which must be valid boxes; [`crate::City`] checks them).
     pub fn new(buildings: Vec<Building>) -> Self {
-        let n = buildings.len();
+        Self::with_prisms(buildings, Vec::new())
+    }
+
+    /// Indexes boxes and prisms together (the boxes must be valid; a [`Prism`] is
+    /// valid by construction).
+    pub fn with_prisms(buildings: Vec<Building>, prisms: Vec<Prism>) -> Self {
+        let bounds: Vec<Building> = buildings.iter().copied().chain(prisms.iter().map(|p| *p.bounds())).collect();
+        let n = bounds.len();
         if n == 0 {
             return Self {
                 buildings,
+                prisms,
                 origin: [0.0; 2],
                 cell: 1.0,
                 inv_cell: 1.0,
@@ -175,7 +189,7 @@ impl LineOfSight {
                 max_height: Real::NEG_INFINITY,
             };
         }
-        let ([x0, y0, x1, y1], max_height) = footprint(&buildings);
+        let ([x0, y0, x1, y1], max_height) = footprint(&bounds);
         let (w, h) = ((x1 - x0).max(1e-3), (y1 - y0).max(1e-3));
         // About one building per cell; coarser (doubling the cell) while overlapping
         // buildings would put more than MAX_INDEX_ENTRIES entries in the index, so
@@ -184,15 +198,16 @@ impl LineOfSight {
         let mut cell = (w * h / n as Real).sqrt().max(1e-3);
         loop {
             let g = Grid::new(x0, y0, w, h, cell);
-            if g.entries(&buildings) <= MAX_INDEX_ENTRIES || g.nx * g.ny == 1 {
+            if g.entries(&bounds) <= MAX_INDEX_ENTRIES || g.nx * g.ny == 1 {
                 break;
             }
             cell *= 2.0;
         }
         let g = Grid::new(x0, y0, w, h, cell);
-        let (start, items, top) = g.index(&buildings);
+        let (start, items, top) = g.index(&bounds);
         Self {
             buildings,
+            prisms,
             origin: [x0, y0],
             cell,
             inv_cell: g.inv_cell,
@@ -205,9 +220,34 @@ impl LineOfSight {
         }
     }
 
-    /// The indexed buildings.
+    /// The indexed boxes.
     pub fn buildings(&self) -> &[Building] {
         &self.buildings
+    }
+
+    /// The indexed prisms.
+    pub fn prisms(&self) -> &[Prism] {
+        &self.prisms
+    }
+
+    /// The number of buildings, boxes and prisms together.
+    pub fn len(&self) -> usize {
+        self.buildings.len() + self.prisms.len()
+    }
+
+    /// Whether there are no buildings at all.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Where the open segment from `a` to `b` first meets building `k` (numbered as
+    /// in [`Hit::building`]), as [`Building::segment_hit`].
+    #[inline]
+    pub fn segment_hit(&self, k: usize, a: &Point3, b: &Point3) -> Option<Real> {
+        match self.buildings.get(k) {
+            Some(bd) => bd.segment_hit(a, b),
+            None => self.prisms[k - self.buildings.len()].segment_hit(a, b),
+        }
     }
 
     /// The grid's cell side, in metres, and its size in cells `(nx, ny)`.
@@ -230,14 +270,14 @@ impl LineOfSight {
 
     /// Reference answer: tests every building, with no index. For tests and benches.
     pub fn is_blocked_brute_force(&self, a: &Point3, b: &Point3) -> bool {
-        self.buildings.iter().any(|bd| bd.blocks(a, b))
+        self.buildings.iter().any(|bd| bd.blocks(a, b)) || self.prisms.iter().any(|p| p.blocks(a, b))
     }
 
     /// Reference answer for [`LineOfSight::first_hit`], with no index.
     pub fn first_hit_brute_force(&self, a: &Point3, b: &Point3) -> Option<Hit> {
         let mut best: Option<(usize, Real)> = None;
-        for (k, bd) in self.buildings.iter().enumerate() {
-            if let Some(t) = bd.segment_hit(a, b)
+        for k in 0..self.len() {
+            if let Some(t) = self.segment_hit(k, a, b)
                 && best.is_none_or(|(_, bt)| t < bt)
             {
                 best = Some((k, t));
@@ -277,7 +317,7 @@ impl LineOfSight {
     fn scan(&self, c: usize, a: &Point3, b: &Point3, any: bool, best: &mut Option<(usize, Real)>) -> bool {
         for &k in &self.items[self.start[c] as usize..self.start[c + 1] as usize] {
             let k = k as usize;
-            if let Some(t) = self.buildings[k].segment_hit(a, b) {
+            if let Some(t) = self.segment_hit(k, a, b) {
                 if any {
                     *best = Some((k, t));
                     return true;

@@ -14,6 +14,10 @@
 //! | [`city`] | the city of a [`city_config`] |
 //! | [`segment_in`] | a segment with both ends in a box |
 //! | [`segment_through_boundary`] | a building and a segment through its corner, edge or face, exact in f64 |
+//! | [`star_ring`] | a simple polygon ring, star-shaped about a centre |
+//! | [`prism_in`] | a valid prism about a centre, with or without a hole |
+//! | [`exact_prism`] | a prism with integer vertices (with a hole or not), and the power-of-two scale of its coordinates |
+//! | [`segment_through_prism`] | an [`exact_prism`] and a segment through one of its vertices, along one of its edges, or through its hole, exact in f64 |
 //!
 //! ```
 //! use airis_geom::LineOfSight;
@@ -34,7 +38,7 @@
 //!     .unwrap();
 //! ```
 
-use crate::{Building, City, CityConfig, Point3};
+use crate::{Building, City, CityConfig, Point2, Point3, Prism};
 use proptest::prelude::*;
 use std::ops::Range;
 
@@ -117,4 +121,102 @@ pub fn segment_through_boundary() -> impl Strategy<Value = (Building, Point3, Po
         let f = |a: [i64; 3]| Point3::new(a[0] as f64 * s, a[1] as f64 * s, a[2] as f64 * s);
         (Building { min: f(lo), max: f(hi) }, p(-back), p(ahead))
     })
+}
+
+/// A simple ring of 3 to `n.end - 1` vertices (at least 3), star-shaped about
+/// `centre`: vertex `k` of `m` lies at angle `2 pi (k + u_k) / m`, `u_k` in
+/// [0.1, 0.9], at a radius in `r` (metres, `r.start > 0`). Every such ring is simple.
+pub fn star_ring(centre: Point2, n: Range<usize>, r: Range<f64>) -> impl Strategy<Value = Vec<Point2>> {
+    let n = n.start.max(3)..n.end.max(4);
+    n.prop_flat_map(move |m| prop::collection::vec((0.1..0.9f64, r.clone()), m)).prop_map(move |v| {
+        let m = v.len() as f64;
+        v.iter()
+            .enumerate()
+            .map(|(k, &(u, rad))| {
+                let a = std::f64::consts::TAU * (k as f64 + u) / m;
+                Point2::new(centre.x + rad * a.cos(), centre.y + rad * a.sin())
+            })
+            .collect()
+    })
+}
+
+/// A valid prism about `centre` (metres): an outer [`star_ring`] of 5 to 11 vertices
+/// at radii in `[0.6, 1] r_m`, with a hole (a star ring at radii in `[0.05, 0.2] r_m`)
+/// when `hole` is true; its base between 0 and a third of `max_height_m`, its roof
+/// above that, up to `max_height_m`.
+pub fn prism_in(centre: Point2, r_m: f64, max_height_m: f64, hole: bool) -> impl Strategy<Value = Prism> {
+    let outer = star_ring(centre, 5..12, 0.6 * r_m..r_m);
+    let holes = prop::collection::vec(star_ring(centre, 3..7, 0.05 * r_m..0.2 * r_m), usize::from(hole));
+    (outer, holes, 0.0..1.0f64, 0.05..1.0f64).prop_filter_map("a valid prism", move |(o, h, b, t)| {
+        let base = b * max_height_m / 3.0;
+        Prism::new(o, h, base, base + t * (max_height_m - base)).ok()
+    })
+}
+
+/// A prism whose vertices and heights are integers times a power-of-two `scale`
+/// (1/8 to 16), so that every coordinate and difference is exact in f64: an outer
+/// star ring about the origin at radii 6 to 12 (rounded to the integer grid),
+/// with, half the time, a hole at radii 1 to 3. Yields the prism and its scale.
+pub fn exact_prism() -> impl Strategy<Value = (Prism, f64)> {
+    let scale = prop::sample::select(vec![1.0, 0.5, 0.25, 0.125, 2.0, 16.0]);
+    let round = |v: Vec<Point2>| v.into_iter().map(|p| Point2::new(p.x.round(), p.y.round())).collect::<Vec<_>>();
+    let o = Point2::origin();
+    let outer = star_ring(o, 4..10, 6.0..12.0).prop_map(round);
+    let hole = prop::option::of(star_ring(o, 3..6, 1.0..3.0).prop_map(round));
+    (outer, hole, -2i64..3, 1i64..8, scale).prop_filter_map("a valid prism", |(o, h, base, up, s)| {
+        let f = |v: Vec<Point2>| v.into_iter().map(|p| p * s).collect::<Vec<_>>();
+        let prism = Prism::new(f(o), h.into_iter().map(f).collect(), base as f64 * s, (base + up) as f64 * s).ok()?;
+        Some((prism, s))
+    })
+}
+
+/// An [`exact_prism`] (and its scale) and a segment built on one of its features,
+/// every coordinate exact in f64:
+/// - through a vertex `v` of any ring, at a height on the base, on the roof or
+///   between, along a random integer direction;
+/// - along an edge's line (on its wall), the ends 1 to 3 edge lengths beyond the
+///   edge's ends, at a constant height or climbing;
+/// - through the origin, which lies in the hole when there is one.
+///
+/// Whether it is blocked is for an exact reference to decide: touches at a vertex
+/// or along a wall are blocked (docs/model.md 1.2), a segment through a hole may be
+/// clear.
+pub fn segment_through_prism() -> impl Strategy<Value = (Prism, f64, Point3, Point3)> {
+    let dir = prop::array::uniform3(-5i64..=5).prop_filter("a direction", |v| *v != [0, 0, 0]);
+    (exact_prism(), 0usize..3, any::<prop::sample::Index>(), 0usize..3, dir, 1i64..4, 1i64..4).prop_map(
+        |((prism, s), kind, pick, level, w, k1, k2)| {
+            let rings: Vec<&[Point2]> =
+                std::iter::once(prism.outer()).chain(prism.holes().iter().map(|h| &h[..])).collect();
+            let verts: Vec<(usize, usize)> =
+                rings.iter().enumerate().flat_map(|(r, ring)| (0..ring.len()).map(move |i| (r, i))).collect();
+            let (r, i) = verts[pick.index(verts.len())];
+            let ring = rings[r];
+            let (v, u) = (ring[i], ring[(i + 1) % ring.len()]);
+            let (b0, b1) = (prism.base_m() / s, prism.roof_m() / s);
+            let z = [b0, b1, ((b0 + b1) / 2.0).floor()][level];
+            let w = [w[0] as f64, w[1] as f64, w[2] as f64];
+            let (k1, k2) = (k1 as f64, k2 as f64);
+            let (a, b) = match kind {
+                0 => {
+                    let c = [v.x / s, v.y / s, z];
+                    let at = |k: f64| Point3::new((c[0] + k * w[0]) * s, (c[1] + k * w[1]) * s, (c[2] + k * w[2]) * s);
+                    (at(-k1), at(k2))
+                }
+                1 => {
+                    let e = (u - v) / s;
+                    let (p, q) = (v / s, u / s);
+                    let climb = if w[2] > 0.0 { 1.0 } else { 0.0 };
+                    (
+                        Point3::new((p.x - k1 * e.x) * s, (p.y - k1 * e.y) * s, (z - k1 * climb) * s),
+                        Point3::new((q.x + k2 * e.x) * s, (q.y + k2 * e.y) * s, (z + k2 * climb) * s),
+                    )
+                }
+                _ => {
+                    let at = |k: f64| Point3::new(k * w[0] * s, k * w[1] * s, (z + k * w[2]) * s);
+                    (at(-k1), at(k2))
+                }
+            };
+            (prism, s, a, b)
+        },
+    )
 }
