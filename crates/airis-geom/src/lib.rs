@@ -24,6 +24,7 @@
 //! - [`math`] — type aliases.
 //! - [`building`] — the box and its slab test.
 //! - [`prism`] — footprint buildings: prisms over polygons with holes, and their exact test.
+//! - [`osm`] — real cities: OpenStreetMap (`.osm.pbf`) and GeoJSON districts, projected and clipped.
 //! - [`city`] — config, generation, loading and validation.
 //! - [`los`] — the grid-accelerated query.
 //! - [`roads`] — the street graph and user mobility.
@@ -35,6 +36,7 @@ pub mod city;
 pub mod error;
 pub mod los;
 pub mod math;
+pub mod osm;
 pub mod prism;
 pub mod roads;
 #[cfg(feature = "proptest")]
