@@ -14,7 +14,7 @@
 //!    the box's south-west corner; z up from the ground.
 //! 4. Each building is projected, its consecutive repeated positions dropped, and
 //!    checked as a prism: every outline with the holes inside it. Heights follow
-//!    [`tags`]. A building with any vertex outside the box is dropped (counted as
+//!    [`heights`]. A building with any vertex outside the box is dropped (counted as
 //!    "crosses the box edge", or "outside the box" when every vertex is).
 //! 5. A building that fails a check is dropped, and its error counted by class in
 //!    the [`LoadReport`], unless `strict` is set: then the first error (in element
