@@ -18,8 +18,12 @@
 use crate::building::Building;
 use crate::error::{GeomError, non_negative, positive};
 use crate::los::LineOfSight;
+use crate::math::Point2;
 use crate::math::{Point3, Real};
+use crate::osm::{District, OsmConfig};
+use crate::prism::Prism;
 use crate::roads::RoadNetwork;
+use crate::streets::StreetGraph;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -67,6 +71,32 @@ pub struct CityConfig {
     pub height_max_m: Real,
     /// Seed of the city's own RNG (default 0).
     pub seed: u64,
+    /// Where the city comes from: `"generated"` (the default: the street grid and
+    /// drawn boxes above) or `"osm"` (a real district, `[city.osm]`; the area's size
+    /// is then the district's box, and the grid fields are unused).
+    #[serde(skip_serializing_if = "CitySource::is_generated")]
+    pub source: CitySource,
+    /// The district, when `source = "osm"`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub osm: Option<OsmConfig>,
+}
+
+/// Where a city comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CitySource {
+    /// The street grid, with buildings drawn from the seed (or loaded boxes).
+    #[default]
+    Generated,
+    /// A real district from OpenStreetMap or GeoJSON ([`crate::osm`]).
+    Osm,
+}
+
+impl CitySource {
+    /// Whether this is the default, generated city.
+    pub fn is_generated(&self) -> bool {
+        *self == CitySource::Generated
+    }
 }
 
 impl Default for CityConfig {
@@ -86,6 +116,8 @@ impl Default for CityConfig {
             height_min_m: 20.0,
             height_max_m: 70.0,
             seed: 0,
+            source: CitySource::Generated,
+            osm: None,
         }
     }
 }
@@ -120,6 +152,35 @@ impl CityConfig {
 
     /// Checks every field; returns the first problem found.
     pub fn validate(&self) -> Result<(), GeomError> {
+        match (self.source, &self.osm) {
+            (CitySource::Osm, None) => {
+                return Err(GeomError::File("`source = \"osm\"` needs a `[city.osm]` table (file and box)".into()));
+            }
+            (CitySource::Generated, Some(_)) => {
+                return Err(GeomError::File("`[city.osm]` is given but `source` is not \"osm\"".into()));
+            }
+            (CitySource::Osm, Some(o)) => {
+                non_negative("z_min_m", self.z_min_m)?;
+                positive("z_max_m", self.z_max_m)?;
+                ordered(("z_min_m", self.z_min_m), ("z_max_m", self.z_max_m))?;
+                let (_, r) = o.frame()?;
+                // The area is the district's box: the config states it, so that every
+                // check of a position against the area uses the same numbers.
+                for (field, v, want) in
+                    [("size_x_m", self.size_x_m, r[2] - r[0]), ("size_y_m", self.size_y_m, r[3] - r[1])]
+                {
+                    if (v - want).abs().is_nan() || (v - want).abs() > 1e-3 {
+                        return Err(GeomError::InvalidValue {
+                            field: format!("{field} (the district box's side is {want:?} m)"),
+                            value: v,
+                            allowed: "the district box's side, to 1 mm (source = \"osm\")",
+                        });
+                    }
+                }
+                return Ok(());
+            }
+            (CitySource::Generated, None) => {}
+        }
         positive("size_x_m", self.size_x_m)?;
         positive("size_y_m", self.size_y_m)?;
         for (field, v) in [("size_x_m", self.size_x_m), ("size_y_m", self.size_y_m), ("z_max_m", self.z_max_m)] {
@@ -246,9 +307,13 @@ pub struct City {
 
 impl City {
     /// Draws the buildings from `config.seed` (see the module docs) and indexes them;
-    /// `height_max_m` may not exceed the flight ceiling `z_max_m`.
+    /// `height_max_m` may not exceed the flight ceiling `z_max_m`. With `source =
+    /// "osm"`, loads the district instead ([`City::from_district`]).
     pub fn generate(config: &CityConfig) -> Result<Self, GeomError> {
         config.validate()?;
+        if let (CitySource::Osm, Some(o)) = (config.source, &config.osm) {
+            return Self::from_district(config, &District::load(o)?);
+        }
         if config.buildings_per_block == 0 {
             return Self::from_buildings(config, Vec::new());
         }
@@ -336,6 +401,45 @@ impl City {
         let los = LineOfSight::new(buildings);
         let roads = config.road_network()?;
         Ok(Self { config: config.clone(), los, roads })
+    }
+
+    /// A real district's city: its prisms, its street graph (the walkable streets
+    /// clear of the buildings, [`StreetGraph::from_polylines`]) and the area of its
+    /// box. Every roof must lie below the flight floor `z_min_m`, so that the UAV
+    /// flies over the city ([`District::flight_band_m`] gives the floor the roofs ask
+    /// for).
+    pub fn from_district(config: &CityConfig, d: &District) -> Result<Self, GeomError> {
+        if let Some((k, p)) = d.prisms.iter().enumerate().max_by(|a, b| a.1.roof_m().total_cmp(&b.1.roof_m()))
+            && p.roof_m() >= config.z_min_m
+        {
+            return Err(GeomError::BadBuilding {
+                index: k,
+                reason: format!(
+                    "{}: its roof at {} m is not below the flight floor `z_min_m` = {} m",
+                    d.ids[k],
+                    p.roof_m(),
+                    config.z_min_m
+                ),
+            });
+        }
+        let los = LineOfSight::with_prisms(Vec::new(), d.prisms.clone());
+        let inside = |q: &Point2| {
+            d.prisms.iter().any(|p| {
+                let b = p.bounds();
+                q.x >= b.min.x && q.x <= b.max.x && q.y >= b.min.y && q.y <= b.max.y && p.footprint_contains(q.x, q.y)
+            })
+        };
+        let lines: Vec<Vec<Point2>> = d.streets.iter().map(|(_, l)| l.clone()).collect();
+        let graph = StreetGraph::from_polylines(&lines, inside).map_err(|_| crate::osm::OsmError::NoStreets)?;
+        let mut config = config.clone();
+        (config.size_x_m, config.size_y_m) = (d.size_m[0], d.size_m[1]);
+        let roads = RoadNetwork::from_graph(graph, d.size_m[0], d.size_m[1]);
+        Ok(Self { config, los, roads })
+    }
+
+    /// The prisms of a real district (empty for a generated city).
+    pub fn prisms(&self) -> &[Prism] {
+        self.los.prisms()
     }
 
     /// Parses a buildings JSON document (see [`BuildingsFile`]) and builds the city.

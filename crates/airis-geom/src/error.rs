@@ -92,6 +92,9 @@ pub enum GeomError {
     /// A buildings file could not be read or parsed.
     #[error("buildings file: {0}")]
     File(String),
+    /// A real district could not be loaded (`source = "osm"`), naming the element.
+    #[error("osm: {0}")]
+    Osm(#[from] crate::osm::OsmError),
 }
 
 impl From<airis_validate::Invalid<'_>> for GeomError {

@@ -27,7 +27,8 @@
 //! - [`osm`] — real cities: OpenStreetMap (`.osm.pbf`) and GeoJSON districts, projected and clipped.
 //! - [`city`] — config, generation, loading and validation.
 //! - [`los`] — the grid-accelerated query.
-//! - [`roads`] — the street graph and user mobility.
+//! - [`roads`] — the street grid and user mobility.
+//! - [`streets`] — a real street graph (OpenStreetMap) and user mobility on it.
 //! - `strategies` (feature `proptest`) — proptest strategies for valid geometry, for
 //!   property tests of other code against airis's.
 
@@ -41,11 +42,13 @@ pub mod prism;
 pub mod roads;
 #[cfg(feature = "proptest")]
 pub mod strategies;
+pub mod streets;
 
 pub use building::Building;
-pub use city::{BuildingsFile, City, CityConfig};
+pub use city::{BuildingsFile, City, CityConfig, CitySource};
 pub use error::GeomError;
 pub use los::{Hit, LineOfSight};
 pub use math::{Point2, Point3, Real, Vector2, Vector3};
 pub use prism::Prism;
 pub use roads::{Heading, RoadNetwork, Walker};
+pub use streets::StreetGraph;

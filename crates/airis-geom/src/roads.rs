@@ -13,6 +13,7 @@
 
 use crate::error::GeomError;
 use crate::math::{Point2, Real};
+use crate::streets::StreetGraph;
 use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
 
@@ -46,8 +47,12 @@ impl Heading {
 pub struct Walker {
     /// Position on a road centre line, in metres.
     pub position: Point2,
-    /// Current walking direction.
+    /// Current walking direction on a street grid (unused on a street graph).
     pub heading: Heading,
+    /// On a street graph ([`crate::StreetGraph`]): the edge walked, `[from, to]`
+    /// node indices, toward `to`. `None` on a street grid.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub edge: Option<[u32; 2]>,
 }
 
 /// Points within this distance (metres) of a centre line count as on it.
@@ -68,6 +73,9 @@ pub const ON_ROAD_TOLERANCE_M: Real = 1e-6;
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct RoadNetwork {
+    /// A real street graph, when the city is a real district; the grid fields are
+    /// then empty.
+    graph: Option<StreetGraph>,
     road_x: Vec<Real>,
     road_y: Vec<Real>,
     size_x: Real,
@@ -89,7 +97,34 @@ impl RoadNetwork {
             v.push(size);
             v
         };
-        Self { node_x: nodes(&road_x, size_x), node_y: nodes(&road_y, size_y), road_x, road_y, size_x, size_y }
+        Self {
+            graph: None,
+            node_x: nodes(&road_x, size_x),
+            node_y: nodes(&road_y, size_y),
+            road_x,
+            road_y,
+            size_x,
+            size_y,
+        }
+    }
+
+    /// The network of a real street graph over a `size_x x size_y` area (metres).
+    pub fn from_graph(graph: StreetGraph, size_x: Real, size_y: Real) -> Self {
+        let none = Vec::new();
+        Self {
+            graph: Some(graph),
+            road_x: none.clone(),
+            road_y: none.clone(),
+            size_x,
+            size_y,
+            node_x: none.clone(),
+            node_y: none,
+        }
+    }
+
+    /// The street graph, when this is a real district's network.
+    pub fn graph(&self) -> Option<&StreetGraph> {
+        self.graph.as_ref()
     }
 
     /// Centre lines x = c of the north-south roads, in metres.
@@ -108,6 +143,9 @@ impl RoadNetwork {
 
     /// Whether `p` lies on a road centre line inside the area.
     pub fn is_on_road(&self, p: &Point2) -> bool {
+        if let Some(g) = &self.graph {
+            return g.is_on_road(p);
+        }
         let inside = (0.0..=self.size_x).contains(&p.x) && (0.0..=self.size_y).contains(&p.y);
         inside && (Self::snap(&self.road_x, p.x).is_some() || Self::snap(&self.road_y, p.y).is_some())
     }
@@ -115,6 +153,9 @@ impl RoadNetwork {
     /// Puts a walker at `p` (snapped onto the centre line) with a heading drawn
     /// uniformly from those available there. `p` must be on a road.
     pub fn spawn<R: Rng + ?Sized>(&self, p: Point2, rng: &mut R) -> Result<Walker, GeomError> {
+        if let Some(g) = &self.graph {
+            return g.spawn(p, rng);
+        }
         if !self.is_on_road(&p) {
             return Err(GeomError::OffRoad { field: "position".into(), x: p.x, y: p.y });
         }
@@ -125,7 +166,7 @@ impl RoadNetwork {
         if let Some(y) = Self::snap(&self.road_y, p.y) {
             q.y = y;
         }
-        let mut w = Walker { position: q, heading: Heading::East };
+        let mut w = Walker { position: q, heading: Heading::East, edge: None };
         w.heading = self.choose(&q, None, rng);
         Ok(w)
     }
@@ -186,6 +227,9 @@ impl RoadNetwork {
     /// Moves `w` by `distance` metres along the roads, turning at nodes by `rng`.
     /// A non-finite or negative distance leaves the walker where it is.
     pub fn advance<R: Rng + ?Sized>(&self, w: &mut Walker, distance: Real, rng: &mut R) {
+        if let Some(g) = &self.graph {
+            return g.advance(w, distance, rng);
+        }
         if !(distance.is_finite() && distance > 0.0) {
             return;
         }

@@ -245,3 +245,57 @@ fn junk_path_pbf() -> PathBuf {
     std::fs::write(&p, b"\x00\x00\x00\x0dnot a pbf blob at all").unwrap();
     p
 }
+
+#[test]
+fn the_helsinki_city_has_streets_to_walk_a_flight_band_and_a_base_station() {
+    use airis_geom::{City, CityConfig, CitySource, Point2};
+    use rand::SeedableRng;
+    let d = District::load(&OsmConfig::new(helsinki(), WHOLE)).unwrap();
+    let (z_min, z_max) = d.flight_band_m(10.0, 40.0);
+    let top = d.prisms.iter().map(|p| p.roof_m()).fold(0.0, f64::max);
+    assert!(z_min >= top + 10.0 && z_min < top + 11.0 && z_max == z_min + 40.0);
+    let su = d.base_station_m(250.0, 3.0).unwrap();
+    assert!(su.x.hypot(su.y) < 300.0 && su.z > 3.0);
+    let config = CityConfig {
+        source: CitySource::Osm,
+        osm: Some(OsmConfig::new(helsinki(), WHOLE)),
+        z_min_m: z_min,
+        z_max_m: z_max,
+        size_x_m: d.size_m[0],
+        size_y_m: d.size_m[1],
+        ..CityConfig::default()
+    };
+    let e = City::generate(&CityConfig { size_x_m: 620.0, ..config.clone() }).unwrap_err().to_string();
+    assert!(e.contains("the district box's side is"), "{e}");
+    let city = City::generate(&config).unwrap();
+    assert_eq!(city.prisms().len(), d.prisms.len());
+    assert_eq!((city.config().size_x_m, city.config().size_y_m), (d.size_m[0], d.size_m[1]));
+    let g = city.roads().graph().unwrap();
+    assert!(g.nodes().len() > 500 && g.length_m() > 5000.0, "{} nodes, {} m", g.nodes().len(), g.length_m());
+    // No street node inside a building.
+    for n in g.nodes() {
+        assert!(!city.prisms().iter().any(|p| p.footprint_contains(n.x, n.y)));
+    }
+    // A user walks 2 m a slot for a long while and stays on the streets, turning at junctions.
+    let start = g.junction_near(&Point2::new(500.0, 800.0)).unwrap();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    let mut w = city.roads().spawn(start, &mut rng).unwrap();
+    let mut far: f64 = 0.0;
+    for _ in 0..3000 {
+        city.roads().advance(&mut w, 2.0, &mut rng);
+        assert!(city.roads().is_on_road(&w.position), "{:?}", w);
+        far = far.max((w.position - start).norm());
+    }
+    assert!(far > 100.0, "the walker went at most {far} m from its start");
+    // The same seed gives the same walk.
+    let mut rng2 = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    let mut w2 = city.roads().spawn(start, &mut rng2).unwrap();
+    for _ in 0..3000 {
+        city.roads().advance(&mut w2, 2.0, &mut rng2);
+    }
+    assert_eq!(w, w2);
+    // A floor below the tallest roof is refused, naming the building.
+    let low = CityConfig { z_min_m: top - 1.0, ..config };
+    let e = City::generate(&low).unwrap_err().to_string();
+    assert!(e.contains("is not below the flight floor") && (e.contains("way ") || e.contains("relation ")), "{e}");
+}

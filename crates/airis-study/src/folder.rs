@@ -92,6 +92,11 @@ fn buildings_digest(spec: &RunSpec) -> Result<Option<String>, StudyError> {
 /// The digest of `cfg`'s buildings file (FNV-1a 64 of its bytes, as 16 hex digits),
 /// `None` when it draws its buildings.
 pub(crate) fn buildings_digest_of(cfg: &airis_env::UavIrsConfig) -> Result<Option<String>, StudyError> {
+    if let Some(o) = &cfg.city.osm {
+        // A real district: the OpenStreetMap or GeoJSON file's bytes name the city.
+        let bytes = std::fs::read(&o.file).map_err(|e| file_err(&o.file, e))?;
+        return Ok(Some(airis_validate::fnv1a_hex(&bytes)));
+    }
     let Some(path) = &cfg.buildings_file else { return Ok(None) };
     let bytes = airis_validate::read_input_file(path).map_err(|e| file_err(path, e))?;
     Ok(Some(airis_validate::fnv1a_hex(bytes.as_bytes())))

@@ -245,10 +245,16 @@ impl UavIrsConfig {
             },
             other => other,
         })?;
+        let folder = path.parent().unwrap_or(Path::new(""));
         if let Some(b) = cfg.buildings_file.as_mut()
             && b.is_relative()
         {
-            *b = path.parent().unwrap_or(Path::new("")).join(&*b);
+            *b = folder.join(&*b);
+        }
+        if let Some(o) = cfg.city.osm.as_mut()
+            && o.file.is_relative()
+        {
+            o.file = folder.join(&o.file);
         }
         Ok(cfg)
     }
@@ -263,6 +269,12 @@ impl UavIrsConfig {
     /// energy). Users must start on a road centre line inside the area.
     pub fn validate(&self) -> Result<(), EnvError> {
         self.city.validate()?;
+        if self.buildings_file.is_some() && self.city.osm.is_some() {
+            return Err(cfg_err(
+                "buildings_file",
+                "a real district (`[city.osm]`) brings its own buildings: give one or the other",
+            ));
+        }
         self.channel.validate()?;
         self.energy.validate()?;
         if self.source_m.iter().any(|v| !v.is_finite()) {

@@ -477,3 +477,34 @@ fn bad_reason(e: crate::GeomError) -> String {
         other => other.to_string(),
     }
 }
+
+impl District {
+    /// The flight band the roofs ask for: the floor `clearance_m` above the tallest
+    /// roof, rounded up to a metre, and the ceiling `band_m` above it, in metres.
+    ///
+    /// The Helsinki scenario uses a 10 m clearance and the paper's 40 m band.
+    pub fn flight_band_m(&self, clearance_m: Real, band_m: Real) -> (Real, Real) {
+        let top = self.prisms.iter().map(Prism::roof_m).fold(0.0, Real::max);
+        let floor = (top + clearance_m).ceil();
+        (floor, floor + band_m)
+    }
+
+    /// The base station by the documented rule: on the roof of the tallest building
+    /// whose footprint's bounding-box centre lies within `radius_m` of the box's
+    /// south-west corner, `mast_m` above its roof, at the mean of its outline's
+    /// vertices when that lies on the footprint (else at its first vertex). `None`
+    /// when no building is that close. Metres, city frame.
+    ///
+    /// The Helsinki scenario uses a 250 m radius and a 3 m mast.
+    pub fn base_station_m(&self, radius_m: Real, mast_m: Real) -> Option<crate::Point3> {
+        let near = |p: &&Prism| {
+            let b = p.bounds();
+            (0.5 * (b.min.x + b.max.x)).hypot(0.5 * (b.min.y + b.max.y)) <= radius_m
+        };
+        let p = self.prisms.iter().filter(near).max_by(|a, b| a.roof_m().total_cmp(&b.roof_m()))?;
+        let o = p.outer();
+        let mean = o.iter().fold(Point2::origin(), |acc, q| acc + q.coords) / o.len() as Real;
+        let at = if p.footprint_contains(mean.x, mean.y) { mean } else { o[0] };
+        Some(crate::Point3::new(at.x, at.y, p.roof_m() + mast_m))
+    }
+}
