@@ -134,7 +134,8 @@ fn run_main() -> Result<(), Box<dyn std::error::Error>> {
     }
     // The open city (no buildings: every link clear) bounds the channel's share: a
     // clear link costs its fading and phases, a blocked one much less.
-    let open = |cfg: UavIrsConfig| UavIrsConfig { city: CityConfig { buildings_per_block: 0, ..cfg.city.clone() }, ..cfg };
+    let open =
+        |cfg: UavIrsConfig| UavIrsConfig { city: CityConfig { buildings_per_block: 0, ..cfg.city.clone() }, ..cfg };
     println!("\n| env | users | steps per second | user links clear |\n|---|---|---|---|");
     for (name, cfg) in [
         ("Helsinki", one),

@@ -10,6 +10,7 @@
 //! | `user_count` | Fig. 10 | EPPO with 2 to 5 users |
 //! | `planner_gap` | (ours) | EPPO and PPO+PC on one user, beside the reference planners on the held-out episodes |
 //! | `irs_hardware` | (ours) | EPPO, PPO+PC, PPO and AIRIS-DAgger on one user, on the IRS as built: 1 to 3 phase bits, the practical amplitude, CSI error at 3 variances |
+//! | `helsinki` | (ours) | PPO+PC, EPPO and AIRIS-PPO in a real district (OpenStreetMap, central Helsinki) with 1 and 5 users |
 
 use airis_channel::{IrsHardware, Reflection};
 use airis_env::UavIrsConfig;
@@ -139,9 +140,36 @@ pub fn irs_hardware() -> Study {
     Ok(StudyDef { name: "irs_hardware".into(), variants, scenarios, quick_episodes: 100, first_seed: 1, only })
 }
 
+/// The real district's OpenStreetMap file, relative to the repository's root (where
+/// the study examples run): a path relative to a fixed root keeps the runs' and the
+/// planners' identities the same on every machine, and the file's content is in the
+/// identity too (its FNV-1a hash).
+pub const HELSINKI_OSM: &str = "data/osm/helsinki.osm.pbf";
+
+/// A Helsinki scenario (`configs/scenarios/helsinki*.toml`) with its district file
+/// named from the repository's root.
+pub fn helsinki_scenario(toml: &str) -> Result<UavIrsConfig, Box<dyn std::error::Error>> {
+    let mut cfg = UavIrsConfig::from_toml_str(toml)?;
+    let osm = cfg.city.osm.as_mut().ok_or("a Helsinki scenario has a [city.osm] table")?;
+    osm.file = HELSINKI_OSM.into();
+    Ok(cfg)
+}
+
+/// A real district (issue 42): PPO+PC, EPPO and AIRIS-PPO in central Helsinki
+/// (`configs/scenarios/helsinki.toml`, `helsinki_five_users.toml`), with 1 and 5
+/// users, beside the reference planners. Run it from the repository's root.
+pub fn helsinki() -> Study {
+    let scenarios = vec![
+        ("1_user".to_string(), helsinki_scenario(include_str!("../configs/scenarios/helsinki.toml"))?),
+        ("5_users".to_string(), helsinki_scenario(include_str!("../configs/scenarios/helsinki_five_users.toml"))?),
+    ];
+    let variants = crate::variants::many(&["ppo_pc", "eppo", "airis_ppo"])?;
+    Ok(StudyDef { name: "helsinki".into(), variants, scenarios, quick_episodes: 100, first_seed: 1, only: vec![] })
+}
+
 /// Every study, in the paper's order, then ours.
 pub fn all() -> Result<Vec<StudyDef>, Box<dyn std::error::Error>> {
-    [single_user, ablation, multi_user, irs_elements, user_count, planner_gap, irs_hardware]
+    [single_user, ablation, multi_user, irs_elements, user_count, planner_gap, irs_hardware, helsinki]
         .iter()
         .map(|f| f())
         .collect()
