@@ -3,13 +3,20 @@
 1. Make the paper's single-user env (phase control: the action is the UAV's 3-D move).
 2. Fly one episode with a simple heuristic and one with a random policy, on the same
    episode seed (the user's path is the same for both: it does not depend on the UAV).
-3. Plot the sum rate and the energy per slot, and the 3-D trajectories, into PNG files.
+3. Plot the sum rate and the energy per slot, the 3-D trajectories, and a top-down map
+   of the city (its buildings, shaded by height, the source, the user's and the UAV's
+   paths) into PNG files.
 4. Train Stable-Baselines3 PPO briefly if it is installed, or say how to install it.
 
 Run::
 
     pip install ./crates/airis-py matplotlib      # needs a Rust toolchain, see docs/python.md
     python python/examples/tour.py --out tour
+    python python/examples/tour.py --out tour-helsinki --city helsinki   # a real district
+
+``--city helsinki`` flies the real district of ``airis/UavIrsHelsinki-v0`` (central
+Helsinki from OpenStreetMap, (c) OpenStreetMap contributors, ODbL 1.0): footprints with
+courtyards, the real streets the user walks, a base station on a roof.
 
 The heuristic follows the reference planners' lesson (docs/reproduction.md): fly at
 about the speed of least power (10 m/s), stay near the user (45 m, at about 90 m) and
@@ -83,8 +90,37 @@ def fly(env: gym.Env, policy, seed: int) -> dict:
     return {k: (np.asarray(v) if isinstance(v, list) else v) for k, v in out.items()}
 
 
-def plot(runs: dict, out: pathlib.Path) -> list:
-    """rate.png, energy.png and trajectory.png in `out`; returns their paths."""
+def draw_city(ax, city: dict, source: np.ndarray) -> None:
+    """The city from above: buildings shaded by roof height (darker is taller), a real
+    district's streets or the grid's roads, and the source."""
+    from matplotlib.patches import Polygon, Rectangle
+
+    tops = [b["max"][2] for b in city["boxes"]] + [p["roof_m"] for p in city["prisms"]]
+    top = max(tops, default=1.0)
+    shade = lambda h: str(0.85 - 0.6 * h / top)  # noqa: E731  (a grey level)
+    ax.add_patch(Rectangle((0.0, 0.0), *city["size_m"], fill=False, lw=0.5, color="0.6"))
+    for (a, b) in city["streets"]:
+        ax.plot([a[0], b[0]], [a[1], b[1]], color="#7896be", lw=0.4, alpha=0.7)
+    w, h = city["size_m"]
+    for x in city["road_x_m"]:
+        ax.plot([x, x], [0, h], color="#7896be", lw=0.6, alpha=0.7)
+    for y in city["road_y_m"]:
+        ax.plot([0, w], [y, y], color="#7896be", lw=0.6, alpha=0.7)
+    for b in city["boxes"]:
+        (x0, y0, _), (x1, y1, z1) = b["min"], b["max"]
+        ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, color=shade(z1), lw=0))
+    for p in city["prisms"]:
+        ax.add_patch(Polygon(p["outer"], closed=True, color=shade(p["roof_m"]), lw=0))
+        for hole in p.get("holes", []):
+            ax.add_patch(Polygon(hole, closed=True, color="white", lw=0))
+    ax.plot(source[0], source[1], "k^", ms=9, label=f"source ({source[2]:.0f} m up)")
+    ax.set_xlim(min(0.0, source[0]) - 10, w + 10)
+    ax.set_ylim(min(0.0, source[1]) - 10, h + 10)
+    ax.set_aspect("equal")
+
+
+def plot(runs: dict, out: pathlib.Path, city: dict, source: np.ndarray) -> list:
+    """rate.png, energy.png, trajectory.png and map.png in `out`; returns their paths."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -116,6 +152,22 @@ def plot(runs: dict, out: pathlib.Path) -> list:
     fig.savefig(out / "trajectory.png", dpi=110)
     plt.close(fig)
     paths.append(out / "trajectory.png")
+    fig, ax = plt.subplots(figsize=(6.5, 6.5))
+    draw_city(ax, city, source)
+    ax.plot(user[:, 0], user[:, 1], "k--", lw=1.2, label="user")
+    ax.plot(*user[0, :2], "kx", ms=8)
+    for policy, r in runs.items():
+        (line,) = ax.plot(r["uav"][:, 0], r["uav"][:, 1], lw=1.2, label=f"UAV, {policy} (dot: start, ring: every 50 slots)")
+        ax.plot(*r["uav"][0, :2], "o", color=line.get_color())
+        ring = r["uav"][50::50]
+        ax.plot(ring[:, 0], ring[:, 1], "o", mfc="none", color=line.get_color())
+    ax.set_xlabel("x (m, east)")
+    ax.set_ylabel("y (m, north)")
+    ax.legend(fontsize=7, loc="upper right")
+    fig.tight_layout()
+    fig.savefig(out / "map.png", dpi=110)
+    plt.close(fig)
+    paths.append(out / "map.png")
     return paths
 
 
@@ -148,10 +200,12 @@ def main() -> None:
     parser.add_argument("--out", type=pathlib.Path, default=pathlib.Path("tour"))
     parser.add_argument("--seed", type=int, default=3)
     parser.add_argument("--sb3-seconds", type=float, default=20.0)
+    parser.add_argument("--city", choices=["paper", "helsinki"], default="paper",
+                        help="the paper's box city, or the real Helsinki district")
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    env = gym.make("airis/UavIrs-v0")
+    env = gym.make("airis/UavIrs-v0" if args.city == "paper" else "airis/UavIrsHelsinki-v0")
     print("observation", env.observation_space, "action", env.action_space)
     env.action_space.seed(args.seed)
     runs = {
@@ -163,7 +217,8 @@ def main() -> None:
         print(f"{name:>9}: return {r['return']:6.2f} Mbit/J, rate {r['rate'].mean():5.2f} Mbit/s, "
               f"energy {r['energy'].mean():5.1f} J/slot, speed {speed:4.1f} m/s, blocked {r['blocked'].mean():.0%}")
     assert np.array_equal(runs["heuristic"]["user"], runs["random"]["user"]), "the user's path is exogenous"
-    for p in plot(runs, args.out):
+    source = np.asarray(env.unwrapped.config["source_m"])
+    for p in plot(runs, args.out, env.unwrapped.city, source):
         print("wrote", p)
     train_sb3(args.sb3_seconds)
     print(f"tour done in {time.perf_counter() - t0:.1f} s")

@@ -191,6 +191,32 @@ impl EnvCore {
         (PyArray1::from_slice(py, lo), PyArray1::from_slice(py, hi))
     }
 
+    /// The city's geometry as JSON text (`None` for Pendulum): `size_m` (the area,
+    /// metres), `boxes` (`{"min", "max"}`), `prisms` (`{"outer", "holes", "base_m",
+    /// "roof_m"}`) and `streets` (a real district's street edges, `[[x0, y0], [x1,
+    /// y1]]`; empty on the street grid, whose roads are `road_x_m`, `road_y_m`).
+    fn city_json(&self) -> Option<String> {
+        let AnyEnv::UavIrs(e) = &self.env else { return None };
+        let city = e.city();
+        let streets: Vec<[[f64; 2]; 2]> = city
+            .roads()
+            .graph()
+            .map(|g| {
+                let n = g.nodes();
+                g.edges().map(|(a, b)| [[n[a].x, n[a].y], [n[b].x, n[b].y]]).collect()
+            })
+            .unwrap_or_default();
+        let doc = serde_json::json!({
+            "size_m": [city.config().size_x_m, city.config().size_y_m],
+            "boxes": city.buildings(),
+            "prisms": city.prisms(),
+            "streets": streets,
+            "road_x_m": city.roads().road_x(),
+            "road_y_m": city.roads().road_y(),
+        });
+        serde_json::to_string(&doc).ok()
+    }
+
     /// The scenario config as JSON text (`None` for Pendulum).
     fn config_json(&self) -> Option<String> {
         match &self.env {

@@ -146,3 +146,33 @@ def test_users_that_conflict_with_a_config_file_or_dict_raise(tmp_path):
     # Agreeing users are fine, and the single-user id takes a file as it is.
     assert len(airis.UavIrsEnv(str(path), users=1).config["users_m"]) == 1
     assert len(gym.make("airis/UavIrs-v0", config=str(path)).unwrapped.config["users_m"]) == 1
+
+
+def test_the_helsinki_ids_fly_a_real_district_with_its_buildings_and_streets():
+    import pathlib
+    tomllib = pytest.importorskip("tomllib")
+
+    env = gym.make("airis/UavIrsHelsinkiMulti-v0")
+    obs, info = env.reset(seed=3)
+    city = env.unwrapped.city
+    assert len(city["prisms"]) == 152 and not city["boxes"]
+    assert any(p.get("holes") for p in city["prisms"]), "courtyards are kept"
+    assert len(city["streets"]) > 1000 and not city["road_x_m"]
+    w, h = city["size_m"]
+    assert 777 < w < 778 and 779 < h < 781
+    blocked = 0
+    for _ in range(300):
+        obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+        assert np.isfinite(reward) and env.observation_space.contains(obs)
+        blocked += sum(not l for l in info["user_los"])
+        if terminated or truncated:
+            break
+    assert 0 < blocked < 5 * 300
+    # The packaged scenarios are configs/scenarios/' own, less the district file's path.
+    root = pathlib.Path(__file__).resolve().parents[3] / "configs" / "scenarios"
+    for name in ["helsinki.toml", "helsinki_five_users.toml"]:
+        packaged = tomllib.loads((airis.DATA_DIR / name).read_text())
+        repo = tomllib.loads((root / name).read_text())
+        packaged["city"]["osm"].pop("file")
+        repo["city"]["osm"].pop("file")
+        assert packaged == repo, name

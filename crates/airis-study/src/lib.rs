@@ -18,6 +18,7 @@ pub mod error;
 pub mod eval;
 pub mod folder;
 pub mod log;
+pub mod map;
 pub mod planners;
 pub mod plot;
 pub mod report;

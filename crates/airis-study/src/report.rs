@@ -118,7 +118,48 @@ fn scenario_report(
     let (area, source) = ((cc.size_x_m, cc.size_y_m), scfg.source_m);
     plot::trajectory_3d(&path, &title("evaluation trajectories"), env.city().buildings(), area, source, &trajs)
         .map_err(plot_err(fig))?;
+    if !env.city().prisms().is_empty() {
+        district_map(def, (sname, scfg), groups, trajs, &figure_path(fig, format!("{tag}_map.svg"))?)?;
+    }
     Ok(())
+}
+
+/// A real district's top-down map ([`crate::map::district_map`]): the clairvoyant
+/// planner and each variant's first seed on that seed's deterministic evaluation
+/// episode (the same episode for every variant when their first seeds agree).
+fn district_map(
+    def: &StudyDef,
+    (sname, scfg): (&str, &UavIrsConfig),
+    groups: &[Group<'_>],
+    trajs: Vec<Drawn>,
+    path: &Path,
+) -> Result<(), StudyError> {
+    let seeds: Vec<u64> = groups.iter().map(|(_, rs)| rs[0].spec.seed).collect();
+    let Some(&seed) = seeds.first() else { return Ok(()) };
+    let cfg = UavIrsConfig { phase_mode: airis_env::PhaseMode::Control, ..scfg.clone() };
+    let mut env = UavIrsEnv::new(cfg)?;
+    let reset = airis_env::child_seed(seed, airis_env::SeedPurpose::Evaluation, 0);
+    let Some(planner) = planners::reference_planners()?.into_iter().next() else { return Ok(()) };
+    let mut rows = Vec::new();
+    planner.fly(&mut env, reset, |reward, info| {
+        rows.push(log::TrajectoryRow::from_info(rows.len(), reward.unwrap_or(0.0), info))
+    })?;
+    let mut paths = vec![(format!("{} planner", planner.name()), rows)];
+    paths.extend(trajs);
+    let same = seeds.iter().all(|&s| s == seed);
+    let episode = if same {
+        format!("seed {seed}'s evaluation episode")
+    } else {
+        "each variant's first seed's evaluation episode".into()
+    };
+    crate::map::district_map(
+        path,
+        &format!("{} ({sname}): the district, {episode}", def.name),
+        env.city(),
+        scfg.source_m,
+        &paths,
+    )
+    .map_err(|e| StudyError::File { path: path.display().to_string(), reason: e })
 }
 
 /// A drawn trajectory: the variant's name and its rows.

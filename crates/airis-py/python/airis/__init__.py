@@ -12,6 +12,9 @@ Registered on import (``gymnasium.make`` and ``gymnasium.make_vec``):
 - ``airis/UavIrs-v0``: one user, phase control (the paper's EPPO setting);
 - ``airis/UavIrsMulti-v0``: three users, phase control;
 - ``airis/UavIrsLearned-v0``: one user, learned phases (action 3 + M);
+- ``airis/UavIrsHelsinki-v0``, ``airis/UavIrsHelsinkiMulti-v0``: a real district,
+  central Helsinki from OpenStreetMap (© OpenStreetMap contributors, ODbL 1.0), with
+  1 and 5 users on its streets;
 - ``airis/Pendulum-v1``: airis's port of Pendulum-v1.
 
 Keyword arguments of ``gymnasium.make`` go to the env as config overrides, e.g.
@@ -19,6 +22,8 @@ Keyword arguments of ``gymnasium.make`` go to the env as config overrides, e.g.
 """
 
 from __future__ import annotations
+
+import pathlib as _pathlib
 
 import gymnasium as _gym
 
@@ -37,13 +42,22 @@ __all__ = [
     "physics",
     "__version__",
     "ENV_IDS",
+    "DATA_DIR",
 ]
+
+#: The package's data: the real district of the Helsinki ids (OpenStreetMap,
+#: (c) OpenStreetMap contributors, ODbL 1.0; ``data/NOTICE.md``) and its scenarios.
+DATA_DIR = _pathlib.Path(__file__).parent / "data"
 
 #: The ids registered on import, with the env keyword arguments they stand for.
 ENV_IDS = {
     "airis/UavIrs-v0": {},
     "airis/UavIrsMulti-v0": {"users": 3},
     "airis/UavIrsLearned-v0": {"phase_mode": "learned"},
+    # A real district: central Helsinki from OpenStreetMap, 1 and 5 users
+    # (docs/model.md 1.5; configs/scenarios/helsinki*.toml).
+    "airis/UavIrsHelsinki-v0": {"config": str(DATA_DIR / "helsinki.toml")},
+    "airis/UavIrsHelsinkiMulti-v0": {"config": str(DATA_DIR / "helsinki_five_users.toml")},
 }
 
 

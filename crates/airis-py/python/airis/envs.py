@@ -92,6 +92,17 @@ class UavIrsEnv(_CoreEnv):
 
         return json.loads(self._core.config_json())
 
+    @property
+    def city(self) -> dict:
+        """The city's geometry, in metres: ``size_m`` (the area), ``boxes`` (each
+        ``{"min": [x, y, z], "max": [x, y, z]}``), ``prisms`` (a real district's
+        buildings, each ``{"outer": [[x, y], ...], "holes": [...], "base_m", "roof_m"}``),
+        ``streets`` (a real district's street edges, ``[[x0, y0], [x1, y1]]``) and the
+        street grid's ``road_x_m``, ``road_y_m`` (empty in a real district)."""
+        import json
+
+        return json.loads(self._core.city_json())
+
 
 class PendulumEnv(_CoreEnv):
     """airis's port of Gymnasium's Pendulum-v1 (``airis_env::Pendulum``), to check the

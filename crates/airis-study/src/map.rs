@@ -1,0 +1,141 @@
+//! The top-down map of a real district (SVG): the footprints shaded by roof height,
+//! the streets, the base station, the users' paths and the UAV's paths of the
+//! learners and the planner on one episode, with a time cue on every path.
+//!
+//! Implementation details:
+//! 1. Each prism's outer ring is filled in grey, darker for a taller roof (its
+//!    height against the tallest roof's); its holes are drawn over it in white.
+//! 2. The street graph's edges are thin grey-blue lines.
+//! 3. Each UAV path is a coloured line from a dot (its start; the first path, the
+//!    planner's, in purple); a small ring marks
+//!    every 50th slot, and the path's last point carries the slot count and the
+//!    altitude there, so that direction, speed and height read off the figure.
+//! 4. The users' paths (the same on every path: their mobility is exogenous) are
+//!    dashed black lines, from a cross.
+
+use crate::log::TrajectoryRow;
+use airis_geom::City;
+use plotters::prelude::*;
+use std::path::Path;
+
+const PATH_COLORS: [RGBColor; 6] = [
+    RGBColor(148, 103, 189),
+    RGBColor(214, 39, 40),
+    RGBColor(31, 119, 180),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(140, 86, 75),
+];
+
+/// Slots between two time rings on a path.
+pub const TIME_CUE_SLOTS: usize = 50;
+
+fn draw_err<E: std::fmt::Display>(e: E) -> String {
+    e.to_string()
+}
+
+/// Draws the map of `city` to `path`: `paths` are `(name, rows)`, the first of them
+/// (conventionally the planner) drawn first, in purple.
+pub fn district_map(
+    path: &Path,
+    title: &str,
+    city: &City,
+    source: [f64; 3],
+    paths: &[(String, Vec<TrajectoryRow>)],
+) -> Result<(), String> {
+    let (w, h) = (city.config().size_x_m, city.config().size_y_m);
+    let px = 900u32;
+    let py = ((px as f64) * h / w).round() as u32 + 60;
+    let root = SVGBackend::new(path, (px, py)).into_drawing_area();
+    root.fill(&WHITE).map_err(draw_err)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 20))
+        .margin(10)
+        .x_label_area_size(30)
+        .y_label_area_size(45)
+        .build_cartesian_2d(0f64..w, 0f64..h)
+        .map_err(draw_err)?;
+    chart.configure_mesh().disable_mesh().x_desc("x (m, east)").y_desc("y (m, north)").draw().map_err(draw_err)?;
+    let top = city.prisms().iter().map(|p| p.roof_m()).fold(1.0, f64::max);
+    for p in city.prisms() {
+        let shade = (225.0 - 170.0 * (p.roof_m() / top).clamp(0.0, 1.0)) as u8;
+        let ring = |r: &[airis_geom::Point2]| r.iter().map(|q| (q.x, q.y)).collect::<Vec<_>>();
+        chart
+            .draw_series(std::iter::once(Polygon::new(ring(p.outer()), RGBColor(shade, shade, shade).filled())))
+            .map_err(draw_err)?;
+        for hole in p.holes() {
+            chart.draw_series(std::iter::once(Polygon::new(ring(hole), WHITE.filled()))).map_err(draw_err)?;
+        }
+    }
+    if let Some(g) = city.roads().graph() {
+        let street = RGBColor(120, 150, 190).mix(0.6);
+        let nodes = g.nodes();
+        chart
+            .draw_series(
+                g.edges()
+                    .map(|(a, b)| PathElement::new(vec![(nodes[a].x, nodes[a].y), (nodes[b].x, nodes[b].y)], street)),
+            )
+            .map_err(draw_err)?;
+    }
+    // Buildings: a legend entry for the shading.
+    chart
+        .draw_series(std::iter::once(Rectangle::new([(0.0, 0.0), (0.0, 0.0)], RGBColor(55, 55, 55).filled())))
+        .map_err(draw_err)?
+        .label(format!("buildings (darker: taller, up to {top:.0} m)"))
+        .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 16, y + 5)], RGBColor(120, 120, 120).filled()));
+    if let Some((_, rows)) = paths.first()
+        && let Some(r0) = rows.first()
+    {
+        for u in 0..r0.users_m.len() {
+            let pts: Vec<(f64, f64)> = rows.iter().map(|r| (r.users_m[u][0], r.users_m[u][1])).collect();
+            let s = chart.draw_series(DashedLineSeries::new(pts, 6, 4, BLACK.stroke_width(2))).map_err(draw_err)?;
+            if u == 0 {
+                s.label("users (dashed, start crossed)")
+                    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+            }
+            let (x, y) = (r0.users_m[u][0], r0.users_m[u][1]);
+            chart.draw_series(std::iter::once(Cross::new((x, y), 6, BLACK.stroke_width(2)))).map_err(draw_err)?;
+        }
+    }
+    for (k, (name, rows)) in paths.iter().enumerate() {
+        let c = PATH_COLORS[k % PATH_COLORS.len()];
+        let pts: Vec<(f64, f64)> = rows.iter().map(|r| (r.uav_m[0], r.uav_m[1])).collect();
+        chart
+            .draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))
+            .map_err(draw_err)?
+            .label(format!("{name}: UAV (dot: start; ring: every {TIME_CUE_SLOTS} slots)"))
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+        if let Some(&p0) = pts.first() {
+            chart.draw_series(std::iter::once(Circle::new(p0, 5, c.filled()))).map_err(draw_err)?;
+        }
+        chart
+            .draw_series(pts.iter().step_by(TIME_CUE_SLOTS).skip(1).map(|&p| Circle::new(p, 4, c.stroke_width(2))))
+            .map_err(draw_err)?;
+        if let Some(last) = rows.last() {
+            let label = format!("t={} z={:.0} m", last.t, last.uav_m[2]);
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    label,
+                    (last.uav_m[0], last.uav_m[1]),
+                    ("sans-serif", 12).into_font().color(&c),
+                )))
+                .map_err(draw_err)?;
+        }
+    }
+    chart
+        .draw_series(std::iter::once(TriangleMarker::new((source[0], source[1]), 12, WHITE.filled())))
+        .map_err(draw_err)?;
+    chart
+        .draw_series(std::iter::once(TriangleMarker::new((source[0], source[1]), 9, BLACK.filled())))
+        .map_err(draw_err)?
+        .label(format!("base station ({:.0} m up)", source[2]))
+        .legend(|(x, y)| TriangleMarker::new((x + 8, y), 6, BLACK.filled()));
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(draw_err)?;
+    root.present().map_err(draw_err)
+}
