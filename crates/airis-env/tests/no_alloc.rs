@@ -1,5 +1,6 @@
 //! The hot path allocates nothing: a counting global allocator watches 3000
-//! UavIrsEnv steps (1 and 5 users, Rician fading, control and learned phases) and
+//! UavIrsEnv steps (1 and 5 users, Rician fading, control and learned phases, the
+//! real Helsinki district) and
 //! 3000 Pendulum steps, after a warm-up episode. It counts only the allocations of
 //! the thread it watches: the test harness's own threads allocate at times of their
 //! choosing (once seen under load: 4 in the window).
@@ -88,5 +89,9 @@ fn env_steps_and_resets_allocate_nothing() {
     };
     let mut b = UavIrsEnv::new(built).unwrap();
     assert_eq!(steps_allocate(&mut b, 1000), 0, "built IRS hardware");
+    // A real district: prisms, and users walking the street graph.
+    let district = concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/scenarios/helsinki_five_users.toml");
+    let mut h = UavIrsEnv::new(UavIrsConfig::from_file(district).unwrap()).unwrap();
+    assert_eq!(steps_allocate(&mut h, 3000), 0, "the Helsinki district, five users");
     assert_eq!(steps_allocate(&mut Pendulum::new(), 3000), 0, "pendulum");
 }

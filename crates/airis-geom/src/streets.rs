@@ -171,7 +171,7 @@ impl StreetGraph {
     /// Puts a walker at `p` (a position on a street) walking toward one end of its
     /// edge, drawn uniformly; at a node, along one of its edges, drawn uniformly.
     pub fn spawn<R: Rng + ?Sized>(&self, p: Point2, rng: &mut R) -> Result<Walker, GeomError> {
-        let (a, b) = self.locate(&p).ok_or(GeomError::OffRoad { field: "position".into(), x: p.x, y: p.y })?;
+        let (a, b) = self.locate(&p).ok_or_else(|| GeomError::OffRoad { field: "position".into(), x: p.x, y: p.y })?;
         let at = |k: usize| (self.nodes[k] - p).norm() <= ON_ROAD_TOLERANCE_M;
         let (from, to, position) = if at(a) || at(b) {
             let k = if at(a) { a } else { b };
