@@ -52,3 +52,6 @@ pub use irs::{PhaseControl, PhaseShifts, wrap_phase};
 pub use link::Link;
 pub use pathloss::{Hop, PathLoss};
 pub use rate::{ChannelModel, cascaded_gain};
+/// The complex numbers of every channel coefficient (`num_complex`, re-exported so that
+/// code using this crate's types needs no second dependency).
+pub use num_complex::{self, Complex64};

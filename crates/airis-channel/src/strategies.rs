@@ -14,8 +14,7 @@
 //! Property-testing an outside beamforming gain against [`crate::cascaded_gain`]:
 //!
 //! ```
-//! use airis_channel::{cascaded_gain, strategies::links};
-//! use num_complex::Complex64;
+//! use airis_channel::{Complex64, cascaded_gain, strategies::links};
 //! use proptest::prelude::*;
 //! use proptest::test_runner::TestRunner;
 //! // A user's own gain: the sum of g_i e^{j w_i} h_i with the phases that align every

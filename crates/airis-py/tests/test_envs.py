@@ -176,3 +176,17 @@ def test_the_helsinki_ids_fly_a_real_district_with_its_buildings_and_streets():
         packaged["city"]["osm"].pop("file")
         repo["city"]["osm"].pop("file")
         assert packaged == repo, name
+
+
+def test_every_registered_id_states_its_episode_length():
+    for env_id in list(airis.ENV_IDS) + ["airis/Pendulum-v1"]:
+        spec = gym.spec(env_id)
+        env = gym.make(env_id)
+        want = env.unwrapped.config["horizon"] if env_id != "airis/Pendulum-v1" else 200
+        assert spec.max_episode_steps == want, env_id
+        env.reset(seed=0)
+        steps, done = 0, False
+        while not done:
+            _, _, terminated, truncated, _ = env.step(env.action_space.sample())
+            steps, done = steps + 1, terminated or truncated
+        assert steps == want, env_id

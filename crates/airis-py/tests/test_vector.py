@@ -114,3 +114,8 @@ def test_bad_vector_inputs_raise_and_leave_the_copies_unchanged():
         airis.UavIrsVectorEnv(2, autoreset_mode="sometimes")
     with pytest.raises(ValueError, match="seed"):
         venv.reset(seed=[1, 2])
+
+
+def test_a_limit_below_the_horizon_is_refused_by_the_vector_env():
+    with pytest.raises(ValueError, match="max_episode_steps: 10: the vector env truncates at the scenario's horizon, 300"):
+        gym.make_vec("airis/UavIrs-v0", vectorization_mode="vector_entry_point", num_envs=2, max_episode_steps=10)

@@ -51,7 +51,7 @@ pub struct StudyArgs {
     #[arg(long, default_value_t = 25)]
     pub checkpoint_every: usize,
     /// After the study, export its finished runs to `DIR/<study>` as committed
-    /// results (compressed logs, configs, figures and summary; see [`export`]).
+    /// results (compressed logs, configs, figures and summary; the `export` module).
     #[arg(long, value_name = "DIR")]
     pub export: Option<PathBuf>,
     /// Retrain every run of this shard from scratch, replacing what its folder holds
@@ -59,7 +59,7 @@ pub struct StudyArgs {
     #[arg(long)]
     pub fresh: bool,
     /// Evaluate each run on the held-out episodes every N training episodes (0: at the
-    /// end only; [`eval`]).
+    /// end only; the `eval` module).
     #[arg(long, default_value_t = 300)]
     pub eval_every: usize,
     /// Held-out episodes per evaluation, and the planners' episodes.

@@ -62,6 +62,10 @@ ENV_IDS = {
 
 
 def _register() -> None:
+    # Every registered scenario keeps the default horizon (300 slots): the spec says so
+    # (``max_episode_steps``), and the env truncates there itself. A ``horizon`` passed
+    # to ``gymnasium.make`` above it needs ``max_episode_steps`` raised with it.
+    horizon = int(physics.default_scenario()["horizon"])
     for env_id, kwargs in ENV_IDS.items():
         if env_id not in _gym.registry:
             _gym.register(
@@ -69,12 +73,14 @@ def _register() -> None:
                 entry_point="airis.envs:UavIrsEnv",
                 vector_entry_point="airis.vector:UavIrsVectorEnv",
                 kwargs=dict(kwargs),
+                max_episode_steps=horizon,
             )
     if "airis/Pendulum-v1" not in _gym.registry:
         _gym.register(
             id="airis/Pendulum-v1",
             entry_point="airis.envs:PendulumEnv",
             vector_entry_point="airis.vector:PendulumVectorEnv",
+            max_episode_steps=200,
         )
 
 

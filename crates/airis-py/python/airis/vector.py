@@ -130,11 +130,18 @@ class UavIrsVectorEnv(_CoreVectorEnv):
         config: Any = None,
         autoreset_mode: Union[str, AutoresetMode] = AutoresetMode.NEXT_STEP,
         copy: bool = True,
+        max_episode_steps: Optional[int] = None,
         **overrides: Any,
     ) -> None:
         mode = _mode(autoreset_mode)
         path, users, config_json, overrides_json = split_config(config, overrides)
         core = _airis.VectorCore("uav_irs", _num(num_envs), path, users, config_json, overrides_json, _native(mode))
+        if max_episode_steps is not None:
+            # ``gymnasium.make_vec`` passes the spec's limit. The envs truncate at their
+            # own horizon, so a limit below it cannot be honoured.
+            from .envs import UavIrsEnv
+
+            _same_limit(max_episode_steps, UavIrsEnv(config, **overrides).config["horizon"])
         super().__init__(core, mode, copy)
 
 
@@ -146,10 +153,21 @@ class PendulumVectorEnv(_CoreVectorEnv):
         num_envs: int,
         autoreset_mode: Union[str, AutoresetMode] = AutoresetMode.NEXT_STEP,
         copy: bool = True,
+        max_episode_steps: Optional[int] = None,
     ) -> None:
         mode = _mode(autoreset_mode)
         core = _airis.VectorCore("pendulum", _num(num_envs), autoreset=_native(mode))
+        if max_episode_steps is not None:
+            _same_limit(max_episode_steps, 200)
         super().__init__(core, mode, copy)
+
+
+def _same_limit(max_episode_steps: Any, horizon: int) -> None:
+    if isinstance(max_episode_steps, bool) or not isinstance(max_episode_steps, (int, np.integer)) or max_episode_steps < horizon:
+        raise ValueError(
+            f"max_episode_steps: {max_episode_steps!r}: the vector env truncates at the scenario's horizon, "
+            f"{horizon}, and cannot cut an episode sooner: set `horizon` instead"
+        )
 
 
 def _num(n: Any) -> int:
