@@ -422,13 +422,14 @@ impl City {
                 ),
             });
         }
+        if d.prisms.len() > MAX_BUILDINGS {
+            return Err(GeomError::File(format!("{} buildings: at most {MAX_BUILDINGS}", d.prisms.len())));
+        }
         let los = LineOfSight::with_prisms(Vec::new(), d.prisms.clone());
-        let inside = |q: &Point2| {
-            d.prisms.iter().any(|p| {
-                let b = p.bounds();
-                q.x >= b.min.x && q.x <= b.max.x && q.y >= b.min.y && q.y <= b.max.y && p.footprint_contains(q.x, q.y)
-            })
-        };
+        // A ground point lies in a footprint exactly when a vertical segment through it,
+        // from below the ground to above every roof, meets a prism: the grid answers.
+        let top = los.prisms().iter().map(Prism::roof_m).fold(0.0, Real::max) + 1.0;
+        let inside = |q: &Point2| los.is_blocked(&Point3::new(q.x, q.y, -1.0), &Point3::new(q.x, q.y, top));
         let lines: Vec<Vec<Point2>> = d.streets.iter().map(|(_, l)| l.clone()).collect();
         let graph = StreetGraph::from_polylines(&lines, inside).map_err(|_| crate::osm::OsmError::NoStreets)?;
         let mut config = config.clone();

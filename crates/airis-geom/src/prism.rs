@@ -37,8 +37,9 @@ use crate::error::GeomError;
 use crate::math::{Point2, Point3, Real};
 use serde::{Deserialize, Serialize};
 
-/// The most vertices one prism may have, all rings together.
-pub const MAX_PRISM_VERTICES: usize = 1 << 16;
+/// The most vertices one prism may have, all rings together (the simplicity check
+/// compares every pair of edges: 4096 vertices take about 0.1 s).
+pub const MAX_PRISM_VERTICES: usize = 4096;
 
 /// A building as a vertical prism: a simple polygon footprint, with holes, from its
 /// base height to its roof.
