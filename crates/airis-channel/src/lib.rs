@@ -50,8 +50,8 @@ pub use fading::Fading;
 pub use hardware::{IrsHardware, Reflection, csi_coherence, csi_power_factor, quantisation_power_factor};
 pub use irs::{PhaseControl, PhaseShifts, wrap_phase};
 pub use link::Link;
-pub use pathloss::{Hop, PathLoss};
-pub use rate::{ChannelModel, cascaded_gain};
 /// The complex numbers of every channel coefficient (`num_complex`, re-exported so that
 /// code using this crate's types needs no second dependency).
 pub use num_complex::{self, Complex64};
+pub use pathloss::{Hop, PathLoss};
+pub use rate::{ChannelModel, cascaded_gain};

@@ -14,7 +14,7 @@
 
 use crate::config::scenario;
 use crate::error::{arg_error, value_error};
-use airis_env::{Env, EnvError, Pendulum, UavIrsEnv, UavIrsInfo};
+use airis_env::{Env, EnvError, Pendulum, Snapshot, UavIrsEnv, UavIrsInfo};
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -150,6 +150,40 @@ pub fn read_action(action: &Bound<'_, PyAny>, buf: &mut Vec<f64>) -> PyResult<()
     Ok(())
 }
 
+/// Rebuilds an [`EnvCore`] from [`EnvCore::state_json`]'s text (pickle's
+/// constructor); a text that does not fit is a `ValueError` naming the field.
+#[pyfunction]
+#[pyo3(name = "_env_core_from_state")]
+pub fn env_core_from_state(json: &str) -> PyResult<EnvCore> {
+    #[derive(serde::Deserialize)]
+    struct Doc {
+        kind: String,
+        #[serde(default)]
+        config: Option<serde_json::Value>,
+        state: serde_json::Value,
+    }
+    let doc: Doc = serde_json::from_str(json).map_err(|e| arg_error("state", e))?;
+    let env = match doc.kind.as_str() {
+        "uav_irs" => {
+            let cfg: airis_env::UavIrsConfig =
+                serde_json::from_value(doc.config.unwrap_or_default()).map_err(|e| arg_error("config", e))?;
+            let mut e = UavIrsEnv::new(cfg).map_err(value_error)?;
+            let st: airis_env::UavIrsState = serde_json::from_value(doc.state).map_err(|e| arg_error("state", e))?;
+            e.restore(&st).map_err(value_error)?;
+            AnyEnv::UavIrs(Box::new(e))
+        }
+        "pendulum" => {
+            let mut p = Pendulum::new();
+            let st = serde_json::from_value(doc.state).map_err(|e| arg_error("state", e))?;
+            p.restore(&st).map_err(value_error)?;
+            AnyEnv::Pendulum(Box::new(p))
+        }
+        other => return Err(arg_error("kind", format!("{other:?}: must be \"uav_irs\" or \"pendulum\""))),
+    };
+    let obs = vec![0.0; env.observation_bounds().0.len()];
+    Ok(EnvCore { env, action: Vec::new(), obs })
+}
+
 /// One env for Python: `EnvCore(kind, path=None, users=None, config=None, overrides=None)`.
 ///
 /// `kind` is `"uav_irs"` or `"pendulum"`; `path` a TOML or JSON scenario file;
@@ -223,6 +257,23 @@ impl EnvCore {
             AnyEnv::UavIrs(e) => serde_json::to_string(e.config()).ok(),
             AnyEnv::Pendulum(_) => None,
         }
+    }
+
+    /// The env as JSON text, everything needed to rebuild it exactly: its kind, its
+    /// scenario and its state (positions, the RNG streams, the fading, the slot).
+    fn state_json(&self) -> PyResult<String> {
+        let doc = match &self.env {
+            AnyEnv::UavIrs(e) => serde_json::json!({"kind": "uav_irs", "config": e.config(), "state": e.snapshot()}),
+            AnyEnv::Pendulum(p) => serde_json::json!({"kind": "pendulum", "state": p.snapshot()}),
+        };
+        serde_json::to_string(&doc).map_err(value_error)
+    }
+
+    /// Pickle (and `copy.deepcopy`): rebuilt by [`env_core_from_state`] from
+    /// [`EnvCore::state_json`], so the copy continues exactly where this env is.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (String,))> {
+        let rebuild = py.import("airis._airis")?.getattr("_env_core_from_state")?;
+        Ok((rebuild, (self.state_json()?,)))
     }
 
     /// Pendulum's internal state `(theta, theta_dot)`, in rad and rad/s.

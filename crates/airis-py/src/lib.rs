@@ -32,6 +32,7 @@ fn _airis(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<env::EnvCore>()?;
     m.add_class::<vector::VectorCore>()?;
     m.add_function(wrap_pyfunction!(config::default_config_json, m)?)?;
+    m.add_function(wrap_pyfunction!(env::env_core_from_state, m)?)?;
     physics::register(m)?;
     Ok(())
 }

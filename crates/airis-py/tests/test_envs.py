@@ -190,3 +190,57 @@ def test_every_registered_id_states_its_episode_length():
             _, _, terminated, truncated, _ = env.step(env.action_space.sample())
             steps, done = steps + 1, terminated or truncated
         assert steps == want, env_id
+
+
+@pytest.mark.parametrize("env_id", ["airis/UavIrs-v0", "airis/UavIrsHelsinkiMulti-v0", "airis/Pendulum-v1"])
+def test_envs_pickle_and_deepcopy_and_continue_exactly(env_id):
+    import copy
+    import pickle
+
+    env = gym.make(env_id)
+    env.reset(seed=5)
+    rng = np.random.default_rng(0)
+    low, high = env.action_space.low, env.action_space.high
+    acts = [rng.uniform(low, high) for _ in range(60)]
+    for a in acts[:20]:
+        env.step(a)
+    twins = [pickle.loads(pickle.dumps(env)), copy.deepcopy(env)]
+    for a in acts[20:]:
+        want = env.step(a)
+        for twin in twins:
+            got = twin.step(a)
+            assert np.array_equal(got[0], want[0]) and got[1] == want[1] and got[2:4] == want[2:4], env_id
+    # A reset continues each copy's own stream alike.
+    want = env.reset()[0]
+    for twin in twins:
+        assert np.array_equal(twin.reset()[0], want)
+
+
+def test_async_vector_env_runs_the_envs_in_spawned_processes():
+    # "spawn" pickles the env makers and builds the envs in fresh interpreters, which
+    # have not imported airis: the "module:id" form makes Gymnasium import it first.
+    fns = [lambda: gym.make("airis:airis/UavIrs-v0") for _ in range(2)]
+    asy = gym.vector.AsyncVectorEnv(fns, context="spawn")
+    syn = gym.vector.SyncVectorEnv(fns)
+    try:
+        assert np.array_equal(asy.reset(seed=3)[0], syn.reset(seed=3)[0])
+        rng = np.random.default_rng(1)
+        for _ in range(20):
+            a = rng.uniform(-1, 1, size=(2, 3))
+            x, y = asy.step(a), syn.step(a)
+            assert np.array_equal(x[0], y[0]) and np.array_equal(x[1], y[1])
+    finally:
+        asy.close()
+        syn.close()
+
+
+def test_sb3_subproc_vec_env_when_sb3_is_installed():
+    vec_env = pytest.importorskip("stable_baselines3.common.vec_env")
+    venv = vec_env.SubprocVecEnv([lambda: gym.make("airis:airis/UavIrs-v0") for _ in range(2)], start_method="spawn")
+    try:
+        obs = venv.reset()
+        assert obs.shape == (2, 5)
+        obs, rewards, dones, infos = venv.step(np.zeros((2, 3)))
+        assert np.isfinite(rewards).all()
+    finally:
+        venv.close()
