@@ -244,3 +244,30 @@ def test_sb3_subproc_vec_env_when_sb3_is_installed():
         assert np.isfinite(rewards).all()
     finally:
         venv.close()
+
+
+def test_render_rgb_array_draws_the_city_the_links_and_the_uav():
+    for env_id in ["airis/UavIrs-v0", "airis/UavIrsHelsinkiMulti-v0"]:
+        env = gym.make(env_id, render_mode="rgb_array")
+        assert "rgb_array" in env.metadata["render_modes"]
+        _, info = env.reset(seed=1)
+        frame = env.render()
+        assert frame.dtype == np.uint8 and frame.ndim == 3 and frame.shape[2] == 3
+        view = env.unwrapped._view
+        # A building's interior is grey, the UAV's disc is drawn where the UAV is.
+        grey = (frame[..., 0] == frame[..., 1]) & (frame[..., 1] == frame[..., 2]) & (frame[..., 0] < 220) & (frame[..., 0] > 40)
+        assert grey.mean() > 0.05, env_id
+        x, y = (int(v) for v in view.px(info["uav_m"]))
+        r, g, b = frame[y, x]
+        assert g == 60 and r + b >= 254, (env_id, frame[y, x])
+        # Each link is drawn green (clear) or red (blocked).
+        green = (frame == [40, 160, 60]).all(axis=-1).sum()
+        red = (frame == [215, 40, 40]).all(axis=-1).sum()
+        assert green + red > 20
+        env.step(np.array([1.0, 0.0, 0.0]))  # a full move east: the disc moves
+        assert not np.array_equal(env.render(), frame)
+        env.close()
+    # SB3's make_vec_env passes render_mode="rgb_array": it must be accepted.
+    assert airis.UavIrsEnv(render_mode="rgb_array").render() is None  # before a reset
+    with pytest.raises(ValueError, match="render_mode"):
+        airis.UavIrsEnv(render_mode="ansi")

@@ -38,7 +38,7 @@ def _box(bounds) -> spaces.Box:
 class _CoreEnv(gym.Env):
     """A Gymnasium env over one native core."""
 
-    metadata = {"render_modes": []}
+    metadata = {"render_modes": [], "render_fps": 30}
 
     def __init__(self, core: "_airis.EnvCore") -> None:
         self._core = core
@@ -79,11 +79,71 @@ class UavIrsEnv(_CoreEnv):
     ``users_m`` and ``t``.
     """
 
+    metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 10}
+
     def __init__(self, config: Any = None, render_mode: Optional[str] = None, **overrides: Any) -> None:
-        if render_mode is not None:
-            raise ValueError(f"render_mode: {render_mode!r}: this env does not render")
+        if render_mode not in (None, *self.metadata["render_modes"]):
+            raise ValueError(f"render_mode: {render_mode!r}: must be None, 'rgb_array' or 'human'")
         path, users, config_json, overrides_json = split_config(config, overrides)
         super().__init__(_airis.EnvCore("uav_irs", path, users, config_json, overrides_json))
+        self.render_mode = render_mode
+        self._view = None
+        self._info = None
+        self._window = None
+
+    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+        obs, info = super().reset(seed=seed, options=options)
+        self._info = info
+        if self.render_mode == "human":
+            self.render()
+        return obs, info
+
+    def step(self, action):
+        out = super().step(action)
+        self._info = out[4]
+        if self.render_mode == "human":
+            self.render()
+        return out
+
+    def render(self):
+        """The top-down view of the current step (:mod:`airis.render`): an (H, W, 3)
+        uint8 array for ``"rgb_array"``; for ``"human"``, shown in a matplotlib window
+        (and ``None`` returned). ``None`` without a render mode, or before a reset."""
+        if self.render_mode is None or self._info is None:
+            return None
+        if self._view is None:
+            from .render import TopDown
+
+            self._view = TopDown(self.city, self.config)
+        frame = self._view.frame(self._info)
+        if self.render_mode == "rgb_array":
+            return frame
+        import matplotlib.pyplot as plt
+
+        if self._window is None:
+            plt.ion()
+            fig, ax = plt.subplots(figsize=(6, 6))
+            ax.set_axis_off()
+            self._window = (fig, ax.imshow(frame))
+        else:
+            self._window[1].set_data(frame)
+        self._window[0].canvas.draw_idle()
+        plt.pause(1.0 / self.metadata["render_fps"])
+        return None
+
+    def close(self):
+        if self._window is not None:
+            import matplotlib.pyplot as plt
+
+            plt.close(self._window[0])
+            self._window = None
+        super().close()
+
+    def __getstate__(self):
+        # A copy draws its own view (and window) when it first renders.
+        d = dict(self.__dict__)
+        d["_view"], d["_window"] = None, None
+        return d
 
     @property
     def config(self) -> dict:
