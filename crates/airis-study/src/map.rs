@@ -139,3 +139,98 @@ pub fn district_map(
         .map_err(draw_err)?;
     root.present().map_err(draw_err)
 }
+
+/// A coverage map: `rate_mbps[j][i]` is the rate at the UAV position of column `i`,
+/// row `j` of a `cell_m` grid from the origin, at one altitude; drawn as a heat map
+/// (white at 0, dark red at the largest rate) over the city's buildings (outlined),
+/// with the source and the user.
+pub fn coverage_map(
+    path: &Path,
+    title: &str,
+    city: &City,
+    source: [f64; 3],
+    user: [f64; 2],
+    cell_m: f64,
+    rate_mbps: &[Vec<f64>],
+) -> Result<(), String> {
+    let (w, h) = (city.config().size_x_m, city.config().size_y_m);
+    let px = 860u32;
+    let py = ((px as f64) * h / w).round() as u32 + 60;
+    let root = SVGBackend::new(path, (px + 110, py)).into_drawing_area();
+    root.fill(&WHITE).map_err(draw_err)?;
+    let (main, bar) = root.split_horizontally(px);
+    let mut chart = ChartBuilder::on(&main)
+        .caption(title, ("sans-serif", 18))
+        .margin(10)
+        .x_label_area_size(30)
+        .y_label_area_size(45)
+        .build_cartesian_2d(0f64..w, 0f64..h)
+        .map_err(draw_err)?;
+    chart.configure_mesh().disable_mesh().x_desc("x (m, east)").y_desc("y (m, north)").draw().map_err(draw_err)?;
+    let top = rate_mbps.iter().flatten().copied().fold(0.0, f64::max).max(1e-12);
+    let heat = |v: f64| {
+        let f = (v / top).clamp(0.0, 1.0);
+        RGBColor(255 - (75.0 * f) as u8, (255.0 * (1.0 - f)) as u8, (255.0 * (1.0 - f)) as u8)
+    };
+    for (j, row) in rate_mbps.iter().enumerate() {
+        let cells = row.iter().enumerate().map(|(i, &v)| {
+            let (x0, y0) = (i as f64 * cell_m, j as f64 * cell_m);
+            Rectangle::new([(x0, y0), ((x0 + cell_m).min(w), (y0 + cell_m).min(h))], heat(v).filled())
+        });
+        chart.draw_series(cells).map_err(draw_err)?;
+    }
+    let outline = RGBColor(60, 60, 60);
+    for b in city.buildings() {
+        let r =
+            vec![(b.min.x, b.min.y), (b.max.x, b.min.y), (b.max.x, b.max.y), (b.min.x, b.max.y), (b.min.x, b.min.y)];
+        chart.draw_series(std::iter::once(PathElement::new(r, outline.stroke_width(1)))).map_err(draw_err)?;
+    }
+    for p in city.prisms() {
+        for ring in std::iter::once(p.outer()).chain(p.holes().iter().map(|h| &h[..])) {
+            let mut r: Vec<(f64, f64)> = ring.iter().map(|q| (q.x, q.y)).collect();
+            r.push(r[0]);
+            chart.draw_series(std::iter::once(PathElement::new(r, outline.stroke_width(1)))).map_err(draw_err)?;
+        }
+    }
+    chart
+        .draw_series(std::iter::once(Cross::new((user[0], user[1]), 8, BLACK.stroke_width(3))))
+        .map_err(draw_err)?
+        .label("user")
+        .legend(|(x, y)| Cross::new((x + 8, y), 5, BLACK.stroke_width(2)));
+    if (0.0..=w).contains(&source[0]) && (0.0..=h).contains(&source[1]) {
+        chart
+            .draw_series(std::iter::once(TriangleMarker::new((source[0], source[1]), 9, BLACK.filled())))
+            .map_err(draw_err)?
+            .label(format!("source ({:.0} m up)", source[2]))
+            .legend(|(x, y)| TriangleMarker::new((x + 8, y), 6, BLACK.filled()));
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(draw_err)?;
+    // The colour bar: 0 to the largest rate.
+    let mut cb = ChartBuilder::on(&bar)
+        .margin_top(50)
+        .margin_bottom(40)
+        .y_label_area_size(50)
+        .build_cartesian_2d(0f64..1.0, 0f64..top)
+        .map_err(draw_err)?;
+    cb.configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_desc("rate (Mbit/s)")
+        .y_label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 14))
+        .draw()
+        .map_err(draw_err)?;
+    let steps = 50;
+    cb.draw_series((0..steps).map(|k| {
+        let (v0, v1) = (top * k as f64 / steps as f64, top * (k + 1) as f64 / steps as f64);
+        Rectangle::new([(0.0, v0), (1.0, v1)], heat(0.5 * (v0 + v1)).filled())
+    }))
+    .map_err(draw_err)?;
+    root.present().map_err(draw_err)
+}

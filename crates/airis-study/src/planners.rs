@@ -17,7 +17,7 @@ use crate::error::{StudyError, file_err};
 use crate::eval::{EvalProtocol, EvalRow, check_finite, held_out_seed};
 use crate::folder::{refuse_symlink, write_atomic};
 use airis_env::uav_irs::metrics::EpisodeMetrics;
-use airis_env::uav_irs::planner::{Foresight, LatticeConfig, Method, Planner};
+use airis_env::uav_irs::planner::{Foresight, LatticeConfig, Method, Planner, SearchConfig};
 use airis_env::{PhaseMode, UavIrsConfig, UavIrsEnv};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -34,6 +34,24 @@ pub fn reference_planners() -> Result<Vec<Planner>, StudyError> {
         .into_iter()
         .map(|f| Planner::lattice(f, LatticeConfig::default()).map_err(StudyError::from))
         .collect()
+}
+
+/// The planners of `scenario`: [`reference_planners`], except in a real district
+/// (`[city] source = "osm"`), where the causal lattice planner is out of reach. It plans
+/// again whenever a user leaves its constant-velocity prediction, and on real streets
+/// the users bend at almost every street node: about 100 plans per episode, each a
+/// dynamic program over the rest of it, many minutes per episode. There the causal
+/// beam search (`SearchConfig::default()`, about 6 s an episode with 1 user and 25 s
+/// with 5) stands in beside the clairvoyant lattice planner, which plans once. It is a
+/// weaker bound than the lattice: docs/reproduction.md gives both on the same episode.
+pub fn reference_planners_for(scenario: &UavIrsConfig) -> Result<Vec<Planner>, StudyError> {
+    if scenario.city.source != airis_geom::CitySource::Osm {
+        return reference_planners();
+    }
+    Ok(vec![
+        Planner::lattice(Foresight::Clairvoyant, LatticeConfig::default())?,
+        Planner::new(Foresight::Causal, SearchConfig::default())?,
+    ])
 }
 
 /// What a planner file was computed from.
@@ -142,7 +160,7 @@ pub fn run_planners(
 ) -> Result<f64, StudyError> {
     protocol.validate()?;
     let cfg = UavIrsConfig { phase_mode: PhaseMode::Control, ..scenario.clone() };
-    let planners = reference_planners()?;
+    let planners = reference_planners_for(&cfg)?;
     let mut identity = PlannerIdentity::of(&cfg, &planners, protocol.episodes)?;
     let (csv, json) = paths(study_dir, name);
     if read_checked(&csv, &json).is_ok_and(|(stored, _)| PlannerIdentity { csv_fnv: None, ..stored } == identity) {
@@ -215,7 +233,7 @@ pub fn load_planners_for(
 ) -> Result<Vec<PlannerRows>, StudyError> {
     let Some((stored, rows)) = load_identified(study_dir, name)? else { return Ok(Vec::new()) };
     let cfg = UavIrsConfig { phase_mode: PhaseMode::Control, ..scenario.clone() };
-    let want = PlannerIdentity::of(&cfg, &reference_planners()?, protocol.episodes)?;
+    let want = PlannerIdentity::of(&cfg, &reference_planners_for(&cfg)?, protocol.episodes)?;
     let got = PlannerIdentity { csv_fnv: None, ..stored };
     if got != want {
         let (_, json) = paths(study_dir, name);
