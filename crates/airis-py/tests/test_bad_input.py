@@ -39,8 +39,10 @@ def test_bad_config_arguments_raise(tmp_path):
     (tmp_path / "bad.toml").write_text("horizon = \n")
     with pytest.raises(ValueError, match="bad.toml"):
         airis.UavIrsEnv(tmp_path / "bad.toml")
+    with pytest.raises(ValueError, match="render_mode: 'ansi': must be None, 'rgb_array' or 'human'"):
+        airis.UavIrsEnv(render_mode="ansi")
     with pytest.raises(ValueError, match="render_mode"):
-        airis.UavIrsEnv(render_mode="human")
+        airis.PendulumEnv(render_mode="human")
 
 
 def test_bad_actions_raise():
