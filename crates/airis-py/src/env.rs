@@ -150,7 +150,7 @@ pub fn read_action(action: &Bound<'_, PyAny>, buf: &mut Vec<f64>) -> PyResult<()
     Ok(())
 }
 
-/// Rebuilds an [`EnvCore`] from [`EnvCore::state_json`]'s text (pickle's
+/// Rebuilds an [`EnvCore`] from the text of its `state_json` method (pickle's
 /// constructor); a text that does not fit is a `ValueError` naming the field.
 #[pyfunction]
 #[pyo3(name = "_env_core_from_state")]
