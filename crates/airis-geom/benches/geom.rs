@@ -8,6 +8,23 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::hint::black_box;
 
+/// 1024 user-to-UAV links over a `w x h` area (metres): a ground point and a UAV
+/// within 300 m of it, 80-120 m up.
+fn links(w: f64, h: f64, seed: u64) -> Vec<(Point3, Point3)> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    (0..1024)
+        .map(|_| {
+            let (x, y) = (rng.random_range(0.0..w), rng.random_range(0.0..h));
+            let b = Point3::new(
+                (x + rng.random_range(-300.0..300.0)).clamp(0.0, w),
+                (y + rng.random_range(-300.0..300.0)).clamp(0.0, h),
+                rng.random_range(80.0..120.0),
+            );
+            (Point3::new(x, y, 0.0), b)
+        })
+        .collect()
+}
+
 fn los(c: &mut Criterion) {
     let mut g = c.benchmark_group("los_query");
     // 72 buildings (the paper's city), 720 (20 per block in the same area) and
@@ -17,22 +34,7 @@ fn los(c: &mut Criterion) {
     for cfg in cities {
         let city = City::generate(&cfg).unwrap();
         let n = city.buildings().len();
-        let mut rng = ChaCha8Rng::seed_from_u64(0);
-        // User-to-UAV links: a ground point on a road and a UAV within 300 m, 80-120 m up.
-        let (w, h) = (cfg.size_x_m, cfg.size_y_m);
-        let segs: Vec<(Point3, Point3)> = (0..1024)
-            .map(|_| {
-                let x = rng.random_range(0.0..w);
-                let y = rng.random_range(0.0..h);
-                let a = Point3::new(x, y, 0.0);
-                let b = Point3::new(
-                    (x + rng.random_range(-300.0..300.0)).clamp(0.0, w),
-                    (y + rng.random_range(-300.0..300.0)).clamp(0.0, h),
-                    rng.random_range(80.0..120.0),
-                );
-                (a, b)
-            })
-            .collect();
+        let segs = links(cfg.size_x_m, cfg.size_y_m, 0);
         let mut i = 0;
         g.bench_with_input(BenchmarkId::new("grid", n), &n, |bch, _| {
             bch.iter(|| {
@@ -76,17 +78,7 @@ fn district(c: &mut Criterion) {
     let d = helsinki();
     let (w, h) = (d.size_m[0], d.size_m[1]);
     let mut rng = ChaCha8Rng::seed_from_u64(0);
-    let segs: Vec<(Point3, Point3)> = (0..1024)
-        .map(|_| {
-            let (x, y) = (rng.random_range(0.0..w), rng.random_range(0.0..h));
-            let b = Point3::new(
-                (x + rng.random_range(-300.0..300.0)).clamp(0.0, w),
-                (y + rng.random_range(-300.0..300.0)).clamp(0.0, h),
-                rng.random_range(80.0..120.0),
-            );
-            (Point3::new(x, y, 0.0), b)
-        })
-        .collect();
+    let segs = links(w, h, 0);
     let n = d.prisms.len();
     let bounds = airis_geom::LineOfSight::new(d.prisms.iter().map(|p| *p.bounds()).collect());
     let prisms = airis_geom::LineOfSight::with_prisms(vec![], d.prisms.clone());

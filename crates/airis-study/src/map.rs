@@ -15,6 +15,8 @@
 
 use crate::log::TrajectoryRow;
 use airis_geom::City;
+use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -34,6 +36,51 @@ fn draw_err<E: std::fmt::Display>(e: E) -> String {
     e.to_string()
 }
 
+/// A chart of the city's area in metres, x east and y north, on `area`.
+type MapChart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// The chart both maps draw on: the area `w x h` (metres) under `title`.
+fn map_chart<'a, 'b>(
+    area: &'a DrawingArea<SVGBackend<'b>, Shift>,
+    title: &str,
+    w: f64,
+    h: f64,
+    font: u32,
+) -> Result<MapChart<'a, 'b>, String> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", font))
+        .margin(10)
+        .x_label_area_size(30)
+        .y_label_area_size(45)
+        .build_cartesian_2d(0f64..w, 0f64..h)
+        .map_err(draw_err)?;
+    chart.configure_mesh().disable_mesh().x_desc("x (m, east)").y_desc("y (m, north)").draw().map_err(draw_err)?;
+    Ok(chart)
+}
+
+/// The source as a black triangle (on a white halo), labelled `name` with its height.
+fn draw_source(chart: &mut MapChart<'_, '_>, source: [f64; 3], name: &str) -> Result<(), String> {
+    let at = (source[0], source[1]);
+    chart.draw_series(std::iter::once(TriangleMarker::new(at, 12, WHITE.filled()))).map_err(draw_err)?;
+    chart
+        .draw_series(std::iter::once(TriangleMarker::new(at, 9, BLACK.filled())))
+        .map_err(draw_err)?
+        .label(format!("{name} ({:.0} m up)", source[2]))
+        .legend(|(x, y)| TriangleMarker::new((x + 8, y), 6, BLACK.filled()));
+    Ok(())
+}
+
+/// The legend box, top right.
+fn draw_legend<'a, 'b: 'a>(chart: &mut MapChart<'a, 'b>) -> Result<(), String> {
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(draw_err)
+}
+
 /// Draws the map of `city` to `path`: `paths` are `(name, rows)`, the first of them
 /// (conventionally the planner) drawn first, in purple.
 pub fn district_map(
@@ -48,14 +95,7 @@ pub fn district_map(
     let py = ((px as f64) * h / w).round() as u32 + 60;
     let root = SVGBackend::new(path, (px, py)).into_drawing_area();
     root.fill(&WHITE).map_err(draw_err)?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 20))
-        .margin(10)
-        .x_label_area_size(30)
-        .y_label_area_size(45)
-        .build_cartesian_2d(0f64..w, 0f64..h)
-        .map_err(draw_err)?;
-    chart.configure_mesh().disable_mesh().x_desc("x (m, east)").y_desc("y (m, north)").draw().map_err(draw_err)?;
+    let mut chart = map_chart(&root, title, w, h, 20)?;
     let top = city.prisms().iter().map(|p| p.roof_m()).fold(1.0, f64::max);
     for p in city.prisms() {
         let shade = (225.0 - 170.0 * (p.roof_m() / top).clamp(0.0, 1.0)) as u8;
@@ -122,21 +162,8 @@ pub fn district_map(
                 .map_err(draw_err)?;
         }
     }
-    chart
-        .draw_series(std::iter::once(TriangleMarker::new((source[0], source[1]), 12, WHITE.filled())))
-        .map_err(draw_err)?;
-    chart
-        .draw_series(std::iter::once(TriangleMarker::new((source[0], source[1]), 9, BLACK.filled())))
-        .map_err(draw_err)?
-        .label(format!("base station ({:.0} m up)", source[2]))
-        .legend(|(x, y)| TriangleMarker::new((x + 8, y), 6, BLACK.filled()));
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.9))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(draw_err)?;
+    draw_source(&mut chart, source, "base station")?;
+    draw_legend(&mut chart)?;
     root.present().map_err(draw_err)
 }
 
@@ -159,14 +186,7 @@ pub fn coverage_map(
     let root = SVGBackend::new(path, (px + 110, py)).into_drawing_area();
     root.fill(&WHITE).map_err(draw_err)?;
     let (main, bar) = root.split_horizontally(px);
-    let mut chart = ChartBuilder::on(&main)
-        .caption(title, ("sans-serif", 18))
-        .margin(10)
-        .x_label_area_size(30)
-        .y_label_area_size(45)
-        .build_cartesian_2d(0f64..w, 0f64..h)
-        .map_err(draw_err)?;
-    chart.configure_mesh().disable_mesh().x_desc("x (m, east)").y_desc("y (m, north)").draw().map_err(draw_err)?;
+    let mut chart = map_chart(&main, title, w, h, 18)?;
     let top = rate_mbps.iter().flatten().copied().fold(0.0, f64::max).max(1e-12);
     let heat = |v: f64| {
         let f = (v / top).clamp(0.0, 1.0);
@@ -198,19 +218,9 @@ pub fn coverage_map(
         .label("user")
         .legend(|(x, y)| Cross::new((x + 8, y), 5, BLACK.stroke_width(2)));
     if (0.0..=w).contains(&source[0]) && (0.0..=h).contains(&source[1]) {
-        chart
-            .draw_series(std::iter::once(TriangleMarker::new((source[0], source[1]), 9, BLACK.filled())))
-            .map_err(draw_err)?
-            .label(format!("source ({:.0} m up)", source[2]))
-            .legend(|(x, y)| TriangleMarker::new((x + 8, y), 6, BLACK.filled()));
+        draw_source(&mut chart, source, "source")?;
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.9))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(draw_err)?;
+    draw_legend(&mut chart)?;
     // The colour bar: 0 to the largest rate.
     let mut cb = ChartBuilder::on(&bar)
         .margin_top(50)
