@@ -68,5 +68,23 @@ fn main() -> Result<(), ChannelError> {
             rate_mbps(&umi, user, true, false, 1)
         );
     }
+    println!("\n## Over the carrier (paper geometry, both hops LoS, LoS-only fading), rate in Mbit/s\n");
+    println!("| carrier (GHz) | log-distance | free space (n = 2) | UMi | UMa |");
+    println!("|---|---|---|---|---|");
+    let free_space = PathLoss::FreeSpace { ref_distance_m: 1.0, exponent: 2.0 };
+    let uma = PathLoss::Uma { min_ut_height_m: 1.5, min_distance_m: 10.0 };
+    for carrier_hz in [2.4e9, 28e9, 60e9] {
+        let cells: Vec<String> = [PathLoss::default(), free_space, PathLoss::umi_street_canyon(), uma]
+            .into_iter()
+            .map(|pathloss| {
+                let cfg = ChannelConfig { pathloss, carrier_hz, fading: Fading::LosOnly, ..Default::default() };
+                match ChannelModel::new(cfg) {
+                    Ok(m) => format!("{:.3e}", rate_mbps(&m, below, true, true, 1)),
+                    Err(_) => "refused (reads no carrier)".to_string(),
+                }
+            })
+            .collect();
+        println!("| {} | {} |", carrier_hz / 1e9, cells.join(" | "));
+    }
     Ok(())
 }

@@ -12,6 +12,10 @@ use serde::{Deserialize, Serialize};
 /// (Table 7.4.1-1: 0.5 to 100 GHz).
 pub const TR38901_CARRIER_HZ: (f64, f64) = (0.5e9, 100e9);
 
+/// The paper's carrier, in Hz (28 GHz): the only one the `log_distance` path loss
+/// accepts, since it does not read the carrier (`pathloss.rs`, item 6).
+pub const PAPER_CARRIER_HZ: f64 = 28e9;
+
 /// The largest element spacing, in wavelengths: beyond it the steering phases of
 /// a large array lose their meaning (and at 1e308 overflow into NaN).
 pub const MAX_SPACING_WAVELENGTHS: f64 = 1e3;
@@ -23,7 +27,9 @@ pub const MAX_ELEMENTS: usize = 65_536;
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ChannelConfig {
-    /// Carrier frequency f, in Hz (default 28e9).
+    /// Carrier frequency f, in Hz (default 28e9). Read by the `free_space`, UMi and
+    /// UMa path losses; under `log_distance`, which does not read it, it must stay
+    /// [`PAPER_CARRIER_HZ`].
     pub carrier_hz: f64,
     /// IRS element spacing l, in wavelengths (default 0.5; at most
     /// [`MAX_SPACING_WAVELENGTHS`]).
@@ -53,7 +59,7 @@ pub struct ChannelConfig {
 impl Default for ChannelConfig {
     fn default() -> Self {
         Self {
-            carrier_hz: 28e9,
+            carrier_hz: PAPER_CARRIER_HZ,
             spacing_wavelengths: 0.5,
             rows: 10,
             cols: 10,
@@ -101,7 +107,18 @@ impl ChannelConfig {
         airis_validate::count_in("cols", self.cols, 1, 4096, "in 1..=4096")?;
         airis_validate::count_in("rows", self.rows * self.cols, 1, MAX_ELEMENTS, "with cols, at most 65536 elements")?;
         self.pathloss.validate()?;
-        if self.pathloss.reads_carrier() && !(TR38901_CARRIER_HZ.0..=TR38901_CARRIER_HZ.1).contains(&self.carrier_hz) {
+        if !self.pathloss.reads_carrier() && self.carrier_hz != PAPER_CARRIER_HZ {
+            // The loss at the reference distance is `ref_db` whatever the carrier
+            // (pathloss.rs, item 6): a changed carrier would change nothing, silently.
+            return Err(ChannelError::InvalidValue {
+                field: "carrier_hz",
+                value: self.carrier_hz,
+                allowed: "28e9 (the paper's) under the log_distance path loss, which does not read the carrier \
+                          (its loss at 1 m is ref_db); choose pathloss.model = \"free_space\" (derived from the \
+                          carrier), \"umi_street_canyon\" or \"uma\" to study another carrier",
+            });
+        }
+        if self.pathloss.is_tr38901() && !(TR38901_CARRIER_HZ.0..=TR38901_CARRIER_HZ.1).contains(&self.carrier_hz) {
             return Err(ChannelError::InvalidValue {
                 field: "carrier_hz",
                 value: self.carrier_hz,

@@ -44,7 +44,7 @@ pub mod strategies;
 pub mod units;
 
 pub use array::{PhaseSlope, Upa};
-pub use config::{ChannelConfig, TR38901_CARRIER_HZ};
+pub use config::{ChannelConfig, PAPER_CARRIER_HZ, TR38901_CARRIER_HZ};
 pub use error::ChannelError;
 pub use fading::Fading;
 pub use hardware::{IrsHardware, Reflection, csi_coherence, csi_power_factor, quantisation_power_factor};
@@ -53,5 +53,5 @@ pub use link::Link;
 /// The complex numbers of every channel coefficient (`num_complex`, re-exported so that
 /// code using this crate's types needs no second dependency).
 pub use num_complex::{self, Complex64};
-pub use pathloss::{Hop, PathLoss};
+pub use pathloss::{Hop, PathLoss, free_space_db};
 pub use rate::{ChannelModel, cascaded_gain};

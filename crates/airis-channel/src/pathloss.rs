@@ -33,11 +33,20 @@
 //!    fading, `h_E = 1 m` always (the table draws it for `h_UT` above 13 m), and the
 //!    UAV's height used as `h_BS` beyond the table's 25 m. A blocked hop exists at the
 //!    NLoS loss, as for UMi.
-//! 4. The link is scaled by the amplitude `10^(-PL / 20)`.
-//! 5. UMi and UMa hold for carriers from 0.5 to 100 GHz (TR 38.901 Table 7.4.1-1):
-//!    a carrier outside that range is a config error
-//!    ([`crate::ChannelConfig::validate`]), never a path gain. The log-distance model
-//!    does not read the carrier.
+//! 4. `free_space` (an airis addition, issue 41): the log-distance model with its
+//!    reference loss derived from the carrier, Friis's free space at `D`:
+//!    `Psi(d) = 20 log10(4 pi D / lambda) + 10 n log10(d / D)` dB, `lambda = c / f_c`,
+//!    `c = 299,792,458 m/s`, exponent `n` 2 by default (so Friis at every distance);
+//!    61.39 dB at 1 m and 28 GHz, 40.05 dB at 2.4 GHz. As under `log_distance`, a
+//!    blocked hop does not exist.
+//! 5. The link is scaled by the amplitude `10^(-PL / 20)`.
+//! 6. The carrier must mean something. UMi and UMa hold for carriers from 0.5 to
+//!    100 GHz (TR 38.901 Table 7.4.1-1): a carrier outside that range is a config
+//!    error ([`crate::ChannelConfig::validate`]), never a path gain. `free_space` reads
+//!    any positive carrier. The `log_distance` model does not read the carrier (its
+//!    loss at `D` is `ref_db`, the paper's 30 dB at its 28 GHz), so a carrier other
+//!    than the paper's [`crate::PAPER_CARRIER_HZ`] under it is refused rather than
+//!    silently ignored: the error names `free_space`, UMi and UMa, which read it.
 
 use crate::error::ChannelError;
 use airis_geom::Point3;
@@ -95,6 +104,16 @@ pub enum PathLoss {
         #[serde(default = "default_exponent")]
         exponent: f64,
     },
+    /// Log-distance with the reference loss of free space at the carrier,
+    /// `20 log10(4 pi D / lambda)` (module docs, item 4); a blocked hop does not exist.
+    FreeSpace {
+        /// Reference distance D, in metres (default 1).
+        #[serde(default = "default_ref_distance")]
+        ref_distance_m: f64,
+        /// Path-loss exponent n beyond D, dimensionless (default 2: Friis).
+        #[serde(default = "default_free_space_exponent")]
+        exponent: f64,
+    },
     /// 3GPP TR 38.901 UMi street canyon, LoS and NLoS.
     UmiStreetCanyon {
         /// The ground node's height `h_UT` in the NLoS formula, in metres (default 1.5).
@@ -124,6 +143,9 @@ fn default_ref_distance() -> f64 {
 fn default_exponent() -> f64 {
     2.2
 }
+fn default_free_space_exponent() -> f64 {
+    2.0
+}
 fn default_ut_height() -> f64 {
     1.5
 }
@@ -148,7 +170,7 @@ impl PathLoss {
     #[inline]
     pub fn link_exists(&self, los: bool) -> bool {
         match self {
-            Self::LogDistance { .. } => los,
+            Self::LogDistance { .. } | Self::FreeSpace { .. } => los,
             Self::UmiStreetCanyon { .. } | Self::Uma { .. } => true,
         }
     }
@@ -179,6 +201,10 @@ impl PathLoss {
                 let d = d_m.max(ref_distance_m);
                 ref_db + 10.0 * exponent * (d / ref_distance_m).log10()
             }
+            Self::FreeSpace { ref_distance_m, exponent } => {
+                let d = d_m.max(ref_distance_m);
+                free_space_db(ref_distance_m, carrier_hz) + 10.0 * exponent * (d / ref_distance_m).log10()
+            }
             Self::UmiStreetCanyon { ut_height_m, min_distance_m } => {
                 let (d, fc) = (d_m.max(min_distance_m).log10(), (carrier_hz / 1e9).log10());
                 let pl_los = 32.4 + 21.0 * d + 20.0 * fc;
@@ -190,10 +216,15 @@ impl PathLoss {
         })
     }
 
-    /// Whether the model reads the carrier (UMi and UMa do; the log-distance model's
-    /// loss at its reference distance is given).
+    /// Whether the model reads the carrier (free space, UMi and UMa do; the
+    /// log-distance model's loss at its reference distance is given).
     pub fn reads_carrier(&self) -> bool {
         !matches!(self, Self::LogDistance { .. })
+    }
+
+    /// Whether the carrier must lie in TR 38.901's 0.5 to 100 GHz (UMi and UMa).
+    pub fn is_tr38901(&self) -> bool {
+        matches!(self, Self::UmiStreetCanyon { .. } | Self::Uma { .. })
     }
 
     /// Checks the model's parameters.
@@ -202,6 +233,10 @@ impl PathLoss {
         match *self {
             Self::LogDistance { ref_db, ref_distance_m, exponent } => {
                 finite("pathloss.ref_db", ref_db)?;
+                positive("pathloss.ref_distance_m", ref_distance_m)?;
+                positive("pathloss.exponent", exponent)?;
+            }
+            Self::FreeSpace { ref_distance_m, exponent } => {
                 positive("pathloss.ref_distance_m", ref_distance_m)?;
                 positive("pathloss.exponent", exponent)?;
             }
@@ -225,6 +260,18 @@ impl PathLoss {
 }
 
 /// TR 38.901 UMa's loss in dB (module docs, item 3).
+/// Friis's free-space loss at `d_m` metres and carrier `carrier_hz`, in dB:
+/// `20 log10(4 pi d / lambda)`, `lambda = c / f` (module docs, item 4).
+///
+/// ```
+/// use airis_channel::free_space_db;
+/// assert!((free_space_db(1.0, 28e9) - 61.3909).abs() < 1e-4);
+/// assert!((free_space_db(1.0, 2.4e9) - 40.0520).abs() < 1e-4);
+/// ```
+pub fn free_space_db(d_m: f64, carrier_hz: f64) -> f64 {
+    20.0 * (4.0 * std::f64::consts::PI * d_m * carrier_hz / crate::units::SPEED_OF_LIGHT_M_S).log10()
+}
+
 fn uma_db(hop: &Hop, los: bool, carrier_hz: f64, min_ut_m: f64, min_d_m: f64) -> f64 {
     const H_E: f64 = 1.0;
     // TR 38.901 Table 7.4.1-1, note 1: the breakpoint takes c = 3.0 x 10^8 m/s.

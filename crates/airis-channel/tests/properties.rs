@@ -425,6 +425,38 @@ fn the_tr_38_901_path_losses_refuse_a_carrier_outside_half_to_100_ghz() {
             ChannelConfig { pathloss, carrier_hz, ..Default::default() }.validate().unwrap();
         }
     }
-    // The log-distance model does not read the carrier.
-    ChannelConfig { carrier_hz: 2.4e9, ..Default::default() }.validate().unwrap();
+}
+
+#[test]
+fn a_carrier_the_path_loss_does_not_read_is_refused_and_free_space_reads_it() {
+    // The log-distance model's loss at 1 m is ref_db: a carrier other than the paper's
+    // would be silently unused (issue 41), so it is refused, naming the models that read it.
+    for carrier_hz in [2.4e9, 60e9] {
+        let e = ChannelConfig { carrier_hz, ..Default::default() }.validate().unwrap_err().to_string();
+        assert!(e.contains("carrier_hz") && e.contains("free_space") && e.contains("uma"), "{e}");
+    }
+    ChannelConfig::default().validate().unwrap();
+    // Free space reads it: Friis (4 pi d / lambda)^2, whatever the distance, with n = 2.
+    let fs = PathLoss::FreeSpace { ref_distance_m: 1.0, exponent: 2.0 };
+    let hop = Hop::level(100.0);
+    for carrier_hz in [2.4e9, 28e9, 60e9, 300e9] {
+        ChannelConfig { carrier_hz, pathloss: fs, ..Default::default() }.validate().unwrap();
+        let lambda = 299_792_458.0 / carrier_hz;
+        let friis = 20.0 * (4.0 * std::f64::consts::PI * 100.0 / lambda).log10();
+        assert!((fs.loss_db(&hop, true, carrier_hz).unwrap() - friis).abs() < 1e-9);
+        assert_eq!(fs.loss_db(&hop, false, carrier_hz), None, "a blocked hop has no link, as under log_distance");
+    }
+    // So the rate depends on the carrier: 20 log10(60 / 2.4) = 27.96 dB less gain per hop.
+    let rate = |carrier_hz| {
+        let m = ChannelModel::new(ChannelConfig {
+            carrier_hz,
+            pathloss: fs,
+            fading: Fading::LosOnly,
+            ..Default::default()
+        })
+        .unwrap();
+        m.mean_aligned_gain(&Hop::level(200.0), true, &Hop::level(100.0), true).unwrap()
+    };
+    let db = 10.0 * (rate(2.4e9) / rate(60e9)).log10();
+    assert!((db - 2.0 * 20.0 * (60.0f64 / 2.4).log10()).abs() < 1e-9, "{db}");
 }
