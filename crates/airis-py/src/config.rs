@@ -154,8 +154,76 @@ fn nest(prefix: &str, inner: Value) -> Value {
     root
 }
 
-/// The paper's single-user scenario as JSON text (every field with its default).
+/// The scenario as JSON with every field. Serde leaves out a few fields at their
+/// defaults (`obs_relative`, `obs_los`, `obs_velocity`, `action_mode`,
+/// `fading_stream`, `city.source`, `city.osm`, `channel.irs` and its fields), so that
+/// configs written before those fields existed read, compare and hash as before;
+/// here they are put back, so that `env.config` shows the whole scenario, and
+/// `UavIrsEnv(env.config)` builds it again.
+pub fn full_config(cfg: &UavIrsConfig) -> Value {
+    use serde_json::json;
+    fn put(v: &mut Value, key: &str, x: Value) {
+        if let Some(o) = v.as_object_mut() {
+            o.entry(key).or_insert(x);
+        }
+    }
+    let mut v = serde_json::to_value(cfg).unwrap_or_default();
+    put(&mut v, "obs_relative", json!(cfg.obs_relative));
+    put(&mut v, "obs_los", json!(cfg.obs_los));
+    put(&mut v, "obs_velocity", json!(cfg.obs_velocity));
+    put(&mut v, "action_mode", json!(cfg.action_mode));
+    put(&mut v, "fading_stream", json!(cfg.fading_stream));
+    if let Some(city) = v.get_mut("city") {
+        put(city, "source", json!(cfg.city.source));
+        put(city, "osm", json!(cfg.city.osm));
+        if let (Some(osm), Some(c)) = (city.get_mut("osm"), &cfg.city.osm) {
+            put(osm, "box_lonlat", json!(c.box_lonlat));
+            put(osm, "centre_lonlat", json!(c.centre_lonlat));
+            put(osm, "size_m", json!(c.size_m));
+        }
+    }
+    if let Some(channel) = v.get_mut("channel") {
+        let irs = &cfg.channel.irs;
+        put(channel, "irs", json!({}));
+        if let Some(h) = channel.get_mut("irs") {
+            put(h, "bits", json!(irs.bits));
+            put(h, "reflection", json!(irs.reflection));
+            put(h, "csi_error_variance", json!(irs.csi_error_variance));
+            put(h, "amplitude_aware", json!(irs.amplitude_aware));
+        }
+    }
+    v
+}
+
+/// The paper's single-user scenario as JSON text (every field with its default;
+/// [`full_config`]).
 #[pyfunction]
 pub fn default_config_json() -> String {
-    serde_json::to_string_pretty(&UavIrsConfig::single_user()).unwrap_or_default()
+    serde_json::to_string_pretty(&full_config(&UavIrsConfig::single_user())).unwrap_or_default()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every field of the config, at every depth, is in the full JSON, and it reads back
+    /// as the same config, for the paper's scenario and for one with every optional
+    /// field set.
+    #[test]
+    fn the_full_config_has_every_field_and_reads_back() {
+        let mut set = UavIrsConfig::single_user();
+        set.obs_los = true;
+        set.channel.irs.bits = 2;
+        for cfg in [UavIrsConfig::single_user(), set] {
+            let full = full_config(&cfg);
+            for key in ["obs_relative", "obs_los", "obs_velocity", "action_mode", "fading_stream"] {
+                assert!(full.get(key).is_some(), "{key}");
+            }
+            assert!(full["city"].get("source").is_some() && full["city"].get("osm").is_some());
+            for key in ["bits", "reflection", "csi_error_variance", "amplitude_aware"] {
+                assert!(full["channel"]["irs"].get(key).is_some(), "{key}");
+            }
+            assert_eq!(serde_json::from_value::<UavIrsConfig>(full).unwrap(), cfg);
+        }
+    }
 }

@@ -251,12 +251,31 @@ impl EnvCore {
         serde_json::to_string(&doc).ok()
     }
 
-    /// The scenario config as JSON text (`None` for Pendulum).
+    /// The scenario config as JSON text, every field, the defaults included (`None`
+    /// for Pendulum; [`crate::config::full_config`]).
     fn config_json(&self) -> Option<String> {
         match &self.env {
-            AnyEnv::UavIrs(e) => serde_json::to_string(e.config()).ok(),
+            AnyEnv::UavIrs(e) => serde_json::to_string(&crate::config::full_config(e.config())).ok(),
             AnyEnv::Pendulum(_) => None,
         }
+    }
+
+    /// Line of sight of the segments `a[k] -> b[k]` (`[K, 3]` each, metres) through
+    /// the city's buildings, by the env's own index (`airis_geom::LineOfSight`, exact
+    /// for boxes and prisms): `true` where the segment is clear. The GIL is released
+    /// while the batch runs.
+    fn line_of_sight<'py>(
+        &self,
+        py: Python<'py>,
+        a: numpy::PyReadonlyArray2<'py, f64>,
+        b: numpy::PyReadonlyArray2<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<bool>>> {
+        let AnyEnv::UavIrs(e) = &self.env else { return Err(arg_error("env", "Pendulum-v1 has no city")) };
+        let (a, b) = (crate::physics::points(&a, "a")?, crate::physics::points(&b, "b")?);
+        crate::physics::same_rows(a.len(), &[("b", b.len())])?;
+        let los = e.city().los();
+        let clear: Vec<bool> = py.detach(|| a.iter().zip(&b).map(|(p, q)| !los.is_blocked(p, q)).collect());
+        Ok(PyArray1::from_vec(py, clear))
     }
 
     /// The env as JSON text, everything needed to rebuild it exactly: its kind, its

@@ -66,7 +66,7 @@ fn channel(json: Option<&str>) -> PyResult<ChannelModel> {
 }
 
 /// The rows of a `[K, 3]` array as points, checked finite.
-fn points(a: &PyReadonlyArray2<'_, f64>, field: &str) -> PyResult<Vec<Point3>> {
+pub(crate) fn points(a: &PyReadonlyArray2<'_, f64>, field: &str) -> PyResult<Vec<Point3>> {
     let v = a.as_array();
     if v.ncols() != 3 {
         return Err(arg_error(field, format!("has shape {:?}, expected [K, 3] (metres)", v.shape())));
@@ -85,7 +85,7 @@ fn points(a: &PyReadonlyArray2<'_, f64>, field: &str) -> PyResult<Vec<Point3>> {
 }
 
 /// Checks that every array has `k` rows.
-fn same_rows(k: usize, others: &[(&str, usize)]) -> PyResult<()> {
+pub(crate) fn same_rows(k: usize, others: &[(&str, usize)]) -> PyResult<()> {
     for (f, n) in others {
         if *n != k {
             return Err(arg_error(f, format!("has {n} rows, expected {k} (one per link)")));
@@ -175,23 +175,27 @@ fn control(mode: &str) -> PyResult<PhaseControl> {
 }
 
 /// The source, IRS and user triples as links `g` (IRS-source) and `h` (IRS-user),
-/// both hops in line of sight, fading from `seed`.
+/// with the line of sight `los = (source hops, user hops)` (both in view when
+/// `None`), fading from `seed`.
 fn cascades(
     model: &ChannelModel,
     source: &PyReadonlyArray2<'_, f64>,
     irs: &PyReadonlyArray2<'_, f64>,
     users: &PyReadonlyArray2<'_, f64>,
+    los: Option<(&[bool], &[bool])>,
     seed: u64,
 ) -> PyResult<(Vec<Link>, Vec<Link>)> {
     let (s, i, u) = (points(source, "source")?, points(irs, "irs")?, points(users, "users")?);
     same_rows(i.len(), &[("source", s.len()), ("users", u.len())])?;
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let all = vec![true; i.len()];
+    let (los_g, los_h) = los.unwrap_or((&all, &all));
+    same_rows(i.len(), &[("source_los", los_g.len()), ("user_los", los_h.len())])?;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut g = Vec::with_capacity(i.len());
     let mut h = Vec::with_capacity(i.len());
     for k in 0..i.len() {
-        g.extend(build_links(model, &i[k..=k], &s[k..=k], &all[k..=k], &mut rng)?);
-        h.extend(build_links(model, &i[k..=k], &u[k..=k], &all[k..=k], &mut rng)?);
+        g.extend(build_links(model, &i[k..=k], &s[k..=k], &los_g[k..=k], &mut rng)?);
+        h.extend(build_links(model, &i[k..=k], &u[k..=k], &los_h[k..=k], &mut rng)?);
     }
     Ok((g, h))
 }
@@ -211,7 +215,7 @@ fn phase_control<'py>(
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let model = channel(channel_json)?;
     let c = control(mode)?;
-    let (g, h) = cascades(&model, &source, &irs, &users, seed)?;
+    let (g, h) = cascades(&model, &source, &irs, &users, None, seed)?;
     let (mut rng, mut csi) = rngs(seed);
     let mut theta = model.phases();
     let mut flat = Vec::with_capacity(g.len() * model.elements());
@@ -291,10 +295,12 @@ fn cascaded_gains<'py>(
 }
 
 /// Rates `[K]` in bit/s of the cascades source -> IRS -> user (`[K, 3]` each, m),
-/// both hops in line of sight, with the phases `phases` (`[K, M]`, radians) or, if
-/// absent, those of `mode`; fading drawn from `seed`.
+/// with the hops' line of sight `source_los`, `user_los` (`[K]` each; both in view
+/// when absent), with the phases `phases` (`[K, M]`, radians) or, if absent, those of
+/// `mode`; fading drawn from `seed`. A hop the path loss rules out (blocked, under
+/// `log_distance` and `free_space`) gives rate 0.
 #[pyfunction]
-#[pyo3(signature = (source, irs, users, phases=None, mode="geometric", channel_json=None, seed=0))]
+#[pyo3(signature = (source, irs, users, phases=None, mode="geometric", channel_json=None, seed=0, source_los=None, user_los=None))]
 #[allow(clippy::too_many_arguments)]
 fn rates_bps<'py>(
     py: Python<'py>,
@@ -305,9 +311,16 @@ fn rates_bps<'py>(
     mode: &str,
     channel_json: Option<&str>,
     seed: u64,
+    source_los: Option<Vec<bool>>,
+    user_los: Option<Vec<bool>>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let model = channel(channel_json)?;
-    let (g, h) = cascades(&model, &source, &irs, &users, seed)?;
+    let los = match (&source_los, &user_los) {
+        (Some(g), Some(h)) => Some((g.as_slice(), h.as_slice())),
+        (None, None) => None,
+        _ => return Err(arg_error("source_los", "give source_los and user_los together, or neither")),
+    };
+    let (g, h) = cascades(&model, &source, &irs, &users, los, seed)?;
     let given = match &phases {
         Some(p) => {
             same_rows(g.len(), &[("phases", p.as_array().nrows())])?;

@@ -271,3 +271,54 @@ def test_render_rgb_array_draws_the_city_the_links_and_the_uav():
     assert airis.UavIrsEnv(render_mode="rgb_array").render() is None  # before a reset
     with pytest.raises(ValueError, match="render_mode"):
         airis.UavIrsEnv(render_mode="ansi")
+
+
+@pytest.mark.parametrize("env_id", ["airis/UavIrs-v0", "airis/UavIrsHelsinki-v0"])
+def test_float32_spaces_and_observations_pass_the_checker_and_equal_the_rounded_float64(env_id):
+    env64, env32 = gym.make(env_id), gym.make(env_id, dtype=np.float32)
+    assert env32.observation_space.dtype == np.float32 and env32.action_space.dtype == np.float32
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(env32.unwrapped)
+    o64, _ = env64.reset(seed=3)
+    o32, _ = env32.reset(seed=3)
+    assert o32.dtype == np.float32 and np.array_equal(o32, o64.astype(np.float32))
+    rng = np.random.default_rng(0)
+    for _ in range(40):
+        a = rng.uniform(-1, 1, 3)
+        s64, s32 = env64.step(a), env32.step(a.astype(np.float32))
+        assert s32[0].dtype == np.float32 and s32[0] in env32.observation_space
+        assert s64[0].dtype == np.float64 and np.isfinite(s32[1])
+    # Same float32 actions, same trajectory: only the observation's rounding differs.
+    e64, e32 = airis.UavIrsEnv(), airis.UavIrsEnv(dtype=np.float32)
+    e64.reset(seed=1), e32.reset(seed=1)
+    for _ in range(20):
+        a = rng.uniform(-1, 1, 3).astype(np.float32)
+        x, y = e64.step(a), e32.step(a)
+        assert np.array_equal(y[0], x[0].astype(np.float32)) and x[1] == y[1]
+    venv = airis.UavIrsVectorEnv(3, dtype=np.float32)
+    assert venv.single_observation_space.dtype == np.float32
+    obs, _ = venv.reset(seed=0)
+    assert obs.dtype == np.float32
+    obs, *_ = venv.step(np.zeros((3, 3), dtype=np.float32))
+    assert obs.dtype == np.float32
+    for bad in ["float16", np.int64, "bogus", None]:
+        with pytest.raises(ValueError, match="dtype"):
+            airis.UavIrsEnv(dtype=bad)
+
+
+def test_config_gives_every_field_with_its_default_and_builds_the_same_scenario():
+    c = airis.UavIrsEnv().config
+    # The fields that Rust's serde leaves out at their defaults are all there.
+    for key, default in [("obs_relative", False), ("obs_los", False), ("obs_velocity", False),
+                         ("action_mode", "displacement"), ("fading_stream", "keyed"), ("time_in_obs", False)]:
+        assert c[key] == default, key
+    assert c["city"]["source"] == "generated" and c["city"]["osm"] is None
+    assert c["channel"]["irs"] == {"bits": 0, "reflection": {"model": "ideal"}, "csi_error_variance": 0.0, "amplitude_aware": False}
+    assert airis.physics.default_scenario() == c
+    for env in [airis.UavIrsEnv(obs_los=True, action_mode="velocity", channel={"irs": {"bits": 2}}),
+                gym.make("airis/UavIrsHelsinki-v0").unwrapped]:
+        again = airis.UavIrsEnv(env.config)
+        assert again.config == env.config
+        assert again.observation_space == env.observation_space
+    assert airis.UavIrsEnv(obs_los=True).config["obs_los"] is True

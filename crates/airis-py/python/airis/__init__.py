@@ -4,6 +4,10 @@
 - :class:`UavIrsVectorEnv`, :class:`PendulumVectorEnv`: native
   ``gymnasium.vector.VectorEnv`` classes that step N copies in Rust.
 - :mod:`airis.physics`: the channel and energy models on numpy arrays.
+- :class:`City`: a scenario's buildings and batched line-of-sight queries
+  (:mod:`airis.geometry`).
+- :mod:`airis.sb3`: :class:`airis.sb3.VecEnv`, Stable-Baselines3's ``VecEnv`` over
+  the native vector env (imported on demand: it needs SB3).
 - :class:`DiscretePhases`: learned phases on a b-bit surface as a ``MultiDiscrete``
   action (:mod:`airis.discrete`).
 
@@ -31,6 +35,7 @@ from . import physics
 from ._airis import __version__
 from .discrete import DiscretePhases
 from .envs import PendulumEnv, UavIrsEnv
+from .geometry import City
 from .vector import PendulumVectorEnv, UavIrsVectorEnv
 
 __all__ = [
@@ -39,6 +44,7 @@ __all__ = [
     "UavIrsVectorEnv",
     "PendulumVectorEnv",
     "DiscretePhases",
+    "City",
     "physics",
     "__version__",
     "ENV_IDS",

@@ -2,7 +2,9 @@
 
 Both wrap :class:`airis._airis.EnvCore`, the Rust env itself: the same seed gives
 the same trajectory as the Rust ``trace`` example, bit for bit. Observations and
-actions are ``float64`` Box spaces, as in Rust.
+actions are ``float64`` Box spaces, as in Rust; ``dtype=np.float32`` gives
+``float32`` spaces and observations (the env still computes in ``float64``: the
+observation is rounded once on the way out, and the action widened on the way in).
 """
 
 from __future__ import annotations
@@ -30,9 +32,22 @@ def _seed_arg(seed: Optional[int]) -> Optional[int]:
     return seed
 
 
-def _box(bounds) -> spaces.Box:
+def _dtype(dtype: Any) -> np.dtype:
+    """``float64`` (the default) or ``float32``; anything else is a ``ValueError``."""
+    try:
+        # np.dtype(None) is float64: refuse None here, not silently.
+        d = None if dtype is None else np.dtype(dtype)
+    except TypeError:
+        d = None
+    if d is None or d.type not in (np.float64, np.float32):
+        raise ValueError(f"dtype: {dtype!r}: must be numpy.float64 (the default) or numpy.float32")
+    return d
+
+
+def _box(bounds, dtype: Any = np.float64) -> spaces.Box:
     low, high = bounds
-    return spaces.Box(low=low, high=high, dtype=np.float64)
+    d = _dtype(dtype)
+    return spaces.Box(low=low.astype(d), high=high.astype(d), dtype=d)
 
 
 class _CoreEnv(gym.Env):
@@ -40,10 +55,11 @@ class _CoreEnv(gym.Env):
 
     metadata = {"render_modes": [], "render_fps": 30}
 
-    def __init__(self, core: "_airis.EnvCore") -> None:
+    def __init__(self, core: "_airis.EnvCore", dtype: Any = np.float64) -> None:
         self._core = core
-        self.observation_space = _box(core.observation_bounds())
-        self.action_space = _box(core.action_bounds())
+        self._dtype = _dtype(dtype)
+        self.observation_space = _box(core.observation_bounds(), self._dtype)
+        self.action_space = _box(core.action_bounds(), self._dtype)
 
     def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
         """Starts an episode: ``seed`` reseeds the env's RNG, ``None`` continues its
@@ -52,12 +68,14 @@ class _CoreEnv(gym.Env):
         super().reset(seed=seed)
         if options:
             raise ValueError(f"options: {sorted(options)}: this env takes no reset options")
-        return self._core.reset(seed)
+        obs, info = self._core.reset(seed)
+        return obs.astype(self._dtype, copy=False), info
 
     def step(self, action):
         """Applies ``action``; entries outside the box are clipped, NaN or a wrong
         length raise ``ValueError``."""
-        return self._core.step(np.asarray(action, dtype=np.float64))
+        obs, reward, terminated, truncated, info = self._core.step(np.asarray(action, dtype=np.float64))
+        return obs.astype(self._dtype, copy=False), reward, terminated, truncated, info
 
 
 class UavIrsEnv(_CoreEnv):
@@ -69,8 +87,12 @@ class UavIrsEnv(_CoreEnv):
     starts from ``n`` users at the default starts. For example
     ``UavIrsEnv(users=3, phase_mode="learned", channel={"rows": 4, "cols": 4})``.
 
+    ``dtype``: ``numpy.float64`` (the default) or ``numpy.float32``, the spaces'
+    and the observations' type (SB3 and rl-zoo expect ``float32``).
+
     The observation is the UAV's (x, y, z) and each user's (x, y), scaled to
-    [-1, 1] by the flight box. The action is the displacement in [-1, 1]^3 (times
+    [-1, 1] by the flight box (then the options ``time_in_obs``, ``obs_relative``,
+    ``obs_los``, ``obs_velocity`` append their entries; docs/python.md). The action is the displacement in [-1, 1]^3 (times
     ``max_displacement_m``), followed in learned-phase mode by M phases in [-1, 1]
     (times pi). The reward is Jain's index times the sum rate over the energy, in
     Mbit/s per joule, less the out-of-box penalty. Info: ``rates_mbps`` (per user),
@@ -81,11 +103,13 @@ class UavIrsEnv(_CoreEnv):
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 10}
 
-    def __init__(self, config: Any = None, render_mode: Optional[str] = None, **overrides: Any) -> None:
+    def __init__(
+        self, config: Any = None, render_mode: Optional[str] = None, dtype: Any = np.float64, **overrides: Any
+    ) -> None:
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ValueError(f"render_mode: {render_mode!r}: must be None, 'rgb_array' or 'human'")
         path, users, config_json, overrides_json = split_config(config, overrides)
-        super().__init__(_airis.EnvCore("uav_irs", path, users, config_json, overrides_json))
+        super().__init__(_airis.EnvCore("uav_irs", path, users, config_json, overrides_json), dtype)
         self.render_mode = render_mode
         self._view = None
         self._info = None
@@ -145,9 +169,21 @@ class UavIrsEnv(_CoreEnv):
         d["_view"], d["_window"] = None, None
         return d
 
+    def line_of_sight(self, a, b) -> np.ndarray:
+        """Whether each segment ``a[k] -> b[k]`` (``(3,)`` or ``(K, 3)`` positions in
+        metres, broadcast) clears the city's buildings: a ``(K,)`` bool array, ``True``
+        where clear. The env's own exact index (``airis_geom::LineOfSight``), so it
+        agrees with ``info["user_los"]`` and ``info["source_los"]`` bit for bit."""
+        from .physics import _rows3
+
+        a, b = _rows3(a, b)
+        return self._core.line_of_sight(a, b)
+
     @property
     def config(self) -> dict:
-        """The scenario, every field, as a dict (as the Rust ``UavIrsConfig``)."""
+        """The scenario, every field (the defaults included), as a dict with the
+        fields of the Rust ``UavIrsConfig``: ``UavIrsEnv(env.config)`` is the same
+        scenario."""
         import json
 
         return json.loads(self._core.config_json())

@@ -107,14 +107,41 @@ def reflection(phases, channel: Optional[Mapping[str, Any]] = None) -> np.ndarra
     return _airis.reflection(np.ascontiguousarray(p), _json(channel, "channel"))
 
 
-def rate(source, irs, users, phases=None, mode: str = "geometric", channel=None, seed: int = 0) -> np.ndarray:
+def rate(
+    source, irs, users, phases=None, mode: str = "geometric", channel=None, seed: int = 0, city=None, los=None
+) -> np.ndarray:
     """Achievable rates ``(K,)`` in bit/s, ``B log2(1 + P |c|^2 / (B sigma^2))``, of
-    the cascades source -> IRS -> user, both hops in line of sight, with the given
-    ``phases`` (``(K, M)`` radians) or those of ``mode``."""
+    the cascades source -> IRS -> user, with the given ``phases`` (``(K, M)`` radians)
+    or those of ``mode``.
+
+    The hops' line of sight: with ``city`` (an :class:`airis.UavIrsEnv` or
+    :class:`airis.City`), each hop is traced through its buildings; else ``los`` gives
+    it, a pair ``(source_hops, user_hops)`` of bools or ``(K,)`` bool arrays; with
+    neither, both hops are in view. Under the default ``log_distance`` path loss (and
+    ``free_space``) a blocked hop has no link, so the rate is 0; under UMi and UMa it
+    has the NLoS loss. ``channel`` should then be the city's scenario's
+    (``env.config["channel"]``) for the rate the env reports."""
     s, i, u = _rows3(source, irs, users)
     if phases is not None:
         phases = np.ascontiguousarray(np.broadcast_to(np.atleast_2d(np.asarray(phases, dtype=np.float64)), (i.shape[0], np.shape(phases)[-1])))
-    return _airis.rates_bps(s, i, u, phases, mode, _json(channel, "channel"), int(seed))
+    if city is not None and los is not None:
+        raise ValueError("los: give city or los, not both")
+    if city is not None:
+        if not hasattr(city, "line_of_sight"):
+            raise ValueError(f"city: {type(city).__name__}: must be an airis.UavIrsEnv or airis.City")
+        # The env traces each hop from its ground end to the UAV: the same order here.
+        los = (city.line_of_sight(s, i), city.line_of_sight(u, i))
+    if los is None:
+        source_los = user_los = None
+    else:
+        try:
+            g, h = los
+        except (TypeError, ValueError):
+            raise ValueError("los: must be a pair (source_hops, user_hops) of bools or (K,) bool arrays") from None
+        k = i.shape[0]
+        source_los = np.broadcast_to(np.asarray(g, dtype=bool), (k,)).tolist()
+        user_los = np.broadcast_to(np.asarray(h, dtype=bool), (k,)).tolist()
+    return _airis.rates_bps(s, i, u, phases, mode, _json(channel, "channel"), int(seed), source_los, user_los)
 
 
 def propulsion_power(v_h, v_v=0.0, energy: Optional[Mapping[str, Any]] = None) -> np.ndarray:

@@ -20,15 +20,16 @@ from gymnasium.vector.utils import batch_space
 
 from . import _airis
 from ._config import split_config
-from .envs import _box, _seed_arg
+from .envs import _box, _dtype, _seed_arg
 
 
 class _CoreVectorEnv(gym.vector.VectorEnv):
-    def __init__(self, core: "_airis.VectorCore", mode: AutoresetMode, copy: bool) -> None:
+    def __init__(self, core: "_airis.VectorCore", mode: AutoresetMode, copy: bool, dtype: Any = np.float64) -> None:
         self._core = core
         self.num_envs = core.num_envs
-        self.single_observation_space = _box(core.observation_bounds())
-        self.single_action_space = _box(core.action_bounds())
+        self._dtype = _dtype(dtype)
+        self.single_observation_space = _box(core.observation_bounds(), self._dtype)
+        self.single_action_space = _box(core.action_bounds(), self._dtype)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self.metadata = {"autoreset_mode": mode, "render_modes": []}
@@ -69,10 +70,14 @@ class _CoreVectorEnv(gym.vector.VectorEnv):
         if seed is not None and not isinstance(seed, (list, tuple)):
             self._np_random, self._np_random_seed = gym.utils.seeding.np_random(int(seed))
         self._core.reset(seeds, self._obs)
-        return self._out(self._obs), self._infos()
+        return self._obs_out(), self._infos()
 
     def _out(self, a: np.ndarray) -> np.ndarray:
         return a.copy() if self.copy else a
+
+    def _obs_out(self) -> np.ndarray:
+        # float32 observations are always a new array (the envs compute in float64).
+        return self._out(self._obs) if self._dtype == np.float64 else self._obs.astype(self._dtype)
 
     def step(self, actions):
         """Steps every copy with its row of ``actions`` (``[N, A]``)."""
@@ -84,7 +89,7 @@ class _CoreVectorEnv(gym.vector.VectorEnv):
         if self._ended.any():
             final = np.full(self.num_envs, None, dtype=object)
             for i in np.flatnonzero(self._ended):
-                final[i] = self._final_obs[i].copy()
+                final[i] = self._final_obs[i].astype(self._dtype)
             ended = self._ended.copy()
             infos["final_obs"], infos["_final_obs"] = final, ended
             fin = self._core.final_infos()
@@ -92,7 +97,7 @@ class _CoreVectorEnv(gym.vector.VectorEnv):
                 fin.update({"_" + k: ended for k in list(fin)})
             infos["final_info"], infos["_final_info"] = fin, ended
         return (
-            self._out(self._obs),
+            self._obs_out(),
             self._out(self._rewards),
             self._out(self._terminated),
             self._out(self._truncated),
@@ -122,7 +127,8 @@ class UavIrsVectorEnv(_CoreVectorEnv):
     the next step overwrites. Infos are arrays: ``rates_mbps`` and ``user_los``
     ``[N, U]``; ``energy_j``, ``violation``, ``fairness``, ``source_los``,
     ``speed_m_s``, ``rate_term`` ``[N]``; ``uav_m`` ``[N, 3]``, each with its
-    ``_key`` mask."""
+    ``_key`` mask. ``dtype=numpy.float32`` gives ``float32`` spaces and
+    observations (always new arrays then), as :class:`airis.UavIrsEnv`."""
 
     def __init__(
         self,
@@ -131,6 +137,7 @@ class UavIrsVectorEnv(_CoreVectorEnv):
         autoreset_mode: Union[str, AutoresetMode] = AutoresetMode.NEXT_STEP,
         copy: bool = True,
         max_episode_steps: Optional[int] = None,
+        dtype: Any = np.float64,
         **overrides: Any,
     ) -> None:
         mode = _mode(autoreset_mode)
@@ -142,7 +149,7 @@ class UavIrsVectorEnv(_CoreVectorEnv):
             from .envs import UavIrsEnv
 
             _same_limit(max_episode_steps, UavIrsEnv(config, **overrides).config["horizon"])
-        super().__init__(core, mode, copy)
+        super().__init__(core, mode, copy, dtype)
 
 
 class PendulumVectorEnv(_CoreVectorEnv):
