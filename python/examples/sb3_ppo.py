@@ -16,7 +16,7 @@ and 95% t-interval over seeds.
 
 Run (not in CI: torch is large)::
 
-    python3 -m venv .venv-sb3 && .venv-sb3/bin/pip install ./crates/airis-py stable-baselines3
+    python3 -m venv .venv-sb3 && .venv-sb3/bin/pip install ./crates/airis-py stable-baselines3 scipy
     for s in 1 2 3; do
       cargo run --release -p airis-study --bin airis-run -- --variant configs/ppo_pc.toml \\
         --seed $s --episodes 300 --out runs/sb3x/ppo_pc_s$s
@@ -40,8 +40,6 @@ import airis  # noqa: F401  (registers airis/UavIrs-v0)
 
 HORIZON = 300
 FIELDS = ["episode", "return", "rate_mbps", "energy_j", "violations"]
-# Two-sided 95% Student t quantiles for 1 to 10 degrees of freedom.
-T95 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228]
 
 
 class EpisodeLog(gym.Wrapper):
@@ -143,7 +141,10 @@ def ci(values: list) -> str:
     m = statistics.fmean(values)
     if len(values) < 2:
         return f"{m:.3f}"
-    h = T95[min(len(values) - 2, len(T95) - 1)] * statistics.stdev(values) / math.sqrt(len(values))
+    # Student's t from scipy, the reference airis_study::stats::t_quantile is tested against.
+    from scipy.stats import t
+
+    h = t.ppf(0.975, len(values) - 1) * statistics.stdev(values) / math.sqrt(len(values))
     return f"{m:.3f} ± {h:.3f}"
 
 

@@ -28,3 +28,13 @@ def run_trace(args):
     """Runs the trace example with ``args``; returns its stdout."""
     out = subprocess.run(trace_command() + list(args), check=True, capture_output=True, text=True, cwd=REPO)
     return out.stdout
+
+
+def check_env(env):
+    """Gymnasium's checker; its render check (which opens the ``"human"`` mode) only
+    where matplotlib is installed, as that mode needs it."""
+    import importlib.util
+
+    from gymnasium.utils.env_checker import check_env as gym_check
+
+    gym_check(env, skip_render_check=importlib.util.find_spec("matplotlib") is None)

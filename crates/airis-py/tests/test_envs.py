@@ -6,9 +6,9 @@ import warnings
 import gymnasium as gym
 import numpy as np
 import pytest
-from gymnasium.utils.env_checker import check_env
 
 import airis
+from conftest import check_env
 
 IDS = ["airis/UavIrs-v0", "airis/UavIrsMulti-v0", "airis/UavIrsLearned-v0", "airis/Pendulum-v1"]
 

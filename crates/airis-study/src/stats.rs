@@ -324,3 +324,39 @@ pub fn stratified_bootstrap_ci(
     let tail = (1.0 - level) / 2.0;
     Interval { estimate, lo: pick(tail), hi: pick(1.0 - tail) }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::t_quantile;
+
+    /// The one Student's t of airis (issue 41: it replaced a 30-row table that fell
+    /// back to the normal 1.96 above 30 degrees of freedom, and a table in
+    /// `python/examples/sb3_ppo.py`), against `scipy.stats.t.ppf((1 + level) / 2, df)`.
+    #[test]
+    fn the_t_quantile_matches_scipy() {
+        let scipy_975 = [
+            (1.0, 12.706205),
+            (1.5, 6.016663),
+            (2.0, 4.302653),
+            (2.5, 3.574655),
+            (3.3, 3.024874),
+            (5.7, 2.478471),
+            (9.0, 2.262157),
+            (29.0, 2.045230),
+            (31.0, 2.039513),
+            (45.0, 2.014103),
+            (120.0, 1.979930),
+            (1000.0, 1.962339),
+        ];
+        for (df, t) in scipy_975 {
+            // Simpson's rule meets the cos(theta)^(df - 1) kink at pi/2 below df = 2.
+            let tol = if df < 2.0 { 1e-4 } else { 1e-5 };
+            assert!((t_quantile(0.95, df) - t).abs() < tol, "df {df}: {}", t_quantile(0.95, df));
+        }
+        // scipy.stats.t.ppf(0.95, df): the 90% intervals of the equivalence test.
+        for (df, t) in [(4.0, 2.131847), (10.0, 1.812461), (17.3, 1.737873)] {
+            assert!((t_quantile(0.90, df) - t).abs() < 1e-5, "df {df}: {}", t_quantile(0.90, df));
+        }
+        assert!(t_quantile(0.95, 0.5).is_nan() && t_quantile(1.0, 5.0).is_nan());
+    }
+}

@@ -130,16 +130,6 @@ pub fn table(inputs: &[SummaryInput], last: usize) -> String {
     s
 }
 
-/// Student's t quantile `t_{0.975, df}` for a two-sided 95% interval (df 1 to 30,
-/// then the normal 1.96).
-fn t975(df: usize) -> f64 {
-    const T: [f64; 30] = [
-        12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160, 2.145, 2.131,
-        2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042,
-    ];
-    if df == 0 { f64::NAN } else { T.get(df - 1).copied().unwrap_or(1.96) }
-}
-
 /// The difference of the means of `a` and `b` (`mean a - mean b`) and the
 /// half-width of its 95% Welch interval: unequal variances, Welch-Satterthwaite
 /// degrees of freedom. The statistic of `docs/reproduction.md`'s pairwise verdicts;
@@ -164,7 +154,7 @@ pub fn welch_ci95(a: &[f64], b: &[f64]) -> (f64, f64) {
 /// ```
 /// let (m, h) = airis_study::summary::mean_ci95(&[1.0, 2.0, 3.0]);
 /// assert_eq!(m, 2.0);
-/// assert!((h - 4.303 / 3f64.sqrt()).abs() < 1e-12); // sd 1, n 3
+/// assert!((h - 4.3027 / 3f64.sqrt()).abs() < 1e-4); // sd 1, n 3: t_{0.975, 2} = 4.3027
 /// ```
 pub fn mean_ci95(v: &[f64]) -> (f64, f64) {
     let n = v.len();
@@ -173,7 +163,7 @@ pub fn mean_ci95(v: &[f64]) -> (f64, f64) {
         return (m, f64::NAN);
     }
     let sd = (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt();
-    (m, t975(n - 1) * sd / (n as f64).sqrt())
+    (m, crate::stats::t_quantile(0.95, (n - 1) as f64) * sd / (n as f64).sqrt())
 }
 
 /// The first episode at which the trailing `window`-episode mean return reaches
@@ -334,26 +324,4 @@ pub fn eval_table(inputs: &[EvalInput], planners: &[crate::planners::PlannerRows
         s.push('\n');
     }
     s
-}
-
-#[cfg(test)]
-mod tests {
-    use super::t975;
-    use crate::stats::t_quantile;
-
-    fn t975_real(df: f64) -> f64 {
-        t_quantile(0.95, df)
-    }
-
-    #[test]
-    fn the_real_t_quantile_meets_the_table_and_known_values() {
-        for df in 1..=30 {
-            assert!((t975_real(df as f64) - t975(df)).abs() < 1.5e-3, "df {df}");
-        }
-        // scipy.stats.t.ppf(0.975, df)
-        for (df, t) in [(1.5, 6.01666), (2.5, 3.57465), (3.3, 3.02487), (5.7, 2.47847), (45.0, 2.01410)] {
-            assert!((t975_real(df) - t).abs() < 1e-4, "df {df}: {}", t975_real(df));
-        }
-        assert!(t975_real(0.5).is_nan());
-    }
 }

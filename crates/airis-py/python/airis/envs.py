@@ -142,7 +142,13 @@ class UavIrsEnv(_CoreEnv):
         frame = self._view.frame(self._info)
         if self.render_mode == "rgb_array":
             return frame
-        import matplotlib.pyplot as plt
+        try:
+            import matplotlib.pyplot as plt
+        except ImportError as e:
+            raise ImportError(
+                "render_mode='human' shows the frames in a matplotlib window: pip install matplotlib "
+                "(or airis[render]); 'rgb_array' needs only numpy"
+            ) from e
 
         if self._window is None:
             plt.ion()
