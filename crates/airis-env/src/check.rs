@@ -36,8 +36,16 @@ pub enum CheckError {
         /// Step index.
         step: usize,
     },
-    /// Equal seeds gave different trajectories.
-    #[error("equal seeds gave different {what} at step {step}")]
+    /// Equal seeds gave different trajectories. The usual cause is state that
+    /// outlives `reset(Some(seed))`: a normalising wrapper's running statistics
+    /// (the second rollout sees statistics the first one updated), a counter, or an
+    /// RNG that the seed does not reseed.
+    #[error(
+        "equal seeds gave different {what} at step {step}: something outlives reset(Some(seed)). \
+         A NormalizeObservation wrapper (or any with running statistics) updates them in every rollout, \
+         so a stack with one differs from step 0: check the inner env, or set the wrapper's \
+         `training = false` first. Otherwise, look for a counter or an RNG that reset does not reseed"
+    )]
     NotDeterministic {
         /// What differed.
         what: &'static str,

@@ -52,6 +52,16 @@ pub enum EnvError {
         /// What does not fit.
         reason: String,
     },
+    /// A user's own env failed: the variant for envs written outside airis
+    /// (docs/architecture.md, "Recipe: your own env"), with the env's name and what
+    /// went wrong, in its own words. Build it with [`EnvError::custom`].
+    #[error("{env}: {reason}")]
+    Custom {
+        /// The env, e.g. `"GridWorld"`.
+        env: String,
+        /// What went wrong and, where it applies, what is allowed.
+        reason: String,
+    },
     /// The geometry rejected the city.
     #[error(transparent)]
     Geom(#[from] GeomError),
@@ -61,6 +71,19 @@ pub enum EnvError {
     /// The propulsion model rejected its config.
     #[error(transparent)]
     Energy(#[from] EnergyError),
+}
+
+impl EnvError {
+    /// A user's own env's error ([`EnvError::Custom`]).
+    ///
+    /// ```
+    /// use airis_env::EnvError;
+    /// let e = EnvError::custom("GridWorld", "goal (9, 9) lies outside the 8 x 8 grid");
+    /// assert_eq!(e.to_string(), "GridWorld: goal (9, 9) lies outside the 8 x 8 grid");
+    /// ```
+    pub fn custom(env: impl Into<String>, reason: impl Into<String>) -> Self {
+        EnvError::Custom { env: env.into(), reason: reason.into() }
+    }
 }
 
 /// Checks an action's length and finiteness.
