@@ -1,4 +1,5 @@
 #![doc = include_str!("../README.md")]
+#![cfg_attr(docsrs, feature(doc_cfg))]
 //!
 //! Every network is a native object on hand-written kernels ([`nn::dense`],
 //! [`ppo::kernels`]); burn is the optional oracle and interop (the `burn` feature,
