@@ -43,9 +43,15 @@ pub struct StudyArgs {
     /// Skip training: redraw figures and tables from existing run folders.
     #[arg(long)]
     pub plot_only: bool,
-    /// Hide progress bars.
+    /// Print no progress. Without it, progress shows on standard error: bars (elapsed,
+    /// ETA, the latest return) on a terminal, else one line every `--progress-every`
+    /// seconds.
     #[arg(long)]
     pub quiet: bool,
+    /// Seconds between progress lines when standard error is not a terminal (a log
+    /// file, a Slurm job).
+    #[arg(long, value_name = "S", default_value_t = crate::progress::DEFAULT_EVERY_S)]
+    pub progress_every: u64,
     /// Checkpoint PPO-family runs every N updates (0: never), so that an interrupted
     /// study resumes mid-run.
     #[arg(long, default_value_t = 25)]
@@ -197,6 +203,21 @@ pub fn planned_runs(def: &StudyDef, args: &StudyArgs) -> Result<Vec<RunSpec>, St
     Ok(runs)
 }
 
+/// Sets the process's progress mode from `--quiet` and `--progress-every`.
+pub fn set_progress(quiet: bool, every_s: u64) -> Result<(), StudyError> {
+    use crate::progress::{Mode, set_mode};
+    if every_s == 0 {
+        return Err(crate::error::invalid("--progress-every", 0, "at least 1 second"));
+    }
+    let every = std::time::Duration::from_secs(every_s);
+    set_mode(match (quiet, std::io::IsTerminal::is_terminal(&std::io::stderr())) {
+        (true, _) => Mode::Quiet,
+        (false, true) => Mode::Bars,
+        (false, false) => Mode::Lines(every),
+    });
+    Ok(())
+}
+
 /// The evaluation protocol that `args` ask for (`--eval-every`, `--eval-episodes`).
 fn protocol(args: &StudyArgs) -> eval::EvalProtocol {
     eval::EvalProtocol { every: args.eval_every, episodes: args.eval_episodes }
@@ -206,6 +227,7 @@ fn protocol(args: &StudyArgs) -> eval::EvalProtocol {
 /// draws the figures and the summary from every finished run in the study folder.
 /// Returns the study folder.
 pub fn run_cli(def: &StudyDef, args: &StudyArgs) -> Result<PathBuf, StudyError> {
+    set_progress(args.quiet, args.progress_every)?;
     let runs = planned_runs(def, args)?;
     let episodes = runs.first().map_or(0, |r| r.episodes);
     let dir = args.out.join(&def.name);

@@ -21,6 +21,7 @@ pub mod log;
 pub mod map;
 pub mod planners;
 pub mod plot;
+pub mod progress;
 pub mod report;
 pub mod results;
 pub mod runner;

@@ -111,6 +111,8 @@ fn fly_all(
     jobs: usize,
 ) -> Result<Vec<(usize, EvalRow)>, StudyError> {
     let tasks: Vec<(usize, usize)> = (0..planners.len()).flat_map(|p| (0..episodes).map(move |k| (p, k))).collect();
+    // A long phase (minutes in a district): it shows (crate::progress).
+    let phase = crate::progress::Phase::new(None, "planners", tasks.len() as u64, "flights");
     let queue = Mutex::new(tasks.iter().copied());
     let results = Mutex::new(Vec::new());
     let first_err = Mutex::new(None);
@@ -131,9 +133,12 @@ fn fly_all(
                     let res = planners[p].fly(&mut env, held_out_seed(k), |r, i| m.observe(r, i));
                     match res.map_err(StudyError::from).and_then(|_| check_finite(&m.summary())) {
                         Ok(()) => {
+                            let ret = m.summary().ret;
                             if let Ok(mut v) = results.lock() {
                                 v.push((p, EvalRow { train_episode: 0, episode: k, m: m.summary() }));
                             }
+                            phase.bar().inc(1);
+                            phase.bar().set_message(format!("{} episode {k}: return {ret:.2}", planners[p].name()));
                         }
                         Err(e) => fail(e),
                     }

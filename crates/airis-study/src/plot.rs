@@ -215,7 +215,9 @@ pub fn intervals(
     root.present().map_err(draw_err)
 }
 
-/// A 3-D view of buildings (wire boxes), the SU, the users' paths and the UAV path.
+/// A 3-D view of buildings (wire boxes), the SU, the users' paths and the UAV paths
+/// (each with its ground shadow and time marks; a planner's in black). The caption is
+/// `title` and the time marks' legend.
 pub fn trajectory_3d(
     path: &Path,
     title: &str,
@@ -227,8 +229,9 @@ pub fn trajectory_3d(
     let root = SVGBackend::new(path, (900, 760)).into_drawing_area();
     root.fill(&WHITE).map_err(draw_err)?;
     let xmin = source[0].min(0.0);
+    let caption = format!("{title}; marks every {TIME_MARK_SLOTS} slots, shadows on the ground");
     let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 22))
+        .caption(caption, ("sans-serif", 18))
         .margin(10)
         .build_cartesian_3d(xmin..area.0, 0f64..130.0, 0f64..area.1)
         .map_err(draw_err)?;
@@ -272,18 +275,42 @@ fn draw_buildings(chart: &mut Chart3d<'_, '_>, buildings: &[Building]) -> Result
     Ok(())
 }
 
-/// Run `k`'s UAV path (labelled, start dotted) and its users' paths (start crossed).
+/// Slots between the time marks on a drawn path.
+pub const TIME_MARK_SLOTS: usize = 60;
+
+/// Run `k`'s UAV path (labelled; its start a dot, its end a triangle), with its
+/// shadow on the ground and a drop line at every time mark (so that its altitude
+/// reads off the perspective), the marks labelled with their slot (`t=60`, every
+/// [`TIME_MARK_SLOTS`]), and its users' paths (start crossed).
 fn draw_run(chart: &mut Chart3d<'_, '_>, k: usize, name: &str, rows: &[TrajectoryRow]) -> Result<(), String> {
-    let c = COLORS[k % COLORS.len()];
+    // A planner's path (the yardstick) is black; the learners' take the palette.
+    let c = if name.ends_with("planner") { RGBColor(20, 20, 20) } else { COLORS[k % COLORS.len()] };
+    let at = |r: &TrajectoryRow| (r.uav_m[0], r.uav_m[2], r.uav_m[1]);
+    let ground = |r: &TrajectoryRow| (r.uav_m[0], 0.0, r.uav_m[1]);
+    chart.draw_series(LineSeries::new(rows.iter().map(ground), c.mix(0.35).stroke_width(1))).map_err(draw_err)?;
     chart
-        .draw_series(LineSeries::new(rows.iter().map(|r| (r.uav_m[0], r.uav_m[2], r.uav_m[1])), c.stroke_width(3)))
+        .draw_series(LineSeries::new(rows.iter().map(at), c.stroke_width(3)))
         .map_err(draw_err)?
         .label(format!("{name}: UAV"))
         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(3)));
     let Some(r0) = rows.first() else { return Ok(()) };
-    chart
-        .draw_series(std::iter::once(Circle::new((r0.uav_m[0], r0.uav_m[2], r0.uav_m[1]), 5, c.filled())))
-        .map_err(draw_err)?;
+    chart.draw_series(std::iter::once(Circle::new(at(r0), 5, c.filled()))).map_err(draw_err)?;
+    for r in rows.iter().filter(|r| r.t > 0 && r.t % TIME_MARK_SLOTS == 0) {
+        chart
+            .draw_series(std::iter::once(PathElement::new(vec![ground(r), at(r)], c.mix(0.5).stroke_width(1))))
+            .map_err(draw_err)?;
+        chart.draw_series(std::iter::once(Circle::new(at(r), 3, c.filled()))).map_err(draw_err)?;
+        chart
+            .draw_series(std::iter::once(Text::new(
+                format!("t={}", r.t),
+                at(r),
+                ("sans-serif", 12).into_font().color(&c),
+            )))
+            .map_err(draw_err)?;
+    }
+    if let Some(last) = rows.last().filter(|l| l.t > 0) {
+        chart.draw_series(std::iter::once(TriangleMarker::new(at(last), 6, c.filled()))).map_err(draw_err)?;
+    }
     for u in 0..r0.users_m.len() {
         let uc = COLORS[(k + 3 + u) % COLORS.len()];
         let path = rows.iter().map(|r| (r.users_m[u][0], 0.0, r.users_m[u][1]));

@@ -113,48 +113,65 @@ fn scenario_report(
     for u in &unreadable {
         eprintln!("{}: {sname}'s trajectory figure leaves out {u}", def.name);
     }
+    // The clairvoyant planner on the same evaluation episode, drawn first: the
+    // yardstick beside the learners' flights.
+    let mut paths = planner_path(scfg, groups)?.into_iter().collect::<Vec<_>>();
+    paths.extend(trajs);
     let cc = env.city().config();
     let path = figure_path(fig, format!("{tag}_trajectory.svg"))?;
     let (area, source) = ((cc.size_x_m, cc.size_y_m), scfg.source_m);
-    plot::trajectory_3d(&path, &title("evaluation trajectories"), env.city().buildings(), area, source, &trajs)
+    plot::trajectory_3d(&path, &title(&episode_title(groups)), env.city().buildings(), area, source, &paths)
         .map_err(plot_err(fig))?;
     if !env.city().prisms().is_empty() {
-        district_map(def, (sname, scfg), groups, trajs, &figure_path(fig, format!("{tag}_map.svg"))?)?;
+        district_map(def, (sname, scfg), groups, paths, &figure_path(fig, format!("{tag}_map.svg"))?)?;
     }
     Ok(())
 }
 
-/// A real district's top-down map ([`crate::map::district_map`]): the clairvoyant
-/// planner and each variant's first seed on that seed's deterministic evaluation
-/// episode (the same episode for every variant when their first seeds agree).
-fn district_map(
-    def: &StudyDef,
-    (sname, scfg): (&str, &UavIrsConfig),
-    groups: &[Group<'_>],
-    trajs: Vec<Drawn>,
-    path: &Path,
-) -> Result<(), StudyError> {
-    let seeds: Vec<u64> = groups.iter().map(|(_, rs)| rs[0].spec.seed).collect();
-    let Some(&seed) = seeds.first() else { return Ok(()) };
+/// The first seeds of the variants, in order.
+fn first_seeds(groups: &[Group<'_>]) -> Vec<u64> {
+    groups.iter().map(|(_, rs)| rs[0].spec.seed).collect()
+}
+
+/// Which evaluation episode the trajectory figures show.
+fn episode_title(groups: &[Group<'_>]) -> String {
+    let seeds = first_seeds(groups);
+    match seeds.first() {
+        Some(&s) if seeds.iter().all(|&t| t == s) => format!("seed {s}'s evaluation episode"),
+        _ => "each variant's first seed's evaluation episode".into(),
+    }
+}
+
+/// The clairvoyant lattice planner ([`planners::reference_planners`]'s first) flown on
+/// the first variant's first seed's deterministic evaluation episode, the episode of
+/// its `trajectory.csv` (`None` without runs).
+fn planner_path(scfg: &UavIrsConfig, groups: &[Group<'_>]) -> Result<Option<Drawn>, StudyError> {
+    let Some(&seed) = first_seeds(groups).first() else { return Ok(None) };
     let cfg = UavIrsConfig { phase_mode: airis_env::PhaseMode::Control, ..scfg.clone() };
     let mut env = UavIrsEnv::new(cfg)?;
     let reset = airis_env::child_seed(seed, airis_env::SeedPurpose::Evaluation, 0);
-    let Some(planner) = planners::reference_planners()?.into_iter().next() else { return Ok(()) };
+    let Some(planner) = planners::reference_planners()?.into_iter().next() else { return Ok(None) };
     let mut rows = Vec::new();
     planner.fly(&mut env, reset, |reward, info| {
         rows.push(log::TrajectoryRow::from_info(rows.len(), reward.unwrap_or(0.0), info))
     })?;
-    let mut paths = vec![(format!("{} planner", planner.name()), rows)];
-    paths.extend(trajs);
-    let same = seeds.iter().all(|&s| s == seed);
-    let episode = if same {
-        format!("seed {seed}'s evaluation episode")
-    } else {
-        "each variant's first seed's evaluation episode".into()
-    };
+    Ok(Some((format!("{} planner", planner.name()), rows)))
+}
+
+/// A real district's top-down map ([`crate::map::district_map`]): `paths` (the
+/// clairvoyant planner's and each variant's first seed's, on that seed's deterministic
+/// evaluation episode).
+fn district_map(
+    def: &StudyDef,
+    (sname, scfg): (&str, &UavIrsConfig),
+    groups: &[Group<'_>],
+    paths: Vec<Drawn>,
+    path: &Path,
+) -> Result<(), StudyError> {
+    let env = UavIrsEnv::new(scfg.clone())?;
     crate::map::district_map(
         path,
-        &format!("{} ({sname}): the district, {episode}", def.name),
+        &format!("{} ({sname}): the district, {}", def.name, episode_title(groups)),
         env.city(),
         scfg.source_m,
         &paths,

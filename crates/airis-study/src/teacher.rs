@@ -226,6 +226,16 @@ pub fn demonstrations(
     teacher: &TeacherConfig,
     seed: u64,
 ) -> Result<(Demonstrations, f64), StudyError> {
+    demonstrations_observed(scenario, teacher, seed, &mut |_| {})
+}
+
+/// [`demonstrations`], calling `flown(k)` after the planner's `k`-th flight.
+fn demonstrations_observed(
+    scenario: &UavIrsConfig,
+    teacher: &TeacherConfig,
+    seed: u64,
+    flown_k: &mut dyn FnMut(usize),
+) -> Result<(Demonstrations, f64), StudyError> {
     let planner = teacher.planner()?;
     let mut env = UavIrsEnv::new(scenario.clone())?;
     let (od, ad) = (env.observation_space().dim(), env.action_space().dim());
@@ -243,6 +253,7 @@ pub fn demonstrations(
             obs.extend_from_slice(s.obs);
         }
         demos.end_episode();
+        flown_k(k + 1);
     }
     Ok((demos, total / teacher.episodes as f64))
 }
@@ -255,8 +266,27 @@ pub fn warm_start(
     teacher: &TeacherConfig,
     seed: u64,
 ) -> Result<TeacherReport, StudyError> {
+    warm_start_observed(learner, scenario, teacher, seed, &mut |_, _| {})
+}
+
+/// Every teacher episode of [`warm_start`] (demonstrations, then the DAgger and
+/// improvement rounds' episodes).
+pub fn teacher_episodes(teacher: &TeacherConfig) -> usize {
+    teacher.episodes + (teacher.dagger_rounds + teacher.improve_rounds) * teacher.dagger_episodes
+}
+
+/// [`warm_start`], calling `progress(done, total)` after each of its
+/// [`teacher_episodes`] episodes, so that a long teacher phase shows.
+pub fn warm_start_observed(
+    learner: &mut dyn Learner,
+    scenario: &UavIrsConfig,
+    teacher: &TeacherConfig,
+    seed: u64,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<TeacherReport, StudyError> {
     let t0 = std::time::Instant::now();
-    let (mut demos, mean_return) = demonstrations(scenario, teacher, seed)?;
+    let all = teacher_episodes(teacher);
+    let (mut demos, mean_return) = demonstrations_observed(scenario, teacher, seed, &mut |k| progress(k, all))?;
     let mut fit = learner.warm_start(&demos, &teacher.warm_start)?;
     let planner = teacher.planner()?;
     let mut env = UavIrsEnv::new(scenario.clone())?;
@@ -276,6 +306,7 @@ pub fn warm_start(
                     improved_episode(policy.as_mut(), &mut env, reset, teacher.improve_horizon, &mut demos)?
                 }
             };
+            progress(index + 1, all);
         }
         dagger_returns.push(total / teacher.dagger_episodes as f64);
         fit = learner.warm_start(&demos, &refit)?;

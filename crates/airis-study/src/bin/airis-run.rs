@@ -9,11 +9,14 @@
 //! The folder gets what [`airis_study::run_one`] writes: `run.json`, the configs,
 //! `episodes.csv`, `trajectory.csv`, `done.json` and, while unfinished,
 //! `checkpoint/`. Exit status 0 when the run finished, 2 on bad input or a failed run.
+//!
+//! Progress shows on standard error: a bar with the elapsed time, the ETA and the
+//! latest return on a terminal, else one line every `--progress-every` seconds (30);
+//! `--quiet` prints none.
 
 use airis_env::UavIrsConfig;
 use airis_study::{RunMode, RunSpec, StudyError, Variant, run_one};
 use clap::Parser;
-use indicatif::ProgressBar;
 use std::path::PathBuf;
 
 // mimalloc keeps freed tensor buffers for reuse (glibc unmaps and re-faults them).
@@ -42,9 +45,13 @@ struct Args {
     /// Checkpoint every N updates (0: never).
     #[arg(long, default_value_t = 25)]
     checkpoint_every: usize,
-    /// Show a progress bar.
+    /// Print no progress (without it: a bar on a terminal, else a line every
+    /// `--progress-every` seconds, on standard error).
     #[arg(long)]
-    progress: bool,
+    quiet: bool,
+    /// Seconds between progress lines when standard error is not a terminal.
+    #[arg(long, value_name = "S", default_value_t = airis_study::progress::DEFAULT_EVERY_S)]
+    progress_every: u64,
     /// Retrain from scratch, replacing what the folder holds (even a finished run).
     #[arg(long)]
     fresh: bool,
@@ -85,10 +92,11 @@ fn run(args: &Args) -> Result<(), StudyError> {
     };
     let eval = airis_study::eval::EvalProtocol { every: args.eval_every, episodes: args.eval_episodes };
     let spec = RunSpec { variant, scenario_name, scenario, seed: args.seed, episodes: args.episodes, eval };
-    let bar = if args.progress { ProgressBar::new(args.episodes as u64) } else { ProgressBar::hidden() };
+    airis_study::cli::set_progress(args.quiet, args.progress_every)?;
+    let phase = airis_study::progress::Phase::new(None, "run", args.episodes as u64, "episodes");
     let mode = RunMode { checkpoint_every: args.checkpoint_every, fresh: args.fresh };
-    let done = run_one(&spec, &args.out, &bar, None, mode)?;
-    bar.finish_and_clear();
+    let done = run_one(&spec, &args.out, phase.bar(), None, mode)?;
+    phase.finish();
     println!(
         "{}: {} episodes, {} steps, eval return {:.4}, {:.1} s",
         args.out.display(),

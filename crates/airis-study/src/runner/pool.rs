@@ -5,6 +5,7 @@ use super::RunOptions;
 use super::run::{RunMode, run_one};
 use crate::error::{StudyError, file_err};
 use crate::folder::RunDone;
+use crate::progress::Phase;
 use crate::spec::RunSpec;
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use std::path::Path;
@@ -30,18 +31,12 @@ pub fn run_study(runs: &[RunSpec], opts: &RunOptions) -> Result<Vec<(RunSpec, Ru
     check_other_runs(runs, opts)?;
     let mine = mine.into_iter();
     let (finished, todo) = split_finished(mine, &opts.out, opts.fresh)?;
-    let multi = MultiProgress::new();
-    if !opts.progress {
-        multi.set_draw_target(indicatif::ProgressDrawTarget::hidden());
-    }
-    let overall = multi.add(ProgressBar::new(todo.iter().map(|r| r.episodes as u64).sum()));
-    overall.set_style(
-        ProgressStyle::with_template(
-            "{prefix:>10} [{bar:30}] {pos}/{len} episodes  {elapsed_precise} ETA {eta_precise}  {msg}",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    overall.set_prefix("study");
+    // On a terminal, bars (the study's, then one per running run); without one, a line
+    // every 30 s (`crate::progress`); nothing with `progress: false`.
+    let multi = if opts.progress { crate::progress::group() } else { hidden_group() };
+    let total = todo.iter().map(|r| r.episodes as u64).sum();
+    let phase = if opts.progress { Phase::new(Some(&multi), "study", total, "episodes") } else { Phase::hidden(total) };
+    let overall = phase.bar().clone();
     let pool = Pool {
         queue: Mutex::new(todo),
         results: Mutex::new(finished),
@@ -56,7 +51,7 @@ pub fn run_study(runs: &[RunSpec], opts: &RunOptions) -> Result<Vec<(RunSpec, Ru
             scope.spawn(|| pool.work());
         }
     });
-    overall.finish_and_clear();
+    phase.finish();
     if let Some(e) = pool.first_err.into_inner().map_err(|_| poisoned())? {
         return Err(e);
     }
@@ -184,6 +179,12 @@ impl Pool<'_> {
             }
         }
     }
+}
+
+fn hidden_group() -> MultiProgress {
+    let m = MultiProgress::new();
+    m.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    m
 }
 
 fn poisoned() -> StudyError {

@@ -47,6 +47,7 @@ impl Callback for CsvLogger<'_> {
             self.bar.set_message(format!("return {:.2}", ep.ret));
             if let Some(o) = self.overall {
                 o.inc(1);
+                o.set_message(format!("last return {:.2}", ep.ret));
             }
         }
         if self.written >= self.target { Control::Stop } else { Control::Continue }
@@ -71,6 +72,7 @@ fn open_learner(
     (csv_path, eval_path): (&Path, &Path),
     ckpt: &Path,
     resume: bool,
+    note: &dyn Fn(String),
 ) -> Result<Opened, StudyError> {
     let algo = spec.learner_config()?;
     let envs = (0..algo.n_envs()).map(|_| UavIrsEnv::new(env_cfg.clone())).collect::<Result<Vec<_>, _>>()?;
@@ -98,7 +100,7 @@ fn open_learner(
     let eval = open_eval(eval_path, None)?;
     let mut learner = algo.build(envs)?;
     if let Some(teacher) = &spec.variant.teacher {
-        warm_start(learner.as_mut(), spec, env_cfg, teacher, &ckpt.with_file_name("teacher.json"))?;
+        warm_start(learner.as_mut(), spec, env_cfg, teacher, &ckpt.with_file_name("teacher.json"), note)?;
     }
     Ok(Opened { learner, csv, eval, written: 0, wall_before: 0.0 })
 }
@@ -111,8 +113,11 @@ fn warm_start(
     env_cfg: &UavIrsConfig,
     teacher: &crate::teacher::TeacherConfig,
     report: &Path,
+    note: &dyn Fn(String),
 ) -> Result<(), StudyError> {
-    let r = crate::teacher::warm_start(learner, env_cfg, teacher, spec.seed)?;
+    let name = spec.dir_name();
+    let mut progress = |done: usize, total: usize| note(format!("{name}: teacher, {done}/{total} episodes"));
+    let r = crate::teacher::warm_start_observed(learner, env_cfg, teacher, spec.seed, &mut progress)?;
     write_atomic(report, &crate::folder::to_json_text(report, &r)?)
 }
 
@@ -298,7 +303,14 @@ pub fn run_one(
     let t0 = std::time::Instant::now();
     let (csv_path, eval_path, ckpt) = (dir.join("episodes.csv"), dir.join("eval.csv"), dir.join("checkpoint"));
     let resume = state == FolderState::Resume;
-    let o = open_learner(spec, &env_cfg, (&csv_path, &eval_path), &ckpt, resume)?;
+    // The phases before and after training show on the run's bar and the study's.
+    let note = |m: String| {
+        bar.set_message(m.clone());
+        if let Some(o) = overall {
+            o.set_message(m);
+        }
+    };
+    let o = open_learner(spec, &env_cfg, (&csv_path, &eval_path), &ckpt, resume, &note)?;
     let (mut learner, written, wall_before) = (o.learner, o.written, o.wall_before);
     bar.inc(written as u64);
     if let Some(o) = overall {
@@ -328,6 +340,7 @@ pub fn run_one(
     };
     train(learner.as_mut(), &mut logger, &mut ev, &target)?;
     let wall_s = wall_before + t0.elapsed().as_secs_f64();
+    note(format!("{}: held-out evaluation, {} episodes", spec.dir_name(), spec.eval.episodes));
     let held_out_return = Some(evaluate_into(learner.as_ref(), &mut ev, logger.written)?);
     let eval_return = evaluation_trajectory(learner.policy()?.as_mut(), &env_cfg, spec.seed, dir)?;
     let steps = learner.steps();
