@@ -138,15 +138,27 @@ def plot(runs: dict, out: pathlib.Path, city: dict, source: np.ndarray) -> list:
         fig.savefig(out / name, dpi=110)
         plt.close(fig)
         paths.append(out / name)
-    fig = plt.figure(figsize=(5.5, 4.5))
+    fig = plt.figure(figsize=(6.5, 5.5))
     ax = fig.add_subplot(projection="3d")
+    # The buildings (boxes as translucent blocks, a district's prisms as roof outlines),
+    # the source, and each UAV path's shadow on the ground, so that its altitude reads
+    # off the perspective (the z axis starts at the ground).
+    for b in city["boxes"]:
+        (x0, y0, z0), (x1, y1, z1) = b["min"], b["max"]
+        ax.bar3d(x0, y0, z0, x1 - x0, y1 - y0, z1 - z0, color="0.6", alpha=0.12, shade=False, edgecolor="0.55", linewidth=0.2)
+    for p in city["prisms"]:
+        ring = np.asarray(p["outer"] + p["outer"][:1], float)
+        ax.plot(ring[:, 0], ring[:, 1], np.full(len(ring), p["roof_m"]), color="0.5", lw=0.4)
+    ax.plot(*source, "k^", ms=7, label=f"source ({source[2]:.0f} m up)")
     for policy, r in runs.items():
-        ax.plot(*r["uav"].T, label=f"UAV, {policy}", lw=1)
+        (line,) = ax.plot(*r["uav"].T, label=f"UAV, {policy}", lw=1.2)
+        ax.plot(r["uav"][:, 0], r["uav"][:, 1], np.zeros(len(r["uav"])), color=line.get_color(), lw=0.8, alpha=0.45)
     user = next(iter(runs.values()))["user"]
     ax.plot(user[:, 0], user[:, 1], user[:, 2], "k--", label="user (the same for both)", lw=1)
+    ax.set_zlim(0, max(130.0, float(max(r["uav"][:, 2].max() for r in runs.values()))))
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
-    ax.set_zlabel("z (m)")
+    ax.set_zlabel("z (m; faint lines: the shadows)")
     ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(out / "trajectory.png", dpi=110)

@@ -38,6 +38,8 @@ class City:
         (``{"outer": [[x, y], ...], "holes": [...], "base_m", "roof_m"}``), ``streets``
         (a district's street edges) and the grid's ``road_x_m``, ``road_y_m``."""
         cfg = json.loads(self._core.config_json())
+        self.config: dict = cfg
+        """The scenario, every field (as ``UavIrsEnv.config``)."""
         self.source_m = np.array(cfg["source_m"], dtype=np.float64)
         """The source's position (x, y, z), metres."""
         self.size_m = tuple(self.geometry["size_m"])
