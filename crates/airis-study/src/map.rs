@@ -43,8 +43,8 @@ type MapChart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoord
 fn map_chart<'a, 'b>(
     area: &'a DrawingArea<SVGBackend<'b>, Shift>,
     title: &str,
-    w: f64,
-    h: f64,
+    (x0, w): (f64, f64),
+    (y0, h): (f64, f64),
     font: u32,
 ) -> Result<MapChart<'a, 'b>, String> {
     let mut chart = ChartBuilder::on(area)
@@ -52,7 +52,7 @@ fn map_chart<'a, 'b>(
         .margin(10)
         .x_label_area_size(30)
         .y_label_area_size(45)
-        .build_cartesian_2d(0f64..w, 0f64..h)
+        .build_cartesian_2d(x0..w, y0..h)
         .map_err(draw_err)?;
     chart.configure_mesh().disable_mesh().x_desc("x (m, east)").y_desc("y (m, north)").draw().map_err(draw_err)?;
     Ok(chart)
@@ -81,9 +81,13 @@ fn draw_legend<'a, 'b: 'a>(chart: &mut MapChart<'a, 'b>) -> Result<(), String> {
         .map_err(draw_err)
 }
 
-/// Draws the map of `city` to `path`: `paths` are `(name, rows)`, the first of them
+/// Draws the top-down map of `city` to `path` (a street grid of boxes or a real
+/// district of prisms): the buildings filled and shaded by roof height, the streets
+/// (a district's graph, or the grid's roads), the source, the users' paths (dashed)
+/// and `paths`, `(name, rows)`, each UAV path with a dot at its start, a ring every
+/// [`TIME_CUE_SLOTS`] slots and its last slot and altitude; the first of them
 /// (conventionally the planner) drawn first, in purple.
-pub fn district_map(
+pub fn city_map(
     path: &Path,
     title: &str,
     city: &City,
@@ -91,17 +95,46 @@ pub fn district_map(
     paths: &[(String, Vec<TrajectoryRow>)],
 ) -> Result<(), String> {
     let (w, h) = (city.config().size_x_m, city.config().size_y_m);
+    // The view holds the area and the source (the box city's stands outside it).
+    let (x0, y0) = (
+        source[0].min(0.0) - 10.0 * f64::from(source[0] < 0.0),
+        source[1].min(0.0) - 10.0 * f64::from(source[1] < 0.0),
+    );
     let px = 900u32;
-    let py = ((px as f64) * h / w).round() as u32 + 60;
+    let py = ((px as f64) * (h - y0) / (w - x0)).round() as u32 + 60;
     let root = SVGBackend::new(path, (px, py)).into_drawing_area();
     root.fill(&WHITE).map_err(draw_err)?;
-    let mut chart = map_chart(&root, title, w, h, 20)?;
-    let top = city.prisms().iter().map(|p| p.roof_m()).fold(1.0, f64::max);
+    let mut chart = map_chart(&root, title, (x0, w), (y0, h), 20)?;
+    let boxes = city.buildings();
+    let top = city.prisms().iter().map(|p| p.roof_m()).chain(boxes.iter().map(|b| b.max.z)).fold(1.0, f64::max);
+    let grey = |z: f64| {
+        let shade = (225.0 - 170.0 * (z / top).clamp(0.0, 1.0)) as u8;
+        RGBColor(shade, shade, shade)
+    };
+    let road = RGBColor(120, 150, 190).mix(0.35);
+    let width = city.config().road_width_m / 2.0;
+    for &x in city.roads().road_x() {
+        chart
+            .draw_series(std::iter::once(Rectangle::new([(x - width, 0.0), (x + width, h)], road.filled())))
+            .map_err(draw_err)?;
+    }
+    for &y in city.roads().road_y() {
+        chart
+            .draw_series(std::iter::once(Rectangle::new([(0.0, y - width), (w, y + width)], road.filled())))
+            .map_err(draw_err)?;
+    }
+    for b in boxes {
+        chart
+            .draw_series(std::iter::once(Rectangle::new(
+                [(b.min.x, b.min.y), (b.max.x, b.max.y)],
+                grey(b.max.z).filled(),
+            )))
+            .map_err(draw_err)?;
+    }
     for p in city.prisms() {
-        let shade = (225.0 - 170.0 * (p.roof_m() / top).clamp(0.0, 1.0)) as u8;
         let ring = |r: &[airis_geom::Point2]| r.iter().map(|q| (q.x, q.y)).collect::<Vec<_>>();
         chart
-            .draw_series(std::iter::once(Polygon::new(ring(p.outer()), RGBColor(shade, shade, shade).filled())))
+            .draw_series(std::iter::once(Polygon::new(ring(p.outer()), grey(p.roof_m()).filled())))
             .map_err(draw_err)?;
         for hole in p.holes() {
             chart.draw_series(std::iter::once(Polygon::new(ring(hole), WHITE.filled()))).map_err(draw_err)?;
@@ -162,7 +195,7 @@ pub fn district_map(
                 .map_err(draw_err)?;
         }
     }
-    draw_source(&mut chart, source, "base station")?;
+    draw_source(&mut chart, source, if city.prisms().is_empty() { "source" } else { "base station" })?;
     draw_legend(&mut chart)?;
     root.present().map_err(draw_err)
 }
@@ -186,7 +219,7 @@ pub fn coverage_map(
     let root = SVGBackend::new(path, (px + 110, py)).into_drawing_area();
     root.fill(&WHITE).map_err(draw_err)?;
     let (main, bar) = root.split_horizontally(px);
-    let mut chart = map_chart(&main, title, w, h, 18)?;
+    let mut chart = map_chart(&main, title, (0.0, w), (0.0, h), 18)?;
     let top = rate_mbps.iter().flatten().copied().fold(0.0, f64::max).max(1e-12);
     let heat = |v: f64| {
         let f = (v / top).clamp(0.0, 1.0);

@@ -122,9 +122,7 @@ fn scenario_report(
     let (area, source) = ((cc.size_x_m, cc.size_y_m), scfg.source_m);
     plot::trajectory_3d(&path, &title(&episode_title(groups)), env.city().buildings(), area, source, &paths)
         .map_err(plot_err(fig))?;
-    if !env.city().prisms().is_empty() {
-        district_map(def, (sname, scfg), groups, paths, &figure_path(fig, format!("{tag}_map.svg"))?)?;
-    }
+    city_map(def, (sname, scfg), groups, paths, &figure_path(fig, format!("{tag}_map.svg"))?)?;
     Ok(())
 }
 
@@ -158,10 +156,10 @@ fn planner_path(scfg: &UavIrsConfig, groups: &[Group<'_>]) -> Result<Option<Draw
     Ok(Some((format!("{} planner", planner.name()), rows)))
 }
 
-/// A real district's top-down map ([`crate::map::district_map`]): `paths` (the
-/// clairvoyant planner's and each variant's first seed's, on that seed's deterministic
-/// evaluation episode).
-fn district_map(
+/// The scenario's top-down map ([`crate::map::city_map`]): `paths` (the clairvoyant
+/// planner's and each variant's first seed's, on that seed's deterministic evaluation
+/// episode).
+fn city_map(
     def: &StudyDef,
     (sname, scfg): (&str, &UavIrsConfig),
     groups: &[Group<'_>],
@@ -169,9 +167,10 @@ fn district_map(
     path: &Path,
 ) -> Result<(), StudyError> {
     let env = UavIrsEnv::new(scfg.clone())?;
-    crate::map::district_map(
+    let what = if env.city().prisms().is_empty() { "the city" } else { "the district" };
+    crate::map::city_map(
         path,
-        &format!("{} ({sname}): the district, {}", def.name, episode_title(groups)),
+        &format!("{} ({sname}): {what}, {}", def.name, episode_title(groups)),
         env.city(),
         scfg.source_m,
         &paths,
