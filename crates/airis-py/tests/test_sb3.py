@@ -65,3 +65,11 @@ def test_ppo_trains_through_the_vecenv():
     evaluation.seed(10_000)
     after, _ = evaluate_policy(model, evaluation, n_eval_episodes=10, deterministic=True)
     assert after > before + 1.0, (before, after)
+
+
+def test_float64_observations_do_not_alias_the_next_step():
+    venv = airis.sb3.VecEnv(2, dtype=np.float64)
+    first = venv.reset()
+    kept = first.copy()
+    venv.step(np.ones((2, 3)))
+    assert np.array_equal(first, kept), "the step overwrote an observation SB3 still holds"

@@ -44,7 +44,9 @@ class VecEnv(_SB3VecEnv):
     """
 
     def __init__(self, num_envs: int, config: Any = None, dtype: Any = np.float32, infos: bool = False, **overrides: Any) -> None:
-        self._venv = UavIrsVectorEnv(num_envs, config, autoreset_mode=AutoresetMode.SAME_STEP, copy=False, dtype=dtype, **overrides)
+        # copy=True: SB3 keeps the last observation across the next step (PPO stores
+        # `_last_obs` after stepping), so it must not alias the env's buffer.
+        self._venv = UavIrsVectorEnv(num_envs, config, autoreset_mode=AutoresetMode.SAME_STEP, copy=True, dtype=dtype, **overrides)
         self._config, self._overrides = config, overrides
         self._with_infos = bool(infos)
         self._actions: Optional[np.ndarray] = None
