@@ -2,7 +2,8 @@
 # A one-node Slurm cluster on this machine, for the tests and for trying the scripts:
 #   scripts/slurm/local-cluster.sh start   # install (if missing), configure, start
 #   scripts/slurm/local-cluster.sh status  # sinfo of the running cluster
-#   scripts/slurm/local-cluster.sh stop    # stop slurmd, slurmctld and munged
+#   scripts/slurm/local-cluster.sh stop    # stop slurmd, slurmctld, slurmdbd and MariaDB (munged,
+#                                          # the host's authentication daemon, is left running)
 # Then `export SLURM_CONF=${AIRIS_SLURM_DIR:-/tmp/airis-slurm}/slurm.conf` and use
 # sbatch, squeue, scontrol as on any cluster.
 #
