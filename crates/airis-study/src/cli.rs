@@ -205,16 +205,11 @@ pub fn planned_runs(def: &StudyDef, args: &StudyArgs) -> Result<Vec<RunSpec>, St
 
 /// Sets the process's progress mode from `--quiet` and `--progress-every`.
 pub fn set_progress(quiet: bool, every_s: u64) -> Result<(), StudyError> {
-    use crate::progress::{Mode, set_mode};
+    use crate::progress::{Mode, auto, set_mode};
     if every_s == 0 {
         return Err(crate::error::invalid("--progress-every", 0, "at least 1 second"));
     }
-    let every = std::time::Duration::from_secs(every_s);
-    set_mode(match (quiet, std::io::IsTerminal::is_terminal(&std::io::stderr())) {
-        (true, _) => Mode::Quiet,
-        (false, true) => Mode::Bars,
-        (false, false) => Mode::Lines(every),
-    });
+    set_mode(if quiet { Mode::Quiet } else { auto(std::time::Duration::from_secs(every_s)) });
     Ok(())
 }
 

@@ -96,10 +96,8 @@ pub fn city_map(
 ) -> Result<(), String> {
     let (w, h) = (city.config().size_x_m, city.config().size_y_m);
     // The view holds the area and the source (the box city's stands outside it).
-    let (x0, y0) = (
-        source[0].min(0.0) - 10.0 * f64::from(source[0] < 0.0),
-        source[1].min(0.0) - 10.0 * f64::from(source[1] < 0.0),
-    );
+    let margin = |s: f64| if s < 0.0 { s - 10.0 } else { 0.0 };
+    let (x0, y0) = (margin(source[0]), margin(source[1]));
     let px = 900u32;
     let py = ((px as f64) * (h - y0) / (w - x0)).round() as u32 + 60;
     let root = SVGBackend::new(path, (px, py)).into_drawing_area();

@@ -133,9 +133,10 @@ fn fly_all(
                     let res = planners[p].fly(&mut env, held_out_seed(k), |r, i| m.observe(r, i));
                     match res.map_err(StudyError::from).and_then(|_| check_finite(&m.summary())) {
                         Ok(()) => {
-                            let ret = m.summary().ret;
+                            let summary = m.summary();
+                            let ret = summary.ret;
                             if let Ok(mut v) = results.lock() {
-                                v.push((p, EvalRow { train_episode: 0, episode: k, m: m.summary() }));
+                                v.push((p, EvalRow { train_episode: 0, episode: k, m: summary }));
                             }
                             phase.bar().inc(1);
                             phase.bar().set_message(format!("{} episode {k}: return {ret:.2}", planners[p].name()));

@@ -48,11 +48,15 @@ pub fn set_mode(mode: Mode) {
     }
 }
 
+/// Bars when standard error is a terminal, else lines every `every`.
+pub fn auto(every: Duration) -> Mode {
+    if std::io::stderr().is_terminal() { Mode::Bars } else { Mode::Lines(every) }
+}
+
 /// The mode in force, with [`Mode::Auto`] resolved against standard error.
 pub fn mode() -> Mode {
     match MODE.lock().map(|m| *m).unwrap_or_default() {
-        Mode::Auto if std::io::stderr().is_terminal() => Mode::Bars,
-        Mode::Auto => Mode::Lines(Duration::from_secs(DEFAULT_EVERY_S)),
+        Mode::Auto => auto(Duration::from_secs(DEFAULT_EVERY_S)),
         m => m,
     }
 }

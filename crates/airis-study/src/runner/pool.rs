@@ -36,6 +36,7 @@ pub fn run_study(runs: &[RunSpec], opts: &RunOptions) -> Result<Vec<(RunSpec, Ru
     let multi = if opts.progress { crate::progress::group() } else { hidden_group() };
     let total = todo.iter().map(|r| r.episodes as u64).sum();
     let phase = if opts.progress { Phase::new(Some(&multi), "study", total, "episodes") } else { Phase::hidden(total) };
+    // The pool outlives the phase's end below (its results are read after): a handle.
     let overall = phase.bar().clone();
     let pool = Pool {
         queue: Mutex::new(todo),
