@@ -151,10 +151,13 @@ fn report(stop: &Receiver<()>, bar: &ProgressBar, name: &str, unit: &str, every:
 pub fn line(bar: &ProgressBar, name: &str, unit: &str) -> String {
     let (pos, len) = (bar.position(), bar.length().unwrap_or(0));
     let pct = if len > 0 { 100.0 * pos as f64 / len as f64 } else { 0.0 };
-    let eta = if pos > 0 && pos < len { hms(bar.eta()) } else { "-".into() };
+    // The mean rate so far: indicatif's own estimate follows the recent rate, which a
+    // phase without counted units (a teacher's demonstrations) drives to hours.
+    let elapsed = bar.elapsed();
+    let eta = if pos > 0 && pos < len { hms(elapsed.mul_f64((len - pos) as f64 / pos as f64)) } else { "-".into() };
     let msg = bar.message();
     let tail = if msg.is_empty() { String::new() } else { format!(", {msg}") };
-    format!("{name}: {pos}/{len} {unit} ({pct:.0}%), {} elapsed, ETA {eta}{tail}", hms(bar.elapsed()))
+    format!("{name}: {pos}/{len} {unit} ({pct:.0}%), {} elapsed, ETA {eta}{tail}", hms(elapsed))
 }
 
 /// `h:mm:ss`.
